@@ -1,0 +1,1 @@
+../src/hsrdyna/schema.yaml

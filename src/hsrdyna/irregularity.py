@@ -1,0 +1,80 @@
+"""Vertical rail irregularity ``eta(x)`` [m] (positive upward, MODEL.md section 4).
+
+Every irregularity is a callable object mapping track positions x [m] to ``eta`` [m]. The
+time integrator samples it at the wheel positions of each step, so a random profile or a local
+defect (a dipped joint, a wheel flat given as an equivalent profile) plugs in by implementing
+:class:`Irregularity`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from .config import IrregularityParams
+
+__all__ = ["Irregularity", "SinusoidalRoughZone", "from_params"]
+
+
+class Irregularity(Protocol):
+    """A vertical profile ``eta(x)`` [m]."""
+
+    def __call__(self, x: np.ndarray) -> np.ndarray: ...
+
+    @property
+    def extent(self) -> tuple[float, float]:
+        """Track interval [m] outside which eta is zero."""
+        ...
+
+
+@dataclass(frozen=True)
+class SinusoidalRoughZone:
+    """``eta = a sin(2 pi (x - x_r0) / lambda)`` on ``x_r0 <= x <= x_r0 + L_r``, else 0.
+
+    Attributes
+    ----------
+    amplitude : float
+        a [m].
+    wavelength : float
+        lambda [m].
+    start : float
+        x_r0 [m].
+    length : float
+        L_r [m].
+    """
+
+    amplitude: float
+    wavelength: float
+    start: float
+    length: float
+
+    def __post_init__(self) -> None:
+        if not (np.isfinite(self.amplitude) and self.amplitude >= 0):
+            raise ValueError(f"amplitude = {self.amplitude!r} m: must be finite and >= 0")
+        if not (np.isfinite(self.wavelength) and self.wavelength > 0):
+            raise ValueError(f"wavelength = {self.wavelength!r} m: must be finite and > 0")
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        inside = (x >= self.start) & (x <= self.start + self.length)
+        return np.where(
+            inside, self.amplitude * np.sin(2 * np.pi * (x - self.start) / self.wavelength), 0.0
+        )
+
+    @property
+    def extent(self) -> tuple[float, float]:
+        return (self.start, self.start + self.length)
+
+
+def from_params(p: IrregularityParams, wavelength_m: float, amplitude_mm: float) -> Irregularity:
+    """The irregularity of one study case (wavelength in m, amplitude in mm)."""
+    if p.kind == "sinusoidal":
+        return SinusoidalRoughZone(
+            amplitude=amplitude_mm * 1e-3,
+            wavelength=wavelength_m,
+            start=p.rough_start,
+            length=p.rough_length,
+        )
+    raise ValueError(f"irregularity.kind = {p.kind!r}: only 'sinusoidal' is implemented")

@@ -1,0 +1,326 @@
+# JSON Schema (draft 2020-12, written in YAML) of an hsrdyna configuration.
+# One source of truth: the package validates against it, the Snakefile validates against it
+# (config/schema.yaml is a link to this file), and load_config(None) takes its defaults.
+# Units are SI unless the key name says otherwise (speed_kmh, wavelengths_m, amplitudes_mm).
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: hsrdyna configuration
+description: >-
+  Parameters of the vertical train-track interaction model (MODEL.md), its solver and the
+  parametric study. Vehicle values are the published full-vehicle values; the model halves them.
+type: object
+additionalProperties: false
+properties:
+  vehicle:
+    description: Full-vehicle parameters of one passenger car (the half model uses half of each).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      car_body_mass:
+        description: Car body mass, full vehicle [kg].
+        type: number
+        exclusiveMinimum: 0
+        default: 24000.0
+      car_body_pitch_inertia:
+        description: Car body pitch moment of inertia, full vehicle [kg m^2].
+        type: number
+        exclusiveMinimum: 0
+        default: 1.34e+6
+      bogie_mass:
+        description: Mass of one bogie frame, full vehicle [kg].
+        type: number
+        exclusiveMinimum: 0
+        default: 3040.0
+      bogie_pitch_inertia:
+        description: Pitch moment of inertia of one bogie, full vehicle [kg m^2].
+        type: number
+        exclusiveMinimum: 0
+        default: 3930.0
+      wheelset_mass:
+        description: Mass of one wheelset, full vehicle [kg].
+        type: number
+        exclusiveMinimum: 0
+        default: 2003.0
+      primary_stiffness:
+        description: Primary suspension stiffness per wheelset, full vehicle [N/m].
+        type: number
+        exclusiveMinimum: 0
+        default: 1.4e+6
+      primary_damping:
+        description: Primary suspension damping per wheelset, full vehicle [N s/m].
+        type: number
+        minimum: 0
+        default: 1.2e+5
+      secondary_stiffness:
+        description: Secondary suspension stiffness per bogie, full vehicle [N/m].
+        type: number
+        exclusiveMinimum: 0
+        default: 4.5e+5
+      secondary_damping:
+        description: Secondary suspension damping per bogie, full vehicle [N s/m].
+        type: number
+        minimum: 0
+        default: 4.0e+4
+      bogie_half_distance:
+        description: Half the distance between the bogie centres, Lc [m].
+        type: number
+        exclusiveMinimum: 0
+        default: 9.35
+      wheelbase_half:
+        description: Half the bogie wheelbase, Lt [m] (must be smaller than Lc).
+        type: number
+        exclusiveMinimum: 0
+        default: 1.5
+      wheel_radius:
+        description: Wheel rolling radius [m] (used by Zhai's Hertz constant).
+        type: number
+        exclusiveMinimum: 0
+        default: 0.46
+  track:
+    description: Rail, foundation and finite-element mesh.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      rail:
+        description: Euler-Bernoulli rail (one rail).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          youngs_modulus:
+            description: Young's modulus of the rail steel [Pa].
+            type: number
+            exclusiveMinimum: 0
+            default: 2.1e+11
+          second_moment_of_area:
+            description: Second moment of area of the rail section [m^4] (UIC60).
+            type: number
+            exclusiveMinimum: 0
+            default: 3.055e-5
+          mass_per_length:
+            description: Rail mass per unit length [kg/m] (UIC60).
+            type: number
+            exclusiveMinimum: 0
+            default: 60.34
+      foundation:
+        description: Continuous Kelvin foundation under one rail.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          stiffness:
+            description: Foundation stiffness per unit length of rail, k [N/m^2].
+            type: number
+            exclusiveMinimum: 0
+            default: 6.0e+7
+          damping:
+            description: Foundation viscous damping per unit length of rail, c [N s/m^2].
+            type: number
+            minimum: 0
+            default: 6.0e+4
+      mesh:
+        description: Finite-element mesh of the rail.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          window_length:
+            description: >-
+              Length of the computational window that travels with the train (mode window),
+              centred on the car body [m]. Must exceed the vehicle length plus two end margins.
+            type: number
+            exclusiveMinimum: 0
+            default: 60.0
+          fine_element_size:
+            description: Element length in the refined zone around the wheels [m].
+            type: number
+            exclusiveMinimum: 0
+            default: 0.5
+          coarse_element_size:
+            description: >-
+              Element length towards the window ends [m]; a whole multiple of
+              fine_element_size.
+            type: number
+            exclusiveMinimum: 0
+            default: 1.0
+          fine_zone_margin:
+            description: >-
+              Distance the refined zone extends beyond the outer wheels, behind and ahead of
+              the train, in mode window [m].
+            type: number
+            minimum: 0
+            default: 6.0
+          end_margin:
+            description: >-
+              Minimum distance between any wheel and a mesh end over the whole run, mode fixed
+              [m]; in mode window the ends stay window_length/2 - (Lc + Lt) from the outer
+              wheels, which must be at least this much.
+            type: number
+            exclusiveMinimum: 0
+            default: 15.0
+  contact:
+    description: Non-linear Hertz wheel-rail contact.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      hertz_constant:
+        description: >-
+          Hertz constant K_H [N/m^1.5]; null takes Zhai's formula
+          K_H = (4.57e-8 R^-0.149)^-1.5 from the wheel radius.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+  irregularity:
+    description: Vertical rail irregularity (a sinusoidal rough zone, MODEL.md section 4).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      kind:
+        description: Irregularity model. Only a sinusoidal rough zone is implemented.
+        type: string
+        enum: [sinusoidal]
+        default: sinusoidal
+      rough_start:
+        description: Track position where the rough zone starts, x_r0 [m].
+        type: number
+        default: 20.0
+      rough_length:
+        description: Length of the rough zone, L_r [m].
+        type: number
+        exclusiveMinimum: 0
+        default: 25.0
+  scenario:
+    description: The run.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      run_out:
+        description: The run ends when the trailing wheel is this far past the rough zone [m].
+        type: number
+        minimum: 0
+        default: 5.0
+      gravity:
+        description: Gravitational acceleration [m/s^2].
+        type: number
+        exclusiveMinimum: 0
+        default: 9.81
+  solver:
+    description: Time integration.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      time_step:
+        description: Newmark time step dt [s].
+        type: number
+        exclusiveMinimum: 0
+        default: 5.0e-5
+      newmark_alpha:
+        description: Newmark alpha (beta in most texts); 1/4 is the average acceleration rule.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.25
+      newmark_delta:
+        description: Newmark delta (gamma in most texts); 1/2 adds no numerical damping.
+        type: number
+        minimum: 0.5
+        maximum: 1.0
+        default: 0.5
+      tolerance:
+        description: >-
+          Newton-Raphson tolerance on the contact forces, relative to the static wheel
+          load P0 [1].
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.01
+        default: 1.0e-10
+      max_iterations:
+        description: Newton-Raphson iterations allowed per time step before the run fails.
+        type: integer
+        minimum: 1
+        default: 50
+      mode:
+        description: >-
+          window - a short mesh that follows the train, re-injected by Hermite interpolation;
+          fixed - one long mesh of fine elements covering the whole run (for verification).
+        type: string
+        enum: [window, fixed]
+        default: window
+      reinjection_interval:
+        description: >-
+          Distance the train travels between two re-injections of the rail state onto the
+          shifted window [m]; a whole multiple of coarse_element_size.
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+  output:
+    description: What each case stores.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      sample_interval:
+        description: >-
+          Interval between stored samples of the time histories [s]; null stores every step.
+          DAF and force extremes always use every step.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+      snapshot_times:
+        description: Times at which the rail deflection along x is stored [s].
+        type: array
+        items:
+          type: number
+          minimum: 0
+        default: [0.55]
+      snapshot_spacing:
+        description: Spacing of the points of a rail snapshot [m].
+        type: number
+        exclusiveMinimum: 0
+        default: 0.1
+  study:
+    description: The parametric grid (speed x wavelength x amplitude) and how it is run.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      speeds_kmh:
+        description: Train speeds [km/h].
+        type: array
+        minItems: 1
+        items:
+          type: number
+          exclusiveMinimum: 0
+        default: [100, 110, 120, 130, 140, 150, 160, 170, 180, 190, 200, 210, 220, 230, 240, 250,
+                  260, 270, 280, 290, 300, 310, 320, 330, 340, 350, 360, 370, 380, 390, 400]
+      wavelengths_m:
+        description: Irregularity wavelengths [m].
+        type: array
+        minItems: 1
+        items:
+          type: number
+          exclusiveMinimum: 0
+        default: [0.5, 1.0, 1.5, 2.0]
+      amplitudes_mm:
+        description: Irregularity amplitudes [mm].
+        type: array
+        minItems: 1
+        items:
+          type: number
+          minimum: 0
+        default: [0.25, 0.5, 0.75, 1.0]
+      batch_size:
+        description: Cases solved by one Snakemake job (each case still writes its own file).
+        type: integer
+        minimum: 1
+        default: 16
+      repro_sample:
+        description: Number of cases the reproducibility check recomputes and compares bitwise.
+        type: integer
+        minimum: 1
+        default: 4
