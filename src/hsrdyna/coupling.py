@@ -1,0 +1,64 @@
+"""Monolithic vehicle-track operators: the coupled system of paper eq. 13.
+
+The coupled state is ``X = [u_rail (n_dof), q_vehicle (10)]``. Contact ``i`` couples them
+through the vector ``b_i`` with ``delta_i = b_i @ X + eta_i``: ``b_i`` holds the Hermite weights
+of the contact point on the rail DOFs and ``-1`` on the wheel DOF. The contact forces act on the
+system as ``-sum_i f_i b_i`` (down on the rail, up on the wheel); their tangent stiffness adds
+``sum_i k_t,i b_i b_iᵀ``.
+
+These sparse operators serve the static equilibrium and the reference (monolithic
+Newton-Raphson) integrator; the fast integrator works on the same equations split into rail and
+vehicle blocks.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from .model import Model
+from .track import BANDWIDTH, Mesh, interpolation_vector
+from .vehicle import N_DOF, WHEEL_DOFS
+
+__all__ = ["banded_to_sparse", "coupled_matrices", "contact_vectors", "gravity_vector"]
+
+
+def banded_to_sparse(ab: np.ndarray) -> sp.csc_array:
+    """Symmetric upper-banded storage -> scipy sparse matrix."""
+    n = ab.shape[1]
+    diags, offsets = [], []
+    for d in range(BANDWIDTH + 1):
+        diags.append(ab[BANDWIDTH - d, d:])
+        offsets.append(d)
+        if d:
+            diags.append(ab[BANDWIDTH - d, d:])
+            offsets.append(-d)
+    return sp.diags_array(diags, offsets=offsets, shape=(n, n), format="csc")
+
+
+def coupled_matrices(model: Model) -> tuple[sp.csc_array, sp.csc_array, sp.csc_array]:
+    """Block-diagonal M, C, K of rail and vehicle (no contact), sparse, size n_dof + 10."""
+    tr, hv = model.track, model.vehicle
+    out = []
+    for rail, veh in ((tr.M, hv.M), (tr.C, hv.C), (tr.K, hv.K)):
+        out.append(sp.block_diag([banded_to_sparse(rail), sp.csc_array(veh)], format="csc"))
+    return out[0], out[1], out[2]
+
+
+def contact_vectors(mesh: Mesh, positions: np.ndarray) -> np.ndarray:
+    """Dense contact vectors ``b_i`` (rows), shape (4, n_dof + 10), for wheel positions [m]."""
+    n = mesh.n_dof
+    B = np.zeros((len(positions), n + N_DOF))
+    for i, x in enumerate(positions):
+        dofs, w = interpolation_vector(mesh, float(x))
+        B[i, dofs] = w
+        B[i, n + WHEEL_DOFS[i]] = -1.0
+    return B
+
+
+def gravity_vector(model: Model) -> np.ndarray:
+    """External load of the coupled system: gravity on the vehicle [N] (the rail carries only
+    the wheel loads; its self-weight would add a uniform offset that changes no force)."""
+    F = np.zeros(model.mesh.n_dof + N_DOF)
+    F[model.mesh.n_dof :] = model.vehicle.gravity_load
+    return F

@@ -1,0 +1,110 @@
+"""Static equilibrium of vehicle and rail on the non-linear Hertz springs (MODEL.md section 5).
+
+Solved, not assumed: Newton-Raphson on the monolithic static problem
+``K X + sum_i f_i(delta_i) b_i = F_gravity`` from a starting point in which every wheel carries
+its statically determinate share ``P0``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.linalg import solveh_banded
+from scipy.sparse.linalg import spsolve
+
+from .contact import hertz_force
+from .coupling import contact_vectors, coupled_matrices, gravity_vector
+from .errors import ConvergenceError
+from .model import Model
+from .track import interpolation_vector
+from .vehicle import WHEEL_DOFS
+
+__all__ = ["StaticState", "static_equilibrium"]
+
+
+@dataclass(frozen=True)
+class StaticState:
+    """Static solution at t = 0.
+
+    Attributes
+    ----------
+    rail : ndarray (n_dof,)
+        Rail nodal deflections [m] and rotations [rad].
+    vehicle : ndarray (10,)
+        Vehicle DOFs [m, rad].
+    contact_force : ndarray (4,)
+        Static wheel-rail forces [N].
+    penetration : ndarray (4,)
+        Hertz penetrations [m].
+    iterations : int
+        Newton iterations used.
+    """
+
+    rail: np.ndarray
+    vehicle: np.ndarray
+    contact_force: np.ndarray
+    penetration: np.ndarray
+    iterations: int
+
+
+def _initial_guess(model: Model, eta: np.ndarray) -> np.ndarray:
+    hv, mesh = model.vehicle, model.mesh
+    P0, n = hv.static_wheel_load, mesh.n_dof
+    load = np.zeros(n)
+    positions = hv.wheel_offsets
+    weights = [interpolation_vector(mesh, float(x)) for x in positions]
+    for dofs, w in weights:
+        load[dofs] -= P0 * w
+    u = solveh_banded(model.track.K, load)
+    delta0 = (P0 / model.hertz_constant) ** (2.0 / 3.0)
+    q = np.zeros(10)
+    for i, (dofs, w) in enumerate(weights):
+        q[WHEEL_DOFS[i]] = w @ u[dofs] + eta[i] - delta0
+    up = np.arange(6)
+    K = hv.K
+    q[up] = np.linalg.solve(
+        K[np.ix_(up, up)], hv.gravity_load[up] - K[np.ix_(up, WHEEL_DOFS)] @ q[WHEEL_DOFS]
+    )
+    return np.concatenate([u, q])
+
+
+def static_equilibrium(model: Model) -> StaticState:
+    """Solve the static equilibrium of the case at t = 0 (car centre at x = 0).
+
+    Raises
+    ------
+    ConvergenceError
+        If Newton-Raphson does not reach ``solver.tolerance * P0`` within
+        ``solver.max_iterations``.
+    """
+    cfg = model.config.solver
+    positions = model.vehicle.wheel_offsets
+    eta = model.irregularity(positions)
+    _, _, K = coupled_matrices(model)
+    F = gravity_vector(model)
+    B = contact_vectors(model.mesh, positions)
+    Bs = sp.csc_array(B)
+    X = _initial_guess(model, eta)
+    P0 = model.vehicle.static_wheel_load
+    tol = cfg.tolerance * P0
+    kh = model.hertz_constant
+    for it in range(1, max(cfg.max_iterations, 20) + 1):
+        delta = B @ X + eta
+        f = hertz_force(delta, kh)
+        R = K @ X + B.T @ f - F
+        if np.max(np.abs(R)) < tol:
+            return StaticState(X[: model.mesh.n_dof], X[model.mesh.n_dof :], f, delta, it - 1)
+        kt = 1.5 * kh * np.sqrt(np.maximum(delta, 0.0))
+        if not np.all(kt > 0):
+            raise ConvergenceError(
+                "static equilibrium: a wheel carries no load (penetration "
+                f"{delta} m); the vehicle cannot stand on the rail"
+            )
+        J = (K + Bs.T @ sp.diags_array(kt) @ Bs).tocsc()
+        X = X - spsolve(J, R)
+    raise ConvergenceError(
+        f"static equilibrium did not converge in {it} Newton iterations: max residual "
+        f"{np.max(np.abs(R)):.3e} N > {tol:.3e} N"
+    )

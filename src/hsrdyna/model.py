@@ -1,0 +1,157 @@
+"""One study case put together: vehicle, rail mesh and matrices, contact, irregularity, run.
+
+:func:`build_model` turns a validated :class:`~hsrdyna.config.Config` and the three study
+parameters into a :class:`Model` that the equilibrium solver and the integrators consume. It
+holds no state that changes during a run.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .config import Config, ConfigError
+from .contact import hertz_constant
+from .irregularity import Irregularity, from_params
+from .track import Mesh, TrackMatrices, assemble, uniform_mesh, window_mesh
+from .vehicle import HalfVehicle, half_vehicle
+
+__all__ = ["Model", "build_model", "check_case"]
+
+
+@dataclass(frozen=True)
+class Model:
+    """Everything one case needs.
+
+    Attributes
+    ----------
+    config : Config
+    speed : float
+        Train speed V [m/s].
+    speed_kmh, wavelength_m, amplitude_mm : float
+        The study parameters in their study units.
+    vehicle : HalfVehicle
+    irregularity : Irregularity
+    hertz_constant : float
+        K_H [N/m^1.5].
+    mesh : Mesh
+        Rail mesh at t = 0 (mode window: the window's pattern, shifted during the run).
+    track : TrackMatrices
+        Banded rail matrices on ``mesh`` (identical for every shift of a window).
+    time_step : float
+        dt [s].
+    n_steps : int
+        Number of time steps; the run ends at ``n_steps * time_step`` s.
+    end_position : float
+        Car-centre position at the end of the run [m].
+    """
+
+    config: Config
+    speed: float
+    speed_kmh: float
+    wavelength_m: float
+    amplitude_mm: float
+    vehicle: HalfVehicle
+    irregularity: Irregularity
+    hertz_constant: float
+    mesh: Mesh
+    track: TrackMatrices
+    time_step: float
+    n_steps: int
+    end_position: float
+
+    @property
+    def window(self) -> bool:
+        """True when the mesh travels with the train."""
+        return self.config.solver.mode == "window"
+
+    @property
+    def duration(self) -> float:
+        """Simulated time [s]."""
+        return self.n_steps * self.time_step
+
+
+def check_case(speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> None:
+    """Refuse a non-finite or out-of-range case parameter with a clear message."""
+    for name, value, allowed in (
+        ("speed_kmh", speed_kmh, "a finite number > 0 [km/h]"),
+        ("wavelength_m", wavelength_m, "a finite number > 0 [m]"),
+        ("amplitude_mm", amplitude_mm, "a finite number >= 0 [mm]"),
+    ):
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            raise ConfigError(f"{name} = {value!r}: must be {allowed}") from None
+        ok = math.isfinite(v) and (v >= 0 if name == "amplitude_mm" else v > 0)
+        if not ok:
+            raise ConfigError(f"{name} = {value!r}: must be {allowed}")
+
+
+def build_model(
+    cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float
+) -> Model:
+    """Assemble the model of one case.
+
+    Parameters
+    ----------
+    cfg : Config
+        Validated configuration.
+    speed_kmh : float
+        Train speed [km/h], > 0.
+    wavelength_m : float
+        Irregularity wavelength [m], > 0.
+    amplitude_mm : float
+        Irregularity amplitude [mm], >= 0.
+    """
+    check_case(speed_kmh, wavelength_m, amplitude_mm)
+    speed = float(speed_kmh) / 3.6
+    rail, foundation = cfg.track.rail, cfg.track.foundation
+    v_cr = (4 * foundation.stiffness * rail.bending_stiffness / rail.mass_per_length**2) ** 0.25
+    if speed >= v_cr:
+        raise ConfigError(
+            f"speed_kmh = {speed_kmh}: must be below the track's critical speed "
+            f"{v_cr * 3.6:.0f} km/h (the window model assumes sub-critical motion)"
+        )
+    vehicle = half_vehicle(cfg.vehicle, cfg.scenario.gravity)
+    irr = from_params(cfg.irregularity, float(wavelength_m), float(amplitude_mm))
+    d = vehicle.wheel_offsets
+    end_position = (
+        cfg.irregularity.rough_start + cfg.irregularity.rough_length + cfg.scenario.run_out
+        - d.min()
+    )
+    if end_position <= 0:
+        raise ConfigError(
+            "irregularity.rough_start + rough_length + scenario.run_out put the end of the run "
+            f"behind the start (car centre would end at {end_position:.3g} m)"
+        )
+    dt = cfg.solver.time_step
+    n_steps = math.ceil(end_position / speed / dt - 1e-9)
+    m = cfg.track.mesh
+    if cfg.solver.mode == "window":
+        mesh = window_mesh(m, d, cfg.solver.reinjection_interval)
+    else:
+        x0 = d.min() - m.end_margin
+        x1 = n_steps * dt * speed + d.max() + m.end_margin
+        mesh = uniform_mesh(x0, x1, m.fine_element_size)
+    return Model(
+        config=cfg,
+        speed=speed,
+        speed_kmh=float(speed_kmh),
+        wavelength_m=float(wavelength_m),
+        amplitude_mm=float(amplitude_mm),
+        vehicle=vehicle,
+        irregularity=irr,
+        hertz_constant=hertz_constant(cfg.contact.hertz_constant, cfg.vehicle.wheel_radius),
+        mesh=mesh,
+        track=assemble(mesh, rail, foundation),
+        time_step=dt,
+        n_steps=n_steps,
+        end_position=float(end_position),
+    )
+
+
+def wheel_positions(model: Model, time: np.ndarray | float) -> np.ndarray:
+    """Absolute wheel positions ``V t + d_i`` [m], shape (..., 4)."""
+    return model.speed * np.asarray(time, dtype=float)[..., None] + model.vehicle.wheel_offsets
