@@ -190,8 +190,12 @@ def moving_load_deflection(
     dD = 4.0 * EI * s**3 + 2.0 * m * speed**2 * s - (2j * omega * m * speed + c * speed)
     xi_arr = np.asarray(xi, dtype=float)
     x = xi_arr[..., None]
-    ahead = -load * np.sum(np.where(left, np.exp(np.where(left, s, 0) * x) / dD, 0), axis=-1)
-    behind = load * np.sum(np.where(~left, np.exp(np.where(~left, s, 0) * x) / dD, 0), axis=-1)
+    ahead = -load * np.sum(
+        np.where(left, np.exp(np.where(left, s, 0) * np.maximum(x, 0)) / dD, 0), axis=-1
+    )
+    behind = load * np.sum(
+        np.where(~left, np.exp(np.where(~left, s, 0) * np.minimum(x, 0)) / dD, 0), axis=-1
+    )
     return np.where(xi_arr >= 0, ahead, behind)
 
 
