@@ -1,0 +1,2 @@
+n_cases: 4
+n_steps: 2000
