@@ -24,7 +24,7 @@ track:
     damping: 6.0e+4               # N s/m^2
   mesh:
     window_length: 60.0           # m
-    fine_element_size: 0.5        # m
+    fine_element_size: 0.25       # m (convergence study; the paper used 0.5)
     coarse_element_size: 1.0      # m
     fine_zone_margin: 6.0         # m
     end_margin: 15.0              # m

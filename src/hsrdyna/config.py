@@ -61,9 +61,7 @@ _Yaml12Loader.yaml_implicit_resolvers = {
     k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:float"]
     for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()
 }
-_Yaml12Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float", _FLOAT_12, list("-+0123456789.")
-)
+_Yaml12Loader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT_12, list("-+0123456789."))
 
 
 def read_yaml(text: str) -> Any:
@@ -318,9 +316,7 @@ def apply_overrides(data: dict[str, Any], overrides: Mapping[str, Any]) -> None:
                 )
             node = node[part]
         if not isinstance(node, dict) or parts[-1] not in node:
-            raise ConfigError(
-                f"unknown config key '{dotted}'; known keys here: {_known(node)}"
-            )
+            raise ConfigError(f"unknown config key '{dotted}'; known keys here: {_known(node)}")
         node[parts[-1]] = _parse_override_value(value)
 
 

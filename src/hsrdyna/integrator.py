@@ -327,7 +327,7 @@ def integrate_reference(
         Aa, X = An, Xn
         hist["f"][k] = f
         hist["w"][k] = X[nd + WHEEL_DOFS]
-        hist["r"][k] = (B[:, :nd] @ X[:nd])
+        hist["r"][k] = B[:, :nd] @ X[:nd]
         hist["eta"][k] = eta
     return RunResult(
         time=np.arange(n_steps + 1) * model.time_step,
@@ -342,4 +342,3 @@ def integrate_reference(
         n_steps=n_steps,
         static=static,
     )
-

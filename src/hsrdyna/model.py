@@ -89,9 +89,7 @@ def check_case(speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> No
             raise ConfigError(f"{name} = {value!r}: must be {allowed}")
 
 
-def build_model(
-    cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float
-) -> Model:
+def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> Model:
     """Assemble the model of one case.
 
     Parameters
@@ -118,7 +116,9 @@ def build_model(
     irr = from_params(cfg.irregularity, float(wavelength_m), float(amplitude_mm))
     d = vehicle.wheel_offsets
     end_position = (
-        cfg.irregularity.rough_start + cfg.irregularity.rough_length + cfg.scenario.run_out
+        cfg.irregularity.rough_start
+        + cfg.irregularity.rough_length
+        + cfg.scenario.run_out
         - d.min()
     )
     if end_position <= 0:

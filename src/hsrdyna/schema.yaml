@@ -133,10 +133,12 @@ properties:
             exclusiveMinimum: 0
             default: 60.0
           fine_element_size:
-            description: Element length in the refined zone around the wheels [m].
+            description: >-
+              Element length in the refined zone around the wheels [m] (0.25 m from the
+              convergence study in docs/verification.md; the paper used 0.5 m).
             type: number
             exclusiveMinimum: 0
-            default: 0.5
+            default: 0.25
           coarse_element_size:
             description: >-
               Element length towards the window ends [m]; a whole multiple of

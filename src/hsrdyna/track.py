@@ -57,8 +57,12 @@ def hermite_shape(xi: np.ndarray | float, length: float) -> tuple[np.ndarray, np
         axis=-1,
     )
     dN = np.stack(
-        [(-6 * xi + 6 * x2) / length, 1 - 4 * xi + 3 * x2, (6 * xi - 6 * x2) / length,
-         3 * x2 - 2 * xi],
+        [
+            (-6 * xi + 6 * x2) / length,
+            1 - 4 * xi + 3 * x2,
+            (6 * xi - 6 * x2) / length,
+            3 * x2 - 2 * xi,
+        ],
         axis=-1,
     )
     return N, dN
@@ -75,21 +79,29 @@ def element_matrices(length: float) -> tuple[np.ndarray, np.ndarray]:
         ``∫ H''ᵀH'' dx`` [1/m³] (times EI: bending stiffness).
     """
     L = length
-    HtH = L / 420.0 * np.array(
-        [
-            [156, 22 * L, 54, -13 * L],
-            [22 * L, 4 * L * L, 13 * L, -3 * L * L],
-            [54, 13 * L, 156, -22 * L],
-            [-13 * L, -3 * L * L, -22 * L, 4 * L * L],
-        ]
+    HtH = (
+        L
+        / 420.0
+        * np.array(
+            [
+                [156, 22 * L, 54, -13 * L],
+                [22 * L, 4 * L * L, 13 * L, -3 * L * L],
+                [54, 13 * L, 156, -22 * L],
+                [-13 * L, -3 * L * L, -22 * L, 4 * L * L],
+            ]
+        )
     )
-    BtB = 1.0 / L**3 * np.array(
-        [
-            [12, 6 * L, -12, 6 * L],
-            [6 * L, 4 * L * L, -6 * L, 2 * L * L],
-            [-12, -6 * L, 12, -6 * L],
-            [6 * L, 2 * L * L, -6 * L, 4 * L * L],
-        ]
+    BtB = (
+        1.0
+        / L**3
+        * np.array(
+            [
+                [12, 6 * L, -12, 6 * L],
+                [6 * L, 4 * L * L, -6 * L, 2 * L * L],
+                [-12, -6 * L, 12, -6 * L],
+                [6 * L, 2 * L * L, -6 * L, 4 * L * L],
+            ]
+        )
     )
     return HtH, BtB
 
@@ -145,9 +157,7 @@ def uniform_mesh(x_start: float, x_end: float, element_size: float) -> Mesh:
     return Mesh(np.arange(k0, k1 + 1) * element_size)
 
 
-def window_mesh(
-    mesh: MeshParams, wheel_offsets: np.ndarray, reinjection_interval: float
-) -> Mesh:
+def window_mesh(mesh: MeshParams, wheel_offsets: np.ndarray, reinjection_interval: float) -> Mesh:
     """Graded window mesh around the car centre (origin 0), fine around the wheels.
 
     The window spans ``±window_length/2`` about the car centre; elements are

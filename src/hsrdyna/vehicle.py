@@ -95,17 +95,20 @@ def half_vehicle(p: VehicleParams, gravity: float = 9.81) -> HalfVehicle:
     gravity : float
         g [m/s^2].
     """
-    masses = np.array(
-        [
-            p.car_body_mass,
-            p.car_body_pitch_inertia,
-            p.bogie_mass,
-            p.bogie_pitch_inertia,
-            p.bogie_mass,
-            p.bogie_pitch_inertia,
-            *([p.wheelset_mass] * 4),
-        ]
-    ) / 2
+    masses = (
+        np.array(
+            [
+                p.car_body_mass,
+                p.car_body_pitch_inertia,
+                p.bogie_mass,
+                p.bogie_pitch_inertia,
+                p.bogie_mass,
+                p.bogie_pitch_inertia,
+                *([p.wheelset_mass] * 4),
+            ]
+        )
+        / 2
+    )
     M = np.diag(masses)
     K = np.zeros((N_DOF, N_DOF))
     C = np.zeros((N_DOF, N_DOF))

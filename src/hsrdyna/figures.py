@@ -1,0 +1,250 @@
+"""Figures 3-6 of the paper (MODEL.md section 6) from case files and the study table.
+
+- Figure 3: rail displacement at the contact point of wheel 1 vs time, and its amplitude
+  spectrum (one case, the base case V = 200 km/h, λ = 1 m, a = 0.5 mm).
+- Figure 4: contact force of wheel 1 vs time, and the deformed rail at t = 0.55 s (same case).
+- Figure 5: DAF vs speed for each wavelength λ at a = 0.5 mm, front (wheel 1) and rear
+  (wheel 4) panels.
+- Figure 6: DAF vs speed for each amplitude a at λ = 1 m, front and rear panels.
+
+Every function returns a :class:`matplotlib.figure.Figure` (no pyplot state, no display
+needed); :func:`save_figure` writes PNG and PDF without timestamps in their metadata.
+Plots show displacements in mm and forces in kN; the data stay SI.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+__all__ = [
+    "FIGURE_NAMES",
+    "amplitude_spectrum",
+    "figure3",
+    "figure4",
+    "figure5",
+    "figure6",
+    "save_figure",
+    "study_figures",
+]
+
+#: File stems of the figures under ``results/figures/``.
+FIGURE_NAMES: dict[int, str] = {
+    3: "fig3_rail_displacement",
+    4: "fig4_contact_force_rail",
+    5: "fig5_daf_wavelength",
+    6: "fig6_daf_amplitude",
+}
+
+_WHEEL_PANELS: tuple[tuple[int, str], ...] = ((1, "front wheel (1)"), (4, "rear wheel (4)"))
+
+
+def _case_title(ds) -> str:
+    return (
+        f"V = {float(ds.attrs['speed_kmh']):g} km/h, λ = {float(ds.attrs['wavelength_m']):g} m, "
+        f"a = {float(ds.attrs['amplitude_mm']):g} mm"
+    )
+
+
+def amplitude_spectrum(t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Single-sided amplitude spectrum of a uniformly sampled signal.
+
+    The mean is removed first (the static deflection would otherwise dominate). A sinusoid of
+    amplitude ``A`` that fills the record shows a peak of height ``A``.
+
+    Parameters
+    ----------
+    t : array
+        Sample times [s], uniformly spaced.
+    y : array
+        Signal (any unit; the spectrum has the same unit).
+
+    Returns
+    -------
+    frequency : array
+        [Hz].
+    amplitude : array
+        Same unit as ``y``.
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if t.size < 2 or t.shape != y.shape:
+        raise ValueError("need at least two samples and matching t, y")
+    dt = np.diff(t)
+    if np.ptp(dt) > 1e-6 * dt.mean():
+        raise ValueError("the spectrum needs uniformly spaced samples")
+    amp = np.abs(np.fft.rfft(y - y.mean())) * 2.0 / y.size
+    amp[0] /= 2.0
+    return np.fft.rfftfreq(y.size, dt.mean()), amp
+
+
+def figure3(ds, max_frequency_hz: float | None = None) -> Figure:
+    """Figure 3: rail displacement at wheel 1 vs time and its amplitude spectrum.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        One case (layout of :func:`hsrdyna.simulate`).
+    max_frequency_hz : float, optional
+        Upper end of the spectrum axis [Hz]; default four times the excitation frequency V/λ
+        (at least 200 Hz).
+    """
+    t = np.asarray(ds["time"].values, dtype=float)
+    r = np.asarray(ds["rail_displacement_at_wheel"].sel(wheel=1).values, dtype=float)
+    freq, amp = amplitude_spectrum(t, r)
+    f_exc = float(ds.attrs["speed_kmh"]) / 3.6 / float(ds.attrs["wavelength_m"])
+    fmax = max_frequency_hz or max(200.0, 4.0 * f_exc)
+
+    fig = Figure(figsize=(7.0, 6.0), layout="constrained")
+    ax1, ax2 = fig.subplots(2, 1)
+    ax1.plot(t, r * 1e3, lw=0.8, color="C0", label="wheel 1 contact point")
+    ax1.set_xlabel("time t [s]")
+    ax1.set_ylabel("rail displacement [mm]")
+    ax1.set_title(f"(a) rail displacement at the contact point of wheel 1 ({_case_title(ds)})")
+    ax1.legend(loc="lower right")
+    ax1.grid(alpha=0.3)
+    keep = freq <= fmax
+    ax2.plot(freq[keep], amp[keep] * 1e3, lw=0.8, color="C0")
+    ax2.axvline(f_exc, color="C3", ls="--", lw=0.8, label=f"V/λ = {f_exc:.1f} Hz")
+    ax2.set_xlabel("frequency [Hz]")
+    ax2.set_ylabel("amplitude [mm]")
+    ax2.set_title("(b) amplitude spectrum (mean removed)")
+    ax2.legend(loc="upper right")
+    ax2.grid(alpha=0.3)
+    return fig
+
+
+def figure4(ds, snapshot_time: float = 0.55) -> Figure:
+    """Figure 4: contact force of wheel 1 vs time and the deformed rail at ``snapshot_time``.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        One case.
+    snapshot_time : float
+        Time of the rail snapshot [s]; the nearest stored snapshot is drawn and its time
+        stated in the panel title.
+    """
+    from .study import _wheel_offsets
+
+    t = np.asarray(ds["time"].values, dtype=float)
+    f1 = np.asarray(ds["contact_force"].sel(wheel=1).values, dtype=float)
+    p0 = float(ds["static_wheel_load"].sel(wheel=1))
+
+    fig = Figure(figsize=(7.0, 6.0), layout="constrained")
+    ax1, ax2 = fig.subplots(2, 1)
+    ax1.plot(t, f1 * 1e-3, lw=0.8, color="C0", label="f_w1(t)")
+    ax1.axhline(p0 * 1e-3, color="k", ls="--", lw=0.8, label=f"static load P0 = {p0 * 1e-3:.1f} kN")
+    ax1.set_xlabel("time t [s]")
+    ax1.set_ylabel("contact force [kN]")
+    ax1.set_title(f"(a) contact force of wheel 1 ({_case_title(ds)})")
+    ax1.legend(loc="upper right")
+    ax1.grid(alpha=0.3)
+
+    snap = ds["rail_deflection_snapshot"].sel(snapshot_time=snapshot_time, method="nearest")
+    ts = float(snap["snapshot_time"])
+    x = np.asarray(snap["snapshot_x"].values, dtype=float)
+    w = np.asarray(snap.values, dtype=float)
+    ax2.plot(x, w * 1e3, lw=1.0, color="C0", label="rail deflection")
+    x_wheels = float(ds.attrs["speed_kmh"]) / 3.6 * ts + _wheel_offsets(ds)
+    for i, xw in enumerate(x_wheels, start=1):
+        ax2.axvline(xw, color="C1", ls=":", lw=0.8, label="wheel positions" if i == 1 else None)
+    ax2.set_xlabel("track position x [m]")
+    ax2.set_ylabel("rail deflection [mm]")
+    ax2.set_title(f"(b) deformed rail at t = {ts:g} s")
+    ax2.legend(loc="lower right")
+    ax2.grid(alpha=0.3)
+    return fig
+
+
+def _daf_vs_speed(df, fixed: str, fixed_value: float, series: str, label, title: str) -> Figure:
+    from .study import nearest
+
+    value = nearest(df[fixed], fixed_value)
+    sub = df[df[fixed] == value]
+    fig = Figure(figsize=(10.0, 4.2), layout="constrained")
+    axes = fig.subplots(1, 2, sharey=True)
+    for ax, (wheel, name) in zip(axes, _WHEEL_PANELS, strict=True):
+        w = sub[sub["wheel"] == wheel]
+        for k, (s, grp) in enumerate(w.groupby(series, sort=True)):
+            grp = grp.sort_values("speed_kmh")
+            ax.plot(grp["speed_kmh"], grp["daf"], marker="o", ms=3, color=f"C{k}", label=label(s))
+        ax.set_xlabel("speed V [km/h]")
+        ax.set_title(f"{name}")
+        ax.grid(alpha=0.3)
+        ax.legend(title=title.format(value=value), loc="best")
+    axes[0].set_ylabel("DAF = max f / P0 [-]")
+    return fig
+
+
+def figure5(df, amplitude_mm: float = 0.5) -> Figure:
+    """Figure 5: DAF vs speed for each wavelength λ at amplitude ``amplitude_mm`` [mm].
+
+    ``df`` is the study table (:func:`hsrdyna.study.daf_table`); the amplitude nearest to
+    ``amplitude_mm`` in it is used and named in the legend title.
+    """
+    return _daf_vs_speed(
+        df,
+        "amplitude_mm",
+        amplitude_mm,
+        "wavelength_m",
+        lambda s: f"λ = {s:g} m",
+        "a = {value:g} mm",
+    )
+
+
+def figure6(df, wavelength_m: float = 1.0) -> Figure:
+    """Figure 6: DAF vs speed for each amplitude a at wavelength ``wavelength_m`` [m]."""
+    return _daf_vs_speed(
+        df,
+        "wavelength_m",
+        wavelength_m,
+        "amplitude_mm",
+        lambda s: f"a = {s:g} mm",
+        "λ = {value:g} m",
+    )
+
+
+def save_figure(fig: Figure, paths: Sequence[str | Path]) -> list[Path]:
+    """Write ``fig`` to each path (format from the suffix, e.g. ``.png``, ``.pdf``).
+
+    PNG at 150 dpi. No creation dates or software versions in the metadata, so the same data
+    give the same files. Each file is written to a temporary name and renamed.
+    """
+    written = []
+    for path in map(Path, paths):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fmt = path.suffix.lstrip(".").lower()
+        meta = {"pdf": {"CreationDate": None, "Producer": None}, "png": {"Software": None}}
+        tmp = path.with_name(f".{path.name}.tmp")
+        try:
+            fig.savefig(tmp, format=fmt, dpi=150, metadata=meta.get(fmt))
+            tmp.replace(path)
+        finally:
+            tmp.unlink(missing_ok=True)
+        written.append(path)
+    return written
+
+
+def study_figures(df, base_ds, outdir: str | Path = "results/figures") -> list[Path]:
+    """Draw Figures 3-6 as PNG and PDF into ``outdir`` (file stems :data:`FIGURE_NAMES`).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        The study table.
+    base_ds : xarray.Dataset
+        The case of Figures 3 and 4 (the base case).
+    outdir : path
+        Output directory.
+    """
+    outdir = Path(outdir)
+    figs = {3: figure3(base_ds), 4: figure4(base_ds), 5: figure5(df), 6: figure6(df)}
+    written = []
+    for number, fig in figs.items():
+        stem = outdir / FIGURE_NAMES[number]
+        written += save_figure(fig, [stem.with_suffix(".png"), stem.with_suffix(".pdf")])
+    return written
