@@ -42,6 +42,7 @@ __all__ = [
     "NewmarkConstants",
     "RunResult",
     "Snapshot",
+    "State",
     "integrate",
     "integrate_reference",
     "rail_deflection_at",
@@ -81,6 +82,22 @@ class Snapshot:
     rail: np.ndarray
 
 
+@dataclass(frozen=True)
+class State:
+    """Full dynamic state at one step: rail ``u, v, a`` (n_dof,) [m, m/s, m/s² and the
+    rotations' rates], vehicle ``q, qd, qdd`` (10,), contact forces ``f`` (4,) [N], and the
+    mesh origin [m] the rail arrays refer to."""
+
+    u: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    f: np.ndarray
+    origin: float = 0.0
+
+
 @dataclass
 class RunResult:
     """Time histories and summary of one integration.
@@ -118,6 +135,7 @@ class RunResult:
     n_steps: int = 0
     stride: int = 1
     static: StaticState | None = None
+    final: State | None = None
 
 
 def _stride(model: Model) -> int:
@@ -141,11 +159,23 @@ def rail_deflection_at(nodes: np.ndarray, rail: np.ndarray, x: np.ndarray) -> np
     return np.where((x >= nodes[0]) & (x <= nodes[-1]), w, np.nan)
 
 
+def _factor(ab: np.ndarray) -> np.ndarray:
+    """Upper banded Cholesky factor with its unused corner zeroed (as the kernel expects)."""
+    if ab.shape[0] != 4:
+        raise ValueError("the compiled kernel expects bandwidth 3 (Hermite beam elements)")
+    U = cholesky_banded(ab, lower=False)
+    U[0, :3] = 0.0
+    U[1, :2] = 0.0
+    U[2, 0] = 0.0
+    return U
+
+
 def integrate(
     model: Model,
     static: StaticState | None = None,
     progress: Callable[[int, int], None] | None = None,
     chunk_steps: int = 20000,
+    initial: State | None = None,
 ) -> RunResult:
     """Run the case with the fast split Newton solver (mode window or fixed).
 
@@ -158,6 +188,9 @@ def integrate(
         Called between chunks of steps.
     chunk_steps : int
         Steps per call of the compiled kernel (bounds the memory of the irregularity input).
+    initial : State, optional
+        Start from this state instead of the static equilibrium at rest (used by the
+        verification tests: free vibration, energy balance).
 
     Raises
     ------
@@ -168,45 +201,47 @@ def integrate(
     """
     cfg = model.config
     sv = cfg.solver
-    if static is None:
-        static = static_equilibrium(model)
+    if initial is None:
+        if static is None:
+            static = static_equilibrium(model)
+        initial = State(
+            u=static.rail, v=np.zeros_like(static.rail), a=np.zeros_like(static.rail),
+            q=static.vehicle, qd=np.zeros(10), qdd=np.zeros(10), f=static.contact_force,
+            origin=model.mesh.origin,
+        )  # fmt: skip
     nm = NewmarkConstants(model.time_step, sv.newmark_alpha, sv.newmark_delta)
     a = nm.array
     tr, hv = model.track, model.vehicle
-    U = cholesky_banded(tr.K + a[0] * tr.M + a[1] * tr.C, lower=False)
+    U = _factor(tr.K + a[0] * tr.M + a[1] * tr.C)
     Avinv = np.linalg.inv(hv.K + a[0] * hv.M + a[1] * hv.C)
     n = model.mesh.n_dof
     stride = _stride(model)
     n_out = model.n_steps // stride + 1
     out = {k: np.empty((n_out, 4)) for k in ("f", "w", "r", "eta")}
-    out["f"][0] = static.contact_force
-    out["w"][0] = static.vehicle[WHEEL_DOFS]
     x0 = hv.wheel_offsets
+    out["f"][0] = initial.f
+    out["w"][0] = initial.q[WHEEL_DOFS]
     out["eta"][0] = model.irregularity(x0)
-    out["r"][0] = rail_deflection_at(model.mesh.nodes, static.rail, x0)
+    out["r"][0] = rail_deflection_at(initial.origin + model.mesh.offsets, initial.u, x0)
     out_n = np.array([1])
-    u = static.rail.copy()
-    v = np.zeros(n)
-    acc = np.zeros(n)
-    q = static.vehicle.copy()
-    qd = np.zeros(10)
-    qdd = np.zeros(10)
-    f = static.contact_force.copy()
+    u, v, acc = initial.u.copy(), initial.v.copy(), initial.a.copy()
+    q, qd, qdd = initial.q.copy(), initial.qd.copy(), initial.qdd.copy()
+    f = initial.f.copy()
     elem = np.zeros(4, dtype=np.int64)
-    cols = np.zeros((4, n, 4))
+    cols = np.zeros((4, 4, n))
     col_base = -np.ones(4, dtype=np.int64)
     fmax = f.copy()
     fmin = f.copy()
     loss = np.zeros(4, dtype=np.int64)
     stats = np.zeros(2, dtype=np.int64)
     info = np.zeros(4)
-    origin = np.array([model.mesh.origin])
+    origin = np.array([initial.origin])
     offsets = model.mesh.offsets
     P0 = hv.static_wheel_load
     snaps = _snapshot_steps(model)
     snapshots: list[Snapshot] = []
     if snaps and snaps[0] == 0:
-        snapshots.append(Snapshot(0.0, model.mesh.nodes.copy(), u.copy()))
+        snapshots.append(Snapshot(0.0, origin[0] + offsets, u.copy()))
     step = 0
     bounds = sorted({*(k for k in snaps if k > 0), model.n_steps})
     for target in bounds:
@@ -216,7 +251,7 @@ def integrate(
             eta = model.irregularity(model.speed * t_new[:, None] + x0)
             status, k = kernels.advance(
                 m, step, model.time_step, model.speed, a, sv.newmark_delta,
-                tr.M, tr.C, U, hv.M, hv.C, Avinv, hv.gravity_load, WHEEL_DOFS, x0,
+                tr.M, tr.C, U, 1.0 / U[-1], hv.M, hv.C, Avinv, hv.gravity_load, WHEEL_DOFS, x0,
                 model.hertz_constant, sv.tolerance * P0, sv.max_iterations,
                 offsets, origin, model.window, sv.reinjection_interval,
                 eta,
@@ -259,6 +294,7 @@ def integrate(
         n_steps=model.n_steps,
         stride=stride,
         static=static,
+        final=State(u, v, acc, q, qd, qdd, f, float(origin[0])),
     )
 
 
@@ -307,7 +343,7 @@ def integrate_reference(
         eta = model.irregularity(pos)
         rhs = F + M @ (a0 * X + a2 * Vv + a3 * Aa) + C @ (a1 * X + a4 * Vv + a5 * Aa)
         Xn = X.copy()
-        for it in range(1, sv.max_iterations + 1):
+        for _ in range(sv.max_iterations):
             delta = B @ Xn + eta
             f_old = hertz_force(delta, kh)
             R = Aeff @ Xn + B.T @ f_old - rhs

@@ -27,36 +27,56 @@ OUT_OF_MESH = 2
 
 
 @njit(cache=True)
-def cho_solve_banded(cb, b, x):
-    """Solve ``A x = b`` with the upper banded Cholesky factor ``cb`` of A (x may alias b)."""
-    u = cb.shape[0] - 1
+def cho_solve_banded(cb, inv_diag, b, x):
+    """Solve ``A x = b`` with the upper banded Cholesky factor ``cb`` (bandwidth 3) of A.
+
+    ``inv_diag`` holds ``1 / cb[3, :]``; the unused corner of ``cb`` (``cb[0, :3]``,
+    ``cb[1, :2]``, ``cb[2, 0]``) must be zero. x may alias b. The three previous unknowns are
+    kept in registers and the newest one is subtracted last, so the dependency chain per row
+    is one multiply-add and one multiply (this solve dominates the cost of a step).
+    """
     n = cb.shape[1]
-    for j in range(n):
-        s = b[j]
-        for i in range(max(0, j - u), j):
-            s -= cb[u + i - j, j] * x[i]
-        x[j] = s / cb[u, j]
-    for i in range(n - 1, -1, -1):
-        s = x[i]
-        for j in range(i + 1, min(n - 1, i + u) + 1):
-            s -= cb[u + i - j, j] * x[j]
-        x[i] = s / cb[u, i]
+    y1 = 0.0
+    y2 = 0.0
+    y3 = 0.0
+    for j in range(n):  # forward: Uᵀ y = b, with U[j - k, j] = cb[3 - k, j]
+        s = b[j] - cb[0, j] * y3 - cb[1, j] * y2
+        s -= cb[2, j] * y1
+        y = s * inv_diag[j]
+        x[j] = y
+        y3 = y2
+        y2 = y1
+        y1 = y
+    x1 = 0.0
+    x2 = 0.0
+    x3 = 0.0
+    for i in range(n - 1, -1, -1):  # backward: U x = y, with U[i, i + k] = cb[3 - k, i + k]
+        s = x[i] - cb[0, min(i + 3, n - 1)] * x3 - cb[1, min(i + 2, n - 1)] * x2
+        s -= cb[2, min(i + 1, n - 1)] * x1
+        xi = s * inv_diag[i]
+        x[i] = xi
+        x3 = x2
+        x2 = x1
+        x1 = xi
 
 
 @njit(cache=True)
 def sym_band_matvec_add(ab, x, y):
-    """``y += A x`` for symmetric A in upper banded storage."""
-    u = ab.shape[0] - 1
+    """``y += A x`` for symmetric A in upper banded storage with bandwidth 3 (row by row:
+    every row is an independent dot product)."""
     n = ab.shape[1]
-    for j in range(n):
-        y[j] += ab[u, j] * x[j]
-        for d in range(1, u + 1):
-            i = j - d
-            if i < 0:
-                break
-            a = ab[u - d, j]
-            y[i] += a * x[j]
-            y[j] += a * x[i]
+    for i in range(n):
+        s = ab[3, i] * x[i]
+        if 3 <= i < n - 3:
+            s += ab[2, i + 1] * x[i + 1] + ab[1, i + 2] * x[i + 2] + ab[0, i + 3] * x[i + 3]
+            s += ab[2, i] * x[i - 1] + ab[1, i] * x[i - 2] + ab[0, i] * x[i - 3]
+        else:
+            for d in range(1, 4):
+                if i + d < n:
+                    s += ab[3 - d, i + d] * x[i + d]
+                if i - d >= 0:
+                    s += ab[3 - d, i] * x[i - d]
+        y[i] += s
 
 
 @njit(cache=True)
@@ -255,6 +275,7 @@ def advance(
     Mb,
     Cb,
     U,
+    Uinv,
     Mv,
     Cv,
     Avinv,
@@ -296,15 +317,15 @@ def advance(
     Parameters (all SI; arrays are modified in place)
     -------------------------------------------------
     nm : (6,) Newmark constants a0..a5; gamma : Newmark delta.
-    Mb, Cb : banded rail mass and damping; U : banded Cholesky factor of
-        ``K + a0 M + a1 C`` of the rail; Mv, Cv, Avinv, Fg : vehicle mass, damping, inverse
+    Mb, Cb : banded rail mass and damping; U, Uinv : banded Cholesky factor of
+        ``K + a0 M + a1 C`` of the rail and the inverse of its diagonal; Mv, Cv, Avinv, Fg : vehicle mass, damping, inverse
         effective stiffness and gravity load; wdofs : wheel DOF indices; d_off : wheel offsets.
     offsets, origin (1,), window, shift : mesh node offsets, current mesh origin [m], whether the
         mesh is re-injected, and by how much [m].
     eta : (n_steps, 4) irregularity at the wheels at each new step.
     u, v, a, q, qd, qdd, f : rail and vehicle state and contact forces at step0.
     elem, cols, col_base : per-wheel element index and cached columns of the inverse effective
-        rail matrix for the element's four DOFs (``cols[j, :, k] = A⁻¹ e_{col_base[j]+k}``).
+        rail matrix for the element's four DOFs (``cols[j, k, :] = A⁻¹ e_{col_base[j]+k}``).
     stride, out_* , out_n (1,): store every ``stride``-th global step into out_* at out_n[0].
     fmax, fmin, loss_steps : running extremes of the contact force and count of steps out of
         contact per wheel. stats (2,): Newton iterations, re-injections (accumulated).
@@ -325,7 +346,6 @@ def advance(
     c_vec = np.empty(n)
     rhs = np.empty(n)
     ustar = np.empty(n)
-    unit = np.zeros(n)
     fields = np.empty((3, n))
     work = np.empty((3, n))
     rv = np.empty(10)
@@ -370,11 +390,10 @@ def advance(
             if col_base[j] != 2 * e:
                 col_base[j] = 2 * e
                 for c in range(4):
-                    unit[:] = 0.0
-                    unit[2 * e + c] = 1.0
-                    cho_solve_banded(U, unit, unit)
-                    for i in range(n):
-                        cols[j, i, c] = unit[i]
+                    col = cols[j, c]
+                    col[:] = 0.0
+                    col[2 * e + c] = 1.0
+                    cho_solve_banded(U, Uinv, col, col)
         # --- predictor: rail u* = A^-1 (M p + C c), vehicle q* = Av^-1 (Fg + Mv p + Cv c)
         for i in range(n):
             p_vec[i] = a0 * u[i] + a2 * v[i] + a3 * a[i]
@@ -382,7 +401,7 @@ def advance(
             rhs[i] = 0.0
         sym_band_matvec_add(Mb, p_vec, rhs)
         sym_band_matvec_add(Cb, c_vec, rhs)
-        cho_solve_banded(U, rhs, ustar)
+        cho_solve_banded(U, Uinv, rhs, ustar)
         for i in range(10):
             s_ = Fg[i]
             for jj in range(10):
@@ -405,7 +424,7 @@ def advance(
                 g_ = 0.0
                 for c in range(4):
                     for cc in range(4):
-                        g_ += N[i, c] * cols[j, bi + c, cc] * N[j, cc]
+                        g_ += N[i, c] * cols[j, cc, bi + c] * N[j, cc]
                 G[i, j] = g_ + Avinv[wdofs[i], wdofs[j]]
         it, res = solve_contact(f, dstar, G, k_h, tol, maxit, delta)
         stats[0] += it
@@ -416,11 +435,14 @@ def advance(
             info[3] = it
             return NOT_CONVERGED, k
         # --- corrector: states at t + dt, then Newmark velocities and accelerations
+        for j in range(4):
+            for c in range(4):
+                w_ = f[j] * N[j, c]
+                col = cols[j, c]
+                for i in range(n):
+                    ustar[i] -= w_ * col[i]
         for i in range(n):
             unew = ustar[i]
-            for j in range(4):
-                for c in range(4):
-                    unew -= f[j] * N[j, c] * cols[j, i, c]
             anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
             v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
             a[i] = anew
