@@ -318,8 +318,9 @@ def advance(
     -------------------------------------------------
     nm : (6,) Newmark constants a0..a5; gamma : Newmark delta.
     Mb, Cb : banded rail mass and damping; U, Uinv : banded Cholesky factor of
-        ``K + a0 M + a1 C`` of the rail and the inverse of its diagonal; Mv, Cv, Avinv, Fg : vehicle mass, damping, inverse
-        effective stiffness and gravity load; wdofs : wheel DOF indices; d_off : wheel offsets.
+        ``K + a0 M + a1 C`` of the rail and the inverse of its diagonal.
+    Mv, Cv, Avinv, Fg : vehicle mass, damping, inverse effective stiffness, gravity load.
+    wdofs, d_off : wheel DOF indices and wheel offsets [m].
     offsets, origin (1,), window, shift : mesh node offsets, current mesh origin [m], whether the
         mesh is re-injected, and by how much [m].
     eta : (n_steps, 4) irregularity at the wheels at each new step.
