@@ -19,7 +19,7 @@ from .config import ConfigError, load_config
 __all__ = ["main", "add_config_arguments", "config_from_args", "parse_set"]
 
 # modules that add subcommands (each has register_cli); a missing one is skipped
-_SUBCOMMAND_MODULES = ("hsrdyna.run", "hsrdyna.steady", "hsrdyna.study")
+_SUBCOMMAND_MODULES = ("hsrdyna.run", "hsrdyna.steady", "hsrdyna.study", "hsrdyna.verification")
 
 
 def parse_set(items: Sequence[str] | None) -> dict[str, str]:
