@@ -50,7 +50,9 @@ def test_yaml_12_exponents_are_floats(text):
 
 def test_yaml_file_with_unsigned_exponents(tmp_path):
     p = tmp_path / "c.yaml"
-    p.write_text("track:\n  foundation:\n    stiffness: 8.0e7\nvehicle:\n  car_body_pitch_inertia: 1.5e6\n")
+    p.write_text(
+        "track:\n  foundation:\n    stiffness: 8.0e7\nvehicle:\n  car_body_pitch_inertia: 1.5e6\n"
+    )
     c = load_config(p)
     assert c.track.foundation.stiffness == 8.0e7
     assert c.vehicle.car_body_pitch_inertia == 1.5e6

@@ -37,8 +37,8 @@ def test_element_matrices_are_the_integrals_of_the_shape_functions(length):
 
     for a in range(4):
         for b in range(4):
-            m = quad(lambda x: N(x)[a] * N(x)[b], 0, length)[0]
-            k = quad(lambda x: d2N(x)[a] * d2N(x)[b], 0, length, points=[length / 2])[0]
+            m = quad(lambda x, a=a, b=b: N(x)[a] * N(x)[b], 0, length)[0]
+            k = quad(lambda x, a=a, b=b: d2N(x)[a] * d2N(x)[b], 0, length)[0]
             assert HtH[a, b] == pytest.approx(m, rel=1e-9, abs=1e-12)
             assert BtB[a, b] == pytest.approx(k, rel=1e-5, abs=1e-6)
 
