@@ -42,7 +42,7 @@ __all__ = [
     "TD_FD_SPEEDS_KMH",
     "TD_FD_WAVELENGTHS_M",
     "VERIFICATION_OVERRIDES",
-    "TD_FD_ELEMENT_SIZES",
+    "TD_FD_SENSITIVITY",
 ]
 
 TD_FD_SPEEDS_KMH = (100.0, 200.0, 300.0, 400.0)
@@ -52,8 +52,9 @@ TD_FD_TOLERANCE = 0.01
 # time-domain settings of the verification runs: a long rough zone, so that the response
 # reaches its periodic steady state; everything else is the configuration's own
 VERIFICATION_OVERRIDES: dict[str, Any] = {"irregularity.rough_length": 150.0}
-# fine element sizes of the mesh sensitivity of the time-domain vs frequency-domain check
-TD_FD_ELEMENT_SIZES = (0.5, 0.25, 0.125)
+# discretisation sensitivity of the time-domain vs frequency-domain check: fine element size
+# [m] and time step as a fraction of the configured one
+TD_FD_SENSITIVITY = ((0.5, 1.0), (0.25, 1.0), (0.125, 1.0), (0.125, 0.5))
 
 
 def _mark(ok: bool) -> str:
@@ -61,9 +62,11 @@ def _mark(ok: bool) -> str:
 
 
 def _table(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
-    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    out += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
-    return "\n".join(out)
+    def line(cells: Sequence[Any]) -> str:
+        # a literal | (as in |F|) would split a Markdown cell
+        return "| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |"
+
+    return "\n".join([line(header), "|" + "---|" * len(header), *(line(r) for r in rows)])
 
 
 @dataclass
@@ -160,16 +163,31 @@ def _section_winkler(cfg: Config, figdir: Path) -> _Section:
     ok &= good_order
 
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
-    ax1.plot(xs, steady.winkler_deflection(xs, P, EI, k) * 1e3, "k-", label="Winkler (exact)")
-    for h, style in ((1.0, "o"), (0.5, "s")):
-        xn = np.arange(-8.0, 8.0 + 1e-9, h)
-        ax1.plot(
-            xn,
-            fe_static_deflection(cfg, P, 0.0, h, xn) * 1e3,
-            style,
-            mfc="none",
-            label=f"FE, h = {h:g} m (nodes)",
-        )
+    ax1.plot(
+        xs,
+        steady.winkler_deflection(xs, P, EI, k) * 1e3,
+        "k-",
+        lw=2.5,
+        alpha=0.4,
+        label="Winkler (exact)",
+    )
+    # the coarsest mesh with the load mid-element: the FE field interpolated between nodes
+    ax1.plot(
+        xs,
+        fe_static_deflection(cfg, P, 0.5, 1.0, xs + 0.5) * 1e3,
+        "C1--",
+        label="FE, h = 1 m, load mid-element",
+    )
+    xn = np.arange(-8.0, 8.0 + 1e-9, h_default)
+    ax1.plot(
+        xn,
+        fe_static_deflection(cfg, P, 0.0, h_default, xn) * 1e3,
+        "o",
+        color="C0",
+        mfc="none",
+        ms=4,
+        label=f"FE nodes, h = {h_default:g} m, load at a node",
+    )
     ax1.set_xlabel("x - x_load [m]")
     ax1.set_ylabel("rail deflection w [mm]")
     ax1.set_title(f"P = {P / 1e3:g} kN, k = {k:.3g} N/m², EI = {EI:.4g} N m²", fontsize=9)
@@ -180,6 +198,8 @@ def _section_winkler(cfg: Config, figdir: Path) -> _Section:
     hh = np.array(sizes)
     ax2.loglog(hh, errs[("mid-element", 1.0)] * hh**4, "k:", label="slope 4")
     ax2.axhline(tol_default, color="r", lw=0.8, label="tolerance at the default h")
+    ax2.set_xticks(sizes, [f"{h:g}" for h in sizes])
+    ax2.minorticks_off()
     ax2.set_xlabel("element size h [m]")
     ax2.set_ylabel("max |w_FE - w| / |w(0)| [1]")
     ax2.legend(fontsize=8)
@@ -648,28 +668,38 @@ def _section_td_fd(cfg: Config, figdir: Path, time_domain: bool) -> _Section:
     import matplotlib.pyplot as plt
 
     h_default = cfg.track.mesh.fine_element_size
+    dt_default = cfg.solver.time_step
     df = td_fd_comparison(cfg)
     ok = bool(df["pass"].all())
-    by_h = {h_default: df}
-    for h in TD_FD_ELEMENT_SIZES:
-        if not math.isclose(h, h_default):
-            over = {**VERIFICATION_OVERRIDES, "track.mesh.fine_element_size": h}
-            by_h[h] = td_fd_comparison(cfg, overrides=over)
+    by_setting = {}
+    for h, dt_factor in TD_FD_SENSITIVITY:
+        if math.isclose(h, h_default) and dt_factor == 1.0:
+            by_setting[(h, dt_factor)] = df
+            continue
+        over = {
+            **VERIFICATION_OVERRIDES,
+            "track.mesh.fine_element_size": h,
+            "solver.time_step": dt_default * dt_factor,
+        }
+        by_setting[(h, dt_factor)] = td_fd_comparison(cfg, overrides=over)
     rows_h = []
-    for h in sorted(by_h, reverse=True):
-        d = by_h[h]
-        worst = d.loc[d.rel_diff.idxmax()]
+    for (h, dt_factor), d in by_setting.items():
+        worst_d = d.loc[d.rel_diff.idxmax()]
         lam_small = d[d.wavelength_m == min(TD_FD_WAVELENGTHS_M)]
+        is_default = math.isclose(h, h_default) and dt_factor == 1.0
         rows_h.append(
             [
-                f"{h:g}" + (" (default)" if math.isclose(h, h_default) else ""),
+                f"{h:g}",
+                f"{dt_default * dt_factor:g}" + (" (default)" if is_default else ""),
                 f"{d.rel_diff.max() * 100:.3f} %",
-                f"{worst.speed_kmh:g} km/h, λ = {worst.wavelength_m:g} m, wheel {worst.wheel}",
+                f"{worst_d.speed_kmh:g} km/h, λ = {worst_d.wavelength_m:g} m, "
+                f"wheel {worst_d.wheel}",
                 f"{d.phase_diff_deg.abs().max():.2f}",
                 f"{lam_small.phase_diff_deg.abs().max():.2f}",
                 f"{int(d['pass'].sum())}/{len(d)}",
             ]
         )
+    by_h = {h: d for (h, f), d in by_setting.items() if f == 1.0}
 
     run_cfg = cfg.replace(VERIFICATION_OVERRIDES)
     speeds = np.arange(100.0, 400.0 + 1e-9, 2.0)
@@ -733,17 +763,18 @@ def _section_td_fd(cfg: Config, figdir: Path, time_domain: bool) -> _Section:
         f"difference {worst.rel_diff * 100:.3f} % (V = {worst.speed_kmh:g} km/h, λ = "
         f"{worst.wavelength_m:g} m, wheel {worst.wheel}).\n\n"
         + _td_table(df)
-        + "\n\n**Mesh sensitivity** (information): the same 12 cases with other fine "
-        "element sizes, everything else as above. When λ equals the element size the "
-        "mesh-passing frequency V/h coincides with the excitation V/λ, and the variation of "
-        "the FE rail's point flexibility along an element (section 1) adds a force at exactly "
-        "the fitted frequency (with a = 0 the time-domain force still oscillates at V/h): "
-        "the paper's 0.5 m elements fail this check at λ = 0.5 m. The difference falls "
-        "roughly as h⁴ with the element size, so it measures the time-domain discretisation "
-        "error, not a disagreement of the two models.\n\n"
+        + "\n\n**Discretisation sensitivity** (information): the same 12 cases with other "
+        "fine element sizes and time steps, everything else as above. When λ equals the "
+        "element size the mesh-passing frequency V/h coincides with the excitation V/λ, and "
+        "the variation of the FE rail's point flexibility along an element (section 1) adds "
+        "a force at exactly the fitted frequency (with a = 0 the time-domain force still "
+        "oscillates at V/h): the paper's 0.5 m elements fail this check at λ = 0.5 m. The "
+        "difference shrinks as the mesh and the time step are refined, so it measures the "
+        "time-domain discretisation error, not a disagreement of the two models.\n\n"
         + _table(
             [
                 "fine element h [m]",
+                "dt [s]",
                 "max rel. diff.",
                 "where",
                 "max |phase diff.| [°]",
