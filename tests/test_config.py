@@ -85,7 +85,7 @@ def test_config_round_trips_through_its_yaml():
         ({"solver.mode": "moving"}, "solver.mode", "one of"),
         ({"solver.max_iterations": 2.5}, "solver.max_iterations", "not of type"),
         ({"track.mesh.coarse_element_size": 0.6}, "track.mesh.coarse_element_size", "multiple"),
-        ({"solver.reinjection_interval": 1.5}, "solver.reinjection_interval", "multiple"),
+        ({"solver.reinjection_interval": 1.1}, "solver.reinjection_interval", "multiple"),
         ({"vehicle.wheelbase_half": 10.0}, "vehicle.wheelbase_half", "smaller than"),
         ({"track.mesh.window_length": 30.0}, "track.mesh.window_length", "too short"),
     ],

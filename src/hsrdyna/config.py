@@ -391,12 +391,12 @@ def _check_consistency(cfg: Config) -> None:
             f"config key 'track.mesh.coarse_element_size' = {m.coarse_element_size}: must be a "
             f"whole multiple (>= 1) of track.mesh.fine_element_size = {m.fine_element_size}"
         )
-    ratio = s.reinjection_interval / m.coarse_element_size
+    ratio = s.reinjection_interval / m.fine_element_size
     if ratio < 1 - 1e-12 or abs(ratio - round(ratio)) > 1e-9:
         problems.append(
             f"config key 'solver.reinjection_interval' = {s.reinjection_interval}: must be a "
-            f"whole multiple (>= 1) of track.mesh.coarse_element_size = "
-            f"{m.coarse_element_size} (the shifted window then keeps its element pattern)"
+            f"whole multiple (>= 1) of track.mesh.fine_element_size = {m.fine_element_size} "
+            f"(the shifted window then keeps its element pattern and node lattice)"
         )
     half_vehicle = v.bogie_half_distance + v.wheelbase_half
     clearance = m.window_length / 2 - half_vehicle - s.reinjection_interval

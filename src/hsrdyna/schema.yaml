@@ -149,10 +149,12 @@ properties:
           fine_zone_margin:
             description: >-
               Distance the refined zone extends beyond the outer wheels, behind and ahead of
-              the train, in mode window [m].
+              the train, in mode window [m]. 12 m from the window study in
+              docs/verification.md: re-injection then interpolates only where the rail barely
+              moves.
             type: number
             minimum: 0
-            default: 6.0
+            default: 12.0
           end_margin:
             description: >-
               Minimum distance between any wheel and a mesh end over the whole run, mode fixed
@@ -256,7 +258,8 @@ properties:
       reinjection_interval:
         description: >-
           Distance the train travels between two re-injections of the rail state onto the
-          shifted window [m]; a whole multiple of coarse_element_size.
+          shifted window [m]; a whole multiple of fine_element_size (a multiple of
+          coarse_element_size also maps every coarse node onto an old node).
         type: number
         exclusiveMinimum: 0
         default: 1.0
