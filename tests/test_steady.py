@@ -315,3 +315,25 @@ def test_cli_bad_set_exit_2(capsys):
     ]
     assert cli.main(argv) == 2
     assert "stifness" in capsys.readouterr().err
+
+
+def test_cli_grid_csv(tmp_path, capsys):
+    import pandas as pd
+
+    cfg_file = tmp_path / "grid.yaml"
+    cfg_file.write_text(
+        "study: {speeds_kmh: [150.0, 250.0], wavelengths_m: [1.0], amplitudes_mm: [0.1, 0.2]}\n"
+    )
+    out = tmp_path / "grid.csv"
+    assert cli.main(["steady", "--grid", "--config", str(cfg_file), "--output", str(out)]) == 0
+    df = pd.read_csv(out)
+    assert len(df) == 2 * 1 * 2 * 4
+    row = df[(df.speed_kmh == 250.0) & (df.amplitude_mm == 0.2) & (df.wheel == 4)].iloc[0]
+    st = steady.linear_steady_state(CFG, 250.0, 1.0, 0.2)
+    assert row.force_amplitude_N == pytest.approx(st.force_amplitude[3], rel=1e-12)
+    assert row.frequency_Hz == pytest.approx(250 / 3.6, rel=1e-12)
+    capsys.readouterr()
+    assert cli.main(["steady", "--grid", "--speed-kmh", "100"]) == 2
+    assert "--speed-kmh" in capsys.readouterr().err
+    assert cli.main(["steady", "--wavelength-m", "1", "--amplitude-mm", "1"]) == 2
+    assert "--speed-kmh is required" in capsys.readouterr().err

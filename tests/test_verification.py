@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 import hsrdyna
-from hsrdyna import steady, verification
+from hsrdyna import cli, steady, verification
 from hsrdyna.vehicle import eigenfrequencies_rigid_rail
 
 CFG = hsrdyna.load_config()
@@ -81,11 +81,16 @@ def test_csv_sections(tmp_path):
     assert sec.body.count("PASS") == 1 and sec.body.count("**FAIL**") == 1
     rows.iloc[:1].to_csv(tmp_path / "c.csv", index=False)
     assert verification._section_csv(tmp_path / "c.csv", "t", "w").passed is True
+    # an extra "<p>_tolerance" column bounds the "<p>_..." columns too
+    extra = rows.iloc[:1].assign(rms_force_diff=[0.02], rms_tolerance=[0.01])
+    extra.to_csv(tmp_path / "c.csv", index=False)
+    sec = verification._section_csv(tmp_path / "c.csv", "t", "w")
+    assert sec.passed is False and "|rms_force_diff| ≤ rms_tolerance" in sec.body
 
 
 def test_verify_subcommand_registered(capsys):
     with pytest.raises(SystemExit) as exc:
-        hsrdyna.cli.main(["verify", "--help"])
+        cli.main(["verify", "--help"])
     assert exc.value.code == 0
     assert "--outdir" in capsys.readouterr().out
 

@@ -815,6 +815,17 @@ def _section_csv(path: Path, title: str, what: str) -> _Section:
         )
     passed = df["rel_diff"].abs() <= df["tolerance"]
     extra = [c for c in df.columns if c not in _CSV_COLUMNS]
+    # further checks: a column "<p>_tolerance" bounds the other column(s) named "<p>_..."
+    rules = []
+    for tol in [c for c in extra if c.endswith("_tolerance")]:
+        prefix = tol[: -len("tolerance")]
+        for col in [c for c in extra if c.startswith(prefix) and c != tol]:
+            passed = passed & (df[col].abs() <= df[tol])
+            rules.append(f"|{col}| ≤ {tol}")
+
+    def cell(v: Any) -> str:
+        return f"{v:.2e}" if isinstance(v, float) else str(v)
+
     rows = [
         [
             f"{r.speed_kmh:g}",
@@ -826,12 +837,14 @@ def _section_csv(path: Path, title: str, what: str) -> _Section:
             f"{r.rel_diff:.2e}",
             f"{r.tolerance:g}",
         ]
-        + [str(r[c]) for c in extra]
+        + [cell(r[c]) for c in extra]
         + [_mark(bool(p))]
         for (_, r), p in zip(df.iterrows(), passed, strict=True)
     ]
     body = (
-        f"{what} Read from `{path.as_posix()}`; check: |rel_diff| ≤ tolerance (per row).\n\n"
+        f"{what} Read from `{path.as_posix()}`; check per row: "
+        + ", ".join(["|rel_diff| ≤ tolerance", *rules])
+        + ".\n\n"
         + _table(
             [
                 "V [km/h]",
