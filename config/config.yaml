@@ -26,7 +26,7 @@ track:
     window_length: 60.0           # m
     fine_element_size: 0.25       # m (convergence study; the paper used 0.5)
     coarse_element_size: 1.0      # m
-    fine_zone_margin: 12.0        # m (window study, docs/verification.md)
+    fine_zone_margin: 16.0        # m (window study, docs/verification.md)
     end_margin: 15.0              # m
 contact:
   hertz_constant: null            # N/m^1.5; null -> Zhai's formula (8.6e10 for R = 0.46 m)

@@ -149,12 +149,12 @@ properties:
           fine_zone_margin:
             description: >-
               Distance the refined zone extends beyond the outer wheels, behind and ahead of
-              the train, in mode window [m]. 12 m from the window study in
-              docs/verification.md: re-injection then interpolates only where the rail barely
-              moves.
+              the train, in mode window [m]. 16 m from the window study in
+              docs/verification.md (halving it changes no DAF by more than 0.2 %):
+              re-injection then interpolates only where the rail barely moves.
             type: number
             minimum: 0
-            default: 12.0
+            default: 16.0
           end_margin:
             description: >-
               Minimum distance between any wheel and a mesh end over the whole run, mode fixed
