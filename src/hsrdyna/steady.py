@@ -493,7 +493,10 @@ def _solve(
     omega = 2 * np.pi * speed / wavelength
     d = hv.wheel_offsets
     eta = amplitude * np.exp(1j * 2 * np.pi * (d - cfg.irregularity.rough_start) / wavelength)
-    W = rail_receptance_matrix(d, speed, omega, cfg.track.rail, cfg.track.foundation)
+    try:
+        W = rail_receptance_matrix(d, speed, omega, cfg.track.rail, cfg.track.foundation)
+    except ValueError as exc:  # no decaying rail steady state at this speed
+        raise ConfigError(f"speed_kmh = {speed * 3.6:.6g}: {exc}") from exc
     # vehicle + contact as one block system: Z q = E F and F / k_H - W F + E^T q = eta.
     # Equivalent to (I / k_H - W + H_v) F = eta, but regular at Omega = 0 where Z is singular.
     n, nw = hv.M.shape[0], d.size
@@ -544,10 +547,7 @@ def linear_steady_state(
         hertz_constant(cfg.contact.hertz_constant, cfg.vehicle.wheel_radius), hv.static_wheel_load
     )
     speed = speed_kmh * KMH
-    try:
-        F, vw, r, eta = _solve(cfg, hv, k_h, speed, wavelength_m, amplitude_mm * 1e-3)
-    except ValueError as exc:
-        raise ConfigError(f"speed_kmh = {speed_kmh!r}: {exc}") from exc
+    F, vw, r, eta = _solve(cfg, hv, k_h, speed, wavelength_m, amplitude_mm * 1e-3)
     return SteadyState(
         speed_kmh=float(speed_kmh),
         wavelength_m=float(wavelength_m),

@@ -626,7 +626,7 @@ def _td_table(df) -> str:
             f"{r.speed_kmh:g}",
             f"{r.wavelength_m:g}",
             f"{r.frequency_Hz:.1f}",
-            r.wheel,
+            int(r.wheel),
             f"{r.F_fd_N:.2f}",
             f"{r.F_td_N:.2f}",
             f"{r.rel_diff * 100:.3f} %",
@@ -693,7 +693,7 @@ def _section_td_fd(cfg: Config, figdir: Path, time_domain: bool) -> _Section:
                 f"{dt_default * dt_factor:g}" + (" (default)" if is_default else ""),
                 f"{d.rel_diff.max() * 100:.3f} %",
                 f"{worst_d.speed_kmh:g} km/h, λ = {worst_d.wavelength_m:g} m, "
-                f"wheel {worst_d.wheel}",
+                f"wheel {int(worst_d.wheel)}",
                 f"{d.phase_diff_deg.abs().max():.2f}",
                 f"{lam_small.phase_diff_deg.abs().max():.2f}",
                 f"{int(d['pass'].sum())}/{len(d)}",
@@ -761,7 +761,7 @@ def _section_td_fd(cfg: Config, figdir: Path, time_domain: bool) -> _Section:
         f"**Check, default solver settings** (overrides: {_describe(VERIFICATION_OVERRIDES)}; "
         f"fine elements h = {h_default:g} m, dt = {cfg.solver.time_step:g} s). Largest "
         f"difference {worst.rel_diff * 100:.3f} % (V = {worst.speed_kmh:g} km/h, λ = "
-        f"{worst.wavelength_m:g} m, wheel {worst.wheel}).\n\n"
+        f"{worst.wavelength_m:g} m, wheel {int(worst.wheel)}).\n\n"
         + _td_table(df)
         + "\n\n**Discretisation sensitivity** (information): the same 12 cases with other "
         "fine element sizes and time steps, everything else as above. When λ equals the "
@@ -831,7 +831,7 @@ def _section_csv(path: Path, title: str, what: str) -> _Section:
             f"{r.speed_kmh:g}",
             f"{r.wavelength_m:g}",
             f"{r.amplitude_mm:g}",
-            r.wheel,
+            int(r.wheel),
             f"{r.daf_default:.5f}",
             f"{r.daf_refined:.5f}",
             f"{r.rel_diff:.2e}",
