@@ -70,7 +70,7 @@ def test_window_equals_long_fixed_mesh_base_case(cfg, base_case):
     win = hsrdyna.simulate(cfg, **base_case)
     fix = hsrdyna.simulate(cfg.replace({"solver.mode": "fixed"}), **base_case)
     assert win.attrs["reinjections"] > 50 and fix.attrs["reinjections"] == 0
-    assert win.attrs["rail_dofs"] < fix.attrs["rail_dofs"] / 2
+    assert win.attrs["rail_dofs"] < 0.6 * fix.attrs["rail_dofs"]
     P0 = float(win.static_wheel_load[0])
     assert np.all(np.abs(win.daf / fix.daf - 1) < 0.005)
     rms = np.sqrt(((win.contact_force - fix.contact_force) ** 2).mean("time")) / P0

@@ -160,14 +160,10 @@ def rail_deflection_at(nodes: np.ndarray, rail: np.ndarray, x: np.ndarray) -> np
 
 
 def _factor(ab: np.ndarray) -> np.ndarray:
-    """Upper banded Cholesky factor with its unused corner zeroed (as the kernel expects)."""
+    """Cholesky factor of a banded SPD matrix, packed for :func:`hsrdyna.kernels.cho_solve`."""
     if ab.shape[0] != 4:
         raise ValueError("the compiled kernel expects bandwidth 3 (Hermite beam elements)")
-    U = cholesky_banded(ab, lower=False)
-    U[0, :3] = 0.0
-    U[1, :2] = 0.0
-    U[2, 0] = 0.0
-    return U
+    return kernels.scaled_factor(cholesky_banded(ab, lower=False))
 
 
 def integrate(
@@ -212,7 +208,7 @@ def integrate(
     nm = NewmarkConstants(model.time_step, sv.newmark_alpha, sv.newmark_delta)
     a = nm.array
     tr, hv = model.track, model.vehicle
-    U = _factor(tr.K + a[0] * tr.M + a[1] * tr.C)
+    fac = _factor(tr.K + a[0] * tr.M + a[1] * tr.C)
     Avinv = np.linalg.inv(hv.K + a[0] * hv.M + a[1] * hv.C)
     n = model.mesh.n_dof
     stride = _stride(model)
@@ -251,7 +247,7 @@ def integrate(
             eta = model.irregularity(model.speed * t_new[:, None] + x0)
             status, k = kernels.advance(
                 m, step, model.time_step, model.speed, a, sv.newmark_delta,
-                tr.M, tr.C, U, 1.0 / U[-1], hv.M, hv.C, Avinv, hv.gravity_load, WHEEL_DOFS, x0,
+                tr.M, tr.C, fac, hv.M, hv.C, Avinv, hv.gravity_load, WHEEL_DOFS, x0,
                 model.hertz_constant, sv.tolerance * P0, sv.max_iterations,
                 offsets, origin, model.window, sv.reinjection_interval,
                 eta,

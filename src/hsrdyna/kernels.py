@@ -26,34 +26,51 @@ NOT_CONVERGED = 1
 OUT_OF_MESH = 2
 
 
-@njit(cache=True)
-def cho_solve_banded(cb, inv_diag, b, x):
-    """Solve ``A x = b`` with the upper banded Cholesky factor ``cb`` (bandwidth 3) of A.
+def scaled_factor(cb: np.ndarray) -> np.ndarray:
+    """Pack an upper banded Cholesky factor (bandwidth 3, ``A = Uᵀ U``) for :func:`cho_solve`.
 
-    ``inv_diag`` holds ``1 / cb[3, :]``; the unused corner of ``cb`` (``cb[0, :3]``,
-    ``cb[1, :2]``, ``cb[2, 0]``) must be zero. x may alias b. The three previous unknowns are
-    kept in registers and the newest one is subtracted last, so the dependency chain per row
-    is one multiply-add and one multiply (this solve dominates the cost of a step).
+    Row 0 holds ``1 / U[j, j]``; rows 1-3 the forward coefficients ``U[j-k, j] / U[j, j]``
+    (k = 1..3) and rows 4-6 the backward ones ``U[i, i+k] / U[i, i]``. Dividing by the
+    diagonal once here leaves a single multiply-add on the critical path of each row.
     """
     n = cb.shape[1]
+    inv = 1.0 / cb[3]
+    fac = np.zeros((7, n))
+    fac[0] = inv
+    for k in range(1, 4):
+        fac[k, k:] = cb[3 - k, k:] * inv[k:]
+        fac[3 + k, : n - k] = cb[3 - k, k:] * inv[: n - k]
+    return fac
+
+
+@njit(cache=True)
+def cho_solve(fac, b, x):
+    """Solve ``A x = b`` with a factor packed by :func:`scaled_factor` (x may alias b).
+
+    The three previous unknowns stay in registers and the newest is subtracted last, so each
+    row's dependency chain is one multiply-add: this solve is the sequential part of a step.
+    """
+    n = fac.shape[1]
+    for j in range(n):
+        x[j] = b[j] * fac[0, j]
     y1 = 0.0
     y2 = 0.0
     y3 = 0.0
-    for j in range(n):  # forward: Uᵀ y = b, with U[j - k, j] = cb[3 - k, j]
-        s = b[j] - cb[0, j] * y3 - cb[1, j] * y2
-        s -= cb[2, j] * y1
-        y = s * inv_diag[j]
+    for j in range(n):  # forward: Uᵀ y = b
+        y = x[j] - fac[3, j] * y3 - fac[2, j] * y2
+        y -= fac[1, j] * y1
         x[j] = y
         y3 = y2
         y2 = y1
         y1 = y
+    for i in range(n):
+        x[i] *= fac[0, i]
     x1 = 0.0
     x2 = 0.0
     x3 = 0.0
-    for i in range(n - 1, -1, -1):  # backward: U x = y, with U[i, i + k] = cb[3 - k, i + k]
-        s = x[i] - cb[0, min(i + 3, n - 1)] * x3 - cb[1, min(i + 2, n - 1)] * x2
-        s -= cb[2, min(i + 1, n - 1)] * x1
-        xi = s * inv_diag[i]
+    for i in range(n - 1, -1, -1):  # backward: U x = y
+        xi = x[i] - fac[6, i] * x3 - fac[5, i] * x2
+        xi -= fac[4, i] * x1
         x[i] = xi
         x3 = x2
         x2 = x1
@@ -61,22 +78,24 @@ def cho_solve_banded(cb, inv_diag, b, x):
 
 
 @njit(cache=True)
-def sym_band_matvec_add(ab, x, y):
-    """``y += A x`` for symmetric A in upper banded storage with bandwidth 3 (row by row:
-    every row is an independent dot product)."""
-    n = ab.shape[1]
+def band_predictor(Mb, Cb, p, c, y):
+    """``y = M p + C c`` for symmetric M, C in upper banded storage with bandwidth 3 (row by
+    row: every row is an independent pair of dot products)."""
+    n = Mb.shape[1]
     for i in range(n):
-        s = ab[3, i] * x[i]
+        s = Mb[3, i] * p[i] + Cb[3, i] * c[i]
         if 3 <= i < n - 3:
-            s += ab[2, i + 1] * x[i + 1] + ab[1, i + 2] * x[i + 2] + ab[0, i + 3] * x[i + 3]
-            s += ab[2, i] * x[i - 1] + ab[1, i] * x[i - 2] + ab[0, i] * x[i - 3]
+            s += Mb[2, i + 1] * p[i + 1] + Mb[1, i + 2] * p[i + 2] + Mb[0, i + 3] * p[i + 3]
+            s += Mb[2, i] * p[i - 1] + Mb[1, i] * p[i - 2] + Mb[0, i] * p[i - 3]
+            s += Cb[2, i + 1] * c[i + 1] + Cb[1, i + 2] * c[i + 2] + Cb[0, i + 3] * c[i + 3]
+            s += Cb[2, i] * c[i - 1] + Cb[1, i] * c[i - 2] + Cb[0, i] * c[i - 3]
         else:
             for d in range(1, 4):
                 if i + d < n:
-                    s += ab[3 - d, i + d] * x[i + d]
+                    s += Mb[3 - d, i + d] * p[i + d] + Cb[3 - d, i + d] * c[i + d]
                 if i - d >= 0:
-                    s += ab[3 - d, i] * x[i - d]
-        y[i] += s
+                    s += Mb[3 - d, i] * p[i - d] + Cb[3 - d, i] * c[i - d]
+        y[i] = s
 
 
 @njit(cache=True)
@@ -274,8 +293,7 @@ def advance(
     gamma,
     Mb,
     Cb,
-    U,
-    Uinv,
+    fac,
     Mv,
     Cv,
     Avinv,
@@ -317,8 +335,8 @@ def advance(
     Parameters (all SI; arrays are modified in place)
     -------------------------------------------------
     nm : (6,) Newmark constants a0..a5; gamma : Newmark delta.
-    Mb, Cb : banded rail mass and damping; U, Uinv : banded Cholesky factor of
-        ``K + a0 M + a1 C`` of the rail and the inverse of its diagonal.
+    Mb, Cb : banded rail mass and damping; fac : the Cholesky factor of the rail's
+        ``K + a0 M + a1 C`` packed by :func:`scaled_factor`.
     Mv, Cv, Avinv, Fg : vehicle mass, damping, inverse effective stiffness, gravity load.
     wdofs, d_off : wheel DOF indices and wheel offsets [m].
     offsets, origin (1,), window, shift : mesh node offsets, current mesh origin [m], whether the
@@ -394,15 +412,13 @@ def advance(
                     col = cols[j, c]
                     col[:] = 0.0
                     col[2 * e + c] = 1.0
-                    cho_solve_banded(U, Uinv, col, col)
+                    cho_solve(fac, col, col)
         # --- predictor: rail u* = A^-1 (M p + C c), vehicle q* = Av^-1 (Fg + Mv p + Cv c)
         for i in range(n):
             p_vec[i] = a0 * u[i] + a2 * v[i] + a3 * a[i]
             c_vec[i] = a1 * u[i] + a4 * v[i] + a5 * a[i]
-            rhs[i] = 0.0
-        sym_band_matvec_add(Mb, p_vec, rhs)
-        sym_band_matvec_add(Cb, c_vec, rhs)
-        cho_solve_banded(U, Uinv, rhs, ustar)
+        band_predictor(Mb, Cb, p_vec, c_vec, rhs)
+        cho_solve(fac, rhs, ustar)
         for i in range(10):
             s_ = Fg[i]
             for jj in range(10):
