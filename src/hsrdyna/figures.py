@@ -103,7 +103,8 @@ def figure3(ds, max_frequency_hz: float | None = None) -> Figure:
     ax1.plot(t, r * 1e3, lw=0.8, color="C0", label="wheel 1 contact point")
     ax1.set_xlabel("time t [s]")
     ax1.set_ylabel("rail displacement [mm]")
-    ax1.set_title(f"(a) rail displacement at the contact point of wheel 1 ({_case_title(ds)})")
+    fig.suptitle(_case_title(ds))
+    ax1.set_title("(a) rail displacement at the contact point of wheel 1")
     ax1.legend(loc="lower right")
     ax1.grid(alpha=0.3)
     keep = freq <= fmax
@@ -140,7 +141,8 @@ def figure4(ds, snapshot_time: float = 0.55) -> Figure:
     ax1.axhline(p0 * 1e-3, color="k", ls="--", lw=0.8, label=f"static load P0 = {p0 * 1e-3:.1f} kN")
     ax1.set_xlabel("time t [s]")
     ax1.set_ylabel("contact force [kN]")
-    ax1.set_title(f"(a) contact force of wheel 1 ({_case_title(ds)})")
+    fig.suptitle(_case_title(ds))
+    ax1.set_title("(a) contact force of wheel 1")
     ax1.legend(loc="upper right")
     ax1.grid(alpha=0.3)
 

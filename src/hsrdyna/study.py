@@ -534,8 +534,11 @@ def base_case(study: Any, target: Case = BASE_CASE) -> Case:
 
 
 def _wheel_offsets(ds) -> np.ndarray:
-    """Wheel offsets from the car centre [m] (MODEL.md section 2), from the stored config."""
+    """Wheel offsets from the car centre [m] (MODEL.md section 2), from the case file."""
     from .config import read_yaml
+
+    if "wheel_offset" in ds.variables:
+        return np.asarray(ds["wheel_offset"].values, dtype=float)
 
     veh = read_yaml(ds.attrs["config"])["vehicle"]
     lc, lt = float(veh["bogie_half_distance"]), float(veh["wheelbase_half"])

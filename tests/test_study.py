@@ -1,0 +1,276 @@
+"""Unit tests of hsrdyna.study on fake case datasets (they need no solver)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pyarrow.parquet as pq
+import pytest
+import xarray as xr
+
+import hsrdyna
+from hsrdyna import study
+from hsrdyna.study import Case
+
+FAKE_F_HZ = 60.0  # free-vibration frequency of the fake wheel force [Hz]
+
+
+def fake_case(
+    speed_kmh: float = 200.0,
+    wavelength_m: float = 1.0,
+    amplitude_mm: float = 0.5,
+    dt: float = 2.0e-4,
+) -> xr.Dataset:
+    """A dataset with the layout of ``hsrdyna.simulate`` and made-up physics.
+
+    The contact force is P0 plus a response at V/λ inside the rough zone, a decaying
+    oscillation at ``FAKE_F_HZ`` after it, scaled so that the DAF grows with the amplitude and
+    peaks where V/λ = FAKE_F_HZ.
+    """
+    cfg = hsrdyna.load_config()
+    v = speed_kmh / 3.6
+    lc, lt = cfg.vehicle.bogie_half_distance, cfg.vehicle.wheelbase_half
+    offsets = np.array([lc + lt, lc - lt, -lc + lt, -lc - lt])
+    x0, lr = cfg.irregularity.rough_start, cfg.irregularity.rough_length
+    t_end = (x0 + lr + cfg.scenario.run_out - offsets[-1]) / v
+    t = np.arange(0.0, t_end + dt / 2, dt)
+    p0 = 46_700.0
+    f_exc = v / wavelength_m
+    gain = 1.0 / (1.0 + ((f_exc - FAKE_F_HZ) / 20.0) ** 2)
+    force = np.empty((t.size, 4))
+    irr = np.empty_like(force)
+    for i, d in enumerate(offsets):
+        x = v * t + d
+        inside = (x >= x0) & (x <= x0 + lr)
+        eta = np.where(inside, amplitude_mm * 1e-3 * np.sin(2 * np.pi * (x - x0) / wavelength_m), 0)
+        irr[:, i] = eta
+        after = np.clip(t - (x0 + lr - d) / v, 0.0, None)
+        ring = np.where(
+            x > x0 + lr, np.exp(-8.0 * after) * np.sin(2 * np.pi * FAKE_F_HZ * after), 0
+        )
+        force[:, i] = p0 * (
+            1
+            + 1.2 * gain * amplitude_mm * (eta / max(amplitude_mm, 1e-9) * 1e3)
+            + 0.3 * amplitude_mm * ring
+        )
+    force = np.clip(force, 0.0, None)
+    wheel_disp = -1e-3 + 0.2 * irr
+    rail = -1e-3 + 0.1 * irr
+    snap_t = np.array([0.55])
+    x_rel = np.arange(-30.0, 30.0 + 1e-9, 0.1)
+    snap_x = v * snap_t[:, None] + x_rel[None, :]
+    snap = -1e-3 * np.exp(-np.abs(x_rel[None, :] - offsets[0]) * 1.2)
+    wheels = np.arange(1, 5, dtype=np.int32)
+    ds = xr.Dataset(
+        {
+            "contact_force": (("time", "wheel"), force, {"units": "N", "long_name": "force"}),
+            "wheel_displacement": (("time", "wheel"), wheel_disp, {"units": "m"}),
+            "rail_displacement_at_wheel": (("time", "wheel"), rail, {"units": "m"}),
+            "irregularity_at_wheel": (("time", "wheel"), irr, {"units": "m"}),
+            "static_wheel_load": (("wheel",), np.full(4, p0), {"units": "N"}),
+            "daf": (("wheel",), force.max(axis=0) / p0, {"units": "1"}),
+            "max_contact_force": (("wheel",), force.max(axis=0), {"units": "N"}),
+            "min_contact_force": (("wheel",), force.min(axis=0), {"units": "N"}),
+            "contact_loss": (("wheel",), force.min(axis=0) <= 0.0),
+            "contact_loss_fraction": (("wheel",), (force <= 0).mean(axis=0), {"units": "1"}),
+            "rail_deflection_snapshot": (("snapshot_time", "x_rel"), snap, {"units": "m"}),
+        },
+        coords={
+            "time": ("time", t, {"units": "s"}),
+            "wheel": ("wheel", wheels, {"units": "1"}),
+            "snapshot_time": ("snapshot_time", snap_t, {"units": "s"}),
+            "x_rel": ("x_rel", x_rel, {"units": "m"}),
+            "snapshot_x": (("snapshot_time", "x_rel"), snap_x, {"units": "m"}),
+        },
+        attrs={
+            "speed_kmh": float(speed_kmh),
+            "wavelength_m": float(wavelength_m),
+            "amplitude_mm": float(amplitude_mm),
+            "config": cfg.to_yaml(),
+            "hsrdyna_version": hsrdyna.__version__,
+        },
+    )
+    return ds
+
+
+def write_fake(ds: xr.Dataset, path: Path) -> Path:
+    """Write a fake case as NetCDF 3 (scipy; needs no HDF5 library)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    ds.to_netcdf(path, engine="scipy")
+    return path
+
+
+GRID = {
+    "speeds_kmh": [100, 200, 300],
+    "wavelengths_m": [0.5, 1.0],
+    "amplitudes_mm": [0.5, 1.0],
+    "batch_size": 3,
+    "repro_sample": 3,
+}
+
+
+@pytest.fixture(scope="module")
+def fake_results(tmp_path_factory) -> Path:
+    root = tmp_path_factory.mktemp("results")
+    for case in study.study_grid(GRID):
+        write_fake(fake_case(**case.kwargs), case.path(root))
+    return root
+
+
+# --------------------------------------------------------------------------------------------
+def test_case_paths_are_readable_and_round_trip():
+    p = study.case_path(200, 1, 0.5, "results")
+    assert p.as_posix() == "results/cases/speed_kmh~200/wavelength_m~1.0/amplitude_mm~0.5.nc"
+    assert study.parse_case_path(p) == Case(200.0, 1.0, 0.5)
+    odd = Case(212.5, 0.25, 1e-5)
+    assert study.parse_case_path(odd.path()) == odd
+    with pytest.raises(ValueError, match="not canonical"):
+        study.parse_case_path("results/cases/speed_kmh~200.0/wavelength_m~1.0/amplitude_mm~0.5.nc")
+    with pytest.raises(ValueError, match="not a case path"):
+        study.parse_case_path("results/daf.csv")
+
+
+def test_wildcard_constraints_match_formatted_values():
+    import re
+
+    for case in [Case(100, 0.5, 0.25), Case(212.5, 2.0, 1.0), Case(90, 1.5, 1e-5)]:
+        for axis, text in case.wildcards.items():
+            assert re.fullmatch(study.WILDCARD_CONSTRAINTS[axis], text), (axis, text)
+    assert not re.fullmatch(study.WILDCARD_CONSTRAINTS["speed_kmh"], "200/x")
+
+
+def test_grid_is_sorted_product_without_duplicates():
+    grid = study.study_grid({**GRID, "speeds_kmh": [300, 100, 200, 100]})
+    assert len(grid) == 12
+    assert grid == sorted(grid)
+    assert grid[0] == Case(100.0, 0.5, 0.5)
+    cfg = hsrdyna.load_config()
+    assert len(study.study_grid(cfg)) == 31 * 4 * 4
+
+
+def test_batches_do_not_depend_on_the_speeds():
+    chunks = study.pair_chunks(GRID)
+    assert [len(c) for c in chunks] == [3, 1]
+    assert chunks == study.pair_chunks({**GRID, "speeds_kmh": [100, 150, 200, 300, 400]})
+    cases = [c for v in GRID["speeds_kmh"] for ch in chunks for c in study.chunk_cases(v, ch)]
+    assert sorted(cases) == study.study_grid(GRID)
+    assert study.pair_chunks(hsrdyna.load_config()) == [
+        [(lam, a) for lam in (0.5, 1.0, 1.5, 2.0) for a in (0.25, 0.5, 0.75, 1.0)]
+    ]
+
+
+def test_physics_config_excludes_the_study():
+    cfg = hsrdyna.load_config()
+    phys = study.physics_config(cfg)
+    assert set(phys) == set(study.PHYSICS_SECTIONS)
+    assert "study" not in phys
+    assert study.config_from_physics(phys).to_dict() == {**cfg.to_dict(), "study": phys_study()}
+
+
+def phys_study() -> dict:
+    return hsrdyna.load_config().to_dict()["study"]
+
+
+def test_daf_table_columns_and_values(fake_results):
+    paths = [c.path(fake_results) for c in study.study_grid(GRID)]
+    df = study.daf_table(paths)
+    assert list(df.columns) == list(study.DAF_COLUMNS)
+    assert len(df) == 12 * 4
+    assert df["wheel"].dtype == np.int64 and df["contact_loss"].dtype == bool
+    ds = study.open_case(study.case_path(200, 1.0, 0.5, fake_results))
+    row = df[(df.speed_kmh == 200) & (df.wavelength_m == 1.0) & (df.amplitude_mm == 0.5)]
+    np.testing.assert_array_equal(row["daf"].to_numpy(), ds["daf"].values)
+    np.testing.assert_array_equal(row["static_wheel_load_N"].to_numpy(), ds["static_wheel_load"])
+
+
+def test_daf_table_files_keep_units(fake_results, tmp_path):
+    df = study.daf_table([c.path(fake_results) for c in study.study_grid(GRID)])
+    study.write_daf_table(df, tmp_path / "daf.parquet", tmp_path / "daf.csv")
+    schema = pq.read_schema(tmp_path / "daf.parquet")
+    assert schema.field("max_contact_force_N").metadata[b"units"] == b"N"
+    assert schema.field("speed_kmh").metadata[b"units"] == b"km/h"
+    back = study.read_daf_table(tmp_path / "daf.parquet")
+    pd.testing.assert_frame_equal(back, df)
+    csv = study.read_daf_table(tmp_path / "daf.csv")
+    pd.testing.assert_frame_equal(csv, df, check_exact=False, rtol=1e-9)
+    assert not list(tmp_path.glob(".*tmp"))
+
+
+def test_summary_headline_and_resonance(fake_results):
+    df = study.daf_table([c.path(fake_results) for c in study.study_grid(GRID)])
+    base = study.open_case(study.base_case(GRID).path(fake_results))
+    f = study.wheel_track_frequency(base)
+    assert f == pytest.approx(FAKE_F_HZ, rel=0.05)
+    text = study.summary_markdown(df, base)
+    assert "Effect of the amplitude at 200 km/h" in text
+    assert "+43 %" in text
+    assert "Resonant speeds" in text
+    lo = df.query("speed_kmh == 200 and wavelength_m == 1.0 and amplitude_mm == 0.5 and wheel == 1")
+    hi = df.query("speed_kmh == 200 and wavelength_m == 1.0 and amplitude_mm == 1.0 and wheel == 1")
+    inc = 100 * (hi.daf.iloc[0] / lo.daf.iloc[0] - 1)
+    assert f"{inc:+.1f} %" in text
+    res = study.resonant_speeds(df)
+    assert list(res.wavelength_m) == [0.5, 1.0]
+    # V/λ = 60 Hz: 108 km/h for λ = 0.5 m, 216 km/h for λ = 1 m
+    assert list(res.resonant_speed_kmh) == [100.0, 200.0]
+    assert bool(res.at_range_edge.iloc[0]) and not bool(res.at_range_edge.iloc[1])
+
+
+def test_base_case_is_nearest_grid_point():
+    assert study.base_case(GRID) == Case(200.0, 1.0, 0.5)
+    assert study.base_case({**GRID, "speeds_kmh": [120, 250]}) == Case(250.0, 1.0, 0.5)
+
+
+def test_repro_sample_is_deterministic_and_spread():
+    grid = study.study_grid(GRID)
+    sample = study.repro_cases(GRID)
+    assert sample == study.repro_cases(GRID)
+    assert len(sample) == 3 and sample[0] == grid[0] and sample[-1] == grid[-1]
+    assert study.repro_cases(GRID, 100) == grid
+
+
+def test_repro_check_passes_identical_and_names_difference(fake_results, tmp_path):
+    case = Case(200.0, 1.0, 0.5)
+    ref = case.path(fake_results)
+    same = write_fake(study.open_case(ref), tmp_path / "same" / "c.nc")
+    assert len(study.repro_check([(ref, same)])) == 1
+    ds = study.open_case(ref)
+    ds.attrs["run_host"] = "elsewhere"  # global attributes are not compared
+    other = write_fake(ds, tmp_path / "attrs" / "c.nc")
+    study.repro_check([(ref, other)])
+    ds = study.open_case(ref)
+    cf = ds["contact_force"].values.copy()
+    cf[10, 0] = np.nextafter(cf[10, 0], np.inf)  # one ulp
+    ds["contact_force"] = (ds["contact_force"].dims, cf, ds["contact_force"].attrs)
+    bad = write_fake(ds, tmp_path / "bad" / "c.nc")
+    with pytest.raises(study.ReproError, match=r"contact_force: 1 of \d+ values differ") as exc:
+        study.repro_check([(ref, bad)])
+    assert str(ref) in str(exc.value)
+
+
+def test_compare_datasets_reports_missing_and_layout():
+    a = fake_case(dt=1e-3)
+    b = a.drop_vars("daf")
+    assert study.compare_datasets(a, b) == ["daf: missing from the recomputed file"]
+    c = a.assign(daf=a["daf"].astype(np.float32))
+    assert "daf: layout differs" in study.compare_datasets(a, c)[0]
+
+
+def test_cli_lists_grid(tmp_path, capsys):
+    from hsrdyna.cli import main
+
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("study: {speeds_kmh: [100, 200], wavelengths_m: [1.0], amplitudes_mm: [0.5]}\n")
+    assert main(["study-grid", "--config", str(cfg), "--results", str(tmp_path)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert len(out) == 2 and out[0].endswith("missing")
+    assert "speed_kmh~100/wavelength_m~1.0/amplitude_mm~0.5.nc" in out[0]
+
+
+def test_cli_table_reports_missing_cases(tmp_path, capsys):
+    from hsrdyna.cli import main
+
+    assert main(["study-table", "--results", str(tmp_path)]) == 2
+    assert "496 case files missing" in capsys.readouterr().err
