@@ -1,0 +1,241 @@
+"""End-to-end tests of the Snakemake study on the tiny grid of tests/data/tiny.yaml.
+
+The study runs once per test session in a temporary directory (``snakemake -s Snakefile -d
+TMP --configfile tests/data/tiny.yaml``); the first run is killed hard in the middle and
+resumed, as a user would after a crash. Rerun semantics are checked with dry-run job counts.
+"""
+
+from __future__ import annotations
+
+import base64
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+import hsrdyna
+from hsrdyna import study
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEFILE = ROOT / "Snakefile"
+TINY = ROOT / "tests" / "data" / "tiny.yaml"
+TINY_CASES = study.study_grid(hsrdyna.load_config(TINY))
+
+
+def snakemake(workdir: Path, *args: str, configfile: Path = TINY, check: bool = True):
+    """Run snakemake on the repository's Snakefile in ``workdir``; returns the process."""
+    cmd = [
+        sys.executable, "-m", "snakemake", *args,
+        "-s", str(SNAKEFILE), "-d", str(workdir), "--configfile", str(configfile),
+    ]  # fmt: skip
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=300)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}")
+    return proc
+
+
+def job_counts(proc) -> dict[str, int]:
+    """Jobs per rule from the ``Job stats`` table of a (dry) run; {} if nothing to do."""
+    text = proc.stdout + proc.stderr
+    if "Job stats:" not in text:
+        assert "Nothing to be done" in text, text
+        return {}
+    counts = {}
+    for line in text.split("Job stats:")[1].splitlines()[3:]:
+        name, _, n = line.strip().partition(" ")
+        if name == "total" or not n.strip():
+            break
+        counts[name] = int(n)
+    return counts
+
+
+def _marker(path: str) -> str:
+    # Snakemake's name of the "incomplete" marker of an output file
+    return base64.urlsafe_b64encode(path.encode()).decode()
+
+
+@pytest.fixture(scope="module")
+def study_dir(tmp_path_factory) -> Path:
+    """The tiny study, interrupted by SIGKILL after its first batch and then resumed."""
+    work = tmp_path_factory.mktemp("study")
+    first = [str(c.path("results")) for c in TINY_CASES if c.speed_kmh == 200.0]
+    cmd = [
+        sys.executable, "-m", "snakemake", "--cores", "1", "-s", str(SNAKEFILE),
+        "-d", str(work), "--configfile", str(TINY),
+    ]  # fmt: skip
+    proc = subprocess.Popen(
+        cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )  # fmt: skip
+    incomplete = work / ".snakemake" / "incomplete"
+    deadline = time.monotonic() + 120
+    try:
+        # wait until the first batch (200 km/h) is finished and recorded as complete
+        while time.monotonic() < deadline and proc.poll() is None:
+            done = all((work / p).exists() for p in first)
+            if done and not any((incomplete / _marker(p)).exists() for p in first):
+                break
+            time.sleep(0.05)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    mtimes = {p: (work / p).stat().st_mtime_ns for p in first}
+    # a hard kill leaves the lock and the incomplete markers: unlock, rerun the incomplete
+    snakemake(work, "--unlock")
+    snakemake(work, "--cores", "2", "--rerun-incomplete")
+    # the batch finished before the kill was not recomputed
+    assert {p: (work / p).stat().st_mtime_ns for p in first} == mtimes
+    return work
+
+
+def test_outputs_exist_and_no_partial_files(study_dir):
+    results = study_dir / "results"
+    for case in TINY_CASES:
+        assert case.path(results).is_file()
+    for name in ("daf.parquet", "daf.csv", "summary.md"):
+        assert (results / name).stat().st_size > 0
+    figs = sorted(p.name for p in (results / "figures").iterdir())
+    assert len(figs) == 8 and all(p.endswith((".png", ".pdf")) for p in figs)
+    assert not list(results.rglob("*.tmp"))
+    assert (study_dir / "logs" / "solve_0" / "speed_kmh~200.log").is_file()
+
+
+def test_table_columns_and_shape(study_dir):
+    df = pd.read_parquet(study_dir / "results" / "daf.parquet")
+    assert list(df.columns) == list(study.DAF_COLUMNS)
+    assert len(df) == len(TINY_CASES) * 4
+    assert df["contact_loss"].dtype == bool and df["wheel"].dtype == np.int64
+    assert sorted(df["speed_kmh"].unique()) == [200.0, 300.0]
+    csv = study.read_daf_table(study_dir / "results" / "daf.csv")
+    pd.testing.assert_frame_equal(csv, df, check_exact=False, rtol=1e-9)
+
+
+def test_case_files_units_and_daf_equal_simulate(study_dir):
+    case = study.Case(300.0, 1.0, 1.0)
+    ds = study.open_case(case.path(study_dir / "results"))
+    for name, var in ds.variables.items():
+        assert "units" in var.attrs, name
+    for axis in study.AXES:
+        assert float(ds.attrs[axis]) == getattr(case, axis)
+    direct = hsrdyna.simulate(hsrdyna.load_config(TINY), **case.kwargs)
+    np.testing.assert_array_equal(ds["daf"].values, direct["daf"].values)
+    df = pd.read_parquet(study_dir / "results" / "daf.parquet")
+    row = df[(df.speed_kmh == 300) & (df.amplitude_mm == 1.0)].sort_values("wheel")
+    np.testing.assert_array_equal(row["daf"].to_numpy(), direct["daf"].values)
+
+
+def test_summary_headline(study_dir):
+    text = (study_dir / "results" / "summary.md").read_text()
+    assert "Effect of the amplitude at 200 km/h, λ = 1 m" in text
+    assert "relative increase" in text and "+43 %" in text
+    assert "f·λ" in text
+
+
+def test_second_run_has_nothing_to_do(study_dir):
+    proc = snakemake(study_dir, "--cores", "2")
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+def _variant(tmp_path: Path, name: str, **changes) -> Path:
+    data = yaml.safe_load(TINY.read_text())
+    for dotted, value in changes.items():
+        section, key = dotted.split("__")
+        data.setdefault(section, {})[key] = value
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_adding_a_speed_runs_only_new_cases(study_dir, tmp_path):
+    cfg = _variant(tmp_path, "speeds", study__speeds_kmh=[200, 250, 300])
+    counts = job_counts(snakemake(study_dir, "-n", configfile=cfg))
+    assert counts == {
+        "solve_0": 1, "daf_table": 1, "summary": 1, "figure_5": 1, "figure_6": 1, "all": 1,
+    }  # fmt: skip
+
+
+def test_changing_physics_reruns_every_case(study_dir, tmp_path):
+    cfg = _variant(tmp_path, "stiff", track__foundation={"stiffness": 7.0e7})
+    counts = job_counts(snakemake(study_dir, "-n", configfile=cfg))
+    assert counts["solve_0"] == 2  # both batches: every case
+    assert {"daf_table", "summary", "figure_3", "figure_4", "figure_5", "figure_6"} <= set(counts)
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {"study__batch_size": 1},  # regrouping finished cases recomputes nothing
+        {"study__repro_sample": 1},
+        {"vehicle__car_body_mass": 24000},  # the default, written as an integer
+    ],
+)
+def test_changes_that_rerun_nothing(study_dir, tmp_path, changes):
+    cfg = _variant(tmp_path, "same", **changes)
+    assert job_counts(snakemake(study_dir, "-n", configfile=cfg)) == {}
+
+
+def test_repro_passes_then_names_a_difference(study_dir, tmp_path):
+    proc = snakemake(study_dir, "repro", "--cores", "2")
+    report = (study_dir / "results" / "repro" / "repro_check.txt").read_text()
+    assert "all variables bitwise identical" in report, proc.stdout
+    assert report.count("identical results/cases/") == 2
+    # a copy of the study with one value changed by one ulp must fail, naming case and variable
+    work = tmp_path / "corrupt"
+    shutil.copytree(study_dir, work, symlinks=True)
+    sample = study.repro_cases(hsrdyna.load_config(TINY))[0]
+    path = sample.path(work / "results")
+    ds = study.open_case(path)
+    f = ds["contact_force"].values.copy()
+    f[5, 0] = np.nextafter(f[5, 0], np.inf)
+    ds["contact_force"] = (ds["contact_force"].dims, f, ds["contact_force"].attrs)
+    from hsrdyna.results import write_netcdf
+
+    write_netcdf(ds, path)
+    proc = snakemake(work, "repro", "--cores", "2", check=False)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    message = f"{sample.path('results')}: contact_force: 1 of"
+    assert message in out
+    assert message in (work / "logs" / "repro_check" / "repro_check.log").read_text()
+
+
+def test_report(study_dir):
+    snakemake(study_dir, "--report", "results/report.html")
+    html = (study_dir / "results" / "report.html").read_text(errors="replace")
+    assert "fig5_daf_wavelength.png" in html
+
+
+def test_cli_table_matches_workflow(study_dir, tmp_path):
+    results = tmp_path / "results"
+    shutil.copytree(study_dir / "results" / "cases", results / "cases")
+    from hsrdyna.cli import main
+
+    assert main(["study-table", "--config", str(TINY), "--results", str(results)]) == 0
+    pd.testing.assert_frame_equal(
+        pd.read_parquet(results / "daf.parquet"),
+        pd.read_parquet(study_dir / "results" / "daf.parquet"),
+    )
+
+
+def test_lint_and_format():
+    proc = subprocess.run(
+        [sys.executable, "-m", "snakemake", "--lint", "-s", str(SNAKEFILE)],
+        capture_output=True, text=True, cwd=ROOT, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 0 and "Congratulations" in proc.stdout + proc.stderr, proc.stdout
+    snakefmt = shutil.which("snakefmt")
+    if snakefmt is None:
+        pytest.skip("snakefmt not installed (pip install -e '.[dev]')")
+    proc = subprocess.run(
+        [snakefmt, "--check", "Snakefile", "workflow"], capture_output=True, text=True, cwd=ROOT
+    )
+    assert proc.returncode == 0, proc.stderr

@@ -1,0 +1,51 @@
+# Reproducibility: `snakemake repro` recomputes study.repro_sample cases (an even spread over
+# the sorted grid, hsrdyna.study.repro_cases) in one job, in reverse order, into
+# results/repro/, and compares every variable bitwise with the study's files. Recompute after
+# a finished check with `snakemake repro --forcerun repro_solve`.
+
+
+rule repro_solve:
+    output:
+        **{f"case_{i:02d}": str(c.path(REPRO_DIR)) for i, c in enumerate(REPRO)},
+    log:
+        "logs/repro_solve/repro_solve.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/repro_solve/repro_solve.tsv"
+    conda:
+        "../envs/hsrdyna.yaml"
+    resources:
+        mem_mb=SOLVE_MEM_MB,
+        runtime=runtime_min(REPRO),
+    params:
+        physics=PHYSICS,
+    message:
+        f"Recomputing {len(REPRO)} sample cases into {REPRO_DIR}"
+    script:
+        "../scripts/repro_solve.py"
+
+
+rule repro_check:
+    input:
+        study=[str(c.path(RESULTS)) for c in REPRO],
+        repro=[str(c.path(REPRO_DIR)) for c in REPRO],
+    output:
+        report=f"{REPRO_DIR}/repro_check.txt",
+    log:
+        "logs/repro_check/repro_check.log",
+    conda:
+        "../envs/hsrdyna.yaml"
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    message:
+        "Comparing the recomputed cases bitwise with the study's files"
+    script:
+        "../scripts/repro_check.py"
+
+
+rule repro:
+    input:
+        rules.repro_check.output.report,
+    localrule: True
+    message:
+        "Reproducibility check passed"
