@@ -109,3 +109,16 @@ def test_time_domain_matches_frequency_domain(speed_kmh, wavelength_m):
     for i in (0, 3):
         assert abs(td[i]) == pytest.approx(abs(fd[i]), rel=0.01)
         assert abs(np.degrees(np.angle(td[i] / fd[i]))) < 1.0
+
+
+def test_extra_csv_tables(tmp_path):
+    base = verification._Section("t", "body\n", True)
+    table = pd.DataFrame(
+        {"variant": ["a x2", "a x0.5"], "max_rel": [1e-4, 5e-3], "tol": [2e-3] * 2}
+    )
+    table.to_csv(tmp_path / "p.csv", index=False)
+    info = verification._with_extra(base, tmp_path / "p.csv", "i", ("max_rel", "tol"), counts=False)
+    assert info.passed is True and "**no**" in info.body and "Information only" in info.body
+    strict = verification._with_extra(base, tmp_path / "p.csv", "i", ("max_rel", "tol"))
+    assert strict.passed is False and "**FAIL**" in strict.body
+    assert verification._with_extra(base, tmp_path / "none.csv", "i") is base

@@ -866,6 +866,52 @@ def _section_csv(path: Path, title: str, what: str) -> _Section:
 
 
 # --------------------------------------------------------------------------------------------
+def _with_extra(
+    section: _Section,
+    path: Path,
+    intro: str,
+    check: tuple[str, str] | None = None,
+    counts: bool = True,
+) -> _Section:
+    """Append a further CSV table of the pipeline to a section (skipped if absent).
+
+    ``check = (value, tolerance)`` adds a per-row ``|value| <= tolerance`` column; it decides
+    the section's PASS/FAIL only when ``counts``, otherwise it is shown as information.
+    """
+    import pandas as pd
+
+    if not path.exists():
+        return section
+    df = pd.read_csv(path)
+    cols = list(df.columns)
+    passed = None
+    if check is not None and all(c in cols for c in check):
+        passed = df[check[0]].abs() <= df[check[1]]
+
+    def cell(v: Any) -> str:
+        return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+    rows = []
+    for i, (_, r) in enumerate(df.iterrows()):
+        row = [cell(r[c]) for c in cols]
+        if passed is not None:
+            good = bool(passed.iloc[i])
+            row.append(_mark(good) if counts else ("yes" if good else "**no**"))
+        rows.append(row)
+    header = cols + ([("check" if counts else "within tolerance")] if passed is not None else [])
+    rule = ""
+    if passed is not None:
+        rule = f" {'Check' if counts else 'Shown'} per row: |{check[0]}| ≤ {check[1]}."
+        if not counts:
+            rule += " Information only: it does not decide this section's result."
+    body = section.body + f"\n{intro} From `{path.as_posix()}`.{rule}\n\n"
+    body += _table(header, rows) + "\n"
+    ok = section.passed
+    if passed is not None and counts:
+        ok = bool(passed.all()) if ok is None else ok and bool(passed.all())
+    return _Section(section.title, body, ok)
+
+
 def write_report(
     outdir: str | Path = "docs", cfg: Config | None = None, time_domain: bool = True
 ) -> Path:
@@ -912,6 +958,25 @@ def write_report(
             "DAF with the moving window (default) against one long fixed mesh (refined).",
         ),
     ]
+    data = outdir / "data"
+    if sections[5].passed is not None:
+        sections[5] = _with_extra(
+            sections[5],
+            data / "convergence_ladder.csv",
+            "**Convergence ladder** (information): DAF of wheels 1 and 4 for each time step "
+            "and fine element size run.",
+        )
+    if sections[6].passed is not None:
+        sections[6] = _with_extra(
+            sections[6],
+            data / "window_parameters.csv",
+            "**Window parameters**: largest DAF change when one window parameter of the "
+            "default run is varied (a halved parameter shows how much margin the default "
+            "has; the doubled window and margin and the halved re-injection interval are the "
+            "refinements).",
+            check=("max_daf_rel_diff", "tolerance"),
+            counts=False,
+        )
     summary = _table(
         ["section", "result"],
         [[s.title, "not yet produced" if s.passed is None else _mark(s.passed)] for s in sections],
