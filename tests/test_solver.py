@@ -182,3 +182,20 @@ def test_fast_solver_equals_monolithic_reference(cfg):
     assert dev < 1e-6
     dw = np.abs(fast.wheel_displacement[: n + 1] - ref.wheel_displacement).max()
     assert dw < 1e-10
+
+
+def test_default_dt_and_mesh_are_converged_for_the_base_case(cfg, base_case):
+    # solver-core issue, item 6: DAF of wheels 1 and 4 at the defaults vs dt/4 and elements/2
+    # within 1 % (measured 0.18 %; benchmarks/convergence_daf.py covers the grid corners)
+    default = hsrdyna.simulate(cfg, **base_case)
+    refined = hsrdyna.simulate(cfg.replace({
+        "solver.time_step": cfg.solver.time_step / 4,
+        "track.mesh.fine_element_size": cfg.track.mesh.fine_element_size / 2,
+    }), **base_case)  # fmt: skip
+    rel = np.abs(default.daf.sel(wheel=[1, 4]) / refined.daf.sel(wheel=[1, 4]) - 1)
+    assert float(rel.max()) < 0.01
+    # the paper's coarser mesh is measurably further off: the study is not insensitive
+    coarse = hsrdyna.simulate(cfg.replace({"track.mesh.fine_element_size": 0.5,
+                                           "solver.time_step": 1e-4}), **base_case)  # fmt: skip
+    rel_coarse = np.abs(coarse.daf.sel(wheel=[1, 4]) / refined.daf.sel(wheel=[1, 4]) - 1)
+    assert float(rel_coarse.max()) > 2 * float(rel.max())
