@@ -216,21 +216,39 @@ def test_toy_workflow_through_sbatch_equals_local(slurm_cluster, tmp_path):
 
 
 def test_study_through_sbatch_equals_local(slurm_cluster, tmp_path):
-    """The real tiny study: solver batches through sbatch, bitwise equal to a local run."""
+    """The real tiny study: solver batches through sbatch, bitwise equal to a local run.
+
+    The target is the DAF table: all solver batches and the aggregation, not the figures
+    (slow, and PNG/PDF bytes are not a numerical result).
+    """
     snakefile = REPO / "Snakefile"
     if not snakefile.is_file() or not TINY_CONFIG.is_file():
         pytest.skip(f"the study pipeline is not there yet ({snakefile}, {TINY_CONFIG})")
-    runs = {}
-    for name in ("local", "slurm"):
-        workdir = tmp_path / name
-        workdir.mkdir()
-        common = ["--snakefile", str(snakefile), "--configfile", str(TINY_CONFIG)]
-        if name == "local":
-            runs[name] = _snakemake(workdir, *common, "--cores", "2", "--workflow-profile", "none")
-        else:
-            runs[name] = _snakemake(
-                workdir, *common, "--workflow-profile", str(PROFILE), *FAST_STATUS_CHECKS
-            )
-    assert SUBMITTED.search(runs["slurm"]), runs["slurm"][-4000:]
-    _check_submissions(runs["slurm"], tmp_path / "slurm", len(SUBMITTED.findall(runs["slurm"])))
-    _assert_netcdf_bitwise_equal(tmp_path / "slurm", tmp_path / "local")
+    import pandas as pd
+
+    target = "results/daf.parquet"
+    # the target first: --configfile takes several values
+    common = [target, "--snakefile", str(snakefile), "--configfile", str(TINY_CONFIG)]
+    local_dir, slurm_dir = tmp_path / "local", tmp_path / "slurm"
+    local_dir.mkdir()
+    slurm_dir.mkdir()
+    _snakemake(local_dir, *common, "--cores", "2", "--workflow-profile", "none")
+    # One solver batch per submission here: both run side by side on the 2-CPU node, which
+    # halves the test's wait; grouping several per submission is the toy test's business.
+    log = _snakemake(
+        slurm_dir,
+        *common,
+        "--workflow-profile",
+        str(PROFILE),
+        "--group-components",
+        "solve=1",
+        *FAST_STATUS_CHECKS,
+    )
+
+    job_ids = _check_submissions(log, slurm_dir, expected=len(SUBMITTED.findall(log)))
+    solver_jobs = [j for j in job_ids if _scontrol_job(j)["Comment"].startswith("rule_solve")]
+    assert solver_jobs, f"no solver batch went through sbatch: {job_ids}"
+    assert _assert_netcdf_bitwise_equal(slurm_dir, local_dir) >= 1
+    pd.testing.assert_frame_equal(
+        pd.read_parquet(slurm_dir / target), pd.read_parquet(local_dir / target), check_exact=True
+    )
