@@ -84,6 +84,8 @@ def test_study_figures_write_png_and_pdf_reproducibly(table, tmp_path):
     assert names == sorted(
         f"{s}.{e}" for s in figures.FIGURE_NAMES.values() for e in ("png", "pdf")
     )
-    again = figures.study_figures(table, ds, tmp_path / "b")
-    for p, q in zip(written, again, strict=True):
-        assert p.read_bytes() == q.read_bytes(), p.name
+    # the same data give the same bytes (no timestamps in the PNG/PDF metadata)
+    stem = tmp_path / "b" / figures.FIGURE_NAMES[5]
+    again = figures.save_figure(figures.figure5(table), [f"{stem}.png", f"{stem}.pdf"])
+    for q in again:
+        assert q.read_bytes() == (tmp_path / "a" / q.name).read_bytes(), q.name

@@ -11,6 +11,7 @@ rule daf_table:
         "logs/daf_table/daf_table.log",
     benchmark:
         f"{RESULTS}/benchmarks/daf_table/daf_table.tsv"
+    localrule: True
     conda:
         "../envs/hsrdyna.yaml"
     resources:
@@ -30,6 +31,7 @@ rule summary:
         summary=f"{RESULTS}/summary.md",
     log:
         "logs/summary/summary.log",
+    localrule: True
     conda:
         "../envs/hsrdyna.yaml"
     resources:

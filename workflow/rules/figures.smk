@@ -15,6 +15,7 @@ rule figure_3:
         pdf=f"{RESULTS}/figures/{FIGURE_NAMES[3]}.pdf",
     log:
         "logs/figure_3/figure_3.log",
+    localrule: True
     conda:
         "../envs/hsrdyna.yaml"
     resources:
@@ -42,6 +43,7 @@ rule figure_4:
         pdf=f"{RESULTS}/figures/{FIGURE_NAMES[4]}.pdf",
     log:
         "logs/figure_4/figure_4.log",
+    localrule: True
     conda:
         "../envs/hsrdyna.yaml"
     resources:
@@ -50,7 +52,7 @@ rule figure_4:
     params:
         figure=4,
         case=BASE.label(),
-        snapshot_time=0.55,
+        snapshot_time=SNAPSHOT_TIME,
     message:
         "Figure 4: contact force of wheel 1 and the deformed rail, {params.case}"
     script:
@@ -70,6 +72,7 @@ rule figure_5:
         pdf=f"{RESULTS}/figures/{FIGURE_NAMES[5]}.pdf",
     log:
         "logs/figure_5/figure_5.log",
+    localrule: True
     conda:
         "../envs/hsrdyna.yaml"
     resources:
@@ -97,6 +100,7 @@ rule figure_6:
         pdf=f"{RESULTS}/figures/{FIGURE_NAMES[6]}.pdf",
     log:
         "logs/figure_6/figure_6.log",
+    localrule: True
     conda:
         "../envs/hsrdyna.yaml"
     resources:

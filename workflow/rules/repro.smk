@@ -32,6 +32,7 @@ rule repro_check:
         report=f"{REPRO_DIR}/repro_check.txt",
     log:
         "logs/repro_check/repro_check.log",
+    localrule: True
     conda:
         "../envs/hsrdyna.yaml"
     resources:
