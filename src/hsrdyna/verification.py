@@ -220,9 +220,10 @@ def _section_winkler(cfg: Config, figdir: Path) -> _Section:
         + _table(["load at", "h [m]", "rel. error", "order", "check"], rows)
         + f"\n\nObserved order (load at a node, h = 0.25 → 0.125 m): {order_fine:.2f} "
         f"(4 ± 0.5): {_mark(good_order)}.\n\n"
-        "A load between nodes is the worse case: at h = 0.5 m the point flexibility varies "
-        f"by {errs[('mid-element', 0.5)] * 100:.2f} % along an element, so a wheel rolling "
-        "over the mesh is excited at the mesh-passing frequency V/h (see section 5).\n\n"
+        "A load between nodes is the worse case: at h = 0.5 m the deflection under it is off "
+        f"by {errs[('mid-element', 0.5)] * 100:.2f} % against {errs[('node', 0.5)] * 100:.2f} % "
+        "under a load at a node, so the rail's point flexibility seen by a rolling wheel varies "
+        "along each element and excites it at the mesh-passing frequency V/h (section 5).\n\n"
         "![FE vs Winkler](figures/verification_winkler_fe.png)\n"
     )
     return _Section("1. Static rail deflection: finite elements vs Winkler", body, ok)
@@ -245,7 +246,8 @@ def _section_moving_load(cfg: Config, figdir: Path) -> _Section:
     ok = True
     # (a) undamped: residue vs Fryba's closed form
     rows_a = []
-    for alpha in (0.0, 0.25, 0.5, 0.75, 0.9, 0.99):
+    study = [v / 3.6 / vcr for v in (min(cfg.study.speeds_kmh), max(cfg.study.speeds_kmh))]
+    for alpha in (0.0, *study, 0.25, 0.5, 0.75, 0.9, 0.99):
         W = steady.moving_load_deflection(xi, P, alpha * vcr, EI, m, k, 0.0)
         ref = steady.fryba_undamped_deflection(xi, P, alpha * vcr, EI, m, k)
         err = float(np.abs(W - ref).max() / np.abs(ref).max())
@@ -253,7 +255,7 @@ def _section_moving_load(cfg: Config, figdir: Path) -> _Section:
         ok &= good
         rows_a.append(
             [
-                f"{alpha:g}",
+                f"{alpha:.3g}",
                 f"{alpha * vcr * 3.6:.0f}",
                 f"{ref[40] * 1e3:.5f}",
                 f"{err:.1e}",
@@ -971,8 +973,8 @@ def write_report(
             sections[6],
             data / "window_parameters.csv",
             "**Window parameters**: largest DAF change when one window parameter of the "
-            "default run is varied (a halved parameter shows how much margin the default "
-            "has; the doubled window and margin and the halved re-injection interval are the "
+            "default run is varied (a shorter window or margin shows how much margin the "
+            "default has; a longer one, and a halved re-injection interval, are "
             "refinements).",
             check=("max_daf_rel_diff", "tolerance"),
             counts=False,
