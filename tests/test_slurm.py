@@ -204,9 +204,10 @@ def test_toy_workflow_through_sbatch_equals_local(slurm_cluster, tmp_path):
 
     job_ids = _check_submissions(log, slurm_dir, expected=2)
     for job_id in job_ids:
-        # a group of two 5-min jobs in series, one CPU: the profile's cores cap at work
+        # two 5-min, 200 MB jobs in series: 1 CPU, 10 min, 200 MB (the profile's cores cap)
         job = _scontrol_job(job_id)
         assert job["NumCPUs"] == "1" and job["TimeLimit"] == "00:10:00", job
+        assert job["MinMemoryNode"] == "200M", job
     with xr.open_dataset(slurm_dir / "results" / "summary.nc") as summary:
         case_job_ids = summary.attrs["case_slurm_job_ids"].split(",")
         assert sorted(set(case_job_ids)) == sorted(job_ids)

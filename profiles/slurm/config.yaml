@@ -10,17 +10,16 @@ executor: slurm
 # At most this many sbatch submissions queued or running at once.
 jobs: 20
 
-# Per-submission caps, not totals: with a remote executor Snakemake uses --cores and
-# --resources only to size group jobs, stacking a group's jobs into serial layers until the
-# group fits, so no sbatch submission asks for more than one node has.
+# Per-submission cap, not a total: with a remote executor Snakemake uses --cores only to size
+# group jobs, stacking a group's jobs into serial layers until the group fits.
 # cores is 1 on purpose: the plugin (2.8, its issue #469) runs the jobs of a group one after
-# another inside the allocation, so a group of N solver batches needs N x their runtime and
-# one CPU.  With cores: 1 Snakemake asks for exactly that; with more it would ask for more
-# CPUs and proportionally *less* time than the group uses (a TIMEOUT).  Raise it only to the
-# largest `threads` of a grouped rule.  CHANGE mem_mb to at most the memory of one node.
+# another inside the allocation, so a group of N solver batches needs N x their runtime, one
+# CPU and the memory of its largest job.  With cores: 1 Snakemake asks for exactly that; with
+# more it would ask for more CPUs and proportionally *less* time than the group uses (a
+# TIMEOUT).  Snakemake also caps each rule's threads at it: raise it to the largest `threads`
+# of a grouped rule, never above the CPUs of a node.  No `resources: mem_mb=` cap here: unlike --cores, Snakemake's scheduler also
+# applies it to the sum over all running submissions, which would throttle the whole study.
 cores: 1
-resources:
-  - mem_mb=4000
 
 # Local rules (aggregation, tables, figures; declared with `localrules:` in the Snakefile)
 # run on the submitting host with at most this many cores.
