@@ -246,9 +246,11 @@ def test_study_through_sbatch_equals_local(slurm_cluster, tmp_path):
         *FAST_STATUS_CHECKS,
     )
 
-    job_ids = _check_submissions(log, slurm_dir, expected=len(SUBMITTED.findall(log)))
-    solver_jobs = [j for j in job_ids if _scontrol_job(j)["Comment"].startswith("rule_solve")]
-    assert solver_jobs, f"no solver batch went through sbatch: {job_ids}"
+    # tiny.yaml: 2 speeds x 1 chunk = 2 solver batches, one submission each; daf_table is a
+    # local rule (it ran in this snakemake process, not through sbatch)
+    job_ids = _check_submissions(log, slurm_dir, expected=2)
+    comments = [_scontrol_job(j)["Comment"] for j in job_ids]
+    assert all(c.startswith("rule_solve_solve_") for c in comments), comments
     assert _assert_netcdf_bitwise_equal(slurm_dir, local_dir) >= 1
     pd.testing.assert_frame_equal(
         pd.read_parquet(slurm_dir / target), pd.read_parquet(local_dir / target), check_exact=True
