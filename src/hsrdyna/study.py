@@ -401,6 +401,44 @@ def open_case(path: str | Path):
 
 # --------------------------------------------------------------------------------------------
 # The DAF table
+_PACKING_ATTRS = ("scale_factor", "add_offset", "missing_value", "_Unsigned")
+
+
+def _needs_decoding(attrs: Mapping[str, Any]) -> bool:
+    """Whether CF decoding would change a variable's raw values (a NaN fill value does not)."""
+    if any(a in attrs for a in _PACKING_ATTRS):
+        return True
+    fill = attrs.get("_FillValue")
+    return fill is not None and not np.all(np.isnan(np.asarray(fill, dtype=float)))
+
+
+def _read_variables(path: str | Path, names: Sequence[str]) -> tuple[dict, dict]:
+    """Values of a few (small) variables and the global attributes of a case file.
+
+    Reads the HDF5 file directly with h5netcdf, about 5x faster than opening it with xarray
+    (which also reads and indexes every coordinate); falls back to xarray for other formats
+    or for packed variables.
+    """
+    try:
+        import h5netcdf
+
+        with h5netcdf.File(path, "r") as f:
+            if not any(_needs_decoding(f.variables[n].attrs) for n in names):
+                return (
+                    {n: np.asarray(f.variables[n][...]) for n in names},
+                    {k: f.attrs[k] for k in AXES},
+                )
+    except (ImportError, OSError):
+        pass
+    import xarray as xr
+
+    with xr.open_dataset(path, decode_times=False, decode_timedelta=False) as ds:
+        return (
+            {n: np.asarray(ds[n].values) for n in names},
+            {k: ds.attrs[k] for k in AXES},
+        )
+
+
 def daf_table(paths: Iterable[str | Path]):
     """The study table: one row per case and wheel (MODEL.md section 6).
 
@@ -417,29 +455,24 @@ def daf_table(paths: Iterable[str | Path]):
     """
     import pandas as pd
 
+    per_wheel = ["daf", "max_contact_force", "min_contact_force", "static_wheel_load"]
     frames = []
     for path in paths:
-        ds = open_case(path)
-        case = Case(*(float(ds.attrs[axis]) for axis in AXES))
-        wheels = np.asarray(ds["wheel"].values).astype(np.int64)
+        values, attrs = _read_variables(path, [*per_wheel, "contact_loss", "wheel"])
+        case = Case(*(float(attrs[axis]) for axis in AXES))
+        columns = {
+            f"{name}_N" if name != "daf" else name: values[name].astype(np.float64)
+            for name in per_wheel
+        }
         frames.append(
             pd.DataFrame(
                 {
                     "speed_kmh": case.speed_kmh,
                     "wavelength_m": case.wavelength_m,
                     "amplitude_mm": case.amplitude_mm,
-                    "wheel": wheels,
-                    "daf": np.asarray(ds["daf"].values, dtype=np.float64),
-                    "max_contact_force_N": np.asarray(
-                        ds["max_contact_force"].values, dtype=np.float64
-                    ),
-                    "min_contact_force_N": np.asarray(
-                        ds["min_contact_force"].values, dtype=np.float64
-                    ),
-                    "static_wheel_load_N": np.asarray(
-                        ds["static_wheel_load"].values, dtype=np.float64
-                    ),
-                    "contact_loss": np.asarray(ds["contact_loss"].values).astype(bool),
+                    "wheel": values["wheel"].astype(np.int64),
+                    **columns,
+                    "contact_loss": values["contact_loss"].astype(bool),
                 }
             )
         )

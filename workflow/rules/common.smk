@@ -32,7 +32,7 @@ FIGURE_FILES = [
 # Measured solver cost (docs/performance.md, "Study pipeline"), used for the resources of the
 # solver jobs: wall time per Newmark step of the default mesh and peak memory of one job.
 # The runtime asked for is twice the estimate plus the job start, rounded up to minutes.
-SECONDS_PER_STEP = 2.0e-5
+SECONDS_PER_STEP = 2.5e-5
 JOB_START_S = 5.0
 SOLVE_MEM_MB = 1000
 
