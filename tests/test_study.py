@@ -274,3 +274,13 @@ def test_cli_table_reports_missing_cases(tmp_path, capsys):
 
     assert main(["study-table", "--results", str(tmp_path)]) == 2
     assert "496 case files missing" in capsys.readouterr().err
+
+
+def test_rough_zone_step_and_summary_note(fake_results):
+    assert study.rough_zone_step_mm(25.0, 1.5, 0.5) == pytest.approx(0.5 * np.sqrt(3) / 2)
+    assert study.rough_zone_step_mm(25.0, 1.0, 0.5) < 1e-12
+    df = study.daf_table([c.path(fake_results) for c in study.study_grid(GRID)])
+    base = study.open_case(study.base_case(GRID).path(fake_results))
+    assert "Note: the rough zone" not in study.summary_markdown(df, base)
+    base.attrs["config"] = base.attrs["config"].replace("rough_length: 25.0", "rough_length: 25.25")
+    assert "λ = 1 m: 0.500 mm" in study.summary_markdown(df, base)  # 25.25 m = 25.25 λ

@@ -61,6 +61,7 @@ __all__ = [
     "wheel_track_frequency",
     "resonant_speeds",
     "summary_markdown",
+    "rough_zone_step_mm",
     "repro_cases",
     "compare_datasets",
     "repro_check",
@@ -757,7 +758,39 @@ def summary_markdown(df, base_ds=None, frequency_hz: float | None = None) -> str
     spacing = np.diff(speeds)
     if spacing.size:
         lines += ["", f"Speeds are grid points (spacing {spacing.min():g} km/h), not interpolated."]
+    if base_ds is not None:
+        lines += _step_note(base_ds, lams, a_res)
     return "\n".join(lines) + "\n"
+
+
+def rough_zone_step_mm(rough_length_m: float, wavelength_m: float, amplitude_mm: float) -> float:
+    """Height of the step [mm] where the sinusoidal rough zone ends (MODEL.md eq. 10).
+
+    ``eta`` is ``a sin(2π (x - x_r0)/λ)`` inside the zone and zero after it, so unless the
+    zone holds a whole number of wavelengths the rail surface jumps by
+    ``a |sin(2π L_r/λ)|`` at ``x_r0 + L_r``; the wheels hit that step.
+    """
+    return abs(amplitude_mm * math.sin(2.0 * math.pi * rough_length_m / wavelength_m))
+
+
+def _step_note(base_ds, lams: Sequence[float], amplitude_mm: float) -> list[str]:
+    from .config import read_yaml
+
+    rough_length = float(read_yaml(base_ds.attrs["config"])["irregularity"]["rough_length"])
+    steps = [
+        (lam, rough_zone_step_mm(rough_length, lam, amplitude_mm))
+        for lam in lams
+        if rough_zone_step_mm(rough_length, lam, amplitude_mm) > 1e-6 * max(amplitude_mm, 1e-12)
+    ]
+    if not steps:
+        return []
+    listed = ", ".join(f"λ = {lam:g} m: {h:.3f} mm" for lam, h in steps)
+    return [
+        "",
+        f"Note: the rough zone (L_r = {rough_length:g} m) is not a whole number of wavelengths "
+        f"for every λ, so the irregularity ends with a step (a = {amplitude_mm:g} mm; "
+        f"{listed}). The impact on that step can dominate the DAF of those wavelengths.",
+    ]
 
 
 # --------------------------------------------------------------------------------------------
