@@ -34,7 +34,9 @@ default-resources:
 # Several solver batches per sbatch submission: a submission costs scheduler round trips and
 # a Snakemake start-up inside the job, a solver batch only seconds to minutes.  The solver
 # rules are generated per chunk of the grid (solve_0, solve_1, ...; workflow/rules/solve.smk),
-# so each is mapped to the group here; names that a config does not produce are ignored.
+# so each is mapped to the group here, enough for the default 4 x 4 (wavelength, amplitude)
+# grid at any batch_size; names that a config does not produce are ignored.  A finer grid
+# with small batches needs more lines (or `group: "solve"` in the rule).
 # The group's jobs run in series (see cores above).  CHANGE the batch count so that one
 # submission runs for about what your queue likes (the runtime request is the sum).
 groups:
@@ -46,6 +48,14 @@ groups:
   - solve_5=solve
   - solve_6=solve
   - solve_7=solve
+  - solve_8=solve
+  - solve_9=solve
+  - solve_10=solve
+  - solve_11=solve
+  - solve_12=solve
+  - solve_13=solve
+  - solve_14=solve
+  - solve_15=solve
 group-components:
   - solve=8
 
