@@ -917,7 +917,8 @@ def _cmd_grid(args: argparse.Namespace) -> int:
             for case in chunk_cases(v, chunk):
                 status = "done" if case.path(args.results).exists() else "missing"
                 print(
-                    f"{case.path(args.results)}\tbatch {format_value('speed_kmh', v)}/{k}\t{status}"
+                    f"{case.path(args.results)}\tsolve_{k} speed_kmh={format_value('speed_kmh', v)}"
+                    f"\t{status}"
                 )
     return 0
 

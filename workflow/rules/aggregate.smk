@@ -6,7 +6,7 @@ rule daf_table:
         cases=CASE_FILES,
     output:
         parquet=f"{RESULTS}/daf.parquet",
-        csv=f"{RESULTS}/daf.csv",
+        csv=report(f"{RESULTS}/daf.csv", caption="../report/daf.rst", category="Tables"),
     log:
         "logs/daf_table/daf_table.log",
     benchmark:
