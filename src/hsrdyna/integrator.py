@@ -209,6 +209,7 @@ def integrate(
     a = nm.array
     tr, hv = model.track, model.vehicle
     fac = _factor(tr.K + a[0] * tr.M + a[1] * tr.C)
+    Md, Cd = kernels.band_diagonals(tr.M), kernels.band_diagonals(tr.C)
     Avinv = np.linalg.inv(hv.K + a[0] * hv.M + a[1] * hv.C)
     n = model.mesh.n_dof
     stride = _stride(model)
@@ -247,7 +248,7 @@ def integrate(
             eta = model.irregularity(model.speed * t_new[:, None] + x0)
             status, k = kernels.advance(
                 m, step, model.time_step, model.speed, a, sv.newmark_delta,
-                tr.M, tr.C, fac, hv.M, hv.C, Avinv, hv.gravity_load, WHEEL_DOFS, x0,
+                Md, Cd, fac, hv.M, hv.C, Avinv, hv.gravity_load, WHEEL_DOFS, x0,
                 model.hertz_constant, sv.tolerance * P0, sv.max_iterations,
                 offsets, origin, model.window, sv.reinjection_interval,
                 eta,

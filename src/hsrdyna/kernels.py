@@ -29,18 +29,32 @@ OUT_OF_MESH = 2
 def scaled_factor(cb: np.ndarray) -> np.ndarray:
     """Pack an upper banded Cholesky factor (bandwidth 3, ``A = Uᵀ U``) for :func:`cho_solve`.
 
-    Row 0 holds ``1 / U[j, j]``; rows 1-3 the forward coefficients ``U[j-k, j] / U[j, j]``
-    (k = 1..3) and rows 4-6 the backward ones ``U[i, i+k] / U[i, i]``. Dividing by the
-    diagonal once here leaves a single multiply-add on the critical path of each row.
+    Row ``j`` of the result holds ``1 / U[j, j]``, the forward coefficients
+    ``U[j-k, j] / U[j, j]`` (k = 1..3) and the backward ones ``U[j, j+k] / U[j, j]``. Dividing by
+    the diagonal once here leaves one multiply-add on the critical path of each row, and one
+    cache line holds all a row needs.
     """
     n = cb.shape[1]
     inv = 1.0 / cb[3]
-    fac = np.zeros((7, n))
-    fac[0] = inv
+    fac = np.zeros((n, 7))
+    fac[:, 0] = inv
     for k in range(1, 4):
-        fac[k, k:] = cb[3 - k, k:] * inv[k:]
-        fac[3 + k, : n - k] = cb[3 - k, k:] * inv[: n - k]
+        fac[k:, k] = cb[3 - k, k:] * inv[k:]
+        fac[: n - k, 3 + k] = cb[3 - k, k:] * inv[: n - k]
     return fac
+
+
+def band_diagonals(ab: np.ndarray) -> np.ndarray:
+    """Symmetric upper-banded storage (4, n) -> the 7 diagonals (7, n) with
+    ``D[3 + d, i] = A[i, i + d]`` (zero outside the matrix), the layout of
+    :func:`band_predictor`."""
+    n = ab.shape[1]
+    D = np.zeros((7, n))
+    D[3] = ab[3]
+    for d in range(1, 4):
+        D[3 + d, : n - d] = ab[3 - d, d:]
+        D[3 - d, d:] = ab[3 - d, d:]
+    return D
 
 
 @njit(cache=True)
@@ -48,29 +62,28 @@ def cho_solve(fac, b, x):
     """Solve ``A x = b`` with a factor packed by :func:`scaled_factor` (x may alias b).
 
     The three previous unknowns stay in registers and the newest is subtracted last, so each
-    row's dependency chain is one multiply-add: this solve is the sequential part of a step.
+    row's dependency chain is one multiply and one subtraction: this solve is the sequential
+    part of a step.
     """
-    n = fac.shape[1]
-    for j in range(n):
-        x[j] = b[j] * fac[0, j]
+    n = fac.shape[0]
     y1 = 0.0
     y2 = 0.0
     y3 = 0.0
     for j in range(n):  # forward: Uᵀ y = b
-        y = x[j] - fac[3, j] * y3 - fac[2, j] * y2
-        y -= fac[1, j] * y1
+        r = fac[j]
+        y = b[j] * r[0] - r[3] * y3 - r[2] * y2
+        y -= r[1] * y1
         x[j] = y
         y3 = y2
         y2 = y1
         y1 = y
-    for i in range(n):
-        x[i] *= fac[0, i]
     x1 = 0.0
     x2 = 0.0
     x3 = 0.0
     for i in range(n - 1, -1, -1):  # backward: U x = y
-        xi = x[i] - fac[6, i] * x3 - fac[5, i] * x2
-        xi -= fac[4, i] * x1
+        r = fac[i]
+        xi = x[i] * r[0] - r[6] * x3 - r[5] * x2
+        xi -= r[4] * x1
         x[i] = xi
         x3 = x2
         x2 = x1
@@ -78,24 +91,18 @@ def cho_solve(fac, b, x):
 
 
 @njit(cache=True)
-def band_predictor(Mb, Cb, p, c, y):
-    """``y = M p + C c`` for symmetric M, C in upper banded storage with bandwidth 3 (row by
-    row: every row is an independent pair of dot products)."""
-    n = Mb.shape[1]
+def band_predictor(Md, Cd, p_pad, c_pad, y):
+    """``y = M p + C c`` for M, C given by their diagonals (:func:`band_diagonals`);
+    ``p_pad`` and ``c_pad`` hold p and c at offset 3 with three zeros at each end. Diagonal
+    by diagonal, each inner loop is a contiguous multiply-add that vectorises."""
+    n = y.shape[0]
     for i in range(n):
-        s = Mb[3, i] * p[i] + Cb[3, i] * c[i]
-        if 3 <= i < n - 3:
-            s += Mb[2, i + 1] * p[i + 1] + Mb[1, i + 2] * p[i + 2] + Mb[0, i + 3] * p[i + 3]
-            s += Mb[2, i] * p[i - 1] + Mb[1, i] * p[i - 2] + Mb[0, i] * p[i - 3]
-            s += Cb[2, i + 1] * c[i + 1] + Cb[1, i + 2] * c[i + 2] + Cb[0, i + 3] * c[i + 3]
-            s += Cb[2, i] * c[i - 1] + Cb[1, i] * c[i - 2] + Cb[0, i] * c[i - 3]
-        else:
-            for d in range(1, 4):
-                if i + d < n:
-                    s += Mb[3 - d, i + d] * p[i + d] + Cb[3 - d, i + d] * c[i + d]
-                if i - d >= 0:
-                    s += Mb[3 - d, i] * p[i - d] + Cb[3 - d, i] * c[i - d]
-        y[i] = s
+        y[i] = 0.0
+    for d in range(7):
+        m = Md[d]
+        c = Cd[d]
+        for i in range(n):
+            y[i] += m[i] * p_pad[i + d] + c[i] * c_pad[i + d]
 
 
 @njit(cache=True)
@@ -194,11 +201,14 @@ def reinject(offsets, old_origin, new_origin, fields, work):
 
 
 @njit(cache=True)
-def _solve4(J, g, dx):
-    """dx = -J^-1 g for a 4x4 system, Gaussian elimination with partial pivoting."""
-    A = J.copy()
-    b = -g.copy()
+def _solve4(J, g, dx, A, b):
+    """dx = -J^-1 g for a 4x4 system, Gaussian elimination with partial pivoting (A, b are
+    work arrays)."""
     n = 4
+    for r in range(n):
+        b[r] = -g[r]
+        for k in range(n):
+            A[r, k] = J[r, k]
     for c in range(n):
         p = c
         for r in range(c + 1, n):
@@ -237,20 +247,21 @@ def _residual(f, dstar, G, k_h, delta, g):
 
 
 @njit(cache=True)
-def solve_contact(f, dstar, G, k_h, tol, maxit, delta):
+def solve_contact(f, dstar, G, k_h, tol, maxit, delta, work, J, A):
     """Newton-Raphson (with backtracking) for the four contact forces of one step.
 
     Solves ``f_i = K_H max(delta_i, 0)^1.5`` with ``delta = dstar - G f``, where ``G`` is the
     flexibility of rail + vehicle at the contact points for this step. ``f`` holds the
-    starting guess and receives the solution. Returns (iterations, final residual); the
+    starting guess and receives the solution. ``work`` (6, 4), ``J`` and ``A`` (4, 4) are
+    scratch arrays (no allocation per step). Returns (iterations, final residual); the
     iteration count exceeds ``maxit`` if it did not converge.
     """
-    g = np.empty(4)
-    gt = np.empty(4)
-    dt_ = np.empty(4)
-    ft = np.empty(4)
-    J = np.empty((4, 4))
-    dx = np.empty(4)
+    g = work[0]
+    gt = work[1]
+    dt_ = work[2]
+    ft = work[3]
+    dx = work[4]
+    bw = work[5]
     res = _residual(f, dstar, G, k_h, delta, g)
     it = 0
     while res > tol:
@@ -262,7 +273,7 @@ def solve_contact(f, dstar, G, k_h, tol, maxit, delta):
             for j in range(4):
                 J[i, j] = kt * G[i, j]
             J[i, i] += 1.0
-        _solve4(J, g, dx)
+        _solve4(J, g, dx, A, bw)
         lam = 1.0
         while True:
             for i in range(4):
@@ -291,8 +302,8 @@ def advance(
     speed,
     nm,
     gamma,
-    Mb,
-    Cb,
+    Md,
+    Cd,
     fac,
     Mv,
     Cv,
@@ -335,8 +346,8 @@ def advance(
     Parameters (all SI; arrays are modified in place)
     -------------------------------------------------
     nm : (6,) Newmark constants a0..a5; gamma : Newmark delta.
-    Mb, Cb : banded rail mass and damping; fac : the Cholesky factor of the rail's
-        ``K + a0 M + a1 C`` packed by :func:`scaled_factor`.
+    Md, Cd : rail mass and damping as diagonals (:func:`band_diagonals`); fac : the Cholesky
+        factor of the rail's ``K + a0 M + a1 C`` packed by :func:`scaled_factor`.
     Mv, Cv, Avinv, Fg : vehicle mass, damping, inverse effective stiffness, gravity load.
     wdofs, d_off : wheel DOF indices and wheel offsets [m].
     offsets, origin (1,), window, shift : mesh node offsets, current mesh origin [m], whether the
@@ -361,8 +372,8 @@ def advance(
     nodes = np.empty(n_nodes)
     for p in range(n_nodes):
         nodes[p] = origin[0] + offsets[p]
-    p_vec = np.empty(n)
-    c_vec = np.empty(n)
+    p_pad = np.zeros(n + 6)
+    c_pad = np.zeros(n + 6)
     rhs = np.empty(n)
     ustar = np.empty(n)
     fields = np.empty((3, n))
@@ -373,6 +384,9 @@ def advance(
     G = np.empty((4, 4))
     dstar = np.empty(4)
     delta = np.empty(4)
+    nwork = np.empty((6, 4))
+    nJ = np.empty((4, 4))
+    nA = np.empty((4, 4))
     for s in range(n_steps):
         k = step0 + s + 1
         t = k * dt
@@ -415,9 +429,9 @@ def advance(
                     cho_solve(fac, col, col)
         # --- predictor: rail u* = A^-1 (M p + C c), vehicle q* = Av^-1 (Fg + Mv p + Cv c)
         for i in range(n):
-            p_vec[i] = a0 * u[i] + a2 * v[i] + a3 * a[i]
-            c_vec[i] = a1 * u[i] + a4 * v[i] + a5 * a[i]
-        band_predictor(Mb, Cb, p_vec, c_vec, rhs)
+            p_pad[i + 3] = a0 * u[i] + a2 * v[i] + a3 * a[i]
+            c_pad[i + 3] = a1 * u[i] + a4 * v[i] + a5 * a[i]
+        band_predictor(Md, Cd, p_pad, c_pad, rhs)
         cho_solve(fac, rhs, ustar)
         for i in range(10):
             s_ = Fg[i]
@@ -443,7 +457,7 @@ def advance(
                     for cc in range(4):
                         g_ += N[i, c] * cols[j, cc, bi + c] * N[j, cc]
                 G[i, j] = g_ + Avinv[wdofs[i], wdofs[j]]
-        it, res = solve_contact(f, dstar, G, k_h, tol, maxit, delta)
+        it, res = solve_contact(f, dstar, G, k_h, tol, maxit, delta, nwork, nJ, nA)
         stats[0] += it
         if it > maxit:
             info[0] = t
