@@ -19,7 +19,7 @@ def test_run_writes_a_self_describing_netcdf(tmp_path, capsys):
     assert main(["run", *CASE, *SHORT, "--output", str(out)]) == 0
     text = capsys.readouterr().out
     assert "DAF" in text and "wrote" in text
-    ds = xr.open_dataset(out, engine="h5netcdf")
+    ds = xr.open_dataset(out, engine="netcdf4")
     for name in ("contact_force", "wheel_displacement", "rail_displacement_at_wheel",
                  "irregularity_at_wheel", "static_wheel_load", "daf", "rail_deflection_snapshot"):
         assert "units" in ds[name].attrs and "long_name" in ds[name].attrs, name
@@ -40,7 +40,7 @@ def test_results_are_bitwise_reproducible(tmp_path):
     a = hsrdyna.simulate(c, speed_kmh=250, wavelength_m=1.0, amplitude_mm=0.75)
     b = hsrdyna.simulate(c, speed_kmh=250, wavelength_m=1.0, amplitude_mm=0.75)
     write_netcdf(a, tmp_path / "a.nc")
-    back = xr.open_dataset(tmp_path / "a.nc", engine="h5netcdf")
+    back = xr.open_dataset(tmp_path / "a.nc", engine="netcdf4")
     for name in a.data_vars:
         assert np.array_equal(a[name].values, b[name].values), name
         assert np.array_equal(a[name].values, back[name].values), name

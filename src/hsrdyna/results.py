@@ -21,7 +21,9 @@ from .model import Model
 
 __all__ = ["to_dataset", "write_netcdf", "NETCDF_ENGINE"]
 
-NETCDF_ENGINE = "h5netcdf"
+#: netCDF4 (the Unidata C library) writes a case about 5x faster than h5netcdf (25 ms vs
+#: 120 ms here), which matters for a 500-case study; the files are NetCDF-4/HDF5 either way.
+NETCDF_ENGINE = "netcdf4"
 
 
 def _var(dims, data, units: str, long_name: str, **extra) -> xr.Variable:
