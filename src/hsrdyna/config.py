@@ -231,11 +231,19 @@ class Config:
 
     def to_yaml(self) -> str:
         """The full resolved configuration as YAML text (stored in every result file)."""
-        return yaml.safe_dump(self.to_dict(), sort_keys=False, default_flow_style=None, width=100)
+        return _to_yaml(self)
 
     def replace(self, overrides: Mapping[str, Any]) -> Config:
         """A new validated Config with dotted-key ``overrides`` applied."""
         return config_from_dict(self.to_dict(), overrides)
+
+
+@cache
+def _to_yaml(cfg: Config) -> str:
+    dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+    return yaml.dump(
+        cfg.to_dict(), Dumper=dumper, sort_keys=False, default_flow_style=None, width=100
+    )
 
 
 def _plain(obj: Any) -> Any:

@@ -14,6 +14,7 @@ kept far enough from every wheel (``track.mesh.end_margin``) that they do not ma
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -195,26 +196,36 @@ class TrackMatrices:
 
 
 def assemble(mesh: Mesh, rail: RailParams, foundation: FoundationParams) -> TrackMatrices:
-    """Assemble the rail's banded M, C, K on ``mesh`` (free ends)."""
-    n = mesh.n_dof
+    """Assemble the rail's banded M, C, K on ``mesh`` (free ends).
+
+    The result depends only on the element pattern, not on the mesh origin, so it is cached:
+    every case of a study and every shift of a window share one assembly.
+    """
+    return _assemble(mesh.offsets.tobytes(), rail, foundation)
+
+
+@lru_cache(maxsize=16)
+def _assemble(offsets: bytes, rail: RailParams, foundation: FoundationParams) -> TrackMatrices:
+    lengths = np.diff(np.frombuffer(offsets))
+    n = 2 * (lengths.size + 1)
     M = np.zeros((BANDWIDTH + 1, n))
     C = np.zeros_like(M)
     K = np.zeros_like(M)
     EI = rail.bending_stiffness
-    lengths = mesh.element_lengths
-    cache: dict[float, tuple[np.ndarray, np.ndarray]] = {}
-    for e, L in enumerate(lengths):
-        key = round(float(L), 12)
-        if key not in cache:
-            cache[key] = element_matrices(float(L))
-        HtH, BtB = cache[key]
-        for a in range(4):
-            for b in range(a, 4):
-                i, j = 2 * e + a, 2 * e + b
-                row = BANDWIDTH + i - j
-                M[row, j] += rail.mass_per_length * HtH[a, b]
-                C[row, j] += foundation.damping * HtH[a, b]
-                K[row, j] += EI * BtB[a, b] + foundation.stiffness * HtH[a, b]
+    unique, which = np.unique(np.round(lengths, 12), return_inverse=True)
+    mats = [element_matrices(float(L)) for L in unique]
+    HtH = np.array([m[0] for m in mats])[which]  # (n_el, 4, 4)
+    BtB = np.array([m[1] for m in mats])[which]
+    first = 2 * np.arange(lengths.size)
+    for a in range(4):
+        for b in range(a, 4):
+            rows, cols = first + a, first + b
+            band = BANDWIDTH + rows - cols
+            np.add.at(M, (band, cols), rail.mass_per_length * HtH[:, a, b])
+            np.add.at(C, (band, cols), foundation.damping * HtH[:, a, b])
+            np.add.at(K, (band, cols), EI * BtB[:, a, b] + foundation.stiffness * HtH[:, a, b])
+    for A in (M, C, K):
+        A.setflags(write=False)
     return TrackMatrices(M=M, C=C, K=K)
 
 
