@@ -183,6 +183,22 @@ def test_changes_that_rerun_nothing(study_dir, tmp_path, changes):
     assert job_counts(snakemake(study_dir, "-n", configfile=cfg)) == {}
 
 
+def test_new_amplitude_solved_by_cli_reruns_only_aggregation(study_dir, tmp_path):
+    # adding an amplitude regroups the batches; `hsrdyna study-solve --missing` avoids that
+    work = tmp_path / "more"
+    shutil.copytree(study_dir, work, symlinks=True)
+    cfg = _variant(tmp_path, "amps", study__amplitudes_mm=[0.5, 0.75, 1.0])
+    assert job_counts(snakemake(work, "-n", configfile=cfg))["solve_0"] == 2
+    from hsrdyna.cli import main
+
+    assert (
+        main(["study-solve", "--missing", "--config", str(cfg), "--results", str(work / "results")])
+        == 0
+    )
+    counts = job_counts(snakemake(work, "-n", configfile=cfg))
+    assert counts == {"daf_table": 1, "summary": 1, "figure_5": 1, "figure_6": 1, "all": 1}
+
+
 def test_repro_passes_then_names_a_difference(study_dir, tmp_path):
     proc = snakemake(study_dir, "repro", "--cores", "2")
     report = (study_dir / "results" / "repro" / "repro_check.txt").read_text()
