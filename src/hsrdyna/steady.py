@@ -30,6 +30,7 @@ import numpy as np
 
 from .config import Config, ConfigError, FoundationParams, RailParams
 from .contact import hertz_constant, linearised_stiffness
+from .model import check_case
 from .vehicle import WHEEL_DOFS, HalfVehicle, half_vehicle
 
 __all__ = [
@@ -473,19 +474,6 @@ class SteadyState:
         }
 
 
-def _check_case(speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> None:
-    for name, value, strict in (
-        ("speed_kmh", speed_kmh, True),
-        ("wavelength_m", wavelength_m, True),
-        ("amplitude_mm", amplitude_mm, False),
-    ):
-        ok = math.isfinite(value) and (value > 0 if strict else value >= 0)
-        if not ok:
-            raise ConfigError(
-                f"{name} = {value!r}: must be a finite number {'>' if strict else '>='} 0"
-            )
-
-
 def _solve(
     cfg: Config, hv: HalfVehicle, k_h: float, speed: float, wavelength: float, amplitude: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -541,7 +529,7 @@ def linear_steady_state(
         For a non-finite or out-of-range case value, or a speed with no decaying rail steady
         state (undamped rail at or above its critical speed).
     """
-    _check_case(speed_kmh, wavelength_m, amplitude_mm)
+    check_case(speed_kmh, wavelength_m, amplitude_mm)
     hv = half_vehicle(cfg.vehicle, cfg.scenario.gravity)
     k_h = linearised_stiffness(
         hertz_constant(cfg.contact.hertz_constant, cfg.vehicle.wheel_radius), hv.static_wheel_load
@@ -590,7 +578,7 @@ def steady_state_grid(
         np.asarray(cfg.study.amplitudes_mm if amplitudes_mm is None else amplitudes_mm, float)
     )
     for a in A:
-        _check_case(1.0, 1.0, float(a))
+        check_case(1.0, 1.0, float(a))
     unit = np.empty((V.size, L.size, 4), dtype=complex)
     P0 = 0.0
     for i, v in enumerate(V):
