@@ -71,14 +71,17 @@ def _grid() -> None:
     for v, lam, a in cases:
         hsrdyna.simulate(cfg, speed_kmh=v, wavelength_m=lam, amplitude_mm=a, progress=False)
     total = time.perf_counter() - t
-    print(f"default grid: {len(cases)} cases in {total:.1f} s on one core "
-          f"({total / len(cases):.3f} s per case; target 120 s -> ratio {total / 120:.2f})")
+    print(
+        f"default grid: {len(cases)} cases in {total:.1f} s on one core "
+        f"({total / len(cases):.3f} s per case; target 120 s -> ratio {total / 120:.2f})"
+    )
 
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--one", nargs=5, metavar=("V", "L", "A", "MODE", "OVERRIDES"),
-                   help=argparse.SUPPRESS)
+    p.add_argument(
+        "--one", nargs=5, metavar=("V", "L", "A", "MODE", "OVERRIDES"), help=argparse.SUPPRESS
+    )
     p.add_argument("--long", action="store_true", help="also a 500 m rough zone")
     p.add_argument("--grid", action="store_true", help="time the whole default grid")
     args = p.parse_args()
@@ -95,31 +98,46 @@ def main() -> None:
 
     print(machine())
     cfg = hsrdyna.load_config()
-    print(f"defaults: dt = {cfg.solver.time_step:g} s, fine element "
-          f"{cfg.track.mesh.fine_element_size:g} m, window {cfg.track.mesh.window_length:g} m")
-    print(f"{'case':>22} {'mode':>6} {'dofs':>5} {'steps':>6} {'first [s]':>9} "
-          f"{'warm [s]':>8} {'peak MB':>7}  DAF wheels 1-4")
+    print(
+        f"defaults: dt = {cfg.solver.time_step:g} s, fine element "
+        f"{cfg.track.mesh.fine_element_size:g} m, window {cfg.track.mesh.window_length:g} m"
+    )
+    print(
+        f"{'case':>22} {'mode':>6} {'dofs':>5} {'steps':>6} {'first [s]':>9} "
+        f"{'warm [s]':>8} {'peak MB':>7}  DAF wheels 1-4"
+    )
     for case in CASES:
         res = {mode: _measure(case, mode) for mode in ("window", "fixed")}
         for mode, r in res.items():
-            print(f"{case[0]:>6.0f} km/h {case[1]:>3.1f} m {case[2]:>4.2f} mm {mode:>6} "
-                  f"{r['dofs']:>5} {r['steps']:>6} {r['first_s']:>9.3f} {r['best_s']:>8.3f} "
-                  f"{r['rss_mb']:>7.0f}  " + " ".join(f"{d:.4f}" for d in r["daf"]))
+            print(
+                f"{case[0]:>6.0f} km/h {case[1]:>3.1f} m {case[2]:>4.2f} mm {mode:>6} "
+                f"{r['dofs']:>5} {r['steps']:>6} {r['first_s']:>9.3f} {r['best_s']:>8.3f} "
+                f"{r['rss_mb']:>7.0f}  " + " ".join(f"{d:.4f}" for d in r["daf"])
+            )
         w, f = res["window"], res["fixed"]
         diff = max(abs(a / b - 1) for a, b in zip(w["daf"], f["daf"], strict=True))
-        print(f"{'':>22} window/fixed wall ratio {w['best_s'] / f['best_s']:.2f}, "
-              f"max DAF diff {diff * 100:.3f} %")
+        print(
+            f"{'':>22} window/fixed wall ratio {w['best_s'] / f['best_s']:.2f}, "
+            f"max DAF diff {diff * 100:.3f} %"
+        )
         if case == CASES[0]:
-            print(f"{'':>22} base case target 0.5 s: ratio {w['best_s'] / 0.5:.2f}; "
-                  f"memory target 200 MB: ratio {w['rss_mb'] / 200:.2f}; "
-                  f"import {w['import_s']:.2f} s")
+            print(
+                f"{'':>22} base case target 0.5 s: ratio {w['best_s'] / 0.5:.2f}; "
+                f"memory target 200 MB: ratio {w['rss_mb'] / 200:.2f}; "
+                f"import {w['import_s']:.2f} s"
+            )
     if args.long:
         sampled = '{"output.sample_interval": 1e-3}'
         for label, ov in (("every step", "{}"), ("1 ms samples", sampled)):
-            r = _measure((200.0, 1.0, 0.5), "window",
-                         json.dumps({"irregularity.rough_length": 500.0, **json.loads(ov)}))
-            print(f"500 m rough zone, window, {label}: {r['steps']} steps, "
-                  f"warm {r['best_s']:.2f} s, peak {r['rss_mb']:.0f} MB")
+            r = _measure(
+                (200.0, 1.0, 0.5),
+                "window",
+                json.dumps({"irregularity.rough_length": 500.0, **json.loads(ov)}),
+            )
+            print(
+                f"500 m rough zone, window, {label}: {r['steps']} steps, "
+                f"warm {r['best_s']:.2f} s, peak {r['rss_mb']:.0f} MB"
+            )
 
 
 if __name__ == "__main__":

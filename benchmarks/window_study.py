@@ -42,9 +42,12 @@ def main() -> None:
                          "rms_tolerance": 0.01})  # fmt: skip
         worst = max(r["rel_diff"] for r in rows[-4:])
         worst_rms = float(rms.max())
-        print(f"window vs fixed V={case[0]:5.0f} lambda={case[1]:3.1f} a={case[2]:4.2f}: "
-              f"max DAF diff {100 * worst:.3f} %, max RMS force diff {100 * worst_rms:.3f} % P0 "
-              f"{'PASS' if worst < 0.005 and worst_rms < 0.01 else 'FAIL'}", flush=True)
+        print(
+            f"window vs fixed V={case[0]:5.0f} lambda={case[1]:3.1f} a={case[2]:4.2f}: "
+            f"max DAF diff {100 * worst:.3f} %, max RMS force diff {100 * worst_rms:.3f} % P0 "
+            f"{'PASS' if worst < 0.005 and worst_rms < 0.01 else 'FAIL'}",
+            flush=True,
+        )
     DATA.mkdir(parents=True, exist_ok=True)
     pd.DataFrame(rows).to_csv(DATA / "window_vs_fixed.csv", index=False)
 

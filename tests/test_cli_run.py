@@ -20,8 +20,15 @@ def test_run_writes_a_self_describing_netcdf(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "DAF" in text and "wrote" in text
     ds = xr.open_dataset(out, engine="netcdf4")
-    for name in ("contact_force", "wheel_displacement", "rail_displacement_at_wheel",
-                 "irregularity_at_wheel", "static_wheel_load", "daf", "rail_deflection_snapshot"):
+    for name in (
+        "contact_force",
+        "wheel_displacement",
+        "rail_displacement_at_wheel",
+        "irregularity_at_wheel",
+        "static_wheel_load",
+        "daf",
+        "rail_deflection_snapshot",
+    ):
         assert "units" in ds[name].attrs and "long_name" in ds[name].attrs, name
     assert ds.contact_force.dims == ("time", "wheel") and list(ds.wheel.values) == [1, 2, 3, 4]
     assert ds.time.attrs["units"] == "s" and ds.contact_force.attrs["units"] == "N"

@@ -104,8 +104,12 @@ def test_newmark_average_acceleration_conserves_energy(cfg):
     e0, e1 = _energy(model, Mr, Kr, state), _energy(model, Mr, Kr, run.final)
     assert abs(e1 - e0) / e0 < 1e-10
     # and the check can fail: numerical damping (delta > 1/2) dissipates energy
-    damped = build_model(model.config.replace({"solver.newmark_delta": 0.6,
-                                               "solver.newmark_alpha": 0.3025}), 360.0, 1.0, 0.0)
+    damped = build_model(
+        model.config.replace({"solver.newmark_delta": 0.6, "solver.newmark_alpha": 0.3025}),
+        360.0,
+        1.0,
+        0.0,
+    )
     run_d = integrate(damped, initial=state)
     assert (e0 - _energy(damped, Mr, Kr, run_d.final)) / e0 > 1e-3
 
@@ -118,7 +122,8 @@ def _exact_modal(M, K, x0, F, T):
     rigid = lam < 1e-8 * lam.max()
     w = np.sqrt(np.where(rigid, 1.0, lam))
     out[~rigid] = eta0[~rigid] * np.cos(w[~rigid] * T) + p[~rigid] / lam[~rigid] * (
-        1 - np.cos(w[~rigid] * T))
+        1 - np.cos(w[~rigid] * T)
+    )
     out[rigid] = eta0[rigid] + 0.5 * p[rigid] * T**2
     return phi @ out
 
@@ -135,8 +140,12 @@ def test_newmark_error_falls_at_second_order(cfg):
         u_ex = _exact_modal(Mr, Kr, state.u, np.zeros_like(state.u), T)
         hv = model.vehicle
         q_ex = _exact_modal(hv.M, hv.K, state.q, hv.gravity_load, T)
-        errs.append(max(np.abs(run.final.u - u_ex).max() / np.abs(state.u).max(),
-                        np.abs(run.final.q - q_ex).max() / np.abs(state.q).max()))
+        errs.append(
+            max(
+                np.abs(run.final.u - u_ex).max() / np.abs(state.u).max(),
+                np.abs(run.final.q - q_ex).max() / np.abs(state.q).max(),
+            )
+        )
     rates = [math.log2(errs[i] / errs[i + 1]) for i in range(len(errs) - 1)]
     assert all(1.85 < r < 2.15 for r in rates), (errs, rates)
 

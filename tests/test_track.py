@@ -32,8 +32,10 @@ def test_element_matrices_are_the_integrals_of_the_shape_functions(length):
         return hermite_shape(x / length, length)[0]
 
     def d2N(x):  # second derivative by central differences of the analytic first derivative
-        return (hermite_shape((x + eps) / length, length)[1]
-                - hermite_shape((x - eps) / length, length)[1]) / (2 * eps)
+        return (
+            hermite_shape((x + eps) / length, length)[1]
+            - hermite_shape((x - eps) / length, length)[1]
+        ) / (2 * eps)
 
     for a in range(4):
         for b in range(4):
@@ -66,8 +68,12 @@ def test_assembled_matrices_are_symmetric_positive_and_consistent(cfg):
     length = mesh.offsets[-1] - mesh.offsets[0]
     assert ones @ M @ ones == pytest.approx(cfg.track.rail.mass_per_length * length, rel=1e-12)
     assert ones @ K @ ones == pytest.approx(cfg.track.foundation.stiffness * length, rel=1e-12)
-    assert np.allclose(banded_to_dense(tm.C), cfg.track.foundation.damping * M
-                       / cfg.track.rail.mass_per_length, rtol=1e-12, atol=1e-9)
+    assert np.allclose(
+        banded_to_dense(tm.C),
+        cfg.track.foundation.damping * M / cfg.track.rail.mass_per_length,
+        rtol=1e-12,
+        atol=1e-9,
+    )
 
 
 def _static_error(cfg, mesh, x_load):
@@ -78,8 +84,9 @@ def _static_error(cfg, mesh, x_load):
     F[dofs] -= P * w
     u = solveh_banded(tm.K, F)
     x = np.linspace(x_load - 6, x_load + 6, 1201)
-    ref = winkler_deflection(x - x_load, P, cfg.track.rail.bending_stiffness,
-                             cfg.track.foundation.stiffness)
+    ref = winkler_deflection(
+        x - x_load, P, cfg.track.rail.bending_stiffness, cfg.track.foundation.stiffness
+    )
     return np.abs(rail_deflection_at(mesh.nodes, u, x) - ref).max() / np.abs(ref).max()
 
 
