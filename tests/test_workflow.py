@@ -27,7 +27,28 @@ from hsrdyna import study
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEFILE = ROOT / "Snakefile"
 TINY = ROOT / "tests" / "data" / "tiny.yaml"
-TINY_CASES = study.study_grid(hsrdyna.load_config(TINY))
+
+
+def _merge(base: dict, update: dict) -> dict:
+    """Snakemake's --configfile merge: nested sections key by key, lists replaced."""
+    out = dict(base)
+    for key, value in update.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def workflow_config():
+    """The Config the workflow runs with: config/config.yaml with tiny.yaml merged over it."""
+    from hsrdyna.config import config_from_dict, read_yaml
+
+    shipped = read_yaml((ROOT / "config" / "config.yaml").read_text())
+    return config_from_dict(_merge(shipped, read_yaml(TINY.read_text())))
+
+
+TINY_CASES = study.study_grid(workflow_config())
 
 
 def snakemake(workdir: Path, *args: str, configfile: Path = TINY, check: bool = True):
@@ -126,7 +147,7 @@ def test_case_files_units_and_daf_equal_simulate(study_dir):
         assert "units" in var.attrs, name
     for axis in study.AXES:
         assert float(ds.attrs[axis]) == getattr(case, axis)
-    direct = hsrdyna.simulate(hsrdyna.load_config(TINY), **case.kwargs)
+    direct = hsrdyna.simulate(workflow_config(), **case.kwargs)
     np.testing.assert_array_equal(ds["daf"].values, direct["daf"].values)
     df = pd.read_parquet(study_dir / "results" / "daf.parquet")
     row = df[(df.speed_kmh == 300) & (df.amplitude_mm == 1.0)].sort_values("wheel")
@@ -207,7 +228,7 @@ def test_repro_passes_then_names_a_difference(study_dir, tmp_path):
     # a copy of the study with one value changed by one ulp must fail, naming case and variable
     work = tmp_path / "corrupt"
     shutil.copytree(study_dir, work, symlinks=True)
-    sample = study.repro_cases(hsrdyna.load_config(TINY))[0]
+    sample = study.repro_cases(workflow_config())[0]
     path = sample.path(work / "results")
     ds = study.open_case(path)
     f = ds["contact_force"].values.copy()
