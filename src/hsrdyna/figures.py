@@ -16,9 +16,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from matplotlib.figure import Figure
+
+if TYPE_CHECKING:
+    import pandas as pd
+    import xarray as xr
 
 __all__ = [
     "FIGURE_NAMES",
@@ -42,7 +47,7 @@ FIGURE_NAMES: dict[int, str] = {
 _WHEEL_PANELS: tuple[tuple[int, str], ...] = ((1, "front wheel (1)"), (4, "rear wheel (4)"))
 
 
-def _case_title(ds) -> str:
+def _case_title(ds: xr.Dataset) -> str:
     return (
         f"V = {float(ds.attrs['speed_kmh']):g} km/h, λ = {float(ds.attrs['wavelength_m']):g} m, "
         f"a = {float(ds.attrs['amplitude_mm']):g} mm"
@@ -81,7 +86,7 @@ def amplitude_spectrum(t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.nda
     return np.fft.rfftfreq(y.size, dt.mean()), amp
 
 
-def figure3(ds, max_frequency_hz: float | None = None) -> Figure:
+def figure3(ds: xr.Dataset, max_frequency_hz: float | None = None) -> Figure:
     """Figure 3: rail displacement at wheel 1 vs time and its amplitude spectrum.
 
     Parameters
@@ -118,7 +123,7 @@ def figure3(ds, max_frequency_hz: float | None = None) -> Figure:
     return fig
 
 
-def figure4(ds, snapshot_time: float = 0.55) -> Figure:
+def figure4(ds: xr.Dataset, snapshot_time: float = 0.55) -> Figure:
     """Figure 4: contact force of wheel 1 vs time and the deformed rail at ``snapshot_time``.
 
     Parameters
@@ -162,7 +167,9 @@ def figure4(ds, snapshot_time: float = 0.55) -> Figure:
     return fig
 
 
-def _daf_vs_speed(df, fixed: str, fixed_value: float, series: str, label, title: str) -> Figure:
+def _daf_vs_speed(
+    df: pd.DataFrame, fixed: str, fixed_value: float, series: str, label: Any, title: str
+) -> Figure:
     from .study import nearest
 
     value = nearest(df[fixed], fixed_value)
@@ -182,7 +189,7 @@ def _daf_vs_speed(df, fixed: str, fixed_value: float, series: str, label, title:
     return fig
 
 
-def figure5(df, amplitude_mm: float = 0.5) -> Figure:
+def figure5(df: pd.DataFrame, amplitude_mm: float = 0.5) -> Figure:
     """Figure 5: DAF vs speed for each wavelength λ at amplitude ``amplitude_mm`` [mm].
 
     ``df`` is the study table (:func:`hsrdyna.study.daf_table`); the amplitude nearest to
@@ -198,7 +205,7 @@ def figure5(df, amplitude_mm: float = 0.5) -> Figure:
     )
 
 
-def figure6(df, wavelength_m: float = 1.0) -> Figure:
+def figure6(df: pd.DataFrame, wavelength_m: float = 1.0) -> Figure:
     """Figure 6: DAF vs speed for each amplitude a at wavelength ``wavelength_m`` [m]."""
     return _daf_vs_speed(
         df,
@@ -231,7 +238,9 @@ def save_figure(fig: Figure, paths: Sequence[str | Path]) -> list[Path]:
     return written
 
 
-def study_figures(df, base_ds, outdir: str | Path = "results/figures") -> list[Path]:
+def study_figures(
+    df: pd.DataFrame, base_ds: xr.Dataset, outdir: str | Path = "results/figures"
+) -> list[Path]:
     """Draw Figures 3-6 as PNG and PDF into ``outdir`` (file stems :data:`FIGURE_NAMES`).
 
     Parameters

@@ -31,9 +31,15 @@ import time
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import pandas as pd
+    import xarray as xr
+
+    from .config import Config
 
 __all__ = [
     "AXES",
@@ -323,7 +329,7 @@ def _plain(obj: Any) -> Any:
     return obj
 
 
-def config_from_physics(physics: Mapping[str, Any]):
+def config_from_physics(physics: Mapping[str, Any]) -> Config:
     """A validated :class:`hsrdyna.Config` from the physics sections (study takes defaults)."""
     from .config import config_from_dict
 
@@ -392,7 +398,7 @@ def run_cases(
     return written
 
 
-def open_case(path: str | Path):
+def open_case(path: str | Path) -> xr.Dataset:
     """Open a case file with xarray and load it into memory (the file is closed again)."""
     import xarray as xr
 
@@ -442,7 +448,7 @@ def _read_variables(path: str | Path, names: Sequence[str]) -> tuple[dict, dict]
         )
 
 
-def daf_table(paths: Iterable[str | Path]):
+def daf_table(paths: Iterable[str | Path]) -> pd.DataFrame:
     """The study table: one row per case and wheel (MODEL.md section 6).
 
     Parameters
@@ -491,7 +497,9 @@ def daf_table(paths: Iterable[str | Path]):
     return df
 
 
-def write_daf_table(df, parquet: str | Path | None = None, csv: str | Path | None = None) -> None:
+def write_daf_table(
+    df: pd.DataFrame, parquet: str | Path | None = None, csv: str | Path | None = None
+) -> None:
     """Write the study table as Parquet (units as field metadata) and/or CSV.
 
     Both files are written to a temporary name and renamed, so a reader never sees half a
@@ -519,7 +527,7 @@ def write_daf_table(df, parquet: str | Path | None = None, csv: str | Path | Non
         _atomic(Path(csv), lambda tmp: df.to_csv(tmp, index=False, float_format="%.10g"))
 
 
-def read_daf_table(path: str | Path):
+def read_daf_table(path: str | Path) -> pd.DataFrame:
     """Read the study table written by :func:`write_daf_table` (Parquet or CSV)."""
     import pandas as pd
 
@@ -535,7 +543,7 @@ def read_daf_table(path: str | Path):
     return df
 
 
-def _atomic(path: Path, write) -> None:
+def _atomic(path: Path, write: Any) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp")
     try:
@@ -569,7 +577,7 @@ def base_case(study: Any, target: Case = BASE_CASE) -> Case:
     )
 
 
-def _wheel_offsets(ds) -> np.ndarray:
+def _wheel_offsets(ds: xr.Dataset) -> np.ndarray:
     """Wheel offsets from the car centre [m] (MODEL.md section 2), from the case file."""
     from .config import read_yaml
 
@@ -582,7 +590,7 @@ def _wheel_offsets(ds) -> np.ndarray:
 
 
 def wheel_track_frequency(
-    ds, wheel: int = 1, band_hz: tuple[float, float] = (20.0, 300.0)
+    ds: xr.Dataset, wheel: int = 1, band_hz: tuple[float, float] = (20.0, 300.0)
 ) -> float | None:
     """Estimate the wheel-on-track resonance [Hz] from a case's free vibration.
 
@@ -631,7 +639,7 @@ def wheel_track_frequency(
     return float(freq[band][np.argmax(spec[band])])
 
 
-def resonant_speeds(df, amplitude_mm: float = 0.5, wheel: int = 1):
+def resonant_speeds(df: pd.DataFrame, amplitude_mm: float = 0.5, wheel: int = 1) -> pd.DataFrame:
     """Speed of the largest DAF for each wavelength.
 
     Parameters
@@ -676,7 +684,9 @@ def _pct(new: float, old: float) -> str:
     return f"{100.0 * (new / old - 1.0):+.1f} %" if old else "n/a"
 
 
-def summary_markdown(df, base_ds=None, frequency_hz: float | None = None) -> str:
+def summary_markdown(
+    df: pd.DataFrame, base_ds: xr.Dataset | None = None, frequency_hz: float | None = None
+) -> str:
     """The headline numbers of a study as Markdown (``results/summary.md``).
 
     Parameters
@@ -775,7 +785,7 @@ def rough_zone_step_mm(rough_length_m: float, wavelength_m: float, amplitude_mm:
     return abs(amplitude_mm * math.sin(2.0 * math.pi * rough_length_m / wavelength_m))
 
 
-def _step_note(base_ds, lams: Sequence[float], amplitude_mm: float) -> list[str]:
+def _step_note(base_ds: xr.Dataset, lams: Sequence[float], amplitude_mm: float) -> list[str]:
     from .config import read_yaml
 
     rough_length = float(read_yaml(base_ds.attrs["config"])["irregularity"]["rough_length"])
@@ -816,7 +826,7 @@ def _bits(values: np.ndarray) -> bytes:
     return np.ascontiguousarray(values).tobytes()
 
 
-def compare_datasets(reference, other) -> list[str]:
+def compare_datasets(reference: xr.Dataset, other: xr.Dataset) -> list[str]:
     """Bitwise comparison of every data variable and coordinate of two case datasets.
 
     Global attributes are ignored (run metadata lives there); dtypes, dimensions, shapes and
@@ -855,7 +865,7 @@ def compare_datasets(reference, other) -> list[str]:
     return diffs
 
 
-def _timestamp_variables(ds) -> list[str]:
+def _timestamp_variables(ds: xr.Dataset) -> list[str]:
     return [n for n, v in ds.variables.items() if np.asarray(v.values).dtype.kind in "Mm"]
 
 
@@ -901,7 +911,7 @@ def repro_check(pairs: Iterable[tuple[str | Path, str | Path]]) -> list[str]:
 
 # --------------------------------------------------------------------------------------------
 # Command line
-def _study_config(args: argparse.Namespace):
+def _study_config(args: argparse.Namespace) -> Config:
     from .cli import config_from_args
 
     return config_from_args(args)
@@ -936,7 +946,7 @@ def _cmd_solve(args: argparse.Namespace) -> int:
     return 0
 
 
-def _grid_paths(cfg, results: str | Path) -> list[Path]:
+def _grid_paths(cfg: Config, results: str | Path) -> list[Path]:
     paths = [c.path(results) for c in study_grid(cfg)]
     missing = [p for p in paths if not p.exists()]
     if missing:
@@ -1001,11 +1011,11 @@ def _cmd_repro(args: argparse.Namespace) -> int:
     return 0
 
 
-def register_cli(subparsers) -> None:
+def register_cli(subparsers: Any) -> None:
     """Add the study subcommands to the ``hsrdyna`` command line."""
     from .cli import add_config_arguments
 
-    def add(name: str, func, help_: str) -> argparse.ArgumentParser:
+    def add(name: str, func: Any, help_: str) -> argparse.ArgumentParser:
         p = subparsers.add_parser(name, help=help_, description=help_)
         add_config_arguments(p)
         p.add_argument(
