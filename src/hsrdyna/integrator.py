@@ -166,6 +166,12 @@ def _factor(ab: np.ndarray) -> np.ndarray:
     return kernels.scaled_factor(cholesky_banded(ab, lower=False))
 
 
+def _proportional(C: np.ndarray, M: np.ndarray) -> float:
+    """r with C = r M to round-off (the consistent Kelvin foundation's damping), else -1."""
+    r = float(C[-1, 0] / M[-1, 0])
+    return r if np.allclose(C, r * M, rtol=1e-13, atol=0.0) else -1.0
+
+
 def integrate(
     model: Model,
     static: StaticState | None = None,
@@ -210,6 +216,7 @@ def integrate(
     tr, hv = model.track, model.vehicle
     fac = _factor(tr.K + a[0] * tr.M + a[1] * tr.C)
     Md, Cd = kernels.band_diagonals(tr.M), kernels.band_diagonals(tr.C)
+    cm_ratio = _proportional(tr.C, tr.M)
     Avinv = np.linalg.inv(hv.K + a[0] * hv.M + a[1] * hv.C)
     n = model.mesh.n_dof
     stride = _stride(model)
@@ -248,7 +255,7 @@ def integrate(
             eta = model.irregularity(model.speed * t_new[:, None] + x0)
             status, k = kernels.advance(
                 m, step, model.time_step, model.speed, a, sv.newmark_delta,
-                Md, Cd, fac, hv.M, hv.C, Avinv, hv.gravity_load, WHEEL_DOFS, x0,
+                Md, Cd, cm_ratio, fac, hv.M, hv.C, Avinv, hv.gravity_load, WHEEL_DOFS, x0,
                 model.hertz_constant, sv.tolerance * P0, sv.max_iterations,
                 offsets, origin, model.window, sv.reinjection_interval,
                 eta,

@@ -106,6 +106,18 @@ def band_predictor(Md, Cd, p_pad, c_pad, y):
 
 
 @njit(cache=True)
+def band_product(Md, p_pad, y):
+    """``y = M p`` for M given by its diagonals, p padded as in :func:`band_predictor`."""
+    n = y.shape[0]
+    for i in range(n):
+        y[i] = 0.0
+    for d in range(7):
+        m = Md[d]
+        for i in range(n):
+            y[i] += m[i] * p_pad[i + d]
+
+
+@njit(cache=True)
 def hermite_weights(xi, length, N):
     """Hermite cubic shape functions at local coordinate xi in [0, 1] into N (4,)."""
     x2 = xi * xi
@@ -304,6 +316,7 @@ def advance(
     gamma,
     Md,
     Cd,
+    cm_ratio,
     fac,
     Mv,
     Cv,
@@ -346,7 +359,9 @@ def advance(
     Parameters (all SI; arrays are modified in place)
     -------------------------------------------------
     nm : (6,) Newmark constants a0..a5; gamma : Newmark delta.
-    Md, Cd : rail mass and damping as diagonals (:func:`band_diagonals`); fac : the Cholesky
+    Md, Cd : rail mass and damping as diagonals (:func:`band_diagonals`); cm_ratio : c/m when
+        the rail damping is that multiple of its mass matrix (consistent Kelvin foundation), so
+        that one banded product serves both, or -1; fac : the Cholesky
         factor of the rail's ``K + a0 M + a1 C`` packed by :func:`scaled_factor`.
     Mv, Cv, Avinv, Fg : vehicle mass, damping, inverse effective stiffness, gravity load.
     wdofs, d_off : wheel DOF indices and wheel offsets [m].
@@ -382,6 +397,7 @@ def advance(
     qstar = np.empty(10)
     N = np.empty((4, 4))
     G = np.empty((4, 4))
+    W = np.empty((4, 4))
     dstar = np.empty(4)
     delta = np.empty(4)
     nwork = np.empty((6, 4))
@@ -428,10 +444,18 @@ def advance(
                     col[2 * e + c] = 1.0
                     cho_solve(fac, col, col)
         # --- predictor: rail u* = A^-1 (M p + C c), vehicle q* = Av^-1 (Fg + Mv p + Cv c)
-        for i in range(n):
-            p_pad[i + 3] = a0 * u[i] + a2 * v[i] + a3 * a[i]
-            c_pad[i + 3] = a1 * u[i] + a4 * v[i] + a5 * a[i]
-        band_predictor(Md, Cd, p_pad, c_pad, rhs)
+        if cm_ratio >= 0.0:  # C = (c/m) M: R = M (p + (c/m) c)
+            b0 = a0 + cm_ratio * a1
+            b1 = a2 + cm_ratio * a4
+            b2 = a3 + cm_ratio * a5
+            for i in range(n):
+                p_pad[i + 3] = b0 * u[i] + b1 * v[i] + b2 * a[i]
+            band_product(Md, p_pad, rhs)
+        else:
+            for i in range(n):
+                p_pad[i + 3] = a0 * u[i] + a2 * v[i] + a3 * a[i]
+                c_pad[i + 3] = a1 * u[i] + a4 * v[i] + a5 * a[i]
+            band_predictor(Md, Cd, p_pad, c_pad, rhs)
         cho_solve(fac, rhs, ustar)
         for i in range(10):
             s_ = Fg[i]
@@ -468,12 +492,13 @@ def advance(
         # --- corrector: states at t + dt, then Newmark velocities and accelerations
         for j in range(4):
             for c in range(4):
-                w_ = f[j] * N[j, c]
-                col = cols[j, c]
-                for i in range(n):
-                    ustar[i] -= w_ * col[i]
+                W[j, c] = f[j] * N[j, c]
         for i in range(n):
-            unew = ustar[i]
+            corr = 0.0
+            for j in range(4):
+                for c in range(4):
+                    corr += W[j, c] * cols[j, c, i]
+            unew = ustar[i] - corr
             anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
             v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
             a[i] = anew
