@@ -34,6 +34,7 @@ irregularity:
   kind: sinusoidal
   rough_start: 20.0               # m
   rough_length: 25.0              # m
+  end_at_zero_crossing: true      # trim to whole half wavelengths: no step at the end
 scenario:
   run_out: 5.0                    # m past the rough zone for the trailing wheel
   gravity: 9.81                   # m/s^2
@@ -46,7 +47,7 @@ solver:
   mode: window                    # window | fixed
   reinjection_interval: 1.0       # m
 output:
-  sample_interval: null           # s; null = every step
+  sample_interval: 2.5e-4         # s (every 5th step); the DAF uses every step
   snapshot_times: [0.55]          # s
   snapshot_spacing: 0.1           # m
 study:

@@ -71,6 +71,7 @@ def _free_vibration_case(cfg, dt, duration=0.2):
         "vehicle.secondary_damping": 0.0, "scenario.gravity": 1e-9,
         "irregularity.rough_start": 100.0 * duration - 10.85 - 0.1,
         "irregularity.rough_length": 0.1, "scenario.run_out": 0.0,
+        "irregularity.end_at_zero_crossing": False,
     })  # fmt: skip
     model = build_model(c, 360.0, 1.0, 0.0)
     nodes = model.mesh.nodes
@@ -178,7 +179,7 @@ def test_fast_solver_equals_monolithic_reference(cfg):
     # Newton-Raphson solve the same discrete equations: identical to round-off, through
     # loss of contact and re-impact
     c = cfg.replace({
-        "solver.mode": "fixed", "solver.time_step": 1e-4,
+        "solver.mode": "fixed", "solver.time_step": 1e-4, "output.sample_interval": None,
         "irregularity.rough_start": 11.0, "irregularity.rough_length": 3.0,
     })  # fmt: skip
     model = build_model(c, 200, 1.0, 1.0)

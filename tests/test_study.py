@@ -282,5 +282,12 @@ def test_rough_zone_step_and_summary_note(fake_results):
     df = study.daf_table([c.path(fake_results) for c in study.study_grid(GRID)])
     base = study.open_case(study.base_case(GRID).path(fake_results))
     assert "Note: the rough zone" not in study.summary_markdown(df, base)
-    base.attrs["config"] = base.attrs["config"].replace("rough_length: 25.0", "rough_length: 25.25")
-    assert "λ = 1 m: 0.500 mm" in study.summary_markdown(df, base)  # 25.25 m = 25.25 λ
+    literal = base.attrs["config"].replace("rough_length: 25.0", "rough_length: 25.25")
+    # a zone trimmed to a zero of the sine (the default) has no step to note
+    base.attrs["config"] = literal
+    assert "Note: the rough zone" not in study.summary_markdown(df, base)
+    # MODEL.md eq. 10 taken literally: 25.25 m = 25.25 wavelengths of 1 m ends on a step
+    base.attrs["config"] = literal.replace(
+        "end_at_zero_crossing: true", "end_at_zero_crossing: false"
+    )
+    assert "λ = 1 m: 0.500 mm" in study.summary_markdown(df, base)

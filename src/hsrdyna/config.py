@@ -164,11 +164,12 @@ class ContactParams:
 
 @dataclass(frozen=True)
 class IrregularityParams:
-    """Rough zone: kind, start x_r0 [m] and length L_r [m]."""
+    """Rough zone: kind, start x_r0 [m], length L_r [m], whether it ends at a zero of the sine."""
 
     kind: str
     rough_start: float
     rough_length: float
+    end_at_zero_crossing: bool
 
 
 @dataclass(frozen=True)

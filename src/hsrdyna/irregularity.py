@@ -8,6 +8,7 @@ defect (a dipped joint, a wheel flat given as an equivalent profile) plugs in by
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -15,7 +16,7 @@ import numpy as np
 
 from .config import IrregularityParams
 
-__all__ = ["Irregularity", "SinusoidalRoughZone", "from_params"]
+__all__ = ["Irregularity", "SinusoidalRoughZone", "from_params", "rough_zone_length"]
 
 
 class Irregularity(Protocol):
@@ -68,6 +69,27 @@ class SinusoidalRoughZone:
         return (self.start, self.start + self.length)
 
 
+def rough_zone_length(p: IrregularityParams, wavelength_m: float) -> float:
+    """Length of the rough zone used [m]: ``rough_length``, or with ``end_at_zero_crossing``
+    the largest whole number of half wavelengths that fits in it (at least one).
+
+    Raises
+    ------
+    ValueError
+        If the zone is shorter than half a wavelength and must end at a zero crossing.
+    """
+    if not p.end_at_zero_crossing:
+        return p.rough_length
+    half = wavelength_m / 2
+    count = math.floor(p.rough_length / half + 1e-9)
+    if count < 1:
+        raise ValueError(
+            f"irregularity.rough_length = {p.rough_length} m is shorter than half a wavelength "
+            f"({half:g} m); lengthen it or set irregularity.end_at_zero_crossing: false"
+        )
+    return count * half
+
+
 def from_params(p: IrregularityParams, wavelength_m: float, amplitude_mm: float) -> Irregularity:
     """The irregularity of one study case (wavelength in m, amplitude in mm)."""
     if p.kind == "sinusoidal":
@@ -75,6 +97,6 @@ def from_params(p: IrregularityParams, wavelength_m: float, amplitude_mm: float)
             amplitude=amplitude_mm * 1e-3,
             wavelength=wavelength_m,
             start=p.rough_start,
-            length=p.rough_length,
+            length=rough_zone_length(p, wavelength_m),
         )
     raise ValueError(f"irregularity.kind = {p.kind!r}: only 'sinusoidal' is implemented")

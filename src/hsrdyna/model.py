@@ -113,14 +113,13 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
             f"{v_cr * 3.6:.0f} km/h (the window model assumes sub-critical motion)"
         )
     vehicle = half_vehicle(cfg.vehicle, cfg.scenario.gravity)
-    irr = from_params(cfg.irregularity, float(wavelength_m), float(amplitude_mm))
+    try:
+        irr = from_params(cfg.irregularity, float(wavelength_m), float(amplitude_mm))
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None
     d = vehicle.wheel_offsets
-    end_position = (
-        cfg.irregularity.rough_start
-        + cfg.irregularity.rough_length
-        + cfg.scenario.run_out
-        - d.min()
-    )
+    # the run ends when the trailing wheel is scenario.run_out past the end of the rough zone
+    end_position = irr.extent[1] + cfg.scenario.run_out - d.min()
     if end_position <= 0:
         raise ConfigError(
             "irregularity.rough_start + rough_length + scenario.run_out put the end of the run "

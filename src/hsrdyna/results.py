@@ -19,11 +19,21 @@ from . import __version__
 from .integrator import RunResult, rail_deflection_at
 from .model import Model
 
-__all__ = ["to_dataset", "write_netcdf", "NETCDF_ENGINE"]
+__all__ = ["to_dataset", "write_netcdf", "case_config_yaml", "NETCDF_ENGINE"]
 
 #: netCDF4 (the Unidata C library) writes a case about 5x faster than h5netcdf (25 ms vs
 #: 120 ms here), which matters for a 500-case study; the files are NetCDF-4/HDF5 either way.
 NETCDF_ENGINE = "netcdf4"
+
+
+def case_config_yaml(cfg) -> str:
+    """The resolved configuration of one case as YAML: every section but ``study``."""
+    import yaml
+
+    data = cfg.to_dict()
+    data.pop("study")
+    dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+    return yaml.dump(data, Dumper=dumper, sort_keys=False, default_flow_style=None, width=100)
 
 
 def _var(dims, data, units: str, long_name: str, **extra) -> xr.Variable:
@@ -110,7 +120,10 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
         "rail_dofs": model.mesh.n_dof,
         "newton_iterations": run.newton_iterations,
         "reinjections": run.reinjections,
-        "config": cfg.to_yaml(),
+        "rough_zone_start_m": float(model.irregularity.extent[0]),
+        "rough_zone_end_m": float(model.irregularity.extent[1]),
+        # every section a case depends on; the study grid does not change a case
+        "config": case_config_yaml(cfg),
     }
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)
 

@@ -196,6 +196,15 @@ properties:
         type: number
         exclusiveMinimum: 0
         default: 25.0
+      end_at_zero_crossing:
+        description: >-
+          End the rough zone at the last zero of the sine within rough_length (a whole number
+          of half wavelengths), so that the profile has no step where it ends. false applies
+          MODEL.md eq. 10 literally: with L_r / lambda not a multiple of 1/2 (25 m and
+          lambda = 1.5 m) the rail then ends the zone with a step of a |sin(2 pi L_r/lambda)|
+          (0.43 mm for a = 0.5 mm) whose impact dominates the DAF.
+        type: boolean
+        default: true
   scenario:
     description: The run.
     type: object
@@ -271,11 +280,13 @@ properties:
     properties:
       sample_interval:
         description: >-
-          Interval between stored samples of the time histories [s]; null stores every step.
-          DAF and force extremes always use every step.
+          Interval between stored samples of the time histories [s] (rounded to a whole number
+          of time steps); null stores every step. DAF and force extremes always use every
+          step. 2.5e-4 s samples at 4 kHz, well above the contact dynamics, and keeps a study
+          case at 0.6 MB.
         type: [number, "null"]
         exclusiveMinimum: 0
-        default: null
+        default: 2.5e-4
       snapshot_times:
         description: Times at which the rail deflection along x is stored [s].
         type: array

@@ -615,10 +615,13 @@ def wheel_track_frequency(
     """
     from .config import read_yaml
 
-    cfg = read_yaml(ds.attrs["config"])
-    rough_end = float(cfg["irregularity"]["rough_start"]) + float(
-        cfg["irregularity"]["rough_length"]
-    )
+    if "rough_zone_end_m" in ds.attrs:  # the zone the case ran (hsrdyna.results)
+        rough_end = float(ds.attrs["rough_zone_end_m"])
+    else:
+        cfg = read_yaml(ds.attrs["config"])
+        rough_end = float(cfg["irregularity"]["rough_start"]) + float(
+            cfg["irregularity"]["rough_length"]
+        )
     offsets = _wheel_offsets(ds)
     speed = float(ds.attrs["speed_kmh"]) / 3.6
     t = np.asarray(ds["time"].values, dtype=float)
@@ -788,7 +791,10 @@ def rough_zone_step_mm(rough_length_m: float, wavelength_m: float, amplitude_mm:
 def _step_note(base_ds: xr.Dataset, lams: Sequence[float], amplitude_mm: float) -> list[str]:
     from .config import read_yaml
 
-    rough_length = float(read_yaml(base_ds.attrs["config"])["irregularity"]["rough_length"])
+    irregularity = read_yaml(base_ds.attrs["config"])["irregularity"]
+    if irregularity.get("end_at_zero_crossing", False):
+        return []  # each case's zone ends at a zero of the sine: no step
+    rough_length = float(irregularity["rough_length"])
     steps = [
         (lam, rough_zone_step_mm(rough_length, lam, amplitude_mm))
         for lam in lams
