@@ -258,17 +258,14 @@ def test_study_through_sbatch_equals_local(slurm_cluster, tmp_path):
 
 
 def test_profile_groups_every_solver_rule_of_the_default_study():
-    """profiles/slurm maps solve_0, solve_1, ... to the group; the default grid must fit."""
+    """Every solver rule declares group "solve"; the profile cuts that group into submissions."""
     if not (REPO / "Snakefile").is_file():
         pytest.skip("the study pipeline is not there yet")
     import yaml
 
-    import hsrdyna
-    from hsrdyna import study
-
     profile = yaml.safe_load((PROFILE / "config.yaml").read_text())
-    grouped = {entry.split("=")[0] for entry in profile["groups"] if entry.endswith("=solve")}
-    chunks = study.pair_chunks(hsrdyna.load_config(REPO / "config" / "config.yaml"))
-    solver_rules = {f"solve_{k}" for k in range(len(chunks))}
-    assert solver_rules <= grouped, sorted(solver_rules - grouped)
+    assert "groups" not in profile  # the rules name their group themselves
+    assert any(c.startswith("solve=") for c in profile["group-components"])
+    smk = (REPO / "workflow" / "rules" / "solve.smk").read_text()
+    assert re.search(r'group:\s*"solve"', smk)
     assert profile["cores"] == 1  # see the profile: the plugin runs a group's jobs in series

@@ -32,30 +32,11 @@ default-resources:
   mem_mb: 1000
 
 # Several solver batches per sbatch submission: a submission costs scheduler round trips and
-# a Snakemake start-up inside the job, a solver batch only seconds to minutes.  The solver
-# rules are generated per chunk of the grid (solve_0, solve_1, ...; workflow/rules/solve.smk),
-# so each is mapped to the group here, enough for the default 4 x 4 (wavelength, amplitude)
-# grid at any batch_size; names that a config does not produce are ignored.  A finer grid
-# with small batches needs more lines (or `group: "solve"` in the rule).
-# The group's jobs run in series (see cores above).  CHANGE the batch count so that one
-# submission runs for about what your queue likes (the runtime request is the sum).
-groups:
-  - solve_0=solve
-  - solve_1=solve
-  - solve_2=solve
-  - solve_3=solve
-  - solve_4=solve
-  - solve_5=solve
-  - solve_6=solve
-  - solve_7=solve
-  - solve_8=solve
-  - solve_9=solve
-  - solve_10=solve
-  - solve_11=solve
-  - solve_12=solve
-  - solve_13=solve
-  - solve_14=solve
-  - solve_15=solve
+# a Snakemake start-up inside the job, a solver batch only seconds to minutes.  Every solver
+# rule (solve_0, solve_1, ...; workflow/rules/solve.smk) declares `group: "solve"`; here the
+# group is cut into submissions of this many batches.  The group's jobs run in series (see
+# cores above).  CHANGE the batch count so that one submission runs for about what your
+# queue likes (the runtime request is the sum).
 group-components:
   - solve=8
 

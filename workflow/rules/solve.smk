@@ -14,6 +14,8 @@ for _k, _chunk in enumerate(CHUNKS):
             f"logs/solve_{_k}/speed_kmh~{{speed_kmh}}.log",
         benchmark:
             f"{RESULTS}/benchmarks/solve_{_k}/speed_kmh~{{speed_kmh}}.tsv"
+        group:
+            "solve"
         conda:
             "../envs/hsrdyna.yaml"
         resources:
