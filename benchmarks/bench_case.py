@@ -128,7 +128,8 @@ def main() -> None:
             )
     if args.long:
         sampled = '{"output.sample_interval": 1e-3}'
-        for label, ov in (("every step", "{}"), ("1 ms samples", sampled)):
+        every = '{"output.sample_interval": null}'
+        for label, ov in (("every step", every), ("1 ms samples", sampled)):
             r = _measure(
                 (200.0, 1.0, 0.5),
                 "window",
