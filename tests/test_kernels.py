@@ -1,13 +1,18 @@
-"""Building blocks of the compiled kernel against dense numpy/scipy."""
+"""Building blocks of the compiled kernel against dense numpy/scipy, and the ahead-of-time
+build against numba's JIT."""
 
 from __future__ import annotations
+
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 from scipy.linalg import cholesky_banded
 
-from hsrdyna import kernels
-from hsrdyna.integrator import _proportional
+from hsrdyna import backend, kernels
+from hsrdyna.integrator import _proportional, integrate
 from hsrdyna.model import build_model
 from hsrdyna.track import banded_to_dense
 
@@ -19,7 +24,7 @@ def track(cfg):
 
 def test_scaled_cholesky_solve_equals_dense_solve(track):
     A = track.K + 1.6e9 * track.M + 2e4 * track.C
-    fac = kernels.scaled_factor(cholesky_banded(A, lower=False))
+    fac = backend.scaled_factor(cholesky_banded(A, lower=False))
     rng = np.random.default_rng(1)
     b = rng.standard_normal(A.shape[1])
     x = np.empty_like(b)
@@ -36,7 +41,7 @@ def test_banded_products_equal_dense_products(track):
     p, c = rng.standard_normal(n), rng.standard_normal(n)
     pad = np.zeros((2, n + 6))
     pad[0, 3:-3], pad[1, 3:-3] = p, c
-    Md, Cd = kernels.band_diagonals(track.M), kernels.band_diagonals(track.C)
+    Md, Cd = backend.band_diagonals(track.M), backend.band_diagonals(track.C)
     y = np.empty(n)
     kernels.band_predictor(Md, Cd, pad[0], pad[1], y)
     ref = banded_to_dense(track.M) @ p + banded_to_dense(track.C) @ c
@@ -51,3 +56,43 @@ def test_proportional_damping_is_detected_only_when_exact(track):
     C = track.C.copy()
     C[3, 5] *= 1.001
     assert _proportional(C, track.M) == -1.0
+
+
+def test_status_codes_agree():
+    assert (backend.OK, backend.NOT_CONVERGED, backend.OUT_OF_MESH) == (
+        kernels.OK,
+        kernels.NOT_CONVERGED,
+        kernels.OUT_OF_MESH,
+    )
+
+
+def test_ahead_of_time_kernels_equal_jit_bitwise(cfg, monkeypatch):
+    k = backend.load_kernels()
+    if os.environ.get("CI") == "true":
+        assert k.kind == "aot"  # CI must exercise the default path
+    if k.kind != "aot":
+        pytest.skip("the ahead-of-time build is not available on this machine")
+    c = cfg.replace({"irregularity.rough_start": 11.0, "irregularity.rough_length": 3.0})
+    model = build_model(c, 250, 1.0, 1.0)  # loses contact, re-injects the window
+    aot = integrate(model)
+    jit = backend.Kernels(kernels.advance, kernels.reinject, "jit")
+    monkeypatch.setattr(backend, "load_kernels", lambda: jit)
+    ref = integrate(model)
+    assert aot.reinjections > 10 and np.any(aot.contact_force == 0.0)
+    for name in ("contact_force", "wheel_displacement", "rail_displacement_at_wheel"):
+        assert np.array_equal(getattr(aot, name), getattr(ref, name)), name
+    assert np.array_equal(aot.final.u, ref.final.u)
+
+
+def test_a_case_runs_without_numba_in_the_process():
+    # the point of the ahead-of-time build: numba's compiler and JIT stay out of memory
+    if backend.load_kernels().kind != "aot":
+        pytest.skip("the ahead-of-time build is not available on this machine")
+    code = (
+        "import sys, hsrdyna\n"
+        "c = hsrdyna.load_config(overrides={'irregularity.rough_length': 2.0})\n"
+        "hsrdyna.simulate(c, speed_kmh=300, wavelength_m=1.0, amplitude_mm=0.5)\n"
+        "print('numba' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"

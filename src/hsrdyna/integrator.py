@@ -29,7 +29,7 @@ import scipy.sparse as sp
 from scipy.linalg import cholesky_banded
 from scipy.sparse.linalg import splu
 
-from . import kernels
+from . import backend
 from .contact import hertz_force
 from .coupling import contact_vectors, coupled_matrices, gravity_vector
 from .equilibrium import StaticState, static_equilibrium
@@ -160,10 +160,10 @@ def rail_deflection_at(nodes: np.ndarray, rail: np.ndarray, x: np.ndarray) -> np
 
 
 def _factor(ab: np.ndarray) -> np.ndarray:
-    """Cholesky factor of a banded SPD matrix, packed for :func:`hsrdyna.kernels.cho_solve`."""
+    """Cholesky factor of a banded SPD matrix, packed for the kernel's solve."""
     if ab.shape[0] != 4:
         raise ValueError("the compiled kernel expects bandwidth 3 (Hermite beam elements)")
-    return kernels.scaled_factor(cholesky_banded(ab, lower=False))
+    return backend.scaled_factor(cholesky_banded(ab, lower=False))
 
 
 def _proportional(C: np.ndarray, M: np.ndarray) -> float:
@@ -214,8 +214,9 @@ def integrate(
     nm = NewmarkConstants(model.time_step, sv.newmark_alpha, sv.newmark_delta)
     a = nm.array
     tr, hv = model.track, model.vehicle
+    kern = backend.load_kernels()
     fac = _factor(tr.K + a[0] * tr.M + a[1] * tr.C)
-    Md, Cd = kernels.band_diagonals(tr.M), kernels.band_diagonals(tr.C)
+    Md, Cd = backend.band_diagonals(tr.M), backend.band_diagonals(tr.C)
     cm_ratio = _proportional(tr.C, tr.M)
     Avinv = np.linalg.inv(hv.K + a[0] * hv.M + a[1] * hv.C)
     n = model.mesh.n_dof
@@ -253,7 +254,7 @@ def integrate(
             m = min(chunk_steps, target - step)
             t_new = (step + 1 + np.arange(m)) * model.time_step
             eta = model.irregularity(model.speed * t_new[:, None] + x0)
-            status, k = kernels.advance(
+            status, k = kern.advance(
                 m, step, model.time_step, model.speed, a, sv.newmark_delta,
                 Md, Cd, cm_ratio, fac, hv.M, hv.C, Avinv, hv.gravity_load, WHEEL_DOFS, x0,
                 model.hertz_constant, sv.tolerance * P0, sv.max_iterations,
@@ -263,7 +264,7 @@ def integrate(
                 stride, out["f"], out["w"], out["r"], out["eta"], out_n,
                 fmax, fmin, loss, stats, info,
             )  # fmt: skip
-            if status == kernels.NOT_CONVERGED:
+            if status == backend.NOT_CONVERGED:
                 raise ConvergenceError(
                     f"Newton-Raphson on the contact forces did not converge at t = {info[0]:.6g}"
                     f" s (step {k}, car centre at x = {info[2]:.4g} m): residual "
@@ -271,7 +272,7 @@ def integrate(
                     f"{sv.max_iterations} iterations; reduce solver.time_step or raise "
                     f"solver.max_iterations"
                 )
-            if status == kernels.OUT_OF_MESH:
+            if status == backend.OUT_OF_MESH:
                 raise MeshError(
                     f"a wheel at x = {info[2]:.4g} m left the rail mesh at t = {info[0]:.6g} s;"
                     f" lengthen track.mesh.window_length or track.mesh.end_margin"

@@ -1,5 +1,10 @@
 """Compiled (numba) kernels of the fast time integrator.
 
+This file is the one source of the kernels. :mod:`hsrdyna.backend` runs it either compiled
+ahead of time from this very source (``numba.pycc``, the default: no JIT runtime in memory) or
+just in time by numba (the fallback). It imports nothing from the package, so that the
+ahead-of-time build can load it on its own.
+
 Readable reference versions of the same equations live in :mod:`hsrdyna.integrator`
 (``integrate_reference``: monolithic Newton-Raphson with scipy) and :mod:`hsrdyna.window`
 (numpy re-injection); the tests run both and compare.
@@ -20,46 +25,17 @@ import math
 import numpy as np
 from numba import njit
 
-# status codes returned by advance()
+# status codes returned by advance() (the same numbers as hsrdyna.backend's)
 OK = 0
 NOT_CONVERGED = 1
 OUT_OF_MESH = 2
 
 
-def scaled_factor(cb: np.ndarray) -> np.ndarray:
-    """Pack an upper banded Cholesky factor (bandwidth 3, ``A = Uᵀ U``) for :func:`cho_solve`.
-
-    Row ``j`` of the result holds ``1 / U[j, j]``, the forward coefficients
-    ``U[j-k, j] / U[j, j]`` (k = 1..3) and the backward ones ``U[j, j+k] / U[j, j]``. Dividing by
-    the diagonal once here leaves one multiply-add on the critical path of each row, and one
-    cache line holds all a row needs.
-    """
-    n = cb.shape[1]
-    inv = 1.0 / cb[3]
-    fac = np.zeros((n, 7))
-    fac[:, 0] = inv
-    for k in range(1, 4):
-        fac[k:, k] = cb[3 - k, k:] * inv[k:]
-        fac[: n - k, 3 + k] = cb[3 - k, k:] * inv[: n - k]
-    return fac
-
-
-def band_diagonals(ab: np.ndarray) -> np.ndarray:
-    """Symmetric upper-banded storage (4, n) -> the 7 diagonals (7, n) with
-    ``D[3 + d, i] = A[i, i + d]`` (zero outside the matrix), the layout of
-    :func:`band_predictor`."""
-    n = ab.shape[1]
-    D = np.zeros((7, n))
-    D[3] = ab[3]
-    for d in range(1, 4):
-        D[3 + d, : n - d] = ab[3 - d, d:]
-        D[3 - d, d:] = ab[3 - d, d:]
-    return D
-
-
 @njit(cache=True)
 def cho_solve(fac, b, x):
-    """Solve ``A x = b`` with a factor packed by :func:`scaled_factor` (x may alias b).
+    """Solve ``A x = b`` with a factor packed by :func:`hsrdyna.backend.scaled_factor`.
+
+    x may alias b.
 
     The three previous unknowns stay in registers and the newest is subtracted last, so each
     row's dependency chain is one multiply and one subtraction: this solve is the sequential
@@ -70,9 +46,8 @@ def cho_solve(fac, b, x):
     y2 = 0.0
     y3 = 0.0
     for j in range(n):  # forward: Uᵀ y = b
-        r = fac[j]
-        y = b[j] * r[0] - r[3] * y3 - r[2] * y2
-        y -= r[1] * y1
+        y = b[j] * fac[j, 0] - fac[j, 3] * y3 - fac[j, 2] * y2
+        y -= fac[j, 1] * y1
         x[j] = y
         y3 = y2
         y2 = y1
@@ -81,9 +56,8 @@ def cho_solve(fac, b, x):
     x2 = 0.0
     x3 = 0.0
     for i in range(n - 1, -1, -1):  # backward: U x = y
-        r = fac[i]
-        xi = x[i] * r[0] - r[6] * x3 - r[5] * x2
-        xi -= r[4] * x1
+        xi = x[i] * fac[i, 0] - fac[i, 6] * x3 - fac[i, 5] * x2
+        xi -= fac[i, 4] * x1
         x[i] = xi
         x3 = x2
         x2 = x1
@@ -92,7 +66,7 @@ def cho_solve(fac, b, x):
 
 @njit(cache=True)
 def band_predictor(Md, Cd, p_pad, c_pad, y):
-    """``y = M p + C c`` for M, C given by their diagonals (:func:`band_diagonals`);
+    """``y = M p + C c`` for M, C given by their diagonals (``backend.band_diagonals``);
     ``p_pad`` and ``c_pad`` hold p and c at offset 3 with three zeros at each end. Diagonal
     by diagonal, each inner loop is a contiguous multiply-add that vectorises."""
     n = y.shape[0]
@@ -359,10 +333,10 @@ def advance(
     Parameters (all SI; arrays are modified in place)
     -------------------------------------------------
     nm : (6,) Newmark constants a0..a5; gamma : Newmark delta.
-    Md, Cd : rail mass and damping as diagonals (:func:`band_diagonals`); cm_ratio : c/m when
+    Md, Cd : rail mass and damping as diagonals (``backend.band_diagonals``); cm_ratio : c/m when
         the rail damping is that multiple of its mass matrix (consistent Kelvin foundation), so
         that one banded product serves both, or -1; fac : the Cholesky
-        factor of the rail's ``K + a0 M + a1 C`` packed by :func:`scaled_factor`.
+        factor of the rail's ``K + a0 M + a1 C`` packed by ``backend.scaled_factor``.
     Mv, Cv, Avinv, Fg : vehicle mass, damping, inverse effective stiffness, gravity load.
     wdofs, d_off : wheel DOF indices and wheel offsets [m].
     offsets, origin (1,), window, shift : mesh node offsets, current mesh origin [m], whether the
