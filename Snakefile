@@ -22,6 +22,13 @@ include: "workflow/rules/repro.smk"
 include: "workflow/rules/verification.smk"
 
 
+onstart:
+    # compile the time-stepping kernel once, before parallel jobs would each do it
+    from hsrdyna.backend import prepare_kernels
+
+    prepare_kernels()
+
+
 rule all:
     default_target: True
     input:

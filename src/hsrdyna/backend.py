@@ -38,6 +38,7 @@ __all__ = [
     "OUT_OF_MESH",
     "Kernels",
     "load_kernels",
+    "prepare_kernels",
     "scaled_factor",
     "band_diagonals",
     "aot_path",
@@ -131,6 +132,10 @@ def aot_path() -> Path:
 
 def _build_aot(path: Path) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
+    print(
+        "hsrdyna: compiling the time-stepping kernel for this machine (once, about 15 s)",
+        file=sys.stderr,
+    )
     proc = subprocess.run(
         [sys.executable, "-m", "hsrdyna._aot_build", str(KERNEL_SOURCE), str(path)],
         capture_output=True,
@@ -148,6 +153,23 @@ def _load_aot(path: Path) -> ModuleType:
     module = importlib.util.module_from_spec(spec)
     loader.exec_module(module)
     return module
+
+
+def prepare_kernels() -> None:
+    """Build the ahead-of-time kernels now if they are missing (without loading them).
+
+    The study calls this once before its jobs start (Snakefile ``onstart``), so that parallel
+    jobs do not each build them. Does nothing with ``HSRDYNA_KERNEL=jit``; a failed build is
+    left for :func:`load_kernels` to report and fall back from.
+    """
+    if os.environ.get("HSRDYNA_KERNEL", "auto") == "jit":
+        return
+    path = aot_path()
+    if not path.is_file():
+        try:
+            _build_aot(path)
+        except Exception as exc:  # load_kernels falls back to the JIT and says so
+            print(f"hsrdyna: {exc}", file=sys.stderr)
 
 
 @cache
