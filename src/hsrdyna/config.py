@@ -239,12 +239,15 @@ class Config:
         return config_from_dict(self.to_dict(), overrides)
 
 
+def dump_yaml(data: Any) -> str:
+    """YAML text of plain data, in file order (the C dumper when PyYAML has it)."""
+    dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+    return yaml.dump(data, Dumper=dumper, sort_keys=False, default_flow_style=None, width=100)
+
+
 @cache
 def _to_yaml(cfg: Config) -> str:
-    dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
-    return yaml.dump(
-        cfg.to_dict(), Dumper=dumper, sort_keys=False, default_flow_style=None, width=100
-    )
+    return dump_yaml(cfg.to_dict())
 
 
 def _plain(obj: Any) -> Any:

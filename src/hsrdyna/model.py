@@ -10,8 +10,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
 from .config import Config, ConfigError
 from .contact import hertz_constant
 from .irregularity import Irregularity, from_params
@@ -149,8 +147,3 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
         n_steps=n_steps,
         end_position=float(end_position),
     )
-
-
-def wheel_positions(model: Model, time: np.ndarray | float) -> np.ndarray:
-    """Absolute wheel positions ``V t + d_i`` [m], shape (..., 4)."""
-    return model.speed * np.asarray(time, dtype=float)[..., None] + model.vehicle.wheel_offsets

@@ -16,6 +16,7 @@ import numpy as np
 import xarray as xr
 
 from . import __version__
+from .config import dump_yaml
 from .integrator import RunResult, rail_deflection_at
 from .model import Model
 
@@ -28,12 +29,9 @@ NETCDF_ENGINE = "netcdf4"
 
 def case_config_yaml(cfg) -> str:
     """The resolved configuration of one case as YAML: every section but ``study``."""
-    import yaml
-
     data = cfg.to_dict()
     data.pop("study")
-    dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
-    return yaml.dump(data, Dumper=dumper, sort_keys=False, default_flow_style=None, width=100)
+    return dump_yaml(data)
 
 
 def _var(dims, data, units: str, long_name: str, **extra) -> xr.Variable:
