@@ -1,13 +1,30 @@
-"""Exceptions of the solver (configuration errors are :class:`hsrdyna.config.ConfigError`)."""
+"""Exceptions of hsrdyna.
+
+Two kinds, which every front end maps the same way (the command line: exit 2 and exit 3):
+
+* :class:`hsrdyna.config.ConfigError` (a ``ValueError``): input the user can fix — an unknown
+  key, a wrong type or unit, a value out of range, a case the model cannot resolve;
+* :class:`SolverError` (a ``RuntimeError``): the run itself failed — a Newton step that does not
+  converge, a wheel that leaves the mesh, a state that is no longer finite. The message says
+  where (time, position) and why.
+"""
 
 from __future__ import annotations
 
-__all__ = ["ConvergenceError", "MeshError"]
+__all__ = ["SolverError", "ConvergenceError", "MeshError", "NonFiniteError"]
 
 
-class ConvergenceError(RuntimeError):
+class SolverError(RuntimeError):
+    """The time integration (or the static equilibrium) failed; the message says where."""
+
+
+class ConvergenceError(SolverError):
     """A Newton-Raphson iteration did not converge; the message says where and why."""
 
 
-class MeshError(RuntimeError):
+class MeshError(SolverError):
     """A wheel left the rail mesh (the mesh or window is too short for the run)."""
+
+
+class NonFiniteError(SolverError):
+    """The state became NaN or infinite; the message says when and where."""

@@ -1,0 +1,115 @@
+"""Writing result files safely: atomic replacement and output paths checked before a run.
+
+Every file hsrdyna writes goes through :func:`atomic_write`: the content is written to a
+temporary file in the destination folder (``.NAME.XXXX.tmp``) and renamed over the destination,
+so a reader never sees a half-written file and a killed writer leaves at most a temporary file,
+which :func:`remove_stale_temporaries` clears on the next run.
+"""
+
+from __future__ import annotations
+
+import os
+import stat
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+__all__ = ["atomic_write", "check_output_path", "remove_stale_temporaries", "TMP_SUFFIX"]
+
+TMP_SUFFIX = ".tmp"
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def check_output_path(path: str | os.PathLike, what: str = "output file") -> Path:
+    """Refuse, before any work is done, an output path that cannot be written.
+
+    Refused: an empty name, an existing directory, an existing non-regular file (a device, a
+    FIFO: only regular files are replaced), a parent that is a file, a parent folder that is not
+    writable. A missing parent folder is fine if it can be created.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        The destination.
+    what : str
+        How to name it in the message (e.g. ``"--output"``).
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    hsrdyna.ConfigError
+        Naming the path and what is wrong with it.
+    """
+    from .config import ConfigError
+
+    if path is None or str(path).strip() == "":
+        raise ConfigError(f"{what}: the file name is empty")
+    p = Path(path)
+    if p.exists() or p.is_symlink():
+        try:
+            mode = p.stat().st_mode
+        except OSError as exc:
+            raise ConfigError(f"{what} {p}: cannot be examined ({exc.strerror})") from None
+        if stat.S_ISDIR(mode):
+            raise ConfigError(f"{what} {p}: is a directory; give a file name")
+        if not stat.S_ISREG(mode):
+            raise ConfigError(
+                f"{what} {p}: exists and is not a regular file; refusing to replace it"
+            )
+    parent = p.parent if str(p.parent) else Path(".")
+    probe = parent
+    while not probe.exists():
+        if probe.parent == probe:
+            break
+        probe = probe.parent
+    if probe.exists() and not probe.is_dir():
+        raise ConfigError(f"{what} {p}: {probe} is not a directory")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise ConfigError(f"{what} {p}: the folder {probe} is not writable")
+    return p
+
+
+def atomic_write(path: str | os.PathLike, write: Callable[[Path], object]) -> Path:
+    """Write a file atomically: ``write(tmp)`` fills a temporary file, which then replaces
+    ``path`` (permissions as for a new file under the current umask).
+
+    An exception while writing leaves ``path`` as it was and removes the temporary file.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=TMP_SUFFIX, dir=path.parent)
+    os.close(fd)
+    tmp = Path(tmp_name)
+    try:
+        write(tmp)
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path
+
+
+def remove_stale_temporaries(folder: str | os.PathLike) -> list[Path]:
+    """Remove the temporary files that killed writers left below ``folder``; returns them.
+
+    Only names of the form ``.NAME.XXXX.tmp`` made by :func:`atomic_write` are touched. Call it
+    when no writer is running in that folder (at the start of a study step).
+    """
+    removed = []
+    root = Path(folder)
+    if not root.is_dir():
+        return removed
+    for p in root.rglob(f".*{TMP_SUFFIX}"):
+        if p.is_file() and p.name.count(".") >= 3:
+            p.unlink(missing_ok=True)
+            removed.append(p)
+    return removed
