@@ -156,7 +156,7 @@ def test_loss_of_contact_and_reimpact_base_case(cfg, base_case):
     f = ds.contact_force.values
     delta = (ds.rail_displacement_at_wheel + ds.irregularity_at_wheel
              - ds.wheel_displacement).values  # fmt: skip
-    kh = float(ds.attrs["hertz_constant_N_per_m1.5"])
+    kh = float(ds.attrs["hertz_constant_N_per_m1_5"])
     assert np.all(f[delta <= 0] == 0.0)  # exactly zero while out of contact
     inside = delta > 1e-7
     assert np.allclose(f[inside], hertz_force(delta[inside], kh), rtol=1e-6)

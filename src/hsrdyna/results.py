@@ -1,9 +1,18 @@
-"""Results of one case as a self-describing ``xarray.Dataset`` (MODEL.md section 6).
+"""Results of one case as a self-describing ``xarray.Dataset`` (docs/model.md §6).
 
-Every variable carries CF-style ``units`` and ``long_name``; global attributes hold the case
+Every variable carries CF ``units`` and ``long_name``; global attributes hold the case
 parameters, the full resolved configuration (YAML) and the hsrdyna version, so that any figure
 traces back to the run that made it. The data hold no wall-clock time, so a rerun of the same
 case with the same software gives bitwise identical variables.
+
+The files follow CF-1.10 (checked by the IOOS compliance-checker in ``tests/test_results.py``):
+coordinates carry no ``_FillValue``; ``contact_loss`` is a CF flag variable (int8,
+``flag_values`` 0/1, ``flag_meanings``); every attribute name is a valid CF name; ``history``
+names the software and the call, without a date. One message remains, on purpose: ``time`` is
+model time in seconds since the start of the run, not an instant on a calendar, so it has
+units ``s`` and neither ``standard_name = "time"`` nor ``axis = "T"`` (CF would then demand a
+reference date, ``seconds since ...``, which xarray decodes into dates); the checker names the
+dimension ``time`` and asks for that standard name anyway (docs/model.md §6).
 """
 
 from __future__ import annotations
@@ -20,7 +29,14 @@ from .config import dump_yaml
 from .integrator import RunResult, rail_deflection_at
 from .model import Model
 
-__all__ = ["to_dataset", "write_netcdf", "case_config_yaml", "NETCDF_ENGINE"]
+__all__ = [
+    "CONTACT_LOSS_FLAGS",
+    "NETCDF_ENGINE",
+    "case_config_yaml",
+    "history",
+    "to_dataset",
+    "write_netcdf",
+]
 
 #: netCDF4 (the Unidata C library) writes a case about 5x faster than h5netcdf (25 ms vs
 #: 120 ms here), which matters for a 500-case study; the files are NetCDF-4/HDF5 either way.
@@ -34,8 +50,51 @@ def case_config_yaml(cfg) -> str:
     return dump_yaml(data)
 
 
+#: CF flag variable ``contact_loss`` (int8): its values and their meanings.
+CONTACT_LOSS_FLAGS: dict[str, int] = {"in_contact": 0, "lost_contact": 1}
+
+
 def _var(dims, data, units: str, long_name: str, **extra) -> xr.Variable:
     return xr.Variable(dims, data, attrs={"units": units, "long_name": long_name, **extra})
+
+
+def _coord(dims, data, units: str, long_name: str, **extra) -> xr.Variable:
+    """A coordinate variable: CF forbids a ``_FillValue`` on coordinates, so none is written."""
+    var = _var(dims, data, units, long_name, **extra)
+    var.encoding["_FillValue"] = None
+    return var
+
+
+def _flag(dims, flags, long_name: str) -> xr.Variable:
+    """A CF flag variable: int8 values with ``flag_values`` and ``flag_meanings``.
+
+    Stored as int8 in memory too, so that a file read back gives the same values and dtype
+    (xarray would otherwise write a bool with a non-CF ``dtype`` attribute).
+    """
+    values = np.asarray(flags, dtype=bool).astype(np.int8)
+    return xr.Variable(
+        dims,
+        values,
+        attrs={
+            "units": "1",
+            "long_name": long_name,
+            "flag_values": np.array(list(CONTACT_LOSS_FLAGS.values()), dtype=np.int8),
+            "flag_meanings": " ".join(CONTACT_LOSS_FLAGS),
+        },
+    )
+
+
+def history(model: Model) -> str:
+    """The CF ``history`` attribute of a case: software and call, deliberately without a date.
+
+    A date would make two runs of the same case differ; the software version and the case
+    are what the file's numbers depend on (the full configuration is in attribute ``config``).
+    """
+    return (
+        f"hsrdyna {__version__}: hsrdyna.simulate(config, speed_kmh={model.speed_kmh!r}, "
+        f"wavelength_m={model.wavelength_m!r}, amplitude_mm={model.amplitude_mm!r}) "
+        f"in mode {model.config.solver.mode}; configuration in attribute config"
+    )
 
 
 def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
@@ -79,8 +138,8 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
                                   "maximum contact force over the run"),
         "min_contact_force": _var(("wheel",), run.min_contact_force, "N",
                                   "minimum contact force over the run"),
-        "contact_loss": _var(("wheel",), run.min_contact_force <= 0.0, "1",
-                             "the wheel lost contact at least once"),
+        "contact_loss": _flag(("wheel",), run.min_contact_force <= 0.0,
+                              "the wheel lost contact at least once"),
         "contact_loss_fraction": _var(("wheel",), run.loss_fraction, "1",
                                       "fraction of time steps out of contact"),
         "rail_deflection_snapshot": _var(
@@ -89,22 +148,30 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
         ),
     }  # fmt: skip
     coords = {
-        "time": _var(("time",), run.time, "s", "time", axis="T"),
+        # model time, not a calendar instant: no axis "T" or standard_name (module docstring)
+        "time": _coord(("time",), run.time, "s", "time since the start of the run"),
         "wheel": xr.Variable(
             ("wheel",), wheel,
             attrs={"units": "1", "long_name": "wheelset number (1 leads, 4 trails)"},
         ),
-        "wheel_offset": _var(("wheel",), model.vehicle.wheel_offsets, "m",
-                             "wheel position relative to the car centre"),
-        "snapshot_time": _var(("snapshot_time",), snap_t, "s", "time of the rail snapshot"),
-        "x_rel": _var(("x_rel",), x_rel, "m", "position relative to the car centre"),
-        "snapshot_x": _var(("snapshot_time", "x_rel"), snap_x, "m",
-                           "track position x of the snapshot point"),
+        "wheel_offset": _coord(("wheel",), model.vehicle.wheel_offsets, "m",
+                               "wheel position relative to the car centre"),
+        "snapshot_time": _coord(("snapshot_time",), snap_t, "s",
+                                "time of the rail snapshot since the start of the run"),
+        "x_rel": _coord(("x_rel",), x_rel, "m", "position relative to the car centre"),
+        "snapshot_x": _coord(("snapshot_time", "x_rel"), snap_x, "m",
+                             "track position x of the snapshot point"),
     }  # fmt: skip
     attrs = {
         "title": "hsrdyna vehicle-track interaction case",
         "Conventions": "CF-1.10",
         "source": f"hsrdyna {__version__}",
+        "history": history(model),
+        "references": (
+            "The dynamic code HSR-dyna: an efficient tool for the assessment of vibrations "
+            "induced by high speed rail lines (the source paper); the model: hsrdyna "
+            "docs/model.md"
+        ),
         "hsrdyna_version": __version__,
         "speed_kmh": model.speed_kmh,
         "wavelength_m": model.wavelength_m,
@@ -114,7 +181,8 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
         "time_step_s": model.time_step,
         "n_steps": model.n_steps,
         "sample_stride": run.stride,
-        "hertz_constant_N_per_m1.5": model.hertz_constant,
+        # CF attribute names are letters, digits and underscores: m1_5 stands for m^1.5
+        "hertz_constant_N_per_m1_5": model.hertz_constant,
         "rail_dofs": model.mesh.n_dof,
         "newton_iterations": run.newton_iterations,
         "reinjections": run.reinjections,
@@ -141,8 +209,10 @@ def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(fd)
+    # CF: no _FillValue on coordinates, even for a Dataset rebuilt from a case
+    encoding = {name: {"_FillValue": None} for name in ds.coords if ds[name].dtype.kind == "f"}
     try:
-        ds.to_netcdf(tmp, engine=NETCDF_ENGINE)
+        ds.to_netcdf(tmp, engine=NETCDF_ENGINE, encoding=encoding)
         os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
     except BaseException:
