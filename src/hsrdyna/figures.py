@@ -126,6 +126,13 @@ def figure3(ds: xr.Dataset, max_frequency_hz: float | None = None) -> Figure:
 def figure4(ds: xr.Dataset, snapshot_time: float = 0.55) -> Figure:
     """Figure 4: contact force of wheel 1 vs time and the deformed rail at ``snapshot_time``.
 
+    Panel (b) draws the rail where the computational window covers it at that instant. The
+    snapshot grid spans ``window_length`` centred on the car, but the window moves in steps
+    of ``solver.reinjection_interval`` and so lags the car by up to that distance: the
+    snapshot points ahead of the window's front hold NaN in the case file (the rail there is
+    not computed: it enters the window at rest). The panel leaves them out, its x limits are
+    the covered part, and its title states that range.
+
     Parameters
     ----------
     ds : xarray.Dataset
@@ -153,18 +160,54 @@ def figure4(ds: xr.Dataset, snapshot_time: float = 0.55) -> Figure:
 
     snap = ds["rail_deflection_snapshot"].sel(snapshot_time=snapshot_time, method="nearest")
     ts = float(snap["snapshot_time"])
-    x = np.asarray(snap["snapshot_x"].values, dtype=float)
-    w = np.asarray(snap.values, dtype=float)
+    x, w = _window_part(snap["snapshot_x"].values, snap.values)
     ax2.plot(x, w * 1e3, lw=1.0, color="C0", label="rail deflection")
+    ax2.set_xlim(x[0], x[-1])
     x_wheels = float(ds.attrs["speed_kmh"]) / 3.6 * ts + _wheel_offsets(ds)
     for i, xw in enumerate(x_wheels, start=1):
         ax2.axvline(xw, color="C1", ls=":", lw=0.8, label="wheel positions" if i == 1 else None)
     ax2.set_xlabel("track position x [m]")
     ax2.set_ylabel("rail deflection [mm]")
-    ax2.set_title(f"(b) deformed rail at t = {ts:g} s")
+    ax2.set_title(
+        f"(b) deformed rail at t = {ts:g} s, where the computational window covers it "
+        f"\n(x = {x[0]:.2f} to {x[-1]:.2f} m; the window lags the car by up to "
+        "one re-injection interval)",
+        fontsize="medium",
+    )
     ax2.legend(loc="lower right")
     ax2.grid(alpha=0.3)
     return fig
+
+
+def _window_part(x: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The part of a rail snapshot the computational window covered: the finite points.
+
+    Parameters
+    ----------
+    x : array
+        Track positions of the snapshot points [m], increasing.
+    w : array
+        Rail deflection at those points [m]; NaN where the window did not reach.
+
+    Returns
+    -------
+    x, w : arrays
+        The points from the first to the last finite value (a gap inside would be an error).
+
+    Raises
+    ------
+    ValueError
+        If no point is finite, or NaN lies between finite points.
+    """
+    x = np.asarray(x, dtype=float)
+    w = np.asarray(w, dtype=float)
+    finite = np.flatnonzero(np.isfinite(w))
+    if finite.size == 0:
+        raise ValueError("the rail snapshot holds no finite value")
+    first, last = finite[0], finite[-1]
+    if finite.size != last - first + 1:
+        raise ValueError("the rail snapshot has a gap inside the computational window")
+    return x[first : last + 1], w[first : last + 1]
 
 
 def _daf_vs_speed(
