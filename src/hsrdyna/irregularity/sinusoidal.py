@@ -1,33 +1,21 @@
-"""Vertical rail irregularity ``eta(x)`` [m] (positive upward, MODEL.md section 4).
+"""The paper's sinusoidal rough zone (eq. 10) and where it ends.
 
-Every irregularity is a callable object mapping track positions x [m] to ``eta`` [m]. The
-time integrator samples it at the wheel positions of each step, so a random profile or a local
-defect (a dipped joint, a wheel flat given as an equivalent profile) plugs in by implementing
-:class:`Irregularity`.
+``eta = a sin(2 pi (x - x_r0) / lambda)`` [m] on ``x_r0 <= x <= x_r0 + L_r``, zero elsewhere
+(positive upward). This is the default base profile, ``irregularity.kind: sinusoidal``; its
+numbers are bitwise those of Part I.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Protocol
 
 import numpy as np
 
-from .config import IrregularityParams
+from ..config import IrregularityParams
+from .base import Irregularity
 
 __all__ = ["Irregularity", "SinusoidalRoughZone", "from_params", "rough_zone_length"]
-
-
-class Irregularity(Protocol):
-    """A vertical profile ``eta(x)`` [m]."""
-
-    def __call__(self, x: np.ndarray) -> np.ndarray: ...
-
-    @property
-    def extent(self) -> tuple[float, float]:
-        """Track interval [m] outside which eta is zero."""
-        ...
 
 
 @dataclass(frozen=True)
