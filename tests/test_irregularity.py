@@ -1,4 +1,4 @@
-"""Irregularity: the sinusoidal rough zone of MODEL.md eq. 10 and where it ends."""
+"""Irregularity: the sinusoidal rough zone of the paper (eq. 10) and where it ends."""
 
 from __future__ import annotations
 
@@ -31,7 +31,7 @@ def test_zone_ends_at_a_zero_of_the_sine(cfg, lam, length):
 
 
 def test_literal_model_md_zone_ends_with_a_step():
-    # MODEL.md eq. 10 taken literally: 25 m is 16.67 wavelengths of 1.5 m, so the profile drops
+    # the paper's eq. 10 taken literally: 25 m is 16.67 wavelengths of 1.5 m, so the profile drops
     # by a |sin(2 pi 25 / 1.5)| = 0.433 mm at its end
     cfg = load_config(overrides={"irregularity.end_at_zero_crossing": False})
     irr = from_params(cfg.irregularity, 1.5, 0.5)

@@ -77,8 +77,8 @@ def test_variance_of_one_realisation_before_the_taper_is_the_band_integral(seed)
     # the spatial mean square of one untapered realisation over m whole beat lengths
     # 2 pi / dOmega (sampled uniformly, 32768 points per beat): the cross terms of the
     # difference frequencies vanish exactly there, only the sum-frequency terms remain, of
-    # order 1 / (2 Omega_min m L_beat): measured max 0.85 % over seeds 0-9 at m = 1, so m = 4
-    # (8.2 km); tolerance 1 % as required
+    # order 1 / (2 Omega_min m L_beat): measured max 0.85 % over seeds 0-9 at m = 1, 0.21 % at m = 4
+    # (8.2 km, used here); tolerance 1 % as required
     p0 = RandomProfile(GERMAN_HIGH, seed=seed, start=0.0, length=100.0, taper=0.0)
     length = 4 * beat_length(p0)
     p = RandomProfile(GERMAN_HIGH, seed=seed, start=0.0, length=length, taper=0.0)
