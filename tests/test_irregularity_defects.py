@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -12,7 +13,9 @@ from hsrdyna.irregularity import (
     CompositeProfile,
     Dip,
     DippedJoint,
+    FRASpectrum,
     NoIrregularity,
+    RandomProfile,
     SinusoidalRoughZone,
     WheelFlat,
     WheelProfiles,
@@ -21,8 +24,11 @@ from hsrdyna.irregularity import (
     defects_from_list,
     flat_run_end_position,
     from_params,
+    profile_attributes,
+    read_profile_csv,
     run_end_position,
     wheel_flats_from_list,
+    write_profile_csv,
 )
 from hsrdyna.model import build_model
 
@@ -196,3 +202,23 @@ def test_wheel_flats_from_list_builds_the_flats():
     assert flat == WheelFlat(wheel=1, length=0.04, first_contact=25.0, wheel_radius=0.46)
     with pytest.raises(ConfigError, match="vehicle.wheel_radius"):
         WheelFlat(wheel=1, length=0.04, first_contact=25.0, wheel_radius=0.0)
+
+
+def test_profile_attributes_say_which_track_made_the_case(tmp_path):
+    rp = RandomProfile(FRASpectrum(5), seed=7, length=50.0)
+    joint = DippedJoint(position=60.0, half_angle=0.003, half_length=0.4)
+    flat = WheelFlat(wheel=2, length=0.05, first_contact=30.0, wheel_radius=0.46)
+    attrs = profile_attributes(WheelProfiles(compose(rp, (joint,)), (flat,), 4))
+    assert attrs["irregularity_kind"] == "random"
+    assert (attrs["irregularity_spectrum"], attrs["irregularity_track_class"]) == ("fra", 5)
+    assert attrs["irregularity_seed"] == 7
+    assert json.loads(attrs["irregularity_defects"])[0]["half_angle"] == 0.003
+    assert json.loads(attrs["irregularity_wheel_flats"])[0]["wheel"] == 2
+    assert all(isinstance(v, str | int | float) for v in attrs.values())
+    f = tmp_path / "p.csv"
+    write_profile_csv(f, np.array([0.0, 1.0]), np.array([0.0, 1e-3]))
+    measured = profile_attributes(read_profile_csv(f))
+    assert measured["irregularity_file_sha256"] == read_profile_csv(f).sha256
+    assert profile_attributes(NoIrregularity())["irregularity_kind"] == "none"
+    sine = profile_attributes(SinusoidalRoughZone(5e-4, 1.0, 20.0, 25.0))
+    assert sine["irregularity_defects"] == "[]"

@@ -12,6 +12,7 @@ from hsrdyna.irregularity import (
     GermanSpectrum,
     RandomProfile,
     check_wavelength_resolved,
+    estimate_psd,
     random_profile_from_mapping,
 )
 
@@ -217,3 +218,15 @@ def test_wavelength_shorter_than_4_fine_elements_is_refused_with_the_limit():
     check_wavelength_resolved(1.0, 0.25)
     with pytest.raises(ConfigError, match=r"wavelength_min = 0.9 m.*>= 1 m"):
         check_wavelength_resolved(0.9, 0.25)
+
+
+def test_estimate_psd_is_welch_converted_to_rad_per_m():
+    p = RandomProfile(GERMAN_HIGH, seed=9, start=0.0, length=1500.0, taper=0.0)
+    h = 1 / 16
+    eta = p(np.arange(0.0, 1500.0, h))
+    omega, g = estimate_psd(eta, h, segment_length=256.0)
+    f, s_f = welch(eta, fs=16.0, nperseg=4096)
+    np.testing.assert_array_equal(omega, 2 * np.pi * f)
+    np.testing.assert_allclose(g, s_f / (2 * np.pi), rtol=1e-15)
+    # Parseval: the estimate integrates (d Omega) to the sample variance (Hann, density)
+    assert np.sum(g) * (omega[1] - omega[0]) == pytest.approx(np.var(eta), rel=0.05)

@@ -13,6 +13,7 @@ one-sided PSDs G(Omega) [m^2/(rad/m)] of Omega = 2 pi / lambda [rad/m]
 
 from __future__ import annotations
 
+from .attributes import profile_attributes
 from .base import Irregularity, NoIrregularity
 from .defects import (
     CompositeProfile,
@@ -31,7 +32,7 @@ from .random_profile import (
 )
 from .run_end import check_within_run, run_end_position
 from .sinusoidal import SinusoidalRoughZone, from_params, rough_zone_length
-from .spectra import FRASpectrum, GermanSpectrum, spectrum_from_key
+from .spectra import FRASpectrum, GermanSpectrum, estimate_psd, spectrum_from_key
 from .wheel_flat import WheelFlat, WheelProfiles, flat_run_end_position, wheel_flats_from_list
 
 __all__ = [
@@ -52,8 +53,10 @@ __all__ = [
     "compose",
     "defect_from_mapping",
     "defects_from_list",
+    "estimate_psd",
     "flat_run_end_position",
     "from_params",
+    "profile_attributes",
     "harmonic_band",
     "random_profile_from_mapping",
     "read_profile_csv",

@@ -43,6 +43,7 @@ __all__ = [
     "GermanSpectrum",
     "Spectrum",
     "spectrum_from_key",
+    "estimate_psd",
 ]
 
 FRA_K = 0.25
@@ -205,3 +206,34 @@ def spectrum_from_key(
         f"irregularity.random.spectrum = {spectrum!r}: must be one of "
         + ", ".join(repr(s) for s in SPECTRA)
     )
+
+
+def estimate_psd(
+    eta: np.ndarray, spacing: float, segment_length: float = 512.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """Welch estimate of a sampled profile in the units of the spectra.
+
+    ``scipy.signal.welch`` (Hann segments, half overlap, ``scaling="density"``) gives the
+    one-sided ``S(f)`` [m^2/(cycle/m)] of ``f`` [cycle/m]; this returns
+    ``(Omega = 2 pi f [rad/m], G = S / (2 pi) [m^2/(rad/m)])``, comparable with G(Omega).
+
+    Parameters
+    ----------
+    eta : (n,) array
+        Profile [m] at uniform spacing.
+    spacing : float
+        Sample spacing [m].
+    segment_length : float
+        Welch segment length [m] (frequency resolution 2 pi / segment_length rad/m); shortened
+        to the profile's length if longer.
+    """
+    from scipy.signal import welch
+
+    eta = np.asarray(eta, dtype=float)
+    if eta.ndim != 1 or eta.size < 8:
+        raise ValueError(f"eta must be 1-D with at least 8 samples (got shape {eta.shape})")
+    if not (math.isfinite(spacing) and spacing > 0):
+        raise ValueError(f"spacing = {spacing!r} m: must be a finite number > 0")
+    nperseg = int(min(eta.size, max(8, round(segment_length / spacing))))
+    f, s_f = welch(eta, fs=1.0 / spacing, nperseg=nperseg)
+    return 2 * np.pi * f, s_f / (2 * np.pi)
