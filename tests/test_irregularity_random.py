@@ -209,6 +209,11 @@ def test_bad_generator_input_is_refused_naming_the_key(kwargs, key):
     assert str(err.value).startswith(key + " = ")
 
 
+def test_a_spectrum_name_instead_of_a_spectrum_is_refused():
+    with pytest.raises(ConfigError, match=r"irregularity.random.spectrum = 'german': must be"):
+        RandomProfile("german")
+
+
 def test_taper_of_exactly_half_the_length_is_allowed():
     p = RandomProfile(GERMAN_HIGH, length=10.0, taper=5.0)
     assert p(np.array([25.0])) != 0.0

@@ -166,6 +166,11 @@ class RandomProfile:
     grid_spacing: float | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
+        if not (callable(self.spectrum) and hasattr(self.spectrum, "variance")):
+            raise ConfigError(
+                f"{KEY}.spectrum = {self.spectrum!r}: must be a spectrum object "
+                "(FRASpectrum, GermanSpectrum; see spectrum_from_key)"
+            )
         _check_seed(self.seed)
         finite_number(f"{KEY}.start", self.start, "m")
         length = positive_number(f"{KEY}.length", self.length, "m")
@@ -199,7 +204,8 @@ class RandomProfile:
     @property
     def wavenumber_step(self) -> float:
         """dOmega [rad/m]."""
-        return harmonic_band(self.wavelength_min, self.wavelength_max, 1)[1] / self.harmonics
+        om_min, om_max = self.band
+        return (om_max - om_min) / int(self.harmonics)
 
     @cached_property
     def amplitudes(self) -> np.ndarray:
