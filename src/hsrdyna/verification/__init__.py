@@ -1,0 +1,112 @@
+"""Verification: every independent reference beside the code that it checks.
+
+Modules, in the order data flows through them:
+
+- :mod:`~hsrdyna.verification.settings` - what the solver studies run (cases, the
+  time-domain grid and its refinements); :func:`read_settings` for a YAML file.
+- :mod:`~hsrdyna.verification.tables` - the tables' file names and the column contract of
+  the comparison tables (:data:`COMPARISON_COLUMNS`), CSV read/write.
+- :mod:`~hsrdyna.verification.studies` - the solver studies behind the tables: DAF
+  convergence in dt and mesh, moving window vs fixed mesh, window parameters (one case each).
+- :mod:`~hsrdyna.verification.time_domain` - time domain vs frequency domain: harmonic fit,
+  one table per discretisation setting.
+- :mod:`~hsrdyna.verification.checks` - the checks as pure functions returning frozen
+  dataclasses of tables, tolerances and pass flags: Winkler vs FE, moving load vs Frýba,
+  receptance, vehicle eigenfrequencies, time vs frequency domain, the study tables.
+- :mod:`~hsrdyna.verification.figures` - the report's figures (matplotlib only here).
+- :mod:`~hsrdyna.verification.report` - Markdown sections from the named check results, and
+  the report file (:func:`write_report`).
+
+Nothing above ``report`` imports it or matplotlib. The workflow (``snakemake --cores 2
+verification``, rules in ``workflow/rules/verification.smk``) runs the studies into
+``docs/data/*.csv`` and renders ``docs/verification.md``; :func:`write_report` regenerates the
+report from existing tables.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from .checks import (
+    fe_static_deflection,
+    hand_eigenfrequencies,
+)
+from .settings import VerificationCase, VerificationSettings, read_settings
+from .tables import COMPARISON_COLUMNS
+from .time_domain import fit_harmonic, td_fd_comparison, time_domain_amplitudes
+
+if TYPE_CHECKING:
+    from ..config import Config
+
+__all__ = [
+    "COMPARISON_COLUMNS",
+    "VerificationCase",
+    "VerificationSettings",
+    "fe_static_deflection",
+    "fit_harmonic",
+    "hand_eigenfrequencies",
+    "read_settings",
+    "td_fd_comparison",
+    "time_domain_amplitudes",
+    "write_report",
+]
+
+
+def write_report(
+    outdir: str | Path = "docs", cfg: Config | None = None, time_domain: bool = True
+) -> Path:
+    """Regenerate ``<outdir>/verification.md`` and ``<outdir>/figures/verification_*.png``.
+
+    The tables of the solver studies are read from ``<outdir>/data/`` (sections 6 and 7); the
+    closed-form checks run here, and the time-domain comparison (section 5, minutes on one
+    core) too unless ``time_domain`` is False. See :func:`.report.write_report`.
+
+    Parameters
+    ----------
+    outdir : path
+        Documentation directory.
+    cfg : Config, optional
+        Configuration (default: the built-in defaults).
+    time_domain : bool
+        Run the time-domain comparison.
+
+    Returns
+    -------
+    Path
+        The report written.
+    """
+    from . import report
+
+    return report.write_report(outdir, cfg, time_domain)
+
+
+# --------------------------------------------------------------------------------------------
+# Transitional: the ``hsrdyna verify`` subcommand, until the command line's own package
+# (``hsrdyna.cli.verify``, calling :func:`write_report`) replaces it. Delete both then.
+def _cmd_verify(args: Any) -> int:
+    from ..cli import config_from_args
+
+    path = write_report(args.outdir, config_from_args(args), time_domain=not args.no_time_domain)
+    print(f"wrote {path}")
+    return 0
+
+
+def register_cli(subparsers: Any) -> None:
+    """Add ``hsrdyna verify`` (transitional, see above)."""
+    from ..cli import add_config_arguments
+
+    p = subparsers.add_parser(
+        "verify",
+        help="regenerate the verification report (docs/verification.md and figures)",
+        description=(
+            "Check the solver against independent references (Winkler, Frýba, vehicle "
+            "eigenfrequencies, frequency-domain steady state) and write the report."
+        ),
+    )
+    p.add_argument("--outdir", default="docs", help="documentation directory (default: docs)")
+    p.add_argument(
+        "--no-time-domain", action="store_true", help="skip the time-domain runs (section 5)"
+    )
+    add_config_arguments(p)
+    p.set_defaults(func=_cmd_verify)
