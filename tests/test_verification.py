@@ -279,7 +279,8 @@ def test_workflow_regenerates_the_report_from_nothing(tmp_path):
         tmp_path / "config" / "verification.yaml",
     )
     # the default target does not run the verification
-    assert "verification" not in _snakemake(tmp_path, "-n").stdout
+    stats = _snakemake(tmp_path, "-n").stdout.split("Job stats:")[1].split("total")[0]
+    assert "solve_0" in stats and "verification" not in stats
     _snakemake(tmp_path, "--cores", "2", "verification")
     docs = tmp_path / "docs"
     text = (docs / "verification.md").read_text(encoding="utf-8")
