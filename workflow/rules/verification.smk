@@ -6,12 +6,15 @@
 # docs/data/*.csv and verification_report renders the report. What runs: config/verification.yaml
 # (hsrdyna.verification.settings); the physics: the workflow's config. In a clone whose docs/
 # already hold the outputs, `snakemake --cores 2 verification --forceall` reruns everything.
+from pathlib import Path
+
 from hsrdyna.verification import report as vr
 from hsrdyna.verification import settings as vs
 from hsrdyna.verification import tables as vt
 from hsrdyna.verification.time_domain import td_fd_discretisations, td_fd_label
 
-VERIFICATION = vs.read_settings("config/verification.yaml")
+# next to the Snakefile (not in the working directory `-d`, which may be elsewhere)
+VERIFICATION = vs.read_settings(Path(workflow.basedir) / "config" / "verification.yaml")
 VER_RESULTS = f"{RESULTS}/verification"
 VER_LOGS = "logs/verification"
 DOCS = "docs"
@@ -24,10 +27,6 @@ VER_RUN_CONFIG = {k: v for k, v in CFG.to_dict().items() if k != "study"}
 VER_TD_SETTINGS = {
     k: v for k, v in VERIFICATION.to_dict().items() if k.startswith(("td_fd_", "fd_"))
 }
-
-
-def ver_case(wildcards):
-    return VERIFICATION.case(wildcards.case).kwargs
 
 
 rule verification_convergence:
@@ -43,7 +42,7 @@ rule verification_convergence:
         runtime=15,
     params:
         config=VER_RUN_CONFIG,
-        case=ver_case,
+        case=lambda wc: VERIFICATION.case(wc.case).kwargs,
     message:
         "DAF convergence in dt and mesh: {wildcards.case}"
     script:
@@ -62,7 +61,7 @@ rule verification_window_vs_fixed:
         runtime=10,
     params:
         config=VER_RUN_CONFIG,
-        case=ver_case,
+        case=lambda wc: VERIFICATION.case(wc.case).kwargs,
     message:
         "Moving window vs fixed mesh: {wildcards.case}"
     script:
@@ -81,7 +80,7 @@ rule verification_window_parameters:
         runtime=15,
     params:
         config=VER_RUN_CONFIG,
-        case=ver_case,
+        case=lambda wc: VERIFICATION.case(wc.case).kwargs,
     message:
         "Window parameters varied: {wildcards.case}"
     script:

@@ -720,22 +720,13 @@ def td_fd_check(
         If the table has no rows at the configured mesh and time step.
     """
     settings = settings or VerificationSettings()
-    tol = float(table.tolerance.iloc[0]) if len(table) else math.nan
-    check = TdFdCheck(
-        table=table.reset_index(drop=True),
-        default_element_size=cfg.track.mesh.fine_element_size,
-        default_time_step=cfg.solver.time_step,
-        amplitude_mm=settings.td_fd_amplitude_mm,
-        overrides=dict(settings.td_fd_overrides),
-        tolerance=tol,
-        curve=pd.DataFrame(),
-        passed=False,
-    )
-    default = check.default
+    table = table.reset_index(drop=True)
+    h0, dt0 = cfg.track.mesh.fine_element_size, cfg.solver.time_step
+    default = table[np.isclose(table.fine_element_size, h0) & np.isclose(table.time_step, dt0)]
     if default.empty:
         raise ValueError(
             "the time-domain table has no rows at the configured fine element size "
-            f"{check.default_element_size:g} m and time step {check.default_time_step:g} s"
+            f"{h0:g} m and time step {dt0:g} s"
         )
     run_cfg = cfg.replace(dict(settings.td_fd_overrides))
     speeds = np.arange(
@@ -751,12 +742,12 @@ def td_fd_check(
         .rename(columns={"force_amplitude": "F_fd_N"})
     )
     return TdFdCheck(
-        table=check.table,
-        default_element_size=check.default_element_size,
-        default_time_step=check.default_time_step,
+        table=table,
+        default_element_size=h0,
+        default_time_step=dt0,
         amplitude_mm=amp,
-        overrides=check.overrides,
-        tolerance=tol,
+        overrides=dict(settings.td_fd_overrides),
+        tolerance=float(table.tolerance.iloc[0]),
         curve=curve,
         passed=bool(default["pass"].all()),
     )

@@ -35,16 +35,13 @@ from .checks import (
     comparison_check,
     moving_load_check,
     receptance_check,
-    td_fd_check,
     vehicle_check,
     winkler_check,
 )
-from .settings import VerificationSettings
 
 __all__ = [
     "REPORT_NAME",
     "FIGURE_FILES",
-    "time_domain_check",
     "Section",
     "VerificationData",
     "gather",
@@ -667,18 +664,6 @@ def render_report(
     return atomic_write(outdir / REPORT_NAME, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
 
-def time_domain_check(cfg: Config, settings: VerificationSettings | None = None) -> TdFdCheck:
-    """Run every setting of the time-domain comparison and check it (minutes on one core)."""
-    from .time_domain import td_fd_discretisations, td_fd_setting
-
-    settings = settings or VerificationSettings()
-    table = pd.concat(
-        [td_fd_setting(cfg, settings, h, f) for h, f in td_fd_discretisations(cfg, settings)],
-        ignore_index=True,
-    )
-    return td_fd_check(table, cfg, settings)
-
-
 def write_report(
     outdir: str | Path = "docs", cfg: Config | None = None, time_domain: bool = True
 ) -> Path:
@@ -700,6 +685,7 @@ def write_report(
         The report written.
     """
     from ..config import load_config
+    from .time_domain import time_domain_check
 
     if cfg is None:
         cfg = load_config()

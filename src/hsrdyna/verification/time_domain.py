@@ -4,7 +4,8 @@ At a small irregularity amplitude the non-linear time-domain solution must repro
 linearised frequency-domain steady state. :func:`time_domain_amplitudes` fits the excitation
 harmonic to the contact force of a time-domain run; :func:`td_fd_comparison` compares it with
 :func:`hsrdyna.steady.linear_steady_state` over a grid of speeds and wavelengths, and
-:func:`td_fd_setting` does so at one discretisation setting of the sensitivity study.
+:func:`td_fd_setting` does so at one discretisation setting of the sensitivity study;
+:func:`time_domain_check` runs every setting and checks the result.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from .. import steady
 from ..config import Config
 from ..units import kmh_to_m_per_s
 from ..vehicle import wheel_offsets
+from .checks import TdFdCheck, td_fd_check
 from .settings import VerificationSettings
 
 if TYPE_CHECKING:
@@ -32,6 +34,7 @@ __all__ = [
     "td_fd_setting",
     "td_fd_discretisations",
     "td_fd_label",
+    "time_domain_check",
 ]
 
 #: relative tolerance on the dynamic force amplitude [1]
@@ -269,3 +272,19 @@ def td_fd_discretisations(
 def td_fd_label(fine_element_size: float, time_step_factor: float) -> str:
     """File-name label of a discretisation setting, e.g. ``h0.25_dt1``."""
     return f"h{fine_element_size:g}_dt{time_step_factor:g}"
+
+
+def time_domain_check(cfg: Config, settings: VerificationSettings | None = None) -> TdFdCheck:
+    """Run every setting of :func:`td_fd_discretisations` and check them (minutes on a core).
+
+    The workflow runs the settings as separate jobs instead and calls
+    :func:`~hsrdyna.verification.checks.td_fd_check` on the joined table.
+    """
+    import pandas as pd
+
+    settings = settings or VerificationSettings()
+    table = pd.concat(
+        [td_fd_setting(cfg, settings, h, f) for h, f in td_fd_discretisations(cfg, settings)],
+        ignore_index=True,
+    )
+    return td_fd_check(table, cfg, settings)
