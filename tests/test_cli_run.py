@@ -17,8 +17,10 @@ CASE = ["--speed-kmh", "300", "--wavelength-m", "1.5", "--amplitude-mm", "0.5"]
 def test_run_writes_a_self_describing_netcdf(tmp_path, capsys):
     out = tmp_path / "case.nc"
     assert main(["run", *CASE, *SHORT, "--output", str(out)]) == 0
-    text = capsys.readouterr().out
-    assert "DAF" in text and "wrote" in text
+    captured = capsys.readouterr()
+    text = captured.out
+    assert "DAF" in text and "wrote" not in text  # results on stdout, status on stderr
+    assert f"wrote {out}" in captured.err
     ds = xr.open_dataset(out, engine="netcdf4")
     for name in (
         "contact_force",
@@ -74,9 +76,10 @@ def test_bad_config_exits_2_and_writes_nothing(tmp_path, capsys, args, fragment)
 
 @pytest.mark.parametrize(
     ("option", "value", "name"),
-    [("--speed-kmh", "-200", "speed_kmh"), ("--speed-kmh", "nan", "speed_kmh"),
-     ("--wavelength-m", "0", "wavelength_m"), ("--amplitude-mm", "-0.5", "amplitude_mm"),
-     ("--amplitude-mm", "inf", "amplitude_mm"), ("--speed-kmh", "4000", "critical speed")],
+    [("--speed-kmh", "-200", "--speed-kmh"), ("--speed-kmh", "nan", "--speed-kmh"),
+     ("--wavelength-m", "0", "--wavelength-m"), ("--amplitude-mm", "-0.5", "--amplitude-mm"),
+     ("--amplitude-mm", "inf", "--amplitude-mm"), ("--speed-kmh", "abc", "--speed-kmh"),
+     ("--speed-kmh", "4000", "critical speed")],
 )  # fmt: skip
 def test_bad_case_exits_2_and_writes_nothing(tmp_path, capsys, option, value, name):
     args = dict(zip(CASE[0::2], CASE[1::2], strict=True))

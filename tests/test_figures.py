@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from hsrdyna import figures, study
-from test_study import GRID, fake_case
+from test_study import GRID, fake_case, write_fake
 
 
 @pytest.fixture(scope="module")
@@ -78,8 +78,10 @@ def test_daf_figures_front_and_rear_with_legends(table, func, legend_start, lege
 
 
 def test_study_figures_write_png_and_pdf_reproducibly(table, tmp_path):
-    ds = fake_case(dt=1e-3)
-    written = figures.study_figures(table, ds, tmp_path / "a")
+    base = write_fake(fake_case(dt=1e-3), tmp_path / "base.nc")
+    table_path = tmp_path / "daf.parquet"
+    study.write_daf_table(table, table_path)
+    written = figures.study_figures(table_path, base, tmp_path / "a")
     names = sorted(p.name for p in written)
     assert names == sorted(
         f"{s}.{e}" for s in figures.FIGURE_NAMES.values() for e in ("png", "pdf")
@@ -89,3 +91,18 @@ def test_study_figures_write_png_and_pdf_reproducibly(table, tmp_path):
     again = figures.save_figure(figures.figure5(table), [f"{stem}.png", f"{stem}.pdf"])
     for q in again:
         assert q.read_bytes() == (tmp_path / "a" / q.name).read_bytes(), q.name
+
+
+def test_draw_figure_refuses_an_unknown_number(tmp_path):
+    with pytest.raises(ValueError, match="no figure 7"):
+        figures.draw_figure(7, tmp_path / "x.nc", [tmp_path / "x.png"])
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_figure_options_follow_the_config():
+    import hsrdyna
+
+    cfg = hsrdyna.load_config(overrides={"study.amplitudes_mm": [0.4, 2.0]})
+    assert figures.figure_options(5, cfg) == {"amplitude_mm": 0.4}
+    assert figures.figure_options(6, cfg) == {"wavelength_m": 1.0}
+    assert figures.figure_options(3, cfg) == {}

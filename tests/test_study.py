@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +13,7 @@ import xarray as xr
 
 import hsrdyna
 from hsrdyna import study
+from hsrdyna.config import StudyParams
 from hsrdyna.study import Case
 
 FAKE_F_HZ = 60.0  # free-vibration frequency of the fake wheel force [Hz]
@@ -80,6 +82,7 @@ def fake_case(
         coords={
             "time": ("time", t, {"units": "s"}),
             "wheel": ("wheel", wheels, {"units": "1"}),
+            "wheel_offset": ("wheel", offsets, {"units": "m"}),
             "snapshot_time": ("snapshot_time", snap_t, {"units": "s"}),
             "x_rel": ("x_rel", x_rel, {"units": "m"}),
             "snapshot_x": (("snapshot_time", "x_rel"), snap_x, {"units": "m"}),
@@ -102,13 +105,13 @@ def write_fake(ds: xr.Dataset, path: Path) -> Path:
     return path
 
 
-GRID = {
-    "speeds_kmh": [100, 200, 300],
-    "wavelengths_m": [0.5, 1.0],
-    "amplitudes_mm": [0.5, 1.0],
-    "batch_size": 3,
-    "repro_sample": 3,
-}
+GRID = StudyParams(
+    speeds_kmh=(100.0, 200.0, 300.0),
+    wavelengths_m=(0.5, 1.0),
+    amplitudes_mm=(0.5, 1.0),
+    batch_size=3,
+    repro_sample=3,
+)
 
 
 @pytest.fixture(scope="module")
@@ -142,21 +145,23 @@ def test_wildcard_constraints_match_formatted_values():
 
 
 def test_grid_is_sorted_product_without_duplicates():
-    grid = study.study_grid({**GRID, "speeds_kmh": [300, 100, 200, 100]})
+    grid = study.study_grid(dataclasses.replace(GRID, speeds_kmh=(300, 100, 200, 100)))
     assert len(grid) == 12
     assert grid == sorted(grid)
     assert grid[0] == Case(100.0, 0.5, 0.5)
     cfg = hsrdyna.load_config()
-    assert len(study.study_grid(cfg)) == 31 * 4 * 4
+    assert len(study.study_grid(cfg.study)) == 31 * 4 * 4
 
 
 def test_batches_do_not_depend_on_the_speeds():
     chunks = study.pair_chunks(GRID)
     assert [len(c) for c in chunks] == [3, 1]
-    assert chunks == study.pair_chunks({**GRID, "speeds_kmh": [100, 150, 200, 300, 400]})
-    cases = [c for v in GRID["speeds_kmh"] for ch in chunks for c in study.chunk_cases(v, ch)]
+    assert chunks == study.pair_chunks(
+        dataclasses.replace(GRID, speeds_kmh=(100, 150, 200, 300, 400))
+    )
+    cases = [c for v in GRID.speeds_kmh for ch in chunks for c in study.chunk_cases(v, ch)]
     assert sorted(cases) == study.study_grid(GRID)
-    assert study.pair_chunks(hsrdyna.load_config()) == [
+    assert study.pair_chunks(hsrdyna.load_config().study) == [
         [(lam, a) for lam in (0.5, 1.0, 1.5, 2.0) for a in (0.25, 0.5, 0.75, 1.0)]
     ]
 
@@ -220,7 +225,9 @@ def test_summary_headline_and_resonance(fake_results):
 
 def test_base_case_is_nearest_grid_point():
     assert study.base_case(GRID) == Case(200.0, 1.0, 0.5)
-    assert study.base_case({**GRID, "speeds_kmh": [120, 250]}) == Case(250.0, 1.0, 0.5)
+    assert study.base_case(dataclasses.replace(GRID, speeds_kmh=(120, 250))) == Case(
+        250.0, 1.0, 0.5
+    )
 
 
 def test_repro_sample_is_deterministic_and_spread():
@@ -291,3 +298,101 @@ def test_rough_zone_step_and_summary_note(fake_results):
         "end_at_zero_crossing: true", "end_at_zero_crossing: false"
     )
     assert "λ = 1 m: 0.500 mm" in study.summary_markdown(df, base)
+
+
+@pytest.mark.parametrize("zero_crossing", [True, False])
+@pytest.mark.parametrize(("speed", "lam"), [(100.0, 1.5), (250.0, 0.7), (400.0, 3.0)])
+def test_case_steps_equal_the_models_run_length(zero_crossing, speed, lam):
+    from hsrdyna.model import build_model
+
+    cfg = hsrdyna.load_config(
+        overrides={
+            "irregularity.end_at_zero_crossing": zero_crossing,
+            "irregularity.rough_length": 4.3,
+            "track.mesh.window_length": 60.0,
+        }
+    )
+    case = Case(speed, lam, 0.5)
+    model = build_model(cfg, **case.kwargs)
+    assert study.case_steps(cfg, case) == model.n_steps
+
+
+def test_case_steps_are_cheap_for_the_default_grid():
+    import time
+
+    cfg = hsrdyna.load_config()
+    start = time.perf_counter()
+    steps = [study.case_steps(cfg, c) for c in study.study_grid(cfg.study)]
+    assert time.perf_counter() - start < 2.0  # measured: about 0.05 s for 496 cases
+    assert len(steps) == 496 and min(steps) > 0
+
+
+def test_table_step_records_version_config_and_grid(fake_results, tmp_path):
+    import yaml
+
+    cfg = hsrdyna.load_config()
+    paths = [c.path(fake_results) for c in study.study_grid(GRID)]
+    df = study.make_table(paths, tmp_path / "t.parquet", tmp_path / "t.csv", cfg)
+    assert len(df) == len(paths) * 4
+    meta = study.read_table_metadata(tmp_path / "t.parquet")
+    assert meta["hsrdyna_version"] == hsrdyna.__version__
+    physics = yaml.safe_load(meta["config"])
+    assert set(physics) == set(study.PHYSICS_SECTIONS)
+    assert study.config_from_physics(physics) == study.config_from_physics(
+        study.physics_config(cfg)
+    )
+    assert json_grid(meta) == {
+        "speeds_kmh": [100.0, 200.0, 300.0],
+        "wavelengths_m": [0.5, 1.0],
+        "amplitudes_mm": [0.5, 1.0],
+    }
+    assert not list(tmp_path.glob(".*.tmp"))
+
+
+def json_grid(meta):
+    import json
+
+    return json.loads(meta["study_grid"])
+
+
+def test_config_from_physics_refuses_missing_or_extra_sections():
+    phys = study.physics_config(hsrdyna.load_config())
+    with pytest.raises(hsrdyna.ConfigError, match="missing: vehicle"):
+        study.config_from_physics({k: v for k, v in phys.items() if k != "vehicle"})
+    with pytest.raises(hsrdyna.ConfigError, match="extra: study"):
+        study.config_from_physics({**phys, "study": {}})
+
+
+def test_summary_step_writes_what_it_returns(fake_results, tmp_path):
+    paths = [c.path(fake_results) for c in study.study_grid(GRID)]
+    study.make_table(paths, tmp_path / "t.parquet", tmp_path / "t.csv")
+    base = study.base_case(GRID).path(fake_results)
+    text = study.write_summary(tmp_path / "t.parquet", base, tmp_path / "s" / "summary.md")
+    assert (tmp_path / "s" / "summary.md").read_text(encoding="utf-8") == text
+    assert "Resonant speeds" in text
+
+
+def test_repro_report_written_only_when_identical(fake_results, tmp_path):
+    ref = study.case_path(200, 1.0, 0.5, fake_results)
+    report = tmp_path / "r" / "repro_check.txt"
+    study.write_repro_report([(ref, ref)], report)
+    assert report.read_text().startswith("reproducibility check: all variables bitwise identical")
+    report.unlink()
+    other = study.case_path(300, 1.0, 0.5, fake_results)
+    with pytest.raises(study.ReproError):
+        study.write_repro_report([(ref, other)], report)
+    assert not report.exists()
+
+
+def test_layout_names_every_study_file():
+    layout = study.StudyLayout("out")
+    case = Case(200.0, 1.0, 0.5)
+    assert layout.case(case) == case.path("out")
+    assert layout.table_parquet.as_posix() == "out/daf.parquet"
+    assert layout.summary.as_posix() == "out/summary.md"
+    assert [p.name for p in layout.figure(5)] == [
+        "fig5_daf_wavelength.png",
+        "fig5_daf_wavelength.pdf",
+    ]
+    assert layout.repro_case(case) == case.path("out/repro")
+    assert study.StudyLayout().results.as_posix() == study.RESULTS == "results"

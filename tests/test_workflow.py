@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import base64
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -48,7 +49,7 @@ def workflow_config():
     return config_from_dict(_merge(shipped, read_yaml(TINY.read_text())))
 
 
-TINY_CASES = study.study_grid(workflow_config())
+TINY_CASES = study.study_grid(workflow_config().study)
 
 
 def snakemake(workdir: Path, *args: str, configfile: Path = TINY, check: bool = True):
@@ -228,7 +229,7 @@ def test_repro_passes_then_names_a_difference(study_dir, tmp_path):
     # a copy of the study with one value changed by one ulp must fail, naming case and variable
     work = tmp_path / "corrupt"
     shutil.copytree(study_dir, work, symlinks=True)
-    sample = study.repro_cases(workflow_config())[0]
+    sample = study.repro_cases(workflow_config().study)[0]
     path = sample.path(work / "results")
     ds = study.open_case(path)
     f = ds["contact_force"].values.copy()
@@ -263,12 +264,23 @@ def test_cli_table_matches_workflow(study_dir, tmp_path):
     )
 
 
+#: The one lint the workflow accepts: it declares no conda environment or container (the rules
+#: run in the environment where hsrdyna is installed; see docs/workflow.md, "Software").
+SOFTWARE_LINT = "Specify a conda environment or container for each rule."
+
+
 def test_lint_and_format():
     proc = subprocess.run(
         [sys.executable, "-m", "snakemake", "--lint", "-s", str(SNAKEFILE)],
         capture_output=True, text=True, cwd=ROOT, timeout=120,
     )  # fmt: skip
-    assert proc.returncode == 0 and "Congratulations" in proc.stdout + proc.stderr, proc.stdout
+    text = proc.stdout + proc.stderr
+    assert proc.returncode in (0, 1), text
+    titles = {
+        line.strip()[2:].rstrip(":") for line in text.splitlines() if line.startswith("    * ")
+    }
+    assert titles <= {SOFTWARE_LINT}, text
+    assert "Lints for snakefile" not in text, text
     snakefmt = shutil.which("snakefmt")
     if snakefmt is None:
         pytest.skip("snakefmt not installed (pip install -e '.[dev]')")
@@ -276,3 +288,24 @@ def test_lint_and_format():
         [snakefmt, "--check", "Snakefile", "workflow"], capture_output=True, text=True, cwd=ROOT
     )
     assert proc.returncode == 0, proc.stderr
+
+
+def test_workflow_software_is_the_packages_declared_dependencies():
+    """The rules run in the current environment (no conda env file): every module the
+    Snakefile, the rules and the scripts import must be hsrdyna, the standard library or a
+    dependency declared in pyproject.toml."""
+    import tomllib
+
+    deps = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"]
+    declared = {re.split(r"[<>=!~ \[]", d, maxsplit=1)[0].lower() for d in deps}
+    assert not (ROOT / "workflow" / "envs").exists()
+    imported = set()
+    files = [SNAKEFILE, *ROOT.glob("workflow/rules/*.smk"), *ROOT.glob("workflow/scripts/*.py")]
+    pattern = re.compile(r"^\s*(?:from\s+(\w+)[\w.]*\s+import\s|import\s+(\w+))", re.M)
+    for path in files:
+        text = path.read_text()
+        assert not re.search(r"^\s*conda:", text, re.M), f"{path} declares a conda environment"
+        imported |= {a or b for a, b in pattern.findall(text)}
+    third_party = {m for m in imported if m not in sys.stdlib_module_names} - {"hsrdyna"}
+    assert third_party <= declared, third_party - declared
+    assert "snakemake" in third_party

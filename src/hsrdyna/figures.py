@@ -1,4 +1,4 @@
-"""Figures 3-6 of the paper (MODEL.md section 6) from case files and the study table.
+"""Figures 3-6 of the paper from case files and the study table.
 
 - Figure 3: rail displacement at the contact point of wheel 1 vs time, and its amplitude
   spectrum (one case, the base case V = 200 km/h, λ = 1 m, a = 0.5 mm).
@@ -14,35 +14,43 @@ Plots show displacements in mm and forces in kN; the data stay SI.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from matplotlib.figure import Figure
 
+from .fileio import atomic_write
+from .study.analysis import nearest
+from .study.cases import open_case
+from .study.layout import FIGURE_FORMATS, FIGURE_NAMES
+from .study.table import read_daf_table
+from .units import kmh_to_m_per_s
+
 if TYPE_CHECKING:
     import pandas as pd
     import xarray as xr
 
+    from .config import Config
+
 __all__ = [
     "FIGURE_NAMES",
+    "FIGURE_SOURCES",
     "amplitude_spectrum",
     "figure3",
     "figure4",
     "figure5",
     "figure6",
+    "figure_options",
+    "draw_figure",
     "save_figure",
     "study_figures",
 ]
 
-#: File stems of the figures under ``results/figures/``.
-FIGURE_NAMES: dict[int, str] = {
-    3: "fig3_rail_displacement",
-    4: "fig4_contact_force_rail",
-    5: "fig5_daf_wavelength",
-    6: "fig6_daf_amplitude",
-}
+#: What each figure is drawn from: ``"case"`` (the base case file) or ``"table"`` (the study
+#: table).
+FIGURE_SOURCES: dict[int, str] = {3: "case", 4: "case", 5: "table", 6: "table"}
 
 _WHEEL_PANELS: tuple[tuple[int, str], ...] = ((1, "front wheel (1)"), (4, "rear wheel (4)"))
 
@@ -100,7 +108,7 @@ def figure3(ds: xr.Dataset, max_frequency_hz: float | None = None) -> Figure:
     t = np.asarray(ds["time"].values, dtype=float)
     r = np.asarray(ds["rail_displacement_at_wheel"].sel(wheel=1).values, dtype=float)
     freq, amp = amplitude_spectrum(t, r)
-    f_exc = float(ds.attrs["speed_kmh"]) / 3.6 / float(ds.attrs["wavelength_m"])
+    f_exc = kmh_to_m_per_s(float(ds.attrs["speed_kmh"])) / float(ds.attrs["wavelength_m"])
     fmax = max_frequency_hz or max(200.0, 4.0 * f_exc)
 
     fig = Figure(figsize=(7.0, 6.0), layout="constrained")
@@ -134,8 +142,6 @@ def figure4(ds: xr.Dataset, snapshot_time: float = 0.55) -> Figure:
         Time of the rail snapshot [s]; the nearest stored snapshot is drawn and its time
         stated in the panel title.
     """
-    from .study import _wheel_offsets
-
     t = np.asarray(ds["time"].values, dtype=float)
     f1 = np.asarray(ds["contact_force"].sel(wheel=1).values, dtype=float)
     p0 = float(ds["static_wheel_load"].sel(wheel=1))
@@ -156,7 +162,8 @@ def figure4(ds: xr.Dataset, snapshot_time: float = 0.55) -> Figure:
     x = np.asarray(snap["snapshot_x"].values, dtype=float)
     w = np.asarray(snap.values, dtype=float)
     ax2.plot(x, w * 1e3, lw=1.0, color="C0", label="rail deflection")
-    x_wheels = float(ds.attrs["speed_kmh"]) / 3.6 * ts + _wheel_offsets(ds)
+    offsets = np.asarray(ds["wheel_offset"].values, dtype=float)
+    x_wheels = kmh_to_m_per_s(float(ds.attrs["speed_kmh"])) * ts + offsets
     for i, xw in enumerate(x_wheels, start=1):
         ax2.axvline(xw, color="C1", ls=":", lw=0.8, label="wheel positions" if i == 1 else None)
     ax2.set_xlabel("track position x [m]")
@@ -170,8 +177,6 @@ def figure4(ds: xr.Dataset, snapshot_time: float = 0.55) -> Figure:
 def _daf_vs_speed(
     df: pd.DataFrame, fixed: str, fixed_value: float, series: str, label: Any, title: str
 ) -> Figure:
-    from .study import nearest
-
     value = nearest(df[fixed], fixed_value)
     sub = df[df[fixed] == value]
     fig = Figure(figsize=(10.0, 4.2), layout="constrained")
@@ -221,41 +226,86 @@ def save_figure(fig: Figure, paths: Sequence[str | Path]) -> list[Path]:
     """Write ``fig`` to each path (format from the suffix, e.g. ``.png``, ``.pdf``).
 
     PNG at 150 dpi. No creation dates or software versions in the metadata, so the same data
-    give the same files. Each file is written to a temporary name and renamed.
+    give the same files. Each file is written atomically (:func:`hsrdyna.fileio.atomic_write`).
     """
+    meta = {"pdf": {"CreationDate": None, "Producer": None}, "png": {"Software": None}}
     written = []
     for path in map(Path, paths):
-        path.parent.mkdir(parents=True, exist_ok=True)
         fmt = path.suffix.lstrip(".").lower()
-        meta = {"pdf": {"CreationDate": None, "Producer": None}, "png": {"Software": None}}
-        tmp = path.with_name(f".{path.name}.tmp")
-        try:
+
+        def write(tmp: Path, fmt: str = fmt) -> None:
             fig.savefig(tmp, format=fmt, dpi=150, metadata=meta.get(fmt))
-            tmp.replace(path)
-        finally:
-            tmp.unlink(missing_ok=True)
-        written.append(path)
+
+        written.append(atomic_write(path, write))
     return written
 
 
-def study_figures(
-    df: pd.DataFrame, base_ds: xr.Dataset, outdir: str | Path = "results/figures"
+_FIGURES: dict[int, Callable[..., Figure]] = {3: figure3, 4: figure4, 5: figure5, 6: figure6}
+
+
+def figure_options(number: int, cfg: Config) -> dict[str, float]:
+    """The options of figure ``number`` for a study configured by ``cfg``.
+
+    Figure 4 draws the stored rail snapshot nearest to t = 0.55 s (the paper's Fig. 4b),
+    Figure 5 the amplitude nearest to 0.5 mm, Figure 6 the wavelength nearest to 1 m.
+    """
+    if number == 4:
+        return {"snapshot_time": nearest(cfg.output.snapshot_times or [0.55], 0.55)}
+    if number == 5:
+        return {"amplitude_mm": nearest(cfg.study.amplitudes_mm, 0.5)}
+    if number == 6:
+        return {"wavelength_m": nearest(cfg.study.wavelengths_m, 1.0)}
+    if number in _FIGURES:
+        return {}
+    raise ValueError(f"no figure {number}; the figures are {sorted(_FIGURES)}")
+
+
+def draw_figure(
+    number: int, source: str | Path, outputs: Sequence[str | Path], **options: float
 ) -> list[Path]:
-    """Draw Figures 3-6 as PNG and PDF into ``outdir`` (file stems :data:`FIGURE_NAMES`).
+    """The "figure" step: draw figure ``number`` from its source file and write ``outputs``.
 
     Parameters
     ----------
-    df : pandas.DataFrame
-        The study table.
-    base_ds : xarray.Dataset
-        The case of Figures 3 and 4 (the base case).
+    number : int
+        3, 4, 5 or 6.
+    source : path
+        The base case file (Figures 3, 4) or the study table (5, 6): :data:`FIGURE_SOURCES`.
+    outputs : sequence of path
+        Files to write (format from the suffix).
+    **options
+        Keyword arguments of the figure function (:func:`figure_options`).
+    """
+    if number not in _FIGURES:
+        raise ValueError(f"no figure {number}; the figures are {sorted(_FIGURES)}")
+    data = open_case(source) if FIGURE_SOURCES[number] == "case" else read_daf_table(source)
+    return save_figure(_FIGURES[number](data, **options), outputs)
+
+
+def study_figures(
+    table: str | Path,
+    base: str | Path,
+    outdir: str | Path = "results/figures",
+    cfg: Config | None = None,
+) -> list[Path]:
+    """Draw Figures 3-6 into ``outdir`` (file stems :data:`FIGURE_NAMES`, PNG and PDF).
+
+    Parameters
+    ----------
+    table : path
+        The study table (Parquet or CSV).
+    base : path
+        The case file of Figures 3 and 4 (the base case).
     outdir : path
         Output directory.
+    cfg : Config, optional
+        The study's configuration, for :func:`figure_options` (default: the figures' own
+        defaults).
     """
-    outdir = Path(outdir)
-    figs = {3: figure3(base_ds), 4: figure4(base_ds), 5: figure5(df), 6: figure6(df)}
     written = []
-    for number, fig in figs.items():
-        stem = outdir / FIGURE_NAMES[number]
-        written += save_figure(fig, [stem.with_suffix(".png"), stem.with_suffix(".pdf")])
+    for number, stem in FIGURE_NAMES.items():
+        source = base if FIGURE_SOURCES[number] == "case" else table
+        options = figure_options(number, cfg) if cfg is not None else {}
+        outputs = [Path(outdir) / f"{stem}.{ext}" for ext in FIGURE_FORMATS]
+        written += draw_figure(number, source, outputs, **options)
     return written

@@ -10,13 +10,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from .config import Config, ConfigError
 from .contact import hertz_constant
 from .irregularity import Irregularity, from_params
 from .track import Mesh, TrackMatrices, assemble, uniform_mesh, window_mesh
-from .vehicle import HalfVehicle, half_vehicle
+from .units import kmh_to_m_per_s
+from .vehicle import HalfVehicle, half_vehicle, wheel_offsets
 
-__all__ = ["Model", "build_model", "check_case"]
+__all__ = ["Model", "build_model", "check_case", "run_length"]
 
 
 @dataclass(frozen=True)
@@ -111,20 +114,10 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
             f"{v_cr * 3.6:.0f} km/h (the window model assumes sub-critical motion)"
         )
     vehicle = half_vehicle(cfg.vehicle, cfg.scenario.gravity)
-    try:
-        irr = from_params(cfg.irregularity, float(wavelength_m), float(amplitude_mm))
-    except ValueError as exc:
-        raise ConfigError(str(exc)) from None
+    irr = _irregularity(cfg, wavelength_m, amplitude_mm)
     d = vehicle.wheel_offsets
-    # the run ends when the trailing wheel is scenario.run_out past the end of the rough zone
-    end_position = irr.extent[1] + cfg.scenario.run_out - d.min()
-    if end_position <= 0:
-        raise ConfigError(
-            "irregularity.rough_start + rough_length + scenario.run_out put the end of the run "
-            f"behind the start (car centre would end at {end_position:.3g} m)"
-        )
+    end_position, n_steps = _run_length(cfg, irr, d, speed)
     dt = cfg.solver.time_step
-    n_steps = math.ceil(end_position / speed / dt - 1e-9)
     m = cfg.track.mesh
     if cfg.solver.mode == "window":
         mesh = window_mesh(m, d, cfg.solver.reinjection_interval)
@@ -147,3 +140,52 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
         n_steps=n_steps,
         end_position=float(end_position),
     )
+
+
+def _irregularity(cfg: Config, wavelength_m: float, amplitude_mm: float) -> Irregularity:
+    try:
+        return from_params(cfg.irregularity, float(wavelength_m), float(amplitude_mm))
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None
+
+
+def _run_length(
+    cfg: Config, irr: Irregularity, offsets: np.ndarray, speed: float
+) -> tuple[float, int]:
+    # the run ends when the trailing wheel is scenario.run_out past the end of the rough zone
+    end_position = irr.extent[1] + cfg.scenario.run_out - offsets.min()
+    if end_position <= 0:
+        raise ConfigError(
+            "irregularity.rough_start + rough_length + scenario.run_out put the end of the run "
+            f"behind the start (car centre would end at {end_position:.3g} m)"
+        )
+    n_steps = math.ceil(end_position / speed / cfg.solver.time_step - 1e-9)
+    return float(end_position), n_steps
+
+
+def run_length(
+    cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float
+) -> tuple[float, int]:
+    """Length of the run of one case, as :func:`build_model` computes it (without the mesh).
+
+    The run ends when the trailing wheel is ``scenario.run_out`` past the end of the rough
+    zone used (``irregularity.end_at_zero_crossing`` included). Cheap: no matrices are built,
+    so the workflow can call it for every case when it plans the jobs.
+
+    Parameters
+    ----------
+    cfg : Config
+        Validated configuration.
+    speed_kmh, wavelength_m, amplitude_mm : float
+        The case [km/h], [m], [mm].
+
+    Returns
+    -------
+    end_position : float
+        Car-centre position at the end of the run [m].
+    n_steps : int
+        Number of time steps of ``solver.time_step`` [s].
+    """
+    check_case(speed_kmh, wavelength_m, amplitude_mm)
+    irr = _irregularity(cfg, wavelength_m, amplitude_mm)
+    return _run_length(cfg, irr, wheel_offsets(cfg.vehicle), kmh_to_m_per_s(float(speed_kmh)))

@@ -20,8 +20,6 @@ pushes the wheel up and the rail down.
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -47,8 +45,6 @@ __all__ = [
     "SteadyState",
     "linear_steady_state",
     "steady_state_grid",
-    "grid_table",
-    "register_cli",
 ]
 
 KMH = 1.0 / 3.6  # m/s per km/h
@@ -624,139 +620,3 @@ def steady_state_grid(
         attrs={"method": "hsrdyna.steady: linearised frequency-domain steady state (MODEL.md §9)"},
     )
     return ds
-
-
-# --------------------------------------------------------------------------------------------
-# Command line
-def _number(option: str, text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise ConfigError(f"{option} {text!r}: not a number") from None
-    return value
-
-
-def grid_table(ds: Any):
-    """One row per case and wheel of a :func:`steady_state_grid` result (pandas.DataFrame).
-
-    Columns ``speed_kmh, wavelength_m, amplitude_mm, wheel, frequency_Hz,
-    force_amplitude_N, static_wheel_load_N, daf_lin, contact_loss_predicted``.
-    """
-    df = (
-        ds[["force_amplitude", "daf_lin", "contact_loss_predicted"]]
-        .to_dataframe()
-        .reset_index()
-        .rename(columns={"force_amplitude": "force_amplitude_N"})
-    )
-    freq = ds["frequency"].to_dataframe().reset_index()
-    df = df.merge(freq, on=["speed_kmh", "wavelength_m"]).rename(
-        columns={"frequency": "frequency_Hz"}
-    )
-    df["static_wheel_load_N"] = float(ds["static_wheel_load"])
-    cols = [
-        "speed_kmh",
-        "wavelength_m",
-        "amplitude_mm",
-        "wheel",
-        "frequency_Hz",
-        "force_amplitude_N",
-        "static_wheel_load_N",
-        "daf_lin",
-        "contact_loss_predicted",
-    ]
-    return df[cols]
-
-
-def _cmd_grid(args: argparse.Namespace) -> int:
-    given = [
-        o
-        for o, a in (
-            ("--speed-kmh", args.speed_kmh),
-            ("--wavelength-m", args.wavelength_m),
-            ("--amplitude-mm", args.amplitude_mm),
-        )
-        if a is not None
-    ]
-    if given:
-        raise ConfigError(f"--grid takes the study grid from the config; drop {', '.join(given)}")
-    cfg = _config_from_args(args)
-    df = grid_table(steady_state_grid(cfg))
-    if args.output:
-        df.to_csv(args.output, index=False)
-        print(f"wrote {args.output} ({len(df)} rows)")
-    else:
-        print(df.to_csv(index=False), end="")
-    return 0
-
-
-def _cmd_steady(args: argparse.Namespace) -> int:
-    if args.grid:
-        return _cmd_grid(args)
-    if args.output:
-        raise ConfigError("--output is only used with --grid")
-    values = {}
-    for option, attr, strict in (
-        ("--speed-kmh", "speed_kmh", True),
-        ("--wavelength-m", "wavelength_m", True),
-        ("--amplitude-mm", "amplitude_mm", False),
-    ):
-        if getattr(args, attr) is None:
-            raise ConfigError(f"{option} is required (or use --grid for the study grid)")
-        value = _number(option, getattr(args, attr))
-        if not (math.isfinite(value) and (value > 0 if strict else value >= 0)):
-            raise ConfigError(
-                f"{option} {getattr(args, attr)!r}: must be a finite number "
-                f"{'> 0' if strict else '>= 0'}"
-            )
-        values[attr] = value
-    cfg = _config_from_args(args)
-    st = linear_steady_state(cfg, **values)
-    if args.json:
-        print(json.dumps(st.to_json_dict()))
-        return 0
-    print(
-        f"linear steady state: V = {st.speed_kmh:g} km/h, lambda = {st.wavelength_m:g} m, "
-        f"a = {st.amplitude_mm:g} mm, f = {st.omega / (2 * np.pi):.4g} Hz, "
-        f"k_H = {st.hertz_stiffness:.4g} N/m"
-    )
-    print(f"{'wheel':>5} {'|F| [kN]':>10} {'P0 [kN]':>9} {'DAF_lin':>8}  contact loss")
-    for i in range(4):
-        loss = "yes (linearisation invalid)" if st.contact_loss_predicted[i] else "no"
-        print(
-            f"{i + 1:>5} {st.force_amplitude[i] / 1e3:>10.4f} {st.static_wheel_load / 1e3:>9.3f} "
-            f"{st.daf_lin[i]:>8.4f}  {loss}"
-        )
-    return 0
-
-
-def _config_from_args(args: argparse.Namespace) -> Config:
-    from .cli import config_from_args
-
-    return config_from_args(args)
-
-
-def register_cli(subparsers: Any) -> None:
-    """Add ``hsrdyna steady``."""
-    from .cli import add_config_arguments
-
-    p = subparsers.add_parser(
-        "steady",
-        help="linearised frequency-domain steady state (small irregularities)",
-        description=(
-            "Periodic steady state of the linearised train-track system for an infinitely long "
-            "sinusoidal irregularity: dynamic contact force amplitude per wheel, DAF_lin = "
-            "1 + |F|/P0, and a flag where |F| >= P0 (contact would be lost)."
-        ),
-    )
-    p.add_argument("--speed-kmh", metavar="V", help="train speed [km/h], > 0")
-    p.add_argument("--wavelength-m", metavar="L", help="wavelength [m], > 0")
-    p.add_argument("--amplitude-mm", metavar="A", help="amplitude [mm], >= 0")
-    add_config_arguments(p)
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument(
-        "--grid",
-        action="store_true",
-        help="the whole study grid of the config (study.*) as CSV, one row per case and wheel",
-    )
-    p.add_argument("--output", metavar="FILE.csv", help="with --grid: write the CSV here")
-    p.set_defaults(func=_cmd_steady)

@@ -18,7 +18,6 @@ the report changes only when the code or the config does.
 
 from __future__ import annotations
 
-import argparse
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -38,7 +37,6 @@ __all__ = [
     "time_domain_amplitudes",
     "td_fd_comparison",
     "write_report",
-    "register_cli",
     "TD_FD_SPEEDS_KMH",
     "TD_FD_WAVELENGTHS_M",
     "VERIFICATION_OVERRIDES",
@@ -998,32 +996,3 @@ def write_report(
     path = outdir / "verification.md"
     path.write_text(text, encoding="utf-8")
     return path
-
-
-def _cmd_verify(args: argparse.Namespace) -> int:
-    from .cli import config_from_args
-
-    cfg = config_from_args(args)
-    path = write_report(args.outdir, cfg, time_domain=not args.no_time_domain)
-    print(f"wrote {path}")
-    return 0
-
-
-def register_cli(subparsers: Any) -> None:
-    """Add ``hsrdyna verify``."""
-    from .cli import add_config_arguments
-
-    p = subparsers.add_parser(
-        "verify",
-        help="regenerate the verification report (docs/verification.md and figures)",
-        description=(
-            "Check the solver against independent references (Winkler, Frýba, vehicle "
-            "eigenfrequencies, frequency-domain steady state) and write the report."
-        ),
-    )
-    p.add_argument("--outdir", default="docs", help="documentation directory (default: docs)")
-    p.add_argument(
-        "--no-time-domain", action="store_true", help="skip the time-domain runs (section 5)"
-    )
-    add_config_arguments(p)
-    p.set_defaults(func=_cmd_verify)

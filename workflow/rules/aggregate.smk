@@ -5,18 +5,21 @@ rule daf_table:
     input:
         cases=CASE_FILES,
     output:
-        parquet=f"{RESULTS}/daf.parquet",
-        csv=report(f"{RESULTS}/daf.csv", caption="../report/daf.rst", category="Tables"),
+        parquet=str(LAYOUT.table_parquet),
+        csv=report(
+            str(LAYOUT.table_csv), caption="../report/daf.rst", category="Tables"
+        ),
     log:
         "logs/daf_table/daf_table.log",
     benchmark:
-        f"{RESULTS}/benchmarks/daf_table/daf_table.tsv"
+        f"{LAYOUT.benchmarks}/daf_table/daf_table.tsv"
     localrule: True
-    conda:
-        "../envs/hsrdyna.yaml"
     resources:
         mem_mb=1000,
         runtime=10,
+    params:
+        # stored in the Parquet metadata (provenance); the same data as the solver's params
+        physics=PHYSICS,
     message:
         f"Collecting the DAF of {len(CASE_FILES)} cases into the study table"
     script:
@@ -28,12 +31,10 @@ rule summary:
         table=rules.daf_table.output.parquet,
         base=BASE_FILE,
     output:
-        summary=f"{RESULTS}/summary.md",
+        summary=str(LAYOUT.summary),
     log:
         "logs/summary/summary.log",
     localrule: True
-    conda:
-        "../envs/hsrdyna.yaml"
     resources:
         mem_mb=1000,
         runtime=5,

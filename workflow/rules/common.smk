@@ -1,10 +1,11 @@
 # Helpers shared by the rules: the grid, its batches, paths and the config subtrees each rule
-# receives as params. The logic lives in hsrdyna.study; this file only wires it up.
+# receives as params. The logic lives in hsrdyna.study (paths: hsrdyna.study.StudyLayout, the
+# one place that names them); this file only wires it up.
 import math
 
 from hsrdyna import study as hs
 from hsrdyna.config import config_from_dict
-from hsrdyna.figures import FIGURE_NAMES
+from hsrdyna.figures import FIGURE_NAMES, FIGURE_SOURCES, figure_options
 
 # The config as the package resolves it (defaults filled, numbers normalised), so a value
 # written as 24000 or 24000.0 or left at its default gives the same params and no rerun.
@@ -12,22 +13,16 @@ CFG = config_from_dict(config)
 # What a case depends on: every physics section, not the study grid.
 PHYSICS = hs.physics_config(CFG)
 
-RESULTS = "results"
+LAYOUT = hs.StudyLayout()
+RESULTS = str(LAYOUT.results)
 CASE = f"{RESULTS}/{hs.CASE_PATTERN}"
-GRID = hs.study_grid(CFG)
-CASE_FILES = [str(case.path(RESULTS)) for case in GRID]
-CHUNKS = hs.pair_chunks(CFG)
-BASE = hs.base_case(CFG)
-BASE_FILE = str(BASE.path(RESULTS))
-# Figure 4 draws the stored rail snapshot nearest to t = 0.55 s (paper fig. 4b)
-SNAPSHOT_TIME = hs.nearest(CFG.output.snapshot_times or [0.55], 0.55)
-REPRO = hs.repro_cases(CFG)
-REPRO_DIR = f"{RESULTS}/repro"
-FIGURE_FILES = [
-    f"{RESULTS}/figures/{stem}.{ext}"
-    for stem in FIGURE_NAMES.values()
-    for ext in ("png", "pdf")
-]
+GRID = hs.study_grid(CFG.study)
+CASE_FILES = [str(LAYOUT.case(case)) for case in GRID]
+CHUNKS = hs.pair_chunks(CFG.study)
+BASE = hs.base_case(CFG.study)
+BASE_FILE = str(LAYOUT.case(BASE))
+REPRO = hs.repro_cases(CFG.study)
+FIGURE_FILES = [str(path) for number in FIGURE_NAMES for path in LAYOUT.figure(number)]
 
 # Measured solver cost (docs/performance.md, "Study pipeline"), used for the resources of the
 # solver jobs: wall time per Newmark step of the default mesh and peak memory of one job.
@@ -37,17 +32,10 @@ JOB_START_S = 5.0
 SOLVE_MEM_MB = 1000
 
 
-def case_steps(case):
-    """Newmark steps of one case: car centre from x = 0 until the trailing wheel is past."""
-    veh, irr, scen = CFG.vehicle, CFG.irregularity, CFG.scenario
-    trailing = veh.bogie_half_distance + veh.wheelbase_half
-    distance = irr.rough_start + irr.rough_length + scen.run_out + trailing
-    return distance / (case.speed_kmh / 3.6) / CFG.solver.time_step
-
-
 def runtime_min(cases):
-    """Runtime [min] to request for solving ``cases`` in one job."""
-    seconds = JOB_START_S + 2.0 * SECONDS_PER_STEP * sum(case_steps(c) for c in cases)
+    """Runtime [min] to request for solving ``cases`` in one job (steps: hs.case_steps)."""
+    steps = sum(hs.case_steps(CFG, case) for case in cases)
+    seconds = JOB_START_S + 2.0 * SECONDS_PER_STEP * steps
     return max(1, math.ceil(seconds / 60.0))
 
 

@@ -6,35 +6,31 @@
 
 rule repro_solve:
     output:
-        **{f"case_{i:02d}": str(c.path(REPRO_DIR)) for i, c in enumerate(REPRO)},
+        **{f"case_{i:02d}": str(LAYOUT.repro_case(c)) for i, c in enumerate(REPRO)},
     log:
         "logs/repro_solve/repro_solve.log",
     benchmark:
-        f"{RESULTS}/benchmarks/repro_solve/repro_solve.tsv"
-    conda:
-        "../envs/hsrdyna.yaml"
+        f"{LAYOUT.benchmarks}/repro_solve/repro_solve.tsv"
     resources:
         mem_mb=SOLVE_MEM_MB,
         runtime=runtime_min(REPRO),
     params:
         physics=PHYSICS,
     message:
-        f"Recomputing {len(REPRO)} sample cases into {REPRO_DIR}"
+        f"Recomputing {len(REPRO)} sample cases into {LAYOUT.repro}"
     script:
         "../scripts/repro_solve.py"
 
 
 rule repro_check:
     input:
-        study=[str(c.path(RESULTS)) for c in REPRO],
-        repro=[str(c.path(REPRO_DIR)) for c in REPRO],
+        study=[str(LAYOUT.case(c)) for c in REPRO],
+        repro=[str(LAYOUT.repro_case(c)) for c in REPRO],
     output:
-        report=f"{REPRO_DIR}/repro_check.txt",
+        report=str(LAYOUT.repro_report),
     log:
         "logs/repro_check/repro_check.log",
     localrule: True
-    conda:
-        "../envs/hsrdyna.yaml"
     resources:
         mem_mb=1000,
         runtime=5,

@@ -13,11 +13,9 @@ for _k, _chunk in enumerate(CHUNKS):
         log:
             f"logs/solve_{_k}/speed_kmh~{{speed_kmh}}.log",
         benchmark:
-            f"{RESULTS}/benchmarks/solve_{_k}/speed_kmh~{{speed_kmh}}.tsv"
+            f"{LAYOUT.benchmarks}/solve_{_k}/speed_kmh~{{speed_kmh}}.tsv"
         group:
             "solve"
-        conda:
-            "../envs/hsrdyna.yaml"
         resources:
             mem_mb=SOLVE_MEM_MB,
             runtime=lambda wc, _chunk=_chunk: runtime_min(

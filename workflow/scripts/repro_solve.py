@@ -1,4 +1,4 @@
-"""Recompute the reproducibility sample, in reverse order, into results/repro/."""
+"""Recompute the reproducibility sample (in reverse order) into results/repro/."""
 
 import logging
 import sys
@@ -8,7 +8,6 @@ logging.basicConfig(stream=sys.stderr, level=logging.INFO, format="%(asctime)s %
 
 from hsrdyna import study  # noqa: E402
 
-# reverse order: a case must not depend on what the same process solved before it
-paths = [snakemake.output[name] for name in snakemake.output.keys()][::-1]  # noqa: F821
-cases = [study.parse_case_path(path) for path in paths]
-study.run_cases(study.config_from_physics(snakemake.params["physics"]), cases, paths)  # noqa: F821
+outputs = snakemake.output  # noqa: F821
+cfg = study.config_from_physics(snakemake.params["physics"])  # noqa: F821
+study.repro_solve(cfg, [outputs[name] for name in outputs.keys()])

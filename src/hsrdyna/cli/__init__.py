@@ -1,0 +1,101 @@
+"""The ``hsrdyna`` command line.
+
+One module per group of subcommands (:mod:`~hsrdyna.cli.run`, :mod:`~hsrdyna.cli.steady`,
+:mod:`~hsrdyna.cli.study`, :mod:`~hsrdyna.cli.verify`), each with ``register(subparsers)``
+adding its parsers with ``set_defaults(func=...)``; ``func(args)`` returns the exit code.
+Shared options and number parsing live in :mod:`~hsrdyna.cli.common`.
+
+:func:`main` applies one error policy to every subcommand:
+
+====  ==========================================================================
+0     success
+1     a check failed (``repro-check`` found a difference)
+2     bad input: a usage error or a :class:`~hsrdyna.config.ConfigError`, one line
+      ``hsrdyna: error: ...`` on stderr
+3     the solver failed (:class:`~hsrdyna.errors.SolverError`), one line
+      ``hsrdyna: solver error: ...`` on stderr
+130   interrupted (Ctrl-C)
+====  ==========================================================================
+
+The domain modules never import this package.
+"""
+
+from __future__ import annotations
+
+import logging
+import sys
+from collections.abc import Sequence
+
+from . import common, run, steady, study, verify
+from .common import Parser, UsageError
+
+__all__ = ["main", "build_parser"]
+
+#: The subcommand modules, in the order of ``hsrdyna --help``.
+_GROUPS = (run, steady, study, verify)
+
+
+def build_parser() -> Parser:
+    """The ``hsrdyna`` argument parser with every subcommand."""
+    from .. import __version__
+
+    parser = Parser(
+        prog="hsrdyna",
+        description="Dynamic wheel-rail forces of a high-speed train on an irregular track.",
+    )
+    parser.add_argument("--version", action="version", version=f"hsrdyna {__version__}")
+    loud = parser.add_mutually_exclusive_group()
+    loud.add_argument(
+        "-q", "--quiet", action="store_const", const=-1, dest="verbosity", default=0,
+        help="no status lines on stderr (warnings and errors only)",
+    )  # fmt: skip
+    loud.add_argument(
+        "-v", "--verbose", action="store_const", const=1, dest="verbosity",
+        help="debug messages on stderr",
+    )  # fmt: skip
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
+    sub.required = True
+    for group in _GROUPS:
+        group.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``hsrdyna`` command; returns the exit code.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments (default ``sys.argv[1:]``).
+    """
+    from ..config import ConfigError
+    from ..errors import SolverError
+
+    handler: logging.Handler | None = None
+    try:
+        args = build_parser().parse_args(argv)
+        handler = common.configure_logging(args.verbosity)
+        return int(args.func(args) or 0)
+    except (UsageError, ConfigError) as exc:
+        print(f"hsrdyna: error: {_one_line(exc)}", file=sys.stderr)
+        return 2
+    except SolverError as exc:
+        print(f"hsrdyna: solver error: {_one_line(exc)}", file=sys.stderr)
+        return 3
+    except KeyboardInterrupt:
+        print("hsrdyna: interrupted", file=sys.stderr)
+        return 130
+    finally:
+        if handler is not None:
+            log = logging.getLogger("hsrdyna")
+            log.removeHandler(handler)
+            log.setLevel(logging.NOTSET)
+            log.propagate = True
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split())
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,195 @@
+"""What every ``hsrdyna`` subcommand shares: the parser class, config options, numbers, output.
+
+Numbers on the command line are parsed here, one way for every subcommand
+(:func:`positive_number`, :func:`nonnegative_number`, :func:`positive_int`): a value that is not
+a finite number in range is a usage error naming the option, exit 2. Status lines go to stderr
+(:func:`status`, silenced by ``-q``), results to stdout. Heavy modules (numpy, xarray, the
+solver) are imported by the handlers only, so that ``hsrdyna --help`` stays quick.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import math
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, NoReturn
+
+if TYPE_CHECKING:
+    from ..config import Config
+
+__all__ = [
+    "UsageError",
+    "Parser",
+    "UNITS",
+    "add_config_arguments",
+    "add_results_argument",
+    "config_from_args",
+    "parse_set",
+    "positive_number",
+    "nonnegative_number",
+    "positive_int",
+    "output_path",
+    "json_safe",
+    "dumps_json",
+    "status",
+    "configure_logging",
+]
+
+#: The wording of the case parameters in every ``--help``.
+UNITS: dict[str, str] = {
+    "speed_kmh": "train speed [km/h]",
+    "wavelength_m": "irregularity wavelength [m]",
+    "amplitude_mm": "irregularity amplitude [mm]",
+}
+
+_log = logging.getLogger("hsrdyna")
+
+
+class UsageError(Exception):
+    """The command line itself is wrong (argparse's errors); ``main`` exits 2."""
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are raised (one line, exit 2 in ``main``), not printed
+    with the usage and exited on the spot."""
+
+    def error(self, message: str) -> NoReturn:
+        raise UsageError(f"{self.prog}: {message}")
+
+
+def _number(text: str) -> float:
+    try:
+        value = float(text)
+    except (TypeError, ValueError):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a finite number")
+    return value
+
+
+def positive_number(text: str) -> float:
+    """argparse type: a finite number > 0."""
+    value = _number(text)
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a finite number > 0")
+    return value
+
+
+def nonnegative_number(text: str) -> float:
+    """argparse type: a finite number >= 0."""
+    value = _number(text)
+    if not value >= 0:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a finite number >= 0")
+    return value
+
+
+def positive_int(text: str) -> int:
+    """argparse type: a whole number >= 1."""
+    try:
+        value = int(text)
+    except (TypeError, ValueError):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a whole number >= 1")
+    return value
+
+
+def parse_set(items: Sequence[str] | None) -> dict[str, str]:
+    """``["a.b=1", ...]`` -> ``{"a.b": "1"}`` (values are parsed later, as YAML).
+
+    Raises
+    ------
+    hsrdyna.ConfigError
+        For an item without ``=`` or without a key.
+    """
+    from ..config import ConfigError
+
+    out: dict[str, str] = {}
+    for item in items or ():
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise ConfigError(f"--set expects KEY=VALUE with a dotted config key, got {item!r}")
+        out[key.strip()] = value.strip()
+    return out
+
+
+def add_config_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the shared ``--config FILE`` and ``--set KEY=VALUE`` options."""
+    parser.add_argument("--config", metavar="FILE", help="YAML config (default: built-in)")
+    parser.add_argument(
+        "--set",
+        metavar="KEY=VALUE",
+        action="append",
+        default=[],
+        help="override a dotted config key, e.g. --set track.foundation.stiffness=8e7",
+    )
+
+
+def add_results_argument(parser: argparse.ArgumentParser) -> None:
+    """Add ``--results DIR``, the study's results folder (None: the default of
+    :class:`hsrdyna.study.StudyLayout`; not imported here, to keep ``--help`` quick)."""
+    parser.add_argument("--results", metavar="DIR", help="results folder (default: results)")
+
+
+def config_from_args(args: argparse.Namespace) -> Config:
+    """The validated Config named by ``--config``/``--set``."""
+    from ..config import load_config
+
+    return load_config(args.config, parse_set(args.set))
+
+
+def output_path(path: str | Path | None, option: str) -> Path | None:
+    """Check an output path before any work (:func:`hsrdyna.fileio.check_output_path`).
+
+    Returns None when ``path`` is None (no file asked for).
+    """
+    from ..fileio import check_output_path
+
+    if path is None:
+        return None
+    return check_output_path(path, option)
+
+
+def json_safe(obj: Any) -> Any:
+    """Plain JSON data of ``obj``: NaN and infinities become ``null``, numpy scalars and arrays
+    become numbers and lists, tuples become lists."""
+    if isinstance(obj, dict):
+        return {str(k): json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [json_safe(v) for v in obj]
+    if hasattr(obj, "tolist") and not isinstance(obj, str | bytes):  # numpy array or scalar
+        return json_safe(obj.tolist())
+    if isinstance(obj, bool) or obj is None or isinstance(obj, str | int):
+        return obj
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    raise TypeError(f"cannot write {type(obj).__name__} as JSON")
+
+
+def dumps_json(obj: Any) -> str:
+    """One line of strict JSON (never ``NaN`` or ``Infinity``: those are ``null``)."""
+    import json
+
+    return json.dumps(json_safe(obj), allow_nan=False)
+
+
+def status(message: str) -> None:
+    """A status line on stderr (silenced by ``-q``)."""
+    _log.info("%s", message)
+
+
+def configure_logging(verbosity: int) -> logging.Handler:
+    """Send hsrdyna's log to stderr: ``-q`` warnings only, default status lines, ``-v`` debug.
+
+    Returns the handler, which ``main`` removes again when the command ends.
+    """
+    level = {-1: logging.WARNING, 0: logging.INFO}.get(verbosity, logging.DEBUG)
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("%(message)s"))
+    _log.addHandler(handler)
+    _log.setLevel(level)
+    _log.propagate = False
+    return handler

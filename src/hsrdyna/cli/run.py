@@ -1,0 +1,128 @@
+"""``hsrdyna run``: simulate one case, print the wheel table (or JSON), optionally write NetCDF.
+
+No file is written unless ``--output FILE`` is given; the path is checked before the run. The
+results go to stdout (the table, or one JSON object with ``--json``), status lines to stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import TYPE_CHECKING, Any
+
+from .common import (
+    UNITS,
+    add_config_arguments,
+    config_from_args,
+    dumps_json,
+    nonnegative_number,
+    output_path,
+    positive_number,
+    status,
+)
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+__all__ = ["register", "format_table", "case_summary"]
+
+
+def format_table(ds: xr.Dataset) -> str:
+    """The per-wheel table printed by ``hsrdyna run``."""
+    lines = [
+        f"V = {ds.attrs['speed_kmh']:g} km/h, lambda = {ds.attrs['wavelength_m']:g} m, "
+        f"a = {ds.attrs['amplitude_mm']:g} mm  (mode {ds.attrs['mode']}, "
+        f"dt = {ds.attrs['time_step_s']:g} s)",
+        f"{'wheel':>5} {'P0 [kN]':>9} {'max f [kN]':>11} {'min f [kN]':>11} {'DAF':>7} "
+        f"{'loss [%]':>9}",
+    ]
+    for i, w in enumerate(ds.wheel.values):
+        lines.append(
+            f"{w:>5d} {ds.static_wheel_load.values[i] / 1e3:9.2f} "
+            f"{ds.max_contact_force.values[i] / 1e3:11.2f} "
+            f"{ds.min_contact_force.values[i] / 1e3:11.2f} {ds.daf.values[i]:7.3f} "
+            f"{100 * ds.contact_loss_fraction.values[i]:9.2f}"
+        )
+    return "\n".join(lines)
+
+
+def case_summary(ds: xr.Dataset) -> dict[str, Any]:
+    """The result of one case as plain data (``hsrdyna run --json``); SI units, names say so.
+
+    Keys: ``case`` (``speed_kmh``, ``wavelength_m``, ``amplitude_mm``), ``mode``,
+    ``time_step_s``, and ``wheels``: one object per wheel with ``wheel``,
+    ``static_wheel_load_N``, ``max_contact_force_N``, ``min_contact_force_N``, ``daf`` and
+    ``contact_loss_fraction``.
+    """
+    wheels = []
+    for i, w in enumerate(ds.wheel.values):
+        wheels.append(
+            {
+                "wheel": int(w),
+                "static_wheel_load_N": float(ds.static_wheel_load.values[i]),
+                "max_contact_force_N": float(ds.max_contact_force.values[i]),
+                "min_contact_force_N": float(ds.min_contact_force.values[i]),
+                "daf": float(ds.daf.values[i]),
+                "contact_loss_fraction": float(ds.contact_loss_fraction.values[i]),
+            }
+        )
+    return {
+        "case": {axis: float(ds.attrs[axis]) for axis in UNITS},
+        "mode": str(ds.attrs["mode"]),
+        "time_step_s": float(ds.attrs["time_step_s"]),
+        "wheels": wheels,
+    }
+
+
+def _run(args: argparse.Namespace) -> int:
+    from ..simulation import simulate
+
+    out = output_path(args.output, "--output")
+    cfg = config_from_args(args)
+    ds = simulate(
+        cfg,
+        speed_kmh=args.speed_kmh,
+        wavelength_m=args.wavelength_m,
+        amplitude_mm=args.amplitude_mm,
+    )
+    if out is not None:
+        from ..results import write_netcdf
+
+        write_netcdf(ds, out)
+        status(f"wrote {out}")
+    if args.json:
+        data = case_summary(ds)
+        data["output"] = None if out is None else str(out)
+        print(dumps_json(data))
+    else:
+        print(format_table(ds))
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``run`` subcommand."""
+    p = sub.add_parser(
+        "run",
+        help="simulate one case; print the DAF of each wheel, optionally write NetCDF",
+        description="Simulate one case (static equilibrium, then the run over the rough "
+        "zone) and print the DAF of each wheel. With --output, write the time histories to "
+        "a NetCDF file (none is written otherwise).",
+    )
+    add_config_arguments(p)
+    p.add_argument(
+        "--speed-kmh", type=positive_number, required=True, metavar="V",
+        help=f"{UNITS['speed_kmh']}, > 0",
+    )  # fmt: skip
+    p.add_argument(
+        "--wavelength-m", type=positive_number, required=True, metavar="L",
+        help=f"{UNITS['wavelength_m']}, > 0",
+    )  # fmt: skip
+    p.add_argument(
+        "--amplitude-mm", type=nonnegative_number, required=True, metavar="A",
+        help=f"{UNITS['amplitude_mm']}, >= 0",
+    )  # fmt: skip
+    p.add_argument(
+        "--output", "-o", metavar="FILE",
+        help="NetCDF file to write (default: none); checked before the run",
+    )  # fmt: skip
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    p.set_defaults(func=_run)

@@ -1,0 +1,161 @@
+"""The study subcommands: ``study-grid``, ``study-solve``, ``study-table``, ``study-summary``,
+``figures`` and ``repro-check``.
+
+Each calls the same package function as the workflow's script for that step (see
+:mod:`hsrdyna.study`), with its paths from :class:`hsrdyna.study.StudyLayout`.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from .common import (
+    UNITS,
+    add_config_arguments,
+    add_results_argument,
+    config_from_args,
+    positive_int,
+    positive_number,
+    status,
+)
+
+if TYPE_CHECKING:
+    from ..config import Config
+    from ..study import StudyLayout
+
+__all__ = ["register"]
+
+
+def _layout(args: argparse.Namespace) -> StudyLayout:
+    from ..study import StudyLayout
+
+    return StudyLayout() if args.results is None else StudyLayout(Path(args.results))
+
+
+def _grid_paths(cfg: Config, layout: StudyLayout) -> list[Path]:
+    from ..config import ConfigError
+    from ..study import study_grid
+
+    paths = [layout.case(c) for c in study_grid(cfg.study)]
+    missing = [p for p in paths if not p.exists()]
+    if missing:
+        raise ConfigError(
+            f"{len(missing)} of {len(paths)} case files missing under {layout.results} (first: "
+            f"{missing[0]}); run `hsrdyna study-solve --missing` or `snakemake` first"
+        )
+    return paths
+
+
+def _cmd_grid(args: argparse.Namespace) -> int:
+    from ..study import chunk_cases, format_value, pair_chunks
+
+    cfg, layout = config_from_args(args), _layout(args)
+    chunks = pair_chunks(cfg.study)
+    for v in sorted(set(cfg.study.speeds_kmh)):
+        for k, chunk in enumerate(chunks):
+            for case in chunk_cases(v, chunk):
+                path = layout.case(case)
+                state = "done" if path.exists() else "missing"
+                print(f"{path}\tsolve_{k} speed_kmh={format_value('speed_kmh', v)}\t{state}")
+    return 0
+
+
+def _cmd_solve(args: argparse.Namespace) -> int:
+    from ..study import run_cases, study_grid
+
+    cfg, layout = config_from_args(args), _layout(args)
+    cases = study_grid(cfg.study)
+    if args.speed_kmh:
+        wanted = set(args.speed_kmh)
+        cases = [c for c in cases if c.speed_kmh in wanted]
+    written = run_cases(cfg, cases, [layout.case(c) for c in cases], skip_existing=args.missing)
+    status(f"{len(written)} case files written under {layout.results}")
+    return 0
+
+
+def _cmd_table(args: argparse.Namespace) -> int:
+    from ..study import make_table
+
+    cfg, layout = config_from_args(args), _layout(args)
+    df = make_table(_grid_paths(cfg, layout), layout.table_parquet, layout.table_csv, cfg)
+    status(f"wrote {layout.table_parquet} and {layout.table_csv} ({len(df)} rows)")
+    return 0
+
+
+def _cmd_summary(args: argparse.Namespace) -> int:
+    from ..study import base_case, write_summary
+
+    cfg, layout = config_from_args(args), _layout(args)
+    text = write_summary(layout.table_parquet, layout.case(base_case(cfg.study)), layout.summary)
+    print(text, end="")
+    status(f"wrote {layout.summary}")
+    return 0
+
+
+def _cmd_figures(args: argparse.Namespace) -> int:
+    from ..figures import study_figures
+    from ..study import base_case
+
+    cfg, layout = config_from_args(args), _layout(args)
+    base = layout.case(base_case(cfg.study))
+    for path in study_figures(layout.table_parquet, base, layout.figures, cfg):
+        print(path)
+    return 0
+
+
+def _cmd_repro(args: argparse.Namespace) -> int:
+    from ..study import ReproError, repro_cases, repro_solve, write_repro_report
+
+    cfg, layout = config_from_args(args), _layout(args)
+    cases = repro_cases(cfg.study, args.sample)
+    repro_solve(cfg, [layout.repro_case(c) for c in cases])
+    pairs = [(layout.case(c), layout.repro_case(c)) for c in cases]
+    try:
+        lines = write_repro_report(pairs, layout.repro_report)
+    except ReproError as exc:
+        print(exc)
+        return 1
+    print("\n".join(lines))
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the study subcommands."""
+
+    def add(
+        name: str, func: Callable[[argparse.Namespace], int], help_: str
+    ) -> argparse.ArgumentParser:
+        p = subparsers.add_parser(name, help=help_, description=help_)
+        add_config_arguments(p)
+        add_results_argument(p)
+        p.set_defaults(func=func)
+        return p
+
+    add("study-grid", _cmd_grid, "list the study's case files, their batch and whether done")
+    p = add("study-solve", _cmd_solve, "solve study cases into one NetCDF file each")
+    p.add_argument(
+        "--speed-kmh",
+        type=positive_number,
+        action="append",
+        metavar="V",
+        help=f"only this {UNITS['speed_kmh']} (repeatable)",
+    )
+    p.add_argument("--missing", action="store_true", help="skip cases whose file exists")
+    add("study-table", _cmd_table, "build results/daf.parquet and daf.csv from the case files")
+    add("study-summary", _cmd_summary, "write results/summary.md from the study table")
+    add("figures", _cmd_figures, "draw Figures 3-6 (PNG and PDF) under results/figures/")
+    p = add(
+        "repro-check",
+        _cmd_repro,
+        "recompute a sample of cases into results/repro/ and compare them bitwise",
+    )
+    p.add_argument(
+        "--sample",
+        type=positive_int,
+        default=None,
+        metavar="N",
+        help="number of cases (default: study.repro_sample)",
+    )

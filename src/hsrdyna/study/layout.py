@@ -1,0 +1,92 @@
+"""Where a study's files live: the one place that names every path under the results folder.
+
+The Snakemake rules (``workflow/rules/common.smk``) and the ``hsrdyna study-*`` subcommands
+both take their paths from :class:`StudyLayout`, so the two can never disagree.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from .cases import Case
+
+__all__ = ["RESULTS", "StudyLayout", "FIGURE_NAMES", "FIGURE_FORMATS"]
+
+#: Default results folder, relative to the working directory.
+RESULTS = "results"
+
+#: File stems of the figures under ``results/figures/``.
+FIGURE_NAMES: dict[int, str] = {
+    3: "fig3_rail_displacement",
+    4: "fig4_contact_force_rail",
+    5: "fig5_daf_wavelength",
+    6: "fig6_daf_amplitude",
+}
+
+#: Formats every figure is written in (file suffixes).
+FIGURE_FORMATS: tuple[str, ...] = ("png", "pdf")
+
+
+@dataclass(frozen=True)
+class StudyLayout:
+    """The files of one study under its results folder ``results``.
+
+    Attributes
+    ----------
+    results : Path
+        The results folder (default ``results``).
+    """
+
+    results: Path = Path(RESULTS)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "results", Path(self.results))
+
+    def case(self, case: Case) -> Path:
+        """The file of one case."""
+        return case.path(self.results)
+
+    @property
+    def table_parquet(self) -> Path:
+        """The study table as Parquet."""
+        return self.results / "daf.parquet"
+
+    @property
+    def table_csv(self) -> Path:
+        """The study table as CSV."""
+        return self.results / "daf.csv"
+
+    @property
+    def summary(self) -> Path:
+        """The Markdown summary of the headline numbers."""
+        return self.results / "summary.md"
+
+    @property
+    def figures(self) -> Path:
+        """The folder of Figures 3-6."""
+        return self.results / "figures"
+
+    def figure(self, number: int) -> list[Path]:
+        """The files of figure ``number`` (one per :data:`FIGURE_FORMATS`)."""
+        stem = FIGURE_NAMES[number]
+        return [self.figures / f"{stem}.{ext}" for ext in FIGURE_FORMATS]
+
+    @property
+    def repro(self) -> Path:
+        """The folder of the recomputed reproducibility sample."""
+        return self.results / "repro"
+
+    def repro_case(self, case: Case) -> Path:
+        """The recomputed file of one sample case."""
+        return case.path(self.repro)
+
+    @property
+    def repro_report(self) -> Path:
+        """The report of the bitwise comparison."""
+        return self.repro / "repro_check.txt"
+
+    @property
+    def benchmarks(self) -> Path:
+        """The folder of Snakemake's per-job benchmark files."""
+        return self.results / "benchmarks"
