@@ -323,7 +323,7 @@ def test_case_steps_are_cheap_for_the_default_grid():
     cfg = hsrdyna.load_config()
     start = time.perf_counter()
     steps = [study.case_steps(cfg, c) for c in study.study_grid(cfg.study)]
-    assert time.perf_counter() - start < 2.0  # measured: about 0.05 s for 496 cases
+    assert time.perf_counter() - start < 2.0  # measured: 0.07 s for 496 cases
     assert len(steps) == 496 and min(steps) > 0
 
 

@@ -42,6 +42,8 @@ for _n in FIGURE_NAMES:
         params:
             figure=_n,
             options=figure_options(_n, CFG),
+            # for the report caption of Figures 3 and 4
+            case=BASE.label() if FIGURE_SOURCES[_n] == "case" else "",
         message:
             FIGURE_MESSAGES[_n]
         script:

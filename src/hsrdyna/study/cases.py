@@ -32,7 +32,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..config import Config, StudyParams, config_from_dict
+from ..config import Config, ConfigError, StudyParams, config_from_dict
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -253,8 +253,6 @@ def config_from_physics(physics: Mapping[str, Any]) -> Config:
     hsrdyna.ConfigError
         If a section is missing or a value is invalid.
     """
-    from ..config import ConfigError
-
     missing = [name for name in PHYSICS_SECTIONS if name not in physics]
     extra = sorted(set(physics) - set(PHYSICS_SECTIONS))
     if missing or extra:

@@ -1,0 +1,9 @@
+"""``python -m hsrdyna.cli``: the same as the ``hsrdyna`` command."""
+
+from __future__ import annotations
+
+import sys
+
+from . import main
+
+sys.exit(main())
