@@ -171,3 +171,10 @@ def test_study_solve_checks_every_case_path_before_solving(tmp_path, no_simulati
     cfg.write_text("study: {speeds_kmh: [200], wavelengths_m: [1.0], amplitudes_mm: [0.5]}\n")
     assert main(["study-solve", "--config", str(cfg), "--results", str(results)]) == 2
     assert "is not a directory" in capsys.readouterr().err
+
+
+def test_verify_checks_its_output_folder_first(tmp_path, capsys):
+    (tmp_path / "afile").write_text("x")
+    assert main(["verify", "--no-time-domain", "--outdir", str(tmp_path / "afile")]) == 2
+    assert "is not a directory" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]

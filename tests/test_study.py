@@ -15,6 +15,8 @@ import hsrdyna
 from hsrdyna import study
 from hsrdyna.config import StudyParams
 from hsrdyna.study import Case
+from hsrdyna.units import M_PER_MM, kmh_to_m_per_s
+from hsrdyna.vehicle import wheel_offsets
 
 FAKE_F_HZ = 60.0  # free-vibration frequency of the fake wheel force [Hz]
 
@@ -32,9 +34,8 @@ def fake_case(
     peaks where V/λ = FAKE_F_HZ.
     """
     cfg = hsrdyna.load_config()
-    v = speed_kmh / 3.6
-    lc, lt = cfg.vehicle.bogie_half_distance, cfg.vehicle.wheelbase_half
-    offsets = np.array([lc + lt, lc - lt, -lc + lt, -lc - lt])
+    v = kmh_to_m_per_s(speed_kmh)
+    offsets = wheel_offsets(cfg.vehicle)
     x0, lr = cfg.irregularity.rough_start, cfg.irregularity.rough_length
     t_end = (x0 + lr + cfg.scenario.run_out - offsets[-1]) / v
     t = np.arange(0.0, t_end + dt / 2, dt)
@@ -46,7 +47,8 @@ def fake_case(
     for i, d in enumerate(offsets):
         x = v * t + d
         inside = (x >= x0) & (x <= x0 + lr)
-        eta = np.where(inside, amplitude_mm * 1e-3 * np.sin(2 * np.pi * (x - x0) / wavelength_m), 0)
+        phase = 2 * np.pi * (x - x0) / wavelength_m
+        eta = np.where(inside, amplitude_mm * M_PER_MM * np.sin(phase), 0)
         irr[:, i] = eta
         after = np.clip(t - (x0 + lr - d) / v, 0.0, None)
         ring = np.where(

@@ -251,7 +251,7 @@ def test_report(study_dir):
     html = (study_dir / "results" / "report.html").read_text(errors="replace")
     assert "fig5_daf_wavelength.png" in html
     # the captions render the figure rules' params (the options of hsrdyna.figures)
-    assert "at amplitude a = 0.5 mm" in html and "t = 0.55 s" in html
+    assert "at amplitude a = 0.5 mm" in html and "t = 0.2 s" in html  # tiny.yaml
 
 
 def test_cli_table_matches_workflow(study_dir, tmp_path):
