@@ -295,7 +295,7 @@ def test_rough_zone_step_and_summary_note(fake_results):
     # a zone trimmed to a zero of the sine (the default) has no step to note
     base.attrs["config"] = literal
     assert "Note: the rough zone" not in study.summary_markdown(df, base)
-    # MODEL.md eq. 10 taken literally: 25.25 m = 25.25 wavelengths of 1 m ends on a step
+    # the zone length taken literally: 25.25 m = 25.25 wavelengths of 1 m ends on a step
     base.attrs["config"] = literal.replace(
         "end_at_zero_crossing: true", "end_at_zero_crossing: false"
     )
