@@ -26,7 +26,7 @@ report from existing tables.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from .checks import (
     fe_static_deflection,
@@ -79,34 +79,3 @@ def write_report(
     from . import report
 
     return report.write_report(outdir, cfg, time_domain)
-
-
-# --------------------------------------------------------------------------------------------
-# Transitional: the ``hsrdyna verify`` subcommand, until the command line's own package
-# (``hsrdyna.cli.verify``, calling :func:`write_report`) replaces it. Delete both then.
-def _cmd_verify(args: Any) -> int:
-    from ..cli import config_from_args
-
-    path = write_report(args.outdir, config_from_args(args), time_domain=not args.no_time_domain)
-    print(f"wrote {path}")
-    return 0
-
-
-def register_cli(subparsers: Any) -> None:
-    """Add ``hsrdyna verify`` (transitional, see above)."""
-    from ..cli import add_config_arguments
-
-    p = subparsers.add_parser(
-        "verify",
-        help="regenerate the verification report (docs/verification.md and figures)",
-        description=(
-            "Check the solver against independent references (Winkler, Frýba, vehicle "
-            "eigenfrequencies, frequency-domain steady state) and write the report."
-        ),
-    )
-    p.add_argument("--outdir", default="docs", help="documentation directory (default: docs)")
-    p.add_argument(
-        "--no-time-domain", action="store_true", help="skip the time-domain runs (section 5)"
-    )
-    add_config_arguments(p)
-    p.set_defaults(func=_cmd_verify)
