@@ -14,7 +14,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import math
-import re
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from functools import cache
@@ -24,11 +24,17 @@ from typing import Any
 
 import jsonschema
 import yaml
+from ruamel.yaml import YAML
+from ruamel.yaml.constructor import DuplicateKeyError
+from ruamel.yaml.error import YAMLError
 
 __all__ = [
     "Config",
     "ConfigError",
+    "ConfigTypeError",
     "load_config",
+    "read_yaml",
+    "dump_yaml",
     "config_from_dict",
     "default_config_dict",
     "schema",
@@ -42,31 +48,103 @@ class ConfigError(ValueError):
     """A configuration value is unknown, of the wrong type, out of range or inconsistent."""
 
 
+class ConfigTypeError(ConfigError, TypeError):
+    """A Python argument of the wrong type (a list for a mapping, a bool or str for a number).
+
+    Both a :class:`ConfigError` (the command line exits 2) and a ``TypeError``.
+    """
+
+
 # --------------------------------------------------------------------------------------------
-# YAML: read numbers as YAML 1.2 does. PyYAML implements YAML 1.1, which reads ``1.34e6`` or
-# ``6.0e7`` (no sign in the exponent) as *strings*.
-class _Yaml12Loader(yaml.SafeLoader):
-    pass
+# YAML: every config, in the package, the command line and the workflow, is read as YAML 1.2
+# (ruamel.yaml) with duplicate keys refused. YAML 1.1 (PyYAML, Snakemake's --configfile) reads
+# ``010`` as 8, ``1:30`` as 90 and ``1.34e6`` as a string; YAML 1.2 reads 10, the string
+# "1:30" (which validation then refuses) and a float.
+def _yaml12() -> YAML:
+    reader = YAML(typ="safe", pure=True)
+    reader.version = (1, 2)
+    reader.allow_duplicate_keys = False
+    return reader
 
 
-_FLOAT_12 = re.compile(
-    r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
-    |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
-    |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
-    |[-+]?\.(?:inf|Inf|INF)
-    |\.(?:nan|NaN|NAN))$""",
-    re.X,
-)
-_Yaml12Loader.yaml_implicit_resolvers = {
-    k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:float"]
-    for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()
-}
-_Yaml12Loader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT_12, list("-+0123456789."))
+def _yaml_message(exc: YAMLError) -> str:
+    problem = getattr(exc, "problem", None)
+    mark = getattr(exc, "problem_mark", None)
+    if isinstance(exc, DuplicateKeyError) and problem:
+        key = problem.split('"')[1] if problem.count('"') >= 2 else problem
+        first = getattr(exc, "context_mark", None)
+        where = f" at line {mark.line + 1}" if mark is not None else ""
+        start = f" (in the mapping that starts at line {first.line + 1})" if first else ""
+        return f"duplicate key '{key}'{where}{start}: each key may appear only once"
+    if problem and mark is not None:
+        return f"{problem} at line {mark.line + 1}, column {mark.column + 1}"
+    return str(exc).split("\n\nTo suppress")[0]
 
 
-def read_yaml(text: str) -> Any:
-    """Parse YAML text, reading ``1e6``-style numbers as floats (YAML 1.2 rules)."""
-    return yaml.load(text, Loader=_Yaml12Loader)  # noqa: S506 - SafeLoader subclass
+def _decode(raw: bytes, name: str) -> str:
+    if b"\x00" in raw:
+        raise ConfigError(f"{name} is a binary file, not YAML text (it contains NUL bytes)")
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            f"{name} is not UTF-8 text: byte 0x{raw[exc.start]:02x} at offset {exc.start} "
+            "cannot be decoded; save the file as UTF-8"
+        ) from None
+
+
+def read_yaml(source: str | bytes | os.PathLike[str], *, name: str | None = None) -> Any:
+    """Parse YAML 1.2, refusing duplicate keys: the one reader of every hsrdyna config.
+
+    Parameters
+    ----------
+    source : str, bytes or path-like
+        A ``str`` is YAML *text*; ``bytes`` are UTF-8 YAML text; a path-like (``pathlib.Path``)
+        names a file to read.
+    name : str, optional
+        How to name the source in messages (default: the file's path, or ``"YAML text"``).
+
+    Returns
+    -------
+    Any
+        Plain data: dict, list, str, int, float, bool or None. Under YAML 1.2, ``010`` is 10,
+        ``1.34e6`` is a float, ``1:30`` and ``yes`` are strings.
+
+    Raises
+    ------
+    ConfigError
+        For a missing or unreadable file, a binary or non-UTF-8 file, invalid YAML or a
+        duplicated key (the message gives the key and the line).
+    """
+    if isinstance(source, os.PathLike):
+        path = Path(source)
+        name = name or f"config file {path}"
+        if not path.is_file():
+            raise ConfigError(f"{name}: not found (or not a regular file)")
+        try:
+            raw = path.read_bytes()
+        except OSError as exc:
+            raise ConfigError(f"{name}: cannot be read ({exc.strerror})") from None
+        text = _decode(raw, name)
+    elif isinstance(source, bytes | bytearray):
+        name = name or "YAML text"
+        text = _decode(bytes(source), name)
+    elif isinstance(source, str):
+        name = name or "YAML text"
+        text = source
+        if "\x00" in text:
+            raise ConfigError(f"{name} is binary, not YAML text (it contains NUL characters)")
+    else:
+        raise ConfigTypeError(
+            f"read_yaml expects YAML text (str), bytes or a path (pathlib.Path), "
+            f"got {type(source).__name__}"
+        )
+    try:
+        return _yaml12().load(text)
+    except YAMLError as exc:
+        raise ConfigError(f"{name} is not valid YAML: {_yaml_message(exc)}") from None
+    except (ValueError, TypeError) as exc:  # e.g. an unhashable mapping key
+        raise ConfigError(f"{name} is not valid YAML: {exc}") from None
 
 
 # --------------------------------------------------------------------------------------------
@@ -182,7 +260,9 @@ class ScenarioParams:
 
 @dataclass(frozen=True)
 class SolverParams:
-    """Newmark / Newton-Raphson settings (time_step [s]; tolerance relative to P0)."""
+    """Newmark / Newton-Raphson settings (time_step [s]; tolerance relative to P0), whether
+    inputs beyond the resolution limits run anyway, and the largest number of steps a run
+    may take (docs/limits.md)."""
 
     time_step: float
     newmark_alpha: float
@@ -191,15 +271,19 @@ class SolverParams:
     max_iterations: int
     mode: str
     reinjection_interval: float
+    allow_unresolved: bool
+    max_steps: int
 
 
 @dataclass(frozen=True)
 class OutputParams:
-    """Stored output: sample interval [s] (None = every step), snapshot times [s], spacing [m]."""
+    """Stored output: sample interval [s] (None = every step), snapshot times [s], spacing [m],
+    and the largest estimated memory of a run's stored output [MiB] (docs/limits.md)."""
 
     sample_interval: float | None
     snapshot_times: tuple[float, ...]
     snapshot_spacing: float
+    max_memory_mb: float
 
 
 @dataclass(frozen=True)
@@ -279,7 +363,7 @@ _NESTED_TYPES: dict[str, type] = {
 @cache
 def schema() -> dict[str, Any]:
     """The configuration JSON schema (parsed ``schema.yaml``)."""
-    return read_yaml(SCHEMA_PATH.read_text())
+    return read_yaml(SCHEMA_PATH)
 
 
 def _defaults(node: Mapping[str, Any]) -> Any:
@@ -302,22 +386,52 @@ def _merge(base: dict[str, Any], update: Mapping[str, Any], prefix: str = "") ->
             base[key] = copy.deepcopy(value)
 
 
-def _parse_override_value(value: Any) -> Any:
+def _parse_override_value(dotted: str, value: Any) -> Any:
     if isinstance(value, str):
         try:
-            return read_yaml(value)
-        except yaml.YAMLError:
-            return value
+            return read_yaml(value, name=f"the value of config key '{dotted}'")
+        except ConfigError as exc:
+            if "duplicate key" in str(exc):
+                raise
+            return value  # not YAML: kept as a string, which validation then judges
+    return plain_value(value)
+
+
+def plain_value(value: Any) -> Any:
+    """``value`` as plain YAML/JSON data: numpy scalars and arrays become Python numbers and
+    lists, tuples become lists, mappings become dicts (keys kept as given)."""
+    if isinstance(value, Mapping):
+        return {k: plain_value(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [plain_value(v) for v in value]
+    if type(value).__module__ == "numpy":
+        if hasattr(value, "tolist"):
+            return plain_value(value.tolist())
     return value
+
+
+def _check_overrides_type(overrides: Any) -> Mapping[str, Any]:
+    if overrides is None:
+        return {}
+    if not isinstance(overrides, Mapping):
+        raise ConfigTypeError(
+            "overrides must be a mapping of dotted config keys to values, e.g. "
+            "{'solver.mode': 'fixed', 'track.foundation.stiffness': 8e7}; got "
+            f"{type(overrides).__name__} {overrides!r:.80}"
+        )
+    return overrides
 
 
 def apply_overrides(data: dict[str, Any], overrides: Mapping[str, Any]) -> None:
     """Apply dotted-key overrides (``{"track.foundation.stiffness": 8e7}``) in place.
 
-    String values are parsed as YAML, so ``"8e7"``, ``"null"`` or ``"[100, 200]"`` work as
-    they do on the command line.
+    String values are parsed as YAML 1.2 (:func:`read_yaml`), so ``"8e7"``, ``"null"`` or
+    ``"[100, 200]"`` work as they do on the command line. A mapping given for a section
+    (``{"solver": {"mode": "fixed"}}``) is merged into it, key by key.
     """
-    for dotted, value in overrides.items():
+    for dotted, value in _check_overrides_type(overrides).items():
+        if not isinstance(dotted, str) or not dotted:
+            raise ConfigTypeError(f"override key {dotted!r}: must be a dotted config key (str)")
         parts = str(dotted).split(".")
         node = data
         for i, part in enumerate(parts[:-1]):
@@ -329,7 +443,12 @@ def apply_overrides(data: dict[str, Any], overrides: Mapping[str, Any]) -> None:
             node = node[part]
         if not isinstance(node, dict) or parts[-1] not in node:
             raise ConfigError(f"unknown config key '{dotted}'; known keys here: {_known(node)}")
-        node[parts[-1]] = _parse_override_value(value)
+        value = _parse_override_value(dotted, value)
+        if isinstance(value, dict) and isinstance(node[parts[-1]], dict):
+            _validate_partial(value, parts)
+            _merge(node[parts[-1]], value, dotted + ".")
+        else:
+            node[parts[-1]] = value
 
 
 def _known(node: Any) -> str:
@@ -455,12 +574,16 @@ def config_from_dict(
         Naming the dotted key, the value and what is allowed.
     """
     merged = default_config_dict()
-    if data:
+    overrides = _check_overrides_type(overrides)
+    if data is not None:
         if not isinstance(data, Mapping):
-            raise ConfigError(f"invalid configuration: expected a mapping, got {data!r}")
+            raise ConfigTypeError(
+                "a configuration must be a mapping of sections (vehicle, track, ...), got "
+                f"{type(data).__name__} {data!r:.80}"
+            )
+        data = plain_value(data)
         # validate the user's own keys first so that an unknown key is reported as such
-        probe = copy.deepcopy(dict(data))
-        _validate_partial(probe)
+        _validate_partial(data)
         _merge(merged, data)
     if overrides:
         apply_overrides(merged, overrides)
@@ -470,22 +593,24 @@ def config_from_dict(
     return cfg
 
 
-def _validate_partial(data: dict[str, Any]) -> None:
-    """Report unknown keys in a partial config before defaults are merged in."""
+def _validate_partial(data: dict[str, Any], prefix: list[str] | None = None) -> None:
+    """Report unknown keys in a partial config (or section ``prefix``) before defaults are
+    merged in."""
 
     def walk(node: Any, sch: Mapping[str, Any], path: list[str]) -> None:
         if not isinstance(node, Mapping) or "properties" not in sch:
             return
         props = sch["properties"]
         for key, value in node.items():
-            if key not in props:
+            if not isinstance(key, str) or key not in props:
                 raise ConfigError(
                     f"invalid configuration:\n  unknown config key '{_dotted([*path, key])}'"
                     f"; known keys here: {', '.join(sorted(props))}"
                 )
             walk(value, props[key], [*path, key])
 
-    walk(data, schema(), [])
+    prefix = list(prefix or [])
+    walk(data, _schema_at(prefix), prefix)
 
 
 def load_config(
@@ -512,14 +637,25 @@ def load_config(
         the message names the dotted key, the value and what is allowed.
     """
     data: Any = None
+    overrides = _check_overrides_type(overrides)
     if path is not None:
+        if isinstance(path, Mapping):
+            raise ConfigTypeError(
+                "load_config(path) takes a YAML file; for a mapping use "
+                "hsrdyna.config.config_from_dict(data, overrides)"
+            )
+        if not isinstance(path, str | os.PathLike) or isinstance(path, bool):
+            raise ConfigTypeError(
+                f"load_config(path): expected a file path (str or pathlib.Path) or None, got "
+                f"{type(path).__name__}"
+            )
+        if str(path).strip() == "":
+            raise ConfigError("config file: the file name is empty")
         path = Path(path)
-        if not path.is_file():
-            raise ConfigError(f"config file not found: {path}")
-        try:
-            data = read_yaml(path.read_text())
-        except yaml.YAMLError as exc:
-            raise ConfigError(f"config file {path} is not valid YAML: {exc}") from exc
+        data = read_yaml(path, name=f"config file {path}")
         if data is not None and not isinstance(data, Mapping):
-            raise ConfigError(f"config file {path}: expected a mapping at the top level")
+            raise ConfigError(
+                f"config file {path}: expected a mapping of sections (vehicle:, track:, ...) at "
+                f"the top level, got {type(data).__name__}"
+            )
     return config_from_dict(data, overrides)

@@ -8,11 +8,21 @@ holds no state that changes during a run.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 from .config import Config, ConfigError
 from .contact import hertz_constant
 from .irregularity import Irregularity, from_params
+from .limits import (
+    UnresolvedInputWarning,
+    case_values,
+    check_excitation_crossed,
+    check_physical_case,
+    check_run_size,
+    estimate_run_size,
+    resolution_problems,
+)
 from .track import Mesh, TrackMatrices, assemble, uniform_mesh, window_mesh
 from .vehicle import HalfVehicle, half_vehicle
 
@@ -44,6 +54,10 @@ class Model:
         Number of time steps; the run ends at ``n_steps * time_step`` s.
     end_position : float
         Car-centre position at the end of the run [m].
+    warnings : tuple of str
+        Resolution limits this case breaks, run anyway because ``solver.allow_unresolved``
+        is true (docs/limits.md); empty for a resolved case. Stored in the case file's
+        ``warnings`` attribute.
     """
 
     config: Config
@@ -59,6 +73,7 @@ class Model:
     time_step: float
     n_steps: int
     end_position: float
+    warnings: tuple[str, ...] = ()
 
     @property
     def window(self) -> bool:
@@ -72,19 +87,9 @@ class Model:
 
 
 def check_case(speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> None:
-    """Refuse a non-finite or out-of-range case parameter with a clear message."""
-    for name, value, allowed in (
-        ("speed_kmh", speed_kmh, "a finite number > 0 [km/h]"),
-        ("wavelength_m", wavelength_m, "a finite number > 0 [m]"),
-        ("amplitude_mm", amplitude_mm, "a finite number >= 0 [mm]"),
-    ):
-        try:
-            v = float(value)
-        except (TypeError, ValueError):
-            raise ConfigError(f"{name} = {value!r}: must be {allowed}") from None
-        ok = math.isfinite(v) and (v >= 0 if name == "amplitude_mm" else v > 0)
-        if not ok:
-            raise ConfigError(f"{name} = {value!r}: must be {allowed}")
+    """Refuse a case parameter that is not a finite real number in range (a bool or a string
+    is not a number here), see :func:`hsrdyna.limits.case_values`."""
+    case_values(speed_kmh, wavelength_m, amplitude_mm)
 
 
 def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> Model:
@@ -101,21 +106,24 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
     amplitude_mm : float
         Irregularity amplitude [mm], >= 0.
     """
-    check_case(speed_kmh, wavelength_m, amplitude_mm)
-    speed = float(speed_kmh) / 3.6
-    rail, foundation = cfg.track.rail, cfg.track.foundation
-    v_cr = (4 * foundation.stiffness * rail.bending_stiffness / rail.mass_per_length**2) ** 0.25
-    if speed >= v_cr:
-        raise ConfigError(
-            f"speed_kmh = {speed_kmh}: must be below the track's critical speed "
-            f"{v_cr * 3.6:.0f} km/h (the window model assumes sub-critical motion)"
+    if not isinstance(cfg, Config):
+        from .config import ConfigTypeError
+
+        raise ConfigTypeError(
+            f"build_model(cfg): expected a hsrdyna.Config, got {type(cfg).__name__}"
         )
+    speed_kmh, wavelength_m, amplitude_mm = check_physical_case(
+        cfg, speed_kmh, wavelength_m, amplitude_mm
+    )
+    speed = speed_kmh / 3.6
+    rail, foundation = cfg.track.rail, cfg.track.foundation
     vehicle = half_vehicle(cfg.vehicle, cfg.scenario.gravity)
     try:
-        irr = from_params(cfg.irregularity, float(wavelength_m), float(amplitude_mm))
+        irr = from_params(cfg.irregularity, wavelength_m, amplitude_mm)
     except ValueError as exc:
         raise ConfigError(str(exc)) from None
     d = vehicle.wheel_offsets
+    check_excitation_crossed(irr.extent, d, amplitude_mm)
     # the run ends when the trailing wheel is scenario.run_out past the end of the rough zone
     end_position = irr.extent[1] + cfg.scenario.run_out - d.min()
     if end_position <= 0:
@@ -125,6 +133,19 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
         )
     dt = cfg.solver.time_step
     n_steps = math.ceil(end_position / speed / dt - 1e-9)
+    problems = resolution_problems(cfg, speed_kmh, wavelength_m)
+    if problems and not cfg.solver.allow_unresolved:
+        raise ConfigError(
+            "unresolved case (limits and the studies behind them: docs/limits.md; "
+            "solver.allow_unresolved: true runs it anyway):\n  " + "\n  ".join(problems)
+        )
+    for text in problems:
+        warnings.warn(
+            f"running an unresolved case (solver.allow_unresolved): {text}",
+            UnresolvedInputWarning,
+            stacklevel=2,
+        )
+    check_run_size(cfg, estimate_run_size(cfg, speed_kmh, d, n_steps), speed_kmh, end_position)
     m = cfg.track.mesh
     if cfg.solver.mode == "window":
         mesh = window_mesh(m, d, cfg.solver.reinjection_interval)
@@ -135,9 +156,9 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
     return Model(
         config=cfg,
         speed=speed,
-        speed_kmh=float(speed_kmh),
-        wavelength_m=float(wavelength_m),
-        amplitude_mm=float(amplitude_mm),
+        speed_kmh=speed_kmh,
+        wavelength_m=wavelength_m,
+        amplitude_mm=amplitude_mm,
         vehicle=vehicle,
         irregularity=irr,
         hertz_constant=hertz_constant(cfg.contact.hertz_constant, cfg.vehicle.wheel_radius),
@@ -146,4 +167,5 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
         time_step=dt,
         n_steps=n_steps,
         end_position=float(end_position),
+        warnings=tuple(problems),
     )

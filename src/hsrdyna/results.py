@@ -122,6 +122,7 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
         "rough_zone_end_m": float(model.irregularity.extent[1]),
         # every section a case depends on; the study grid does not change a case
         "config": case_config_yaml(cfg),
+        **({"warnings": "\n".join(model.warnings)} if getattr(model, "warnings", ()) else {}),
     }
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)
 

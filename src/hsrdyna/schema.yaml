@@ -272,6 +272,24 @@ properties:
         type: number
         exclusiveMinimum: 0
         default: 1.0
+      allow_unresolved:
+        description: >-
+          Run a case even when it breaks a resolution limit of docs/limits.md (too few time
+          steps per period, too few fine elements per wavelength, too little mesh clearance
+          around the wheels or too short a fine zone). false refuses such a case naming the
+          key and the limit; true runs it, prints a warning and stores it in the case file's
+          `warnings` attribute. Not needed for the default study.
+        type: boolean
+        default: false
+      max_steps:
+        description: >-
+          Largest number of time steps a run may take [1]; a case that needs more (steps =
+          ceil(distance / speed / time_step), distance = rough zone end + run_out + the
+          train length) is refused before it starts. The default study needs at most 43 812
+          (100 km/h); 5e6 steps take about 5 min here. Raise it for longer runs.
+        type: integer
+        minimum: 1
+        default: 5000000
   output:
     description: What each case stores.
     type: object
@@ -299,6 +317,15 @@ properties:
         type: number
         exclusiveMinimum: 0
         default: 0.1
+      max_memory_mb:
+        description: >-
+          Largest estimated memory of one run [MiB]: stored time histories, rail snapshots
+          and the rail's matrices and state (formula in docs/limits.md). A case above it is
+          refused before any memory is allocated, naming the key that makes it large.
+          A default study case needs about 1.5 MiB.
+        type: number
+        exclusiveMinimum: 0
+        default: 1024.0
   study:
     description: The parametric grid (speed x wavelength x amplitude) and how it is run.
     type: object

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import os
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import xarray as xr
 
-from .config import Config, load_config
+from .config import Config, ConfigTypeError, config_from_dict, load_config
 from .integrator import integrate
 from .model import build_model
 from .progress import ProgressBar
@@ -16,7 +19,7 @@ __all__ = ["simulate"]
 
 
 def simulate(
-    config: Config | str | Path | None = None,
+    config: Config | Mapping[str, Any] | str | Path | None = None,
     *,
     speed_kmh: float,
     wavelength_m: float,
@@ -27,14 +30,16 @@ def simulate(
 
     Parameters
     ----------
-    config : Config, path or None
-        Validated configuration, a YAML file, or None for the defaults.
+    config : Config, mapping, path or None
+        A validated :class:`~hsrdyna.Config`; a mapping, taken as a partial configuration
+        whose missing keys take their defaults (``{"solver": {"mode": "fixed"}}``, validated
+        as a config file is); a YAML file (str or Path); or None for the defaults.
     speed_kmh : float
-        Train speed [km/h].
+        Train speed [km/h], a finite int or float > 0 (numpy scalars too; not bool or str).
     wavelength_m : float
-        Irregularity wavelength [m].
+        Irregularity wavelength [m], > 0.
     amplitude_mm : float
-        Irregularity amplitude [mm].
+        Irregularity amplitude [mm], >= 0.
     progress : bool
         Draw a progress bar on stderr for long runs (only when stderr is a terminal).
 
@@ -47,11 +52,25 @@ def simulate(
     Raises
     ------
     hsrdyna.ConfigError
-        Bad configuration or case parameters.
+        Bad configuration or case parameters, or a case beyond the limits of docs/limits.md
+        (unresolved, a rough zone the wheels do not all cross, too many steps or too much
+        memory); nothing has been computed then.
+    hsrdyna.config.ConfigTypeError
+        (a ConfigError and a TypeError) An argument of the wrong type.
     hsrdyna.errors.ConvergenceError
         A Newton-Raphson step did not converge.
     """
-    cfg = config if isinstance(config, Config) else load_config(config)
+    if isinstance(config, Config):
+        cfg = config
+    elif isinstance(config, Mapping):
+        cfg = config_from_dict(config)
+    elif config is None or isinstance(config, str | os.PathLike):
+        cfg = load_config(config)
+    else:
+        raise ConfigTypeError(
+            "simulate(config): expected a hsrdyna.Config, a mapping (partial config), a YAML "
+            f"file path or None, got {type(config).__name__}"
+        )
     model = build_model(cfg, speed_kmh, wavelength_m, amplitude_mm)
     bar = ProgressBar(model.time_step, model.speed) if progress else None
     run = integrate(model, progress=bar, chunk_steps=2000 if bar and bar.enabled else 20000)

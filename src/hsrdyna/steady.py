@@ -30,6 +30,7 @@ import numpy as np
 
 from .config import Config, ConfigError, FoundationParams, RailParams
 from .contact import hertz_constant, linearised_stiffness
+from .limits import check_physical_case
 from .model import check_case
 from .vehicle import WHEEL_DOFS, HalfVehicle, half_vehicle
 
@@ -526,10 +527,13 @@ def linear_steady_state(
     Raises
     ------
     ConfigError
-        For a non-finite or out-of-range case value, or a speed with no decaying rail steady
-        state (undamped rail at or above its critical speed).
+        For a case that :func:`hsrdyna.limits.check_physical_case` refuses, as ``run`` does
+        (a non-finite or out-of-range case value, a speed at or above the track's critical
+        speed), or a speed with no decaying rail steady state.
     """
-    check_case(speed_kmh, wavelength_m, amplitude_mm)
+    speed_kmh, wavelength_m, amplitude_mm = check_physical_case(
+        cfg, speed_kmh, wavelength_m, amplitude_mm
+    )
     hv = half_vehicle(cfg.vehicle, cfg.scenario.gravity)
     k_h = linearised_stiffness(
         hertz_constant(cfg.contact.hertz_constant, cfg.vehicle.wheel_radius), hv.static_wheel_load
