@@ -6,7 +6,9 @@ Three small studies, each comparing the DAF of every wheel with a refined refere
   the wheel and period of a wheel on the linearised Hertz spring);
 * ``h``: fine elements per irregularity wavelength, ``lambda / h``;
 * ``margin``: clearance between the outer wheels and the ends of the mesh (window and fixed
-  mode), and the fine-zone margin.
+  mode), and the fine-zone margin;
+* ``coarse``: the coarse element size towards the window ends, with a long and a short fine
+  zone.
 
 Every run uses ``solver.allow_unresolved: true`` so that unresolved settings run.
 
@@ -146,10 +148,33 @@ def study_margin(cfg) -> list[dict]:
     return rows
 
 
+def study_coarse(cfg) -> list[dict]:
+    rows = []
+    for case in [(400.0, 0.5, 1.0), (400.0, 2.0, 1.0), (100.0, 0.5, 1.0), (200.0, 1.0, 0.5)]:
+        ref, _ = run(cfg, case)
+        for margin in (16.0, 8.0, 4.0, 2.0, 1.0, 0.0):
+            for hc in (1.0, 2.0, 4.0, 8.0):
+                ov = {"track.mesh.fine_zone_margin": margin, "track.mesh.coarse_element_size": hc}
+                daf, wall = run(cfg.replace(ov), case)
+                rows.append(
+                    {
+                        "speed_kmh": case[0],
+                        "wavelength_m": case[1],
+                        "amplitude_mm": case[2],
+                        "fine_zone_margin": margin,
+                        "coarse_element_size": hc,
+                        "max_daf_rel_diff": float(np.abs(daf / ref - 1).max()),
+                        "wall_s": wall,
+                    }
+                )
+                print(rows[-1], flush=True)
+    return rows
+
+
 def main(argv: list[str]) -> None:
     cfg = hsrdyna.load_config(overrides=BASE)
     print(machine())
-    studies = {"dt": study_dt, "h": study_h, "margin": study_margin}
+    studies = {"dt": study_dt, "h": study_h, "margin": study_margin, "coarse": study_coarse}
     for name in argv or list(studies):
         rows = studies[name](cfg)
         DATA.mkdir(parents=True, exist_ok=True)

@@ -205,8 +205,8 @@ def test_whole_default_grid_is_accepted_without_warnings(cfg):
       (150, 0.08, 0.05), "track.mesh.fine_element_size", "limit of 5"),
      ({"track.mesh.window_length": 30.0, "track.mesh.end_margin": 1.0}, (220, 1.3, 0.4),
       "track.mesh.window_length", "limit of 8"),
-     ({"track.mesh.fine_zone_margin": 0.4}, (220, 1.3, 0.4), "track.mesh.fine_zone_margin",
-      "limit of 1")],
+     ({"track.mesh.fine_zone_margin": 3.0, "track.mesh.coarse_element_size": 2.0},
+      (220, 1.3, 0.4), "track.mesh.fine_zone_margin", "limit of 8")],
 )  # fmt: skip
 def test_unresolved_case_is_refused_naming_key_value_and_limit(cfg, overrides, case, key, limit):
     c = cfg.replace(overrides)
@@ -226,6 +226,11 @@ def test_allow_unresolved_runs_with_a_stored_warning(cfg):
     resolved = hsrdyna.simulate(cfg.replace(SHORT), speed_kmh=260, wavelength_m=0.9,
                                 amplitude_mm=0.4, progress=False)  # fmt: skip
     assert "warnings" not in resolved.attrs
+
+
+def test_short_fine_zone_is_accepted_with_resolving_coarse_elements(cfg):
+    build_model(cfg.replace({"track.mesh.fine_zone_margin": 0.0}), 220, 1.3, 0.4)
+    build_model(cfg.replace({"track.mesh.coarse_element_size": 4.0}), 220, 1.3, 0.4)
 
 
 def test_short_window_that_used_to_run_wrong_is_refused(cfg):

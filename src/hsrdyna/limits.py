@@ -60,8 +60,12 @@ MIN_ELEMENTS_PER_WAVELENGTH = 5.0
 #: in mode fixed the mesh ends are behind the train at the start and ahead of it only at the
 #: end of the run, and even 0.25 m changes no DAF by more than 0.03 %)
 MIN_END_CLEARANCE = 8.0
-#: fine-zone margin beyond the outer wheels in mode window [m] (study ``margin``)
-MIN_FINE_ZONE_MARGIN = 1.0
+#: fine-zone margin beyond the outer wheels in mode window when the coarse elements do not
+#: resolve the rail's static bending wavelength 2 pi / beta with MIN_ELEMENTS_PER_WAVELENGTH
+#: elements [m] (study ``coarse``: below 8 m, coarse elements of 2-8 m change the DAF by up to
+#: 6.2 %; at 8 m or more by at most 0.28 %; coarse elements of 1 m by at most 0.55 % even
+#: without a fine-zone margin)
+MIN_FINE_ZONE_MARGIN = 8.0
 #: stored bytes per time-history sample: time + 4 wheels x 4 variables, float64
 BYTES_PER_SAMPLE = 8 * (1 + 4 * 4)
 #: bytes per rail DOF during a run: banded M, C, K (3 x 4), their factor and diagonals (12),
@@ -200,8 +204,9 @@ def resolution_problems(cfg: Config, speed_kmh: float, wavelength_m: float) -> l
     * clearance (mode window): at least :data:`MIN_END_CLEARANCE` m between an outer wheel
       and a window end, ``window_length / 2 - (Lc + Lt) - reinjection_interval`` (the
       leading wheel's distance to the front end just before a shift);
-    * fine zone: ``track.mesh.fine_zone_margin`` at least :data:`MIN_FINE_ZONE_MARGIN` m
-      (mode window).
+    * fine zone (mode window): ``track.mesh.fine_zone_margin`` at least
+      :data:`MIN_FINE_ZONE_MARGIN` m, unless the coarse elements resolve the rail's static
+      bending wavelength ``2 pi / beta`` with :data:`MIN_ELEMENTS_PER_WAVELENGTH` elements.
     """
     problems = []
     speed = speed_kmh / KMH_PER_M_PER_S
@@ -244,11 +249,19 @@ def resolution_problems(cfg: Config, speed_kmh: float, wavelength_m: float) -> l
                 f"{MIN_END_CLEARANCE:g} m; use window_length >= "
                 f"{2 * (half_vehicle_length + ri + MIN_END_CLEARANCE):.4g} m"
             )
-        if m.fine_zone_margin < MIN_FINE_ZONE_MARGIN - 1e-9:
+        beta = (cfg.track.foundation.stiffness / (4 * cfg.track.rail.bending_stiffness)) ** 0.25
+        coarse_ok = 2 * math.pi / beta / MIN_ELEMENTS_PER_WAVELENGTH
+        if (
+            m.coarse_element_size > coarse_ok * (1 + 1e-9)
+            and m.fine_zone_margin < MIN_FINE_ZONE_MARGIN - 1e-9
+        ):
             problems.append(
                 f"config key 'track.mesh.fine_zone_margin' = {m.fine_zone_margin:g} m: less than "
                 f"the limit of {MIN_FINE_ZONE_MARGIN:g} m of fine elements beyond the outer "
-                "wheels"
+                f"wheels, with track.mesh.coarse_element_size = {m.coarse_element_size:g} m "
+                f"longer than {coarse_ok:.3g} m ({MIN_ELEMENTS_PER_WAVELENGTH:g} elements per "
+                "static rail bending wavelength 2 pi / beta); use fine_zone_margin >= "
+                f"{MIN_FINE_ZONE_MARGIN:g} m or coarse_element_size <= {coarse_ok:.3g} m"
             )
     return problems
 
