@@ -17,7 +17,7 @@ import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
-from functools import cache
+from functools import cache, lru_cache
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -140,11 +140,18 @@ def read_yaml(source: str | bytes | os.PathLike[str], *, name: str | None = None
             f"got {type(source).__name__}"
         )
     try:
-        return _yaml12().load(text)
+        # a copy: the parse is cached (every case file of a study stores the same config text,
+        # and the pure-Python YAML 1.2 parser takes ~10 ms a config)
+        return copy.deepcopy(_parse_yaml12(text))
     except YAMLError as exc:
         raise ConfigError(f"{name} is not valid YAML: {_yaml_message(exc)}") from None
     except (ValueError, TypeError) as exc:  # e.g. an unhashable mapping key
         raise ConfigError(f"{name} is not valid YAML: {exc}") from None
+
+
+@lru_cache(maxsize=64)
+def _parse_yaml12(text: str) -> Any:
+    return _yaml12().load(text)
 
 
 # --------------------------------------------------------------------------------------------

@@ -50,7 +50,7 @@ __all__ = [
 ]
 
 #: time steps per shortest period min(lambda / V, T_H) (docs/limits.md, study ``dt``): below
-#: 20 the DAF is off by 13-51 %; at 20 or more by at most 6.4 % (80 or more: 0.6 %)
+#: 20 the worst DAF is off by 24-51 %; at 20 or more by at most 6.4 % (80 or more: 0.6 %)
 MIN_STEPS_PER_PERIOD = 20.0
 #: fine elements per rail bending wavelength at the excitation frequency (study ``h``): below
 #: 5 the DAF is off by 6-105 %; at 5 or more by at most 3.6 % (7 or more: 0.6 %). The

@@ -286,7 +286,8 @@ properties:
           Largest number of time steps a run may take [1]; a case that needs more (steps =
           ceil(distance / speed / time_step), distance = rough zone end + run_out + the
           train length) is refused before it starts. The default study needs at most 43 812
-          (100 km/h); 5e6 steps take about 5 min here. Raise it for longer runs.
+          (100 km/h); 5e6 steps take 1 to 4 min on a 2-core development machine (10 to 50
+          microseconds a step). Raise it for longer runs.
         type: integer
         minimum: 1
         default: 5000000
@@ -322,7 +323,7 @@ properties:
           Largest estimated memory of one run [MiB]: stored time histories, rail snapshots
           and the rail's matrices and state (formula in docs/limits.md). A case above it is
           refused before any memory is allocated, naming the key that makes it large.
-          A default study case needs about 1.5 MiB.
+          A default study case needs at most 1.3 MiB.
         type: number
         exclusiveMinimum: 0
         default: 1024.0
