@@ -358,3 +358,36 @@ def test_cli_refusal_exits_2_and_writes_no_file(tmp_path, args):
     r = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=tmp_path, timeout=300)
     assert r.returncode == 2, r.stderr
     assert not out.exists() and not list(tmp_path.rglob("*.nc*"))
+
+
+# ------------------------------------------------------------------------------ check_model
+def test_check_model_refuses_what_build_model_refuses_without_building(cfg):
+    from hsrdyna.model import check_model
+
+    bad = [
+        (cfg.replace({"solver.time_step": 6e-4}), (330, 0.8, 0.5)),
+        (cfg.replace({"irregularity.rough_start": 2.0}), (330, 0.8, 0.5)),
+        (cfg.replace({"output.snapshot_spacing": 1e-8}), (330, 0.8, 0.5)),
+        (cfg, (3500, 0.8, 0.5)),
+    ]
+    for c, case in bad:
+        with pytest.raises(ConfigError) as a:
+            check_model(c, *case)
+        with pytest.raises(ConfigError) as b:
+            build_model(c, *case)
+        assert str(a.value) == str(b.value)
+    ok = check_model(cfg, 330, 0.8, 0.5)
+    model = build_model(cfg, 330, 0.8, 0.5)
+    assert (ok.n_steps, ok.end_position, ok.warnings) == (
+        model.n_steps,
+        model.end_position,
+        model.warnings,
+    )
+    waived = check_model(
+        cfg.replace({"solver.time_step": 6e-4, "solver.allow_unresolved": True}),
+        330,
+        0.8,
+        0.5,
+        warn=False,
+    )
+    assert len(waived.warnings) == 1 and "solver.time_step" in waived.warnings[0]

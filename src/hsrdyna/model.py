@@ -26,7 +26,7 @@ from .limits import (
 from .track import Mesh, TrackMatrices, assemble, uniform_mesh, window_mesh
 from .vehicle import HalfVehicle, half_vehicle
 
-__all__ = ["Model", "build_model", "check_case"]
+__all__ = ["Model", "CheckedCase", "build_model", "check_model", "check_case"]
 
 
 @dataclass(frozen=True)
@@ -92,31 +92,71 @@ def check_case(speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> No
     case_values(speed_kmh, wavelength_m, amplitude_mm)
 
 
-def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> Model:
-    """Assemble the model of one case.
+@dataclass(frozen=True)
+class CheckedCase:
+    """A case that passed every check of docs/limits.md (what :func:`check_model` returns).
+
+    Attributes
+    ----------
+    speed_kmh, wavelength_m, amplitude_mm : float
+        The case, as floats.
+    vehicle : HalfVehicle
+    irregularity : Irregularity
+    end_position : float
+        Car-centre position at the end of the run [m].
+    n_steps : int
+        Time steps of the run.
+    warnings : tuple of str
+        Resolution limits broken and waived by ``solver.allow_unresolved`` (else empty).
+    """
+
+    speed_kmh: float
+    wavelength_m: float
+    amplitude_mm: float
+    vehicle: HalfVehicle
+    irregularity: Irregularity
+    end_position: float
+    n_steps: int
+    warnings: tuple[str, ...]
+
+
+def check_model(
+    cfg: Config,
+    speed_kmh: float,
+    wavelength_m: float,
+    amplitude_mm: float,
+    *,
+    warn: bool = True,
+) -> CheckedCase:
+    """Every check :func:`build_model` makes, without building the mesh or the matrices.
+
+    Cheap (well under a millisecond a case): a study can check each case of its grid before
+    any job runs. The checks, in order: argument types and ranges, speed below the critical
+    speed, the rough zone (``irregularity.*``) crossed by every wheel, the end of the run, the
+    resolution limits (refused unless ``solver.allow_unresolved``), ``solver.max_steps`` and
+    ``output.max_memory_mb`` (see :mod:`hsrdyna.limits` and docs/limits.md).
 
     Parameters
     ----------
     cfg : Config
-        Validated configuration.
-    speed_kmh : float
-        Train speed [km/h], > 0.
-    wavelength_m : float
-        Irregularity wavelength [m], > 0.
-    amplitude_mm : float
-        Irregularity amplitude [mm], >= 0.
+    speed_kmh, wavelength_m, amplitude_mm : float
+        The case [km/h, m, mm].
+    warn : bool
+        Issue an :class:`~hsrdyna.limits.UnresolvedInputWarning` per waived limit.
+
+    Raises
+    ------
+    hsrdyna.ConfigError
+        Naming the key, the value and the limit (a ``ConfigTypeError`` for wrong types).
     """
     if not isinstance(cfg, Config):
         from .config import ConfigTypeError
 
-        raise ConfigTypeError(
-            f"build_model(cfg): expected a hsrdyna.Config, got {type(cfg).__name__}"
-        )
+        raise ConfigTypeError(f"expected a hsrdyna.Config, got {type(cfg).__name__}")
     speed_kmh, wavelength_m, amplitude_mm = check_physical_case(
         cfg, speed_kmh, wavelength_m, amplitude_mm
     )
     speed = speed_kmh / 3.6
-    rail, foundation = cfg.track.rail, cfg.track.foundation
     vehicle = half_vehicle(cfg.vehicle, cfg.scenario.gravity)
     try:
         irr = from_params(cfg.irregularity, wavelength_m, amplitude_mm)
@@ -131,21 +171,58 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
             "irregularity.rough_start + rough_length + scenario.run_out put the end of the run "
             f"behind the start (car centre would end at {end_position:.3g} m)"
         )
-    dt = cfg.solver.time_step
-    n_steps = math.ceil(end_position / speed / dt - 1e-9)
+    n_steps = math.ceil(end_position / speed / cfg.solver.time_step - 1e-9)
     problems = resolution_problems(cfg, speed_kmh, wavelength_m)
     if problems and not cfg.solver.allow_unresolved:
         raise ConfigError(
             "unresolved case (limits and the studies behind them: docs/limits.md; "
             "solver.allow_unresolved: true runs it anyway):\n  " + "\n  ".join(problems)
         )
-    for text in problems:
-        warnings.warn(
-            f"running an unresolved case (solver.allow_unresolved): {text}",
-            UnresolvedInputWarning,
-            stacklevel=2,
-        )
+    if warn:
+        for text in problems:
+            warnings.warn(
+                f"running an unresolved case (solver.allow_unresolved): {text}",
+                UnresolvedInputWarning,
+                stacklevel=3,
+            )
     check_run_size(cfg, estimate_run_size(cfg, speed_kmh, d, n_steps), speed_kmh, end_position)
+    return CheckedCase(
+        speed_kmh=speed_kmh,
+        wavelength_m=wavelength_m,
+        amplitude_mm=amplitude_mm,
+        vehicle=vehicle,
+        irregularity=irr,
+        end_position=float(end_position),
+        n_steps=n_steps,
+        warnings=tuple(problems),
+    )
+
+
+def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> Model:
+    """Assemble the model of one case, after every check of :func:`check_model`.
+
+    Parameters
+    ----------
+    cfg : Config
+        Validated configuration.
+    speed_kmh : float
+        Train speed [km/h], > 0.
+    wavelength_m : float
+        Irregularity wavelength [m], > 0.
+    amplitude_mm : float
+        Irregularity amplitude [mm], >= 0.
+
+    Raises
+    ------
+    hsrdyna.ConfigError
+        For a case refused by :func:`check_model`; nothing has been allocated then.
+    """
+    case = check_model(cfg, speed_kmh, wavelength_m, amplitude_mm)
+    speed = case.speed_kmh / 3.6
+    rail, foundation = cfg.track.rail, cfg.track.foundation
+    vehicle, irr, n_steps = case.vehicle, case.irregularity, case.n_steps
+    d = vehicle.wheel_offsets
+    dt = cfg.solver.time_step
     m = cfg.track.mesh
     if cfg.solver.mode == "window":
         mesh = window_mesh(m, d, cfg.solver.reinjection_interval)
@@ -156,9 +233,9 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
     return Model(
         config=cfg,
         speed=speed,
-        speed_kmh=speed_kmh,
-        wavelength_m=wavelength_m,
-        amplitude_mm=amplitude_mm,
+        speed_kmh=case.speed_kmh,
+        wavelength_m=case.wavelength_m,
+        amplitude_mm=case.amplitude_mm,
         vehicle=vehicle,
         irregularity=irr,
         hertz_constant=hertz_constant(cfg.contact.hertz_constant, cfg.vehicle.wheel_radius),
@@ -166,6 +243,6 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
         track=assemble(mesh, rail, foundation),
         time_step=dt,
         n_steps=n_steps,
-        end_position=float(end_position),
-        warnings=tuple(problems),
+        end_position=case.end_position,
+        warnings=case.warnings,
     )
