@@ -391,3 +391,19 @@ def test_check_model_refuses_what_build_model_refuses_without_building(cfg):
         warn=False,
     )
     assert len(waived.warnings) == 1 and "solver.time_step" in waived.warnings[0]
+
+
+@pytest.mark.parametrize(
+    "grid",
+    [{"speeds_kmh": ["150"]}, {"wavelengths_m": [1.0, True]}, {"amplitudes_mm": ["0.2"]}],
+)
+def test_steady_grid_refuses_strings_and_bools_as_numbers(cfg, grid):
+    from hsrdyna.steady import steady_state_grid
+
+    with pytest.raises(ConfigTypeError, match="must be a finite number"):
+        steady_state_grid(cfg, **grid)
+
+
+def test_steady_refuses_a_config_of_the_wrong_type():
+    with pytest.raises(ConfigTypeError, match="expected a hsrdyna.Config"):
+        linear_steady_state({"solver": {}}, 200.0, 1.0, 0.5)  # type: ignore[arg-type]

@@ -132,6 +132,10 @@ def check_physical_case(
     tuple of float
         ``(speed_kmh, wavelength_m, amplitude_mm)``.
     """
+    if not isinstance(cfg, Config):
+        raise ConfigTypeError(
+            f"expected a hsrdyna.Config (hsrdyna.load_config(...)), got {type(cfg).__name__}"
+        )
     v, lam, a = case_values(speed_kmh, wavelength_m, amplitude_mm)
     v_cr = critical_speed_kmh(cfg)
     if v >= v_cr:

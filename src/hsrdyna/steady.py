@@ -30,7 +30,7 @@ import numpy as np
 
 from .config import Config, ConfigError, FoundationParams, RailParams
 from .contact import hertz_constant, linearised_stiffness
-from .limits import check_physical_case
+from .limits import case_values, check_physical_case
 from .model import check_case
 from .vehicle import WHEEL_DOFS, HalfVehicle, half_vehicle
 
@@ -574,6 +574,12 @@ def steady_state_grid(
     """
     import xarray as xr
 
+    # every value a real number (not a bool or a string), checked as one case's value is
+    for i, given in enumerate((speeds_kmh, wavelengths_m, amplitudes_mm)):
+        for value in () if given is None else np.ravel(np.asarray(given, dtype=object)):
+            args: list[object] = [1.0, 1.0, 1.0]
+            args[i] = value
+            case_values(*args)
     V = np.atleast_1d(np.asarray(cfg.study.speeds_kmh if speeds_kmh is None else speeds_kmh, float))
     L = np.atleast_1d(
         np.asarray(cfg.study.wavelengths_m if wavelengths_m is None else wavelengths_m, float)
