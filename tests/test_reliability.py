@@ -285,13 +285,22 @@ def test_tiny_speed_is_refused_by_max_steps_before_any_work(cfg):
      ({"track.mesh.fine_element_size": 1e-6, "track.mesh.coarse_element_size": 1.0},
       "track.mesh.fine_element_size"),
      ({"solver.mode": "fixed", "irregularity.rough_length": 5e5, "output.sample_interval": 1.0,
-       "solver.max_steps": 10**10},
+       "solver.max_steps": 10**10, "solver.max_dof_steps": 1e20},
       "track.mesh.fine_element_size")],
 )  # fmt: skip
 def test_run_too_large_for_memory_is_refused_naming_the_key(cfg, overrides, key):
     with pytest.raises(ConfigError, match="output.max_memory_mb = 1024 MiB") as err:
         build_model(cfg.replace(overrides), 200, 1.0, 0.5)
     assert f"'{key}'" in str(err.value)
+
+
+@pytest.mark.parametrize(("mode", "length"), [("fixed", 8e3), ("fixed", 2e3)])
+def test_run_that_would_take_hours_is_refused_by_its_work(cfg, mode, length):
+    c = cfg.replace({"solver.mode": mode, "irregularity.rough_length": length})
+    with pytest.raises(ConfigError, match="solver.max_dof_steps = 1e[+]10") as err:
+        build_model(c, 120, 1.0, 0.5)
+    assert "'solver.mode' = 'fixed'" in str(err.value)
+    build_model(c.replace({"solver.max_dof_steps": 1e12}), 120, 1.0, 0.5)
 
 
 def test_memory_limit_can_be_raised_and_estimate_matches_a_real_run(cfg):

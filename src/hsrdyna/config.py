@@ -268,8 +268,8 @@ class ScenarioParams:
 @dataclass(frozen=True)
 class SolverParams:
     """Newmark / Newton-Raphson settings (time_step [s]; tolerance relative to P0), whether
-    inputs beyond the resolution limits run anyway, and the largest number of steps a run
-    may take (docs/limits.md)."""
+    inputs beyond the resolution limits run anyway, and the largest number of steps and of
+    rail-DOF steps a run may take (docs/limits.md)."""
 
     time_step: float
     newmark_alpha: float
@@ -280,6 +280,7 @@ class SolverParams:
     reinjection_interval: float
     allow_unresolved: bool
     max_steps: int
+    max_dof_steps: float
 
 
 @dataclass(frozen=True)

@@ -12,8 +12,9 @@ dotted key, its value and the limit:
   per wavelength and mesh clearance around the wheels; the limits come from the convergence
   studies of ``benchmarks/limits_study.py``. ``solver.allow_unresolved: true`` runs such a
   case anyway, with an :class:`UnresolvedInputWarning` that is also stored in the case file;
-* **size** (:func:`check_run_size`): the number of steps (``solver.max_steps``) and the
-  estimated memory (``output.max_memory_mb``), checked before anything is allocated.
+* **size** (:func:`check_run_size`): the number of steps (``solver.max_steps``), the work
+  (steps x rail DOFs, ``solver.max_dof_steps``) and the estimated memory
+  (``output.max_memory_mb``), checked before anything is allocated.
 """
 
 from __future__ import annotations
@@ -348,8 +349,9 @@ def estimate_run_size(
 
 
 def check_run_size(cfg: Config, size: RunSize, speed_kmh: float, distance: float) -> None:
-    """Refuse a run above ``solver.max_steps`` or ``output.max_memory_mb``, naming the key
-    that makes it large and the limit key that can be raised."""
+    """Refuse a run above ``solver.max_steps``, ``solver.max_dof_steps`` (steps x rail DOFs,
+    the work) or ``output.max_memory_mb``, naming the key that makes it large and the limit
+    key that can be raised."""
     sv, out, m = cfg.solver, cfg.output, cfg.track.mesh
     if size.n_steps > sv.max_steps:
         raise ConfigError(
@@ -360,8 +362,27 @@ def check_run_size(cfg: Config, size: RunSize, speed_kmh: float, distance: float
             "the run, raise the speed or the time step, or raise solver.max_steps"
         )
     limit = out.max_memory_mb * 2**20
-    if size.total_bytes <= limit:
-        return
+    if size.total_bytes > limit:
+        raise ConfigError(_memory_message(cfg, size, distance))
+    work = size.n_steps * size.rail_dofs
+    if work > sv.max_dof_steps:
+        raise ConfigError(
+            f"the run needs {size.n_steps:,} time steps x {size.rail_dofs:,} rail degrees of "
+            f"freedom = {work:.3g}, more than solver.max_dof_steps = {sv.max_dof_steps:.3g} "
+            f"(about {work * 2e-8 / 60:.3g} min or more at 20 ns a DOF-step): config key "
+            f"'solver.mode' = {sv.mode!r}"
+            + (
+                f" puts the whole run of {distance:.6g} m on one mesh; use solver.mode: window, "
+                if sv.mode == "fixed"
+                else f" with track.mesh.window_length = {m.window_length:g} m and "
+                f"track.mesh.fine_element_size = {m.fine_element_size:g} m; "
+            )
+            + "shorten the run, or raise solver.max_dof_steps"
+        )
+
+
+def _memory_message(cfg: Config, size: RunSize, distance: float) -> str:
+    sv, out, m = cfg.solver, cfg.output, cfg.track.mesh
     mib = 2**20
     parts = {
         "history": size.history_bytes,
@@ -394,7 +415,7 @@ def check_run_size(cfg: Config, size: RunSize, speed_kmh: float, distance: float
             )
             + "; raise track.mesh.fine_element_size"
         )
-    raise ConfigError(
+    return (
         f"the run would need about {size.total_bytes / mib:,.4g} MiB, more than "
         f"output.max_memory_mb = {out.max_memory_mb:g} MiB; mostly {cause}, or raise "
         "output.max_memory_mb"

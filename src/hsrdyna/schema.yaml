@@ -291,6 +291,15 @@ properties:
         type: integer
         minimum: 1
         default: 5000000
+      max_dof_steps:
+        description: >-
+          Largest work of a run, rail degrees of freedom x time steps [1]: each step costs
+          about 20 to 70 ns per rail DOF here, so the default 1e10 is a few minutes. It binds
+          in mode fixed, whose mesh covers the whole run (a 10 km rough zone would take hours);
+          a default study case needs at most 2e7. Raise it for longer runs.
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0e+10
   output:
     description: What each case stores.
     type: object
