@@ -416,3 +416,31 @@ def test_steady_grid_refuses_strings_and_bools_as_numbers(cfg, grid):
 def test_steady_refuses_a_config_of_the_wrong_type():
     with pytest.raises(ConfigTypeError, match="expected a hsrdyna.Config"):
         linear_steady_state({"solver": {}}, 200.0, 1.0, 0.5)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    ("content", "fragment"),
+    [(b"solver:\n  mode: fixed\nsolver:\n  time_step: 1.0e-4\n", "duplicate key 'solver'"),
+     (b"\x00\x01\x02binary", "binary"),
+     (b"vehicle:\n  car_body_mass: 1:30\n", "'vehicle.car_body_mass' = '1:30'")],
+)  # fmt: skip
+def test_cli_refuses_a_bad_config_file_with_exit_2_and_no_file(tmp_path, content, fragment):
+    config = tmp_path / "bad.yaml"
+    config.write_bytes(content)
+    out = tmp_path / "case.nc"
+    case = ["--speed-kmh", "250", "--wavelength-m", "1", "--amplitude-mm", "0.5"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "hsrdyna.cli",
+        "run",
+        "--config",
+        str(config),
+        *case,
+        "-o",
+        str(out),
+    ]
+    env = {**os.environ, "PYTHONPATH": str(SRC)}
+    r = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=tmp_path, timeout=300)
+    assert r.returncode == 2 and fragment in r.stderr and "Traceback" not in r.stderr
+    assert not out.exists()
