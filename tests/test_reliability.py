@@ -251,8 +251,8 @@ def test_limits_are_at_the_measured_edges(cfg):
 # ------------------------------------------------------------------------------ crossing
 @pytest.mark.parametrize(
     ("start", "length", "how"),
-    [(5.0, 30.0, "misses its first part"), (-40.0, 12.0, "never reaches it"),
-     (10.0, 3.0, "misses its first part"), (-3.0, 20.0, "misses")],
+    [(5.0, 30.0, "miss its first part"), (-40.0, 12.0, "never reach it"),
+     (10.0, 3.0, "misses its first part"), (-3.0, 20.0, "miss its first part")],
 )  # fmt: skip
 def test_rough_zone_not_crossed_by_every_wheel_is_refused(cfg, start, length, how):
     c = cfg.replace({"irregularity.rough_start": start, "irregularity.rough_length": length})

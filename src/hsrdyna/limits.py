@@ -166,13 +166,17 @@ def check_excitation_crossed(
     lead = float(d.max())
     if start < lead - 1e-9:
         missed = [f"wheel {i + 1} at x = {x:g} m" for i, x in enumerate(d) if x > start + 1e-9]
-        how = "never reaches it" if end <= lead else "misses its first part"
+        one = len(missed) == 1
+        if end <= lead:
+            how = "never reaches it" if one else "never reach it"
+        else:
+            how = "misses its first part" if one else "miss its first part"
         raise ConfigError(
             f"irregularity.rough_start = {start:g} m: the rough zone ({start:g} to {end:g} m) "
             f"must start at or ahead of the leading wheel, which is at x = {lead:g} m at t = 0 "
             f"(wheels at x = {', '.join(f'{x:g}' for x in d)} m; the train moves towards +x); "
-            f"{', '.join(missed)} start{'s' if len(missed) == 1 else ''} past the zone's start "
-            f"and {how}. Use irregularity.rough_start >= {lead:g}"
+            f"{', '.join(missed)} start{'s' if one else ''} past the zone's start and {how}. "
+            f"Use irregularity.rough_start >= {lead:g}"
         )
 
 
@@ -357,7 +361,9 @@ def check_run_size(cfg: Config, size: RunSize, speed_kmh: float, distance: float
         raise ConfigError(
             f"the run needs {size.n_steps:,} time steps, more than solver.max_steps = "
             f"{sv.max_steps:,}: the car centre travels {distance:.6g} m (irregularity."
-            f"rough_start + rough_length + scenario.run_out + the train's length) at "
+            f"rough_start = {cfg.irregularity.rough_start:g} m + rough_length = "
+            f"{cfg.irregularity.rough_length:g} m + scenario.run_out = {cfg.scenario.run_out:g}"
+            " m + half the train's length) at "
             f"speed_kmh = {speed_kmh:g} with solver.time_step = {sv.time_step:g} s. Shorten "
             "the run, raise the speed or the time step, or raise solver.max_steps"
         )
