@@ -444,3 +444,10 @@ def test_cli_refuses_a_bad_config_file_with_exit_2_and_no_file(tmp_path, content
     r = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=tmp_path, timeout=300)
     assert r.returncode == 2 and fragment in r.stderr and "Traceback" not in r.stderr
     assert not out.exists()
+
+
+def test_run_ending_behind_its_start_is_refused_with_the_values(cfg):
+    c = cfg.replace({"irregularity.rough_start": -60.0, "irregularity.rough_length": 2.0,
+                     "scenario.run_out": 0.0})  # fmt: skip
+    with pytest.raises(ConfigError, match=r"rough_start = -60 m .* behind its start"):
+        build_model(c, 200, 1.0, 0.0)

@@ -168,8 +168,10 @@ def check_model(
     end_position = irr.extent[1] + cfg.scenario.run_out - d.min()
     if end_position <= 0:
         raise ConfigError(
-            "irregularity.rough_start + rough_length + scenario.run_out put the end of the run "
-            f"behind the start (car centre would end at {end_position:.3g} m)"
+            f"irregularity.rough_start = {cfg.irregularity.rough_start:g} m + rough_length = "
+            f"{irr.extent[1] - irr.extent[0]:g} m + scenario.run_out = {cfg.scenario.run_out:g}"
+            f" m put the end of the run behind its start (the car centre would end at "
+            f"{end_position:.3g} m, the trailing wheel starts at x = {d.min():g} m)"
         )
     n_steps = math.ceil(end_position / speed / cfg.solver.time_step - 1e-9)
     problems = resolution_problems(cfg, speed_kmh, wavelength_m)
