@@ -70,7 +70,7 @@ def test_duplicated_section_is_refused_naming_key_and_line(tmp_path):
 
 def test_duplicated_nested_key_is_refused_naming_key_and_line(tmp_path):
     text = "track:\n  foundation:\n    stiffness: 8e7\n    damping: 1\n    stiffness: 9e7\n"
-    with pytest.raises(ConfigError, match=r"duplicate key 'stiffness' at line 5"):
+    with pytest.raises(ConfigError, match=r"duplicate key 'track.foundation.stiffness' at line 5"):
         _load_text(tmp_path, text)
 
 

@@ -67,11 +67,31 @@ def _yaml12() -> YAML:
     return reader
 
 
-def _yaml_message(exc: YAMLError) -> str:
+def _dotted_key_at(text: str, line: int, key: str) -> str:
+    """The dotted path of block-style ``key`` on 0-based ``line`` (``key`` if not found)."""
+    lines = text.splitlines()
+    if not 0 <= line < len(lines):
+        return key
+    indent = len(lines[line]) - len(lines[line].lstrip())
+    path = [key]
+    for above in reversed(lines[:line]):
+        stripped = above.lstrip()
+        depth = len(above) - len(stripped)
+        if stripped and not stripped.startswith("#") and depth < indent and ":" in stripped:
+            path.insert(0, stripped.split(":", 1)[0].strip().strip("'\""))
+            indent = depth
+            if depth == 0:
+                break
+    return ".".join(path)
+
+
+def _yaml_message(exc: YAMLError, text: str = "") -> str:
     problem = getattr(exc, "problem", None)
     mark = getattr(exc, "problem_mark", None)
     if isinstance(exc, DuplicateKeyError) and problem:
         key = problem.split('"')[1] if problem.count('"') >= 2 else problem
+        if mark is not None:
+            key = _dotted_key_at(text, mark.line, key)
         first = getattr(exc, "context_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
         start = f" (in the mapping that starts at line {first.line + 1})" if first else ""
@@ -144,7 +164,7 @@ def read_yaml(source: str | bytes | os.PathLike[str], *, name: str | None = None
         # and the pure-Python YAML 1.2 parser takes ~10 ms a config)
         return copy.deepcopy(_parse_yaml12(text))
     except YAMLError as exc:
-        raise ConfigError(f"{name} is not valid YAML: {_yaml_message(exc)}") from None
+        raise ConfigError(f"{name} is not valid YAML: {_yaml_message(exc, text)}") from None
     except (ValueError, TypeError) as exc:  # e.g. an unhashable mapping key
         raise ConfigError(f"{name} is not valid YAML: {exc}") from None
 
