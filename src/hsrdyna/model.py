@@ -8,18 +8,26 @@ holds no state that changes during a run.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
-
-import numpy as np
 
 from .config import Config, ConfigError
 from .contact import hertz_constant
 from .irregularity import Irregularity, from_params
+from .limits import (
+    UnresolvedInputWarning,
+    case_values,
+    check_excitation_crossed,
+    check_physical_case,
+    check_run_size,
+    estimate_run_size,
+    resolution_problems,
+)
 from .track import Mesh, TrackMatrices, assemble, uniform_mesh, window_mesh
 from .units import kmh_to_m_per_s
-from .vehicle import HalfVehicle, half_vehicle, wheel_offsets
+from .vehicle import HalfVehicle, half_vehicle
 
-__all__ = ["Model", "build_model", "check_case", "run_length"]
+__all__ = ["Model", "CheckedCase", "build_model", "check_model", "check_case", "run_length"]
 
 
 @dataclass(frozen=True)
@@ -47,6 +55,10 @@ class Model:
         Number of time steps; the run ends at ``n_steps * time_step`` s.
     end_position : float
         Car-centre position at the end of the run [m].
+    warnings : tuple of str
+        Resolution limits this case breaks, run anyway because ``solver.allow_unresolved``
+        is true (docs/limits.md); empty for a resolved case. Stored in the case file's
+        ``warnings`` attribute.
     """
 
     config: Config
@@ -62,6 +74,7 @@ class Model:
     time_step: float
     n_steps: int
     end_position: float
+    warnings: tuple[str, ...] = ()
 
     @property
     def window(self) -> bool:
@@ -75,23 +88,121 @@ class Model:
 
 
 def check_case(speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> None:
-    """Refuse a non-finite or out-of-range case parameter with a clear message."""
-    for name, value, allowed in (
-        ("speed_kmh", speed_kmh, "a finite number > 0 [km/h]"),
-        ("wavelength_m", wavelength_m, "a finite number > 0 [m]"),
-        ("amplitude_mm", amplitude_mm, "a finite number >= 0 [mm]"),
-    ):
-        try:
-            v = float(value)
-        except (TypeError, ValueError):
-            raise ConfigError(f"{name} = {value!r}: must be {allowed}") from None
-        ok = math.isfinite(v) and (v >= 0 if name == "amplitude_mm" else v > 0)
-        if not ok:
-            raise ConfigError(f"{name} = {value!r}: must be {allowed}")
+    """Refuse a case parameter that is not a finite real number in range (a bool or a string
+    is not a number here), see :func:`hsrdyna.limits.case_values`."""
+    case_values(speed_kmh, wavelength_m, amplitude_mm)
+
+
+@dataclass(frozen=True)
+class CheckedCase:
+    """A case that passed every check of docs/limits.md (what :func:`check_model` returns).
+
+    Attributes
+    ----------
+    speed_kmh, wavelength_m, amplitude_mm : float
+        The case, as floats.
+    vehicle : HalfVehicle
+    irregularity : Irregularity
+    end_position : float
+        Car-centre position at the end of the run [m].
+    n_steps : int
+        Time steps of the run.
+    warnings : tuple of str
+        Resolution limits broken and waived by ``solver.allow_unresolved`` (else empty).
+    """
+
+    speed_kmh: float
+    wavelength_m: float
+    amplitude_mm: float
+    vehicle: HalfVehicle
+    irregularity: Irregularity
+    end_position: float
+    n_steps: int
+    warnings: tuple[str, ...]
+
+
+def check_model(
+    cfg: Config,
+    speed_kmh: float,
+    wavelength_m: float,
+    amplitude_mm: float,
+    *,
+    warn: bool = True,
+) -> CheckedCase:
+    """Every check :func:`build_model` makes, without building the mesh or the matrices.
+
+    Cheap (well under a millisecond a case): a study can check each case of its grid before
+    any job runs. The checks, in order: argument types and ranges, speed below the critical
+    speed, the rough zone (``irregularity.*``) crossed by every wheel, the end of the run, the
+    resolution limits (refused unless ``solver.allow_unresolved``), ``solver.max_steps`` and
+    ``output.max_memory_mb`` (see :mod:`hsrdyna.limits` and docs/limits.md).
+
+    Parameters
+    ----------
+    cfg : Config
+    speed_kmh, wavelength_m, amplitude_mm : float
+        The case [km/h, m, mm].
+    warn : bool
+        Issue an :class:`~hsrdyna.limits.UnresolvedInputWarning` per waived limit.
+
+    Raises
+    ------
+    hsrdyna.ConfigError
+        Naming the key, the value and the limit (a ``ConfigTypeError`` for wrong types).
+    """
+    if not isinstance(cfg, Config):
+        from .config import ConfigTypeError
+
+        raise ConfigTypeError(f"expected a hsrdyna.Config, got {type(cfg).__name__}")
+    speed_kmh, wavelength_m, amplitude_mm = check_physical_case(
+        cfg, speed_kmh, wavelength_m, amplitude_mm
+    )
+    speed = kmh_to_m_per_s(speed_kmh)
+    vehicle = half_vehicle(cfg.vehicle, cfg.scenario.gravity)
+    try:
+        irr = from_params(cfg.irregularity, wavelength_m, amplitude_mm)
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None
+    d = vehicle.wheel_offsets
+    check_excitation_crossed(irr.extent, d, amplitude_mm)
+    # the run ends when the trailing wheel is scenario.run_out past the end of the rough zone
+    end_position = irr.extent[1] + cfg.scenario.run_out - d.min()
+    if end_position <= 0:
+        raise ConfigError(
+            f"irregularity.rough_start = {cfg.irregularity.rough_start:g} m + rough_length = "
+            f"{irr.extent[1] - irr.extent[0]:g} m + scenario.run_out = {cfg.scenario.run_out:g}"
+            f" m put the end of the run behind its start (the car centre would end at "
+            f"{end_position:.3g} m, the trailing wheel starts at x = {d.min():g} m)"
+        )
+    n_steps = math.ceil(end_position / speed / cfg.solver.time_step - 1e-9)
+    problems = resolution_problems(cfg, speed_kmh, wavelength_m)
+    if problems and not cfg.solver.allow_unresolved:
+        raise ConfigError(
+            "unresolved case (limits and the studies behind them: docs/limits.md; "
+            "solver.allow_unresolved: true runs it anyway):\n  " + "\n  ".join(problems)
+        )
+    if warn:
+        for text in problems:
+            warnings.warn(
+                f"running an unresolved case (solver.allow_unresolved): {text}",
+                UnresolvedInputWarning,
+                stacklevel=3,
+            )
+    check_run_size(cfg, estimate_run_size(cfg, speed_kmh, d, n_steps), speed_kmh, end_position)
+    return CheckedCase(
+        speed_kmh=speed_kmh,
+        wavelength_m=wavelength_m,
+        amplitude_mm=amplitude_mm,
+        vehicle=vehicle,
+        irregularity=irr,
+        end_position=float(end_position),
+        n_steps=n_steps,
+        warnings=tuple(problems),
+    )
 
 
 def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> Model:
-    """Assemble the model of one case.
+    """Assemble the model of one case, after every check of :func:`check_model`.
 
     Parameters
     ----------
@@ -103,20 +214,17 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
         Irregularity wavelength [m], > 0.
     amplitude_mm : float
         Irregularity amplitude [mm], >= 0.
+
+    Raises
+    ------
+    hsrdyna.ConfigError
+        For a case refused by :func:`check_model`; nothing has been allocated then.
     """
-    check_case(speed_kmh, wavelength_m, amplitude_mm)
-    speed = float(speed_kmh) / 3.6
+    case = check_model(cfg, speed_kmh, wavelength_m, amplitude_mm)
+    speed = kmh_to_m_per_s(case.speed_kmh)
     rail, foundation = cfg.track.rail, cfg.track.foundation
-    v_cr = (4 * foundation.stiffness * rail.bending_stiffness / rail.mass_per_length**2) ** 0.25
-    if speed >= v_cr:
-        raise ConfigError(
-            f"speed_kmh = {speed_kmh}: must be below the track's critical speed "
-            f"{v_cr * 3.6:.0f} km/h (the window model assumes sub-critical motion)"
-        )
-    vehicle = half_vehicle(cfg.vehicle, cfg.scenario.gravity)
-    irr = _irregularity(cfg, wavelength_m, amplitude_mm)
+    vehicle, irr, n_steps = case.vehicle, case.irregularity, case.n_steps
     d = vehicle.wheel_offsets
-    end_position, n_steps = _run_length(cfg, irr, d, speed)
     dt = cfg.solver.time_step
     m = cfg.track.mesh
     if cfg.solver.mode == "window":
@@ -128,9 +236,9 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
     return Model(
         config=cfg,
         speed=speed,
-        speed_kmh=float(speed_kmh),
-        wavelength_m=float(wavelength_m),
-        amplitude_mm=float(amplitude_mm),
+        speed_kmh=case.speed_kmh,
+        wavelength_m=case.wavelength_m,
+        amplitude_mm=case.amplitude_mm,
         vehicle=vehicle,
         irregularity=irr,
         hertz_constant=hertz_constant(cfg.contact.hertz_constant, cfg.vehicle.wheel_radius),
@@ -138,29 +246,9 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
         track=assemble(mesh, rail, foundation),
         time_step=dt,
         n_steps=n_steps,
-        end_position=float(end_position),
+        end_position=case.end_position,
+        warnings=case.warnings,
     )
-
-
-def _irregularity(cfg: Config, wavelength_m: float, amplitude_mm: float) -> Irregularity:
-    try:
-        return from_params(cfg.irregularity, float(wavelength_m), float(amplitude_mm))
-    except ValueError as exc:
-        raise ConfigError(str(exc)) from None
-
-
-def _run_length(
-    cfg: Config, irr: Irregularity, offsets: np.ndarray, speed: float
-) -> tuple[float, int]:
-    # the run ends when the trailing wheel is scenario.run_out past the end of the rough zone
-    end_position = irr.extent[1] + cfg.scenario.run_out - offsets.min()
-    if end_position <= 0:
-        raise ConfigError(
-            "irregularity.rough_start + rough_length + scenario.run_out put the end of the run "
-            f"behind the start (car centre would end at {end_position:.3g} m)"
-        )
-    n_steps = math.ceil(end_position / speed / cfg.solver.time_step - 1e-9)
-    return float(end_position), n_steps
 
 
 def run_length(
@@ -169,15 +257,9 @@ def run_length(
     """Length of the run of one case, as :func:`build_model` computes it (without the mesh).
 
     The run ends when the trailing wheel is ``scenario.run_out`` past the end of the rough
-    zone used (``irregularity.end_at_zero_crossing`` included). Cheap: no matrices are built,
-    so the workflow can call it for every case when it plans the jobs.
-
-    Parameters
-    ----------
-    cfg : Config
-        Validated configuration.
-    speed_kmh, wavelength_m, amplitude_mm : float
-        The case [km/h], [m], [mm].
+    zone used (``irregularity.end_at_zero_crossing`` included). Cheap (the checks of
+    :func:`check_model`, no matrices), so the workflow can call it for every case when it
+    plans the jobs.
 
     Returns
     -------
@@ -186,6 +268,5 @@ def run_length(
     n_steps : int
         Number of time steps of ``solver.time_step`` [s].
     """
-    check_case(speed_kmh, wavelength_m, amplitude_mm)
-    irr = _irregularity(cfg, wavelength_m, amplitude_mm)
-    return _run_length(cfg, irr, wheel_offsets(cfg.vehicle), kmh_to_m_per_s(float(speed_kmh)))
+    case = check_model(cfg, speed_kmh, wavelength_m, amplitude_mm, warn=False)
+    return case.end_position, case.n_steps

@@ -28,6 +28,7 @@ import numpy as np
 
 from .config import Config, ConfigError, FoundationParams, RailParams
 from .contact import hertz_constant, linearised_stiffness
+from .limits import case_values, check_physical_case
 from .model import check_case
 from .vehicle import WHEEL_DOFS, HalfVehicle, half_vehicle
 
@@ -522,10 +523,13 @@ def linear_steady_state(
     Raises
     ------
     ConfigError
-        For a non-finite or out-of-range case value, or a speed with no decaying rail steady
-        state (undamped rail at or above its critical speed).
+        For a case that :func:`hsrdyna.limits.check_physical_case` refuses, as ``run`` does
+        (a non-finite or out-of-range case value, a speed at or above the track's critical
+        speed), or a speed with no decaying rail steady state.
     """
-    check_case(speed_kmh, wavelength_m, amplitude_mm)
+    speed_kmh, wavelength_m, amplitude_mm = check_physical_case(
+        cfg, speed_kmh, wavelength_m, amplitude_mm
+    )
     hv = half_vehicle(cfg.vehicle, cfg.scenario.gravity)
     k_h = linearised_stiffness(
         hertz_constant(cfg.contact.hertz_constant, cfg.vehicle.wheel_radius), hv.static_wheel_load
@@ -566,6 +570,12 @@ def steady_state_grid(
     """
     import xarray as xr
 
+    # every value a real number (not a bool or a string), checked as one case's value is
+    for i, given in enumerate((speeds_kmh, wavelengths_m, amplitudes_mm)):
+        for value in () if given is None else np.ravel(np.asarray(given, dtype=object)):
+            args: list[object] = [1.0, 1.0, 1.0]
+            args[i] = value
+            case_values(*args)
     V = np.atleast_1d(np.asarray(cfg.study.speeds_kmh if speeds_kmh is None else speeds_kmh, float))
     L = np.atleast_1d(
         np.asarray(cfg.study.wavelengths_m if wavelengths_m is None else wavelengths_m, float)
