@@ -99,6 +99,9 @@ def convergence_case(
                 "solver.time_step": dt,
                 "track.mesh.fine_element_size": h,
                 "track.mesh.coarse_element_size": max(1.0, h),
+                # the ladder's coarse rungs are the point of the study: run them even where
+                # they break a resolution limit (docs/limits.md)
+                "solver.allow_unresolved": True,
             }
         )
         t = time.perf_counter()
