@@ -3,15 +3,17 @@ build against numba's JIT."""
 
 from __future__ import annotations
 
+import inspect
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.linalg import cholesky_banded
 
-from hsrdyna import backend, kernels
+from hsrdyna import backend, kernel_abi, kernels
 from hsrdyna.integrator import _proportional, integrate
 from hsrdyna.model import build_model
 from hsrdyna.track import banded_to_dense
@@ -58,12 +60,118 @@ def test_proportional_damping_is_detected_only_when_exact(track):
     assert _proportional(C, track.M) == -1.0
 
 
-def test_status_codes_agree():
-    assert (backend.OK, backend.NOT_CONVERGED, backend.OUT_OF_MESH) == (
-        kernels.OK,
-        kernels.NOT_CONVERGED,
-        kernels.OUT_OF_MESH,
-    )
+def test_status_codes_are_defined_once():
+    codes = (kernel_abi.OK, kernel_abi.NOT_CONVERGED, kernel_abi.OUT_OF_MESH, kernel_abi.NON_FINITE)
+    assert len(set(codes)) == 4 and set(kernel_abi.STATUS_NAMES) == set(codes)
+    for name in ("OK", "NOT_CONVERGED", "OUT_OF_MESH", "NON_FINITE"):
+        assert getattr(backend, name) is getattr(kernel_abi, name)
+        assert getattr(kernels, name) is getattr(kernel_abi, name)
+
+
+@pytest.mark.parametrize(
+    ("func", "table"),
+    [(kernels.advance, kernel_abi.ADVANCE_PARAMS), (kernels.reinject, kernel_abi.REINJECT_PARAMS)],
+)
+def test_aot_signature_table_matches_the_kernel_parameters(func, table):
+    names = list(inspect.signature(func.py_func).parameters)
+    assert names == [name for name, _, _ in table]
+    sig = kernel_abi.signature(table, "void")
+    assert sig.count(",") == len(names) - 1 + sum(t.count(",") for _, t, _ in table)
+
+
+def test_packed_slots_are_distinct_and_in_range():
+    groups = {"I_": kernel_abi.N_ICTL, "P_": kernel_abi.N_PAR, "W_": kernel_abi.N_WHEEL_F,
+              "IW_": kernel_abi.N_WHEEL_I, "O_": kernel_abi.N_OUT}  # fmt: skip
+    for prefix, size in groups.items():
+        slots = [v for k, v in vars(kernel_abi).items() if k.startswith(prefix)]
+        assert sorted(slots) == sorted(set(slots)) and all(0 <= v < size for v in slots), prefix
+
+
+def _banded_spd(n, bw, seed):
+    rng = np.random.default_rng(seed)
+    ab = rng.standard_normal((bw + 1, n))
+    ab[bw] = np.abs(ab[bw]) + 2.0 * (bw + 1)  # diagonally dominant
+    for d in range(1, bw + 1):
+        ab[bw - d, :d] = 0.0
+    return ab
+
+
+@pytest.mark.parametrize("bw", [1, 3, 5, 8])
+def test_general_bandwidth_solve_equals_dense_solve(bw):
+    ab = _banded_spd(60, bw, bw)
+    fac = backend.scaled_factor(cholesky_banded(ab, lower=False))
+    assert fac.shape == (60, 2 * bw + 1)
+    b = np.random.default_rng(0).standard_normal(60)
+    x = np.empty_like(b)
+    kernels.cho_solve_band(fac, b, x)
+    ref = np.linalg.solve(banded_to_dense(ab), b)
+    assert np.allclose(x, ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
+    y = np.empty_like(b)
+    kernels.band_solve(fac, b, y)
+    if bw == 3:  # the specialised solve runs the same operations in the same order
+        z = np.empty_like(b)
+        kernels.cho_solve(fac, b, z)
+        assert np.array_equal(y, z) and np.array_equal(z, x)
+    else:
+        assert np.array_equal(y, x)
+
+
+@pytest.mark.parametrize("bw", [2, 5])
+def test_general_bandwidth_products_equal_dense_products(bw):
+    ab = _banded_spd(40, bw, 10 + bw)
+    D = backend.band_diagonals(ab)
+    p = np.random.default_rng(1).standard_normal(40)
+    pad = np.zeros(40 + 2 * bw)
+    pad[bw:-bw] = p
+    y = np.empty(40)
+    kernels.band_product(D, pad, y)
+    assert np.allclose(y, banded_to_dense(ab) @ p, rtol=1e-12, atol=1e-12)
+    kernels.band_predictor(D, D, pad, pad, y)
+    assert np.allclose(y, 2 * banded_to_dense(ab) @ p, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("extra", [4, 1])
+def test_corrector_for_more_wheels_keeps_the_four_wheel_result(extra):
+    # wheels beyond the fourth (general path) that carry no force leave the rail update of
+    # the four-wheel path bitwise unchanged: same terms, same order
+    rng = np.random.default_rng(5)
+    n, nq = 50, 10
+    par = np.zeros(kernel_abi.N_PAR)
+    par[kernel_abi.P_DT] = 1e-4
+    par[kernel_abi.P_GAMMA] = 0.5
+    par[kernel_abi.P_A0 : kernel_abi.P_A0 + 6] = rng.uniform(1.0, 2.0, 6)
+    vmat = rng.standard_normal((3, 1, nq, nq))
+    ustar, qstar = rng.standard_normal(n), rng.standard_normal(nq)
+    N4, cols4 = rng.standard_normal((4, 4)), rng.standard_normal((4, 4, n))
+    results = []
+    for nw in (4, 4 + extra):
+        N = np.vstack([N4, np.ones((nw - 4, 4))])
+        cols = np.concatenate([cols4, np.ones((nw - 4, 4, n))])
+        f = np.zeros(nw)
+        f[:4] = [4e4, 5e4, 0.0, 6e4]
+        iwheel = np.zeros((kernel_abi.N_WHEEL_I, nw), dtype=np.int64)
+        iwheel[kernel_abi.IW_DOF] = np.arange(nw) % 4 + 6
+        rail = np.tile(ustar * 0.9, (3, 1))
+        veh = np.tile(qstar * 0.9, (3, 1))
+        kernels.correct(par, N, cols, f, ustar, qstar, vmat, iwheel, rail, veh,
+                        np.empty((nw, 4)), np.empty(n))  # fmt: skip
+        results.append((rail, veh))
+    assert np.array_equal(results[0][0], results[1][0])
+    assert np.array_equal(results[0][1], results[1][1])
+
+
+def test_contact_residual_is_nan_when_a_force_is_not_finite():
+    G = np.eye(4) * 1e-9
+    work = np.empty((6, 4))
+    dstar = np.full(4, 1e-4)
+    for bad in (np.nan, np.inf):
+        f = np.array([1e4, bad, 1e4, 1e4])
+        assert np.isnan(kernels._residual(f, dstar, G, 1e11, np.empty(4), work[0]))
+    # a NaN penetration must not pass for converged (NaN > tol is False)
+    f = np.full(4, 1e4)
+    it, res = kernels.solve_contact(f, np.full(4, np.nan), G, 1e11, 1e-3, 50, np.empty(4),
+                                    work, np.empty((4, 4)), np.empty((4, 4)))  # fmt: skip
+    assert np.isnan(res)
 
 
 def test_ahead_of_time_kernels_equal_jit_bitwise(cfg, monkeypatch):
@@ -96,3 +204,22 @@ def test_a_case_runs_without_numba_in_the_process():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_cache_folder_is_the_user_cache_unless_overridden(monkeypatch, tmp_path):
+    import platformdirs
+
+    monkeypatch.delenv("HSRDYNA_CACHE_DIR", raising=False)
+    assert backend.cache_dir() == Path(platformdirs.user_cache_dir("hsrdyna", appauthor=False))
+    assert Path(backend.__file__).parent not in backend.aot_path().parents
+    monkeypatch.setenv("HSRDYNA_CACHE_DIR", str(tmp_path))
+    assert backend.aot_path().parent == tmp_path
+
+
+def test_failed_build_says_why_in_one_line(monkeypatch, tmp_path):
+    monkeypatch.setattr(backend, "KERNEL_SOURCE", tmp_path / "missing_kernels.py")
+    with pytest.raises(backend.KernelBuildError) as err:
+        backend.build_aot(tmp_path / "cache" / "k.so")
+    msg = str(err.value)
+    assert "\n" not in msg and "missing_kernels.py" in msg
+    assert "JIT" in backend._fallback_message(err.value)

@@ -3,6 +3,7 @@ loss and re-impact, and the fast split solver against the monolithic reference."
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -12,7 +13,7 @@ from scipy.linalg import eigh
 import hsrdyna
 from hsrdyna.contact import hertz_force
 from hsrdyna.equilibrium import static_equilibrium
-from hsrdyna.errors import ConvergenceError
+from hsrdyna.errors import ConvergenceError, MeshError, NonFiniteError, SolverError
 from hsrdyna.integrator import State, integrate, integrate_reference
 from hsrdyna.model import build_model
 from hsrdyna.steady import moving_load_deflection
@@ -172,6 +173,40 @@ def test_non_converging_newton_step_is_an_error_that_says_where(cfg, base_case):
     c = cfg.replace({"solver.max_iterations": 1, "solver.tolerance": 1e-12})
     with pytest.raises(ConvergenceError, match=r"did not converge at t = .* s \(step \d+"):
         hsrdyna.simulate(c, **base_case)
+
+
+def test_absurd_irregularity_stops_with_a_non_finite_error_that_says_where(cfg):
+    # before: an amplitude of 1e250 mm overflowed the Hertz law; the NaN residual passed the
+    # Newton test (NaN > tol is False) and the run ended normally with 76 % NaN forces
+    model = build_model(cfg.replace({"irregularity.rough_length": 2.0}), 200, 1.0, 0.5)
+    irr = model.irregularity
+    absurd = dataclasses.replace(model, irregularity=lambda x: 5e249 * irr(x))
+    with pytest.raises(NonFiniteError, match=r"NaN or infinite at t = .* car centre at x = "):
+        integrate(absurd)
+
+
+def test_non_finite_state_stops_at_the_first_step(cfg):
+    model = build_model(cfg.replace({"irregularity.rough_length": 2.0}), 200, 1.0, 0.5)
+    st = static_equilibrium(model)
+    v = np.zeros_like(st.rail)
+    v[len(v) // 2] = np.nan
+    bad = State(st.rail, v, np.zeros_like(v), st.vehicle, np.zeros(10), np.zeros(10),
+                st.contact_force, model.mesh.origin)  # fmt: skip
+    with pytest.raises(NonFiniteError, match=r"at t = \S+ s \(step 1,"):
+        integrate(model, initial=bad)
+
+
+def test_non_finite_irregularity_is_refused_naming_the_wheel(cfg):
+    model = build_model(cfg.replace({"irregularity.rough_length": 2.0}), 200, 1.0, 0.5)
+    irr = model.irregularity
+    holes = dataclasses.replace(model, irregularity=lambda x: np.where(x > 12.0, np.nan, irr(x)))
+    with pytest.raises(NonFiniteError, match=r"irregularity under wheel 1 is nan"):
+        integrate(holes)
+
+
+def test_solver_errors_share_one_base():
+    for err in (ConvergenceError, MeshError, NonFiniteError):
+        assert issubclass(err, SolverError)
 
 
 def test_fast_solver_equals_monolithic_reference(cfg):

@@ -9,7 +9,6 @@ import pytest
 from scipy.integrate import quad
 from scipy.linalg import solveh_banded
 
-from hsrdyna.integrator import rail_deflection_at
 from hsrdyna.steady import winkler_deflection
 from hsrdyna.track import (
     assemble,
@@ -17,6 +16,7 @@ from hsrdyna.track import (
     element_matrices,
     hermite_shape,
     interpolation_vector,
+    rail_deflection_at,
     uniform_mesh,
     window_mesh,
 )

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import hsrdyna
+from hsrdyna import kernel_abi
 from hsrdyna.kernels import reinject
 from hsrdyna.model import build_model
 from hsrdyna.progress import ProgressBar
@@ -16,6 +17,12 @@ from hsrdyna.window import reinject_reference
 
 def _mesh(cfg):
     return window_mesh(cfg.track.mesh, wheel_offsets(cfg.vehicle), cfg.solver.reinjection_interval)
+
+
+def _rail_only(mesh):
+    """The kernel's DOF maps of a track that is the rail alone."""
+    rail_dof = 2 * np.arange(mesh.n_nodes, dtype=np.int64)
+    return rail_dof, np.full(mesh.n_dof, kernel_abi.CARRY_RAIL, dtype=np.int64)
 
 
 def _nodal(poly, x):
@@ -34,7 +41,7 @@ def test_reinjection_reproduces_a_cubic_exactly(cfg):
     fields = np.array([_nodal(p, old + mesh.offsets) for p in polys])
     work = np.empty_like(fields)
     got = fields.copy()
-    reinject(mesh.offsets, old, new, got, work)
+    reinject(mesh.offsets, *_rail_only(mesh), old, new, got, work)
     x_new = new + mesh.offsets
     inside = x_new <= old + mesh.offsets[-1] + 1e-9
     for f, p in enumerate(polys):
@@ -51,9 +58,50 @@ def test_compiled_reinjection_equals_reference(cfg):
     fields = rng.standard_normal((3, mesh.n_dof))
     for shift in (0.25, 1.0, 2.0, 0.3):
         got = fields.copy()
-        reinject(mesh.offsets, 10.0, 10.0 + shift, got, np.empty_like(got))
+        reinject(mesh.offsets, *_rail_only(mesh), 10.0, 10.0 + shift, got, np.empty_like(got))
         ref = reinject_reference(mesh.offsets, 10.0, 10.0 + shift, fields)
         assert np.allclose(got, ref, rtol=1e-12, atol=1e-12)
+
+
+def test_support_dofs_travel_with_their_support_and_enter_at_rest(cfg):
+    # a track with one extra DOF per rail node, stored after the rail DOFs: the rail part is
+    # re-injected exactly as on the rail alone, each extra DOF takes the old DOF its carry map
+    # names, and those entering at the front start at rest
+    mesh = _mesh(cfg)
+    nn, nr = mesh.n_nodes, mesh.n_dof
+    rail_dof = 2 * np.arange(nn, dtype=np.int64)
+    shift_nodes = 4
+    carry = np.full(nr + nn, kernel_abi.CARRY_RAIL, dtype=np.int64)
+    carry[nr:] = kernel_abi.CARRY_REST
+    carry[nr : nr + nn - shift_nodes] = nr + np.arange(shift_nodes, nn)
+    rng = np.random.default_rng(3)
+    fields = rng.standard_normal((3, nr + nn))
+    got = fields.copy()
+    reinject(mesh.offsets, rail_dof, carry, 10.0, 11.0, got, np.empty_like(got))
+    alone = fields[:, :nr].copy()
+    reinject(mesh.offsets, *_rail_only(mesh), 10.0, 11.0, alone, np.empty_like(alone))
+    assert np.array_equal(got[:, :nr], alone)
+    assert np.array_equal(got[:, nr : nr + nn - shift_nodes], fields[:, nr + shift_nodes :])
+    assert np.all(got[:, nr + nn - shift_nodes :] == 0.0)
+
+
+def test_reinjection_follows_the_rail_dof_map(cfg):
+    # the rail's DOFs interleaved with one extra DOF per node give the same rail values
+    mesh = _mesh(cfg)
+    nn = mesh.n_nodes
+    rail_dof = 3 * np.arange(nn, dtype=np.int64)
+    carry = np.full(3 * nn, kernel_abi.CARRY_RAIL, dtype=np.int64)
+    carry[2::3] = np.arange(2, 3 * nn, 3)  # the extra DOFs stay where they are
+    rng = np.random.default_rng(4)
+    rail = rng.standard_normal((3, mesh.n_dof))
+    mixed = np.zeros((3, 3 * nn))
+    mixed[:, 0::3], mixed[:, 1::3] = rail[:, 0::2], rail[:, 1::2]
+    mixed[:, 2::3] = 7.0
+    reinject(mesh.offsets, rail_dof, carry, 10.0, 10.5, mixed, np.empty_like(mixed))
+    reinject(mesh.offsets, *_rail_only(mesh), 10.0, 10.5, rail, np.empty_like(rail))
+    assert np.array_equal(mixed[:, 0::3], rail[:, 0::2])
+    assert np.array_equal(mixed[:, 1::3], rail[:, 1::2])
+    assert np.all(mixed[:, 2::3] == 7.0)
 
 
 def test_window_matrices_do_not_depend_on_the_run_length(cfg):

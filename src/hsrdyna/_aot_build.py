@@ -2,8 +2,13 @@
 
 Called by :mod:`hsrdyna.backend` in a subprocess (so that numba's compiler never loads into
 the process that runs cases). Compiles :mod:`hsrdyna.kernels` with ``numba.pycc`` for this
-machine's CPU, with C-contiguous array signatures (what the integrator passes; contiguous
-layouts let LLVM vectorise as the JIT does), and moves the result into place atomically.
+machine's CPU, with the C-contiguous array signatures derived from the parameter tables of
+:mod:`hsrdyna.kernel_abi` (what the integrator passes; contiguous layouts let LLVM vectorise
+as the JIT does), and moves the result into place atomically.
+
+``numba.pycc`` needs setuptools (its ``distutils``) and a C compiler. On failure the build
+prints one line starting with ``hsrdyna-build-failure:`` that says why, which the caller
+reports before it falls back to the JIT.
 """
 
 from __future__ import annotations
@@ -15,25 +20,32 @@ import types
 import warnings
 from pathlib import Path
 
-F1, F2, F3, I1 = "f8[::1]", "f8[:, ::1]", "f8[:, :, ::1]", "i8[::1]"
-
-#: advance(n_steps, step0, dt, speed, nm, gamma, Md, Cd, cm_ratio, fac, Mv, Cv, Avinv, Fg,
-#:   wdofs, d_off, k_h, tol, maxit, offsets, origin, window, shift, eta, u, v, a, q, qd, qdd,
-#:   f, elem, cols, col_base, stride, out_f, out_w, out_r, out_eta, out_n, fmax, fmin,
-#:   loss_steps, stats, info)
-ADVANCE = (
-    f"Tuple((i8, i8))(i8, i8, f8, f8, {F1}, f8, {F2}, {F2}, f8, {F2}, {F2}, {F2}, {F2}, {F1}, "
-    f"{I1}, {F1}, f8, f8, i8, {F1}, {F1}, b1, f8, {F2}, {F1}, {F1}, {F1}, {F1}, {F1}, {F1}, "
-    f"{F1}, {I1}, {F3}, {I1}, i8, {F2}, {F2}, {F2}, {F2}, {I1}, {F1}, {F1}, {I1}, {I1}, {F1})"
+from hsrdyna.kernel_abi import (
+    ADVANCE_PARAMS,
+    ADVANCE_RETURN,
+    REINJECT_PARAMS,
+    REINJECT_RETURN,
+    signature,
 )
-REINJECT = f"void({F1}, f8, f8, {F2}, {F2})"
+
+ADVANCE = signature(ADVANCE_PARAMS, ADVANCE_RETURN)
+REINJECT = signature(REINJECT_PARAMS, REINJECT_RETURN)
+FAILURE_PREFIX = "hsrdyna-build-failure: "  # the same as backend.BUILD_FAILURE_PREFIX
 
 
 def build(source: Path, output: Path) -> None:
     """Compile the kernels in ``source`` into the extension module file ``output``."""
+    # numba's deprecation warning for pycc is expected: numba is pinned to a tested range
     warnings.simplefilter("ignore")
     import llvmlite.binding as llvm
-    from numba.pycc import CC
+
+    try:
+        from numba.pycc import CC
+    except ImportError as exc:
+        raise RuntimeError(
+            f"numba.pycc cannot be imported ({exc}); it needs setuptools: "
+            "python -m pip install setuptools"
+        ) from exc
 
     # a private copy of the module, with numba's on-disk JIT cache off: its entries would name
     # this stand-alone module and break the package's own JIT cache
@@ -53,5 +65,19 @@ def build(source: Path, output: Path) -> None:
         os.replace(built, output)
 
 
+def main(argv: list[str]) -> int:
+    """Build, and on failure print the one-line reason; the exit status says which."""
+    try:
+        build(Path(argv[0]), Path(argv[1]))
+    except Exception as exc:  # the caller falls back to the JIT and reports this line
+        import traceback
+
+        traceback.print_exc()
+        why = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+        print(f"{FAILURE_PREFIX}{type(exc).__name__}: {why}", file=sys.stderr)
+        return 1
+    return 0
+
+
 if __name__ == "__main__":
-    build(Path(sys.argv[1]), Path(sys.argv[2]))
+    sys.exit(main(sys.argv[1:]))

@@ -1,15 +1,17 @@
 """Which compiled kernel runs the time stepping, and the array layouts it expects.
 
-The kernels have one source, :mod:`hsrdyna.kernels` (numba). They run
+The kernels have one source, :mod:`hsrdyna.kernels` (numba), whose packed-array interface is
+defined in :mod:`hsrdyna.kernel_abi`. They run
 
 * **ahead of time** (default): compiled once per machine with ``numba.pycc`` into an
-  extension module in a cache folder (``HSRDYNA_CACHE_DIR``, else the package's
-  ``__pycache__``, else ``~/.cache/hsrdyna``), then loaded without importing numba. The first
-  run on a machine builds it (about 20 s, in a subprocess); a changed kernel source, numba,
-  Python or CPU gets a build of its own. This keeps numba's compiler and JIT (≈ 115 MB) out of
-  every process that only runs cases;
+  extension module in the user's cache folder (``HSRDYNA_CACHE_DIR`` if set, else
+  ``platformdirs.user_cache_dir("hsrdyna")``, e.g. ``~/.cache/hsrdyna`` on Linux), then loaded
+  without importing numba. The first run on a machine builds it (about 20 s, in a subprocess);
+  a changed kernel source or interface, numba, Python or CPU gets a build of its own. This
+  keeps numba's compiler and JIT (≈ 115 MB) out of every process that only runs cases;
 * **just in time** (fallback, or ``HSRDYNA_KERNEL=jit``): numba's JIT with its on-disk cache,
-  used when the ahead-of-time build is not possible.
+  used when the ahead-of-time build is not possible (no C compiler, no setuptools, a
+  read-only cache folder); one line on stderr says why.
 
 Both are the same code; the tests check that they give bitwise identical results.
 """
@@ -32,24 +34,27 @@ from types import ModuleType
 
 import numpy as np
 
+from .kernel_abi import NON_FINITE, NOT_CONVERGED, OK, OUT_OF_MESH
+
 __all__ = [
     "OK",
     "NOT_CONVERGED",
     "OUT_OF_MESH",
+    "NON_FINITE",
     "Kernels",
     "load_kernels",
     "prepare_kernels",
     "scaled_factor",
     "band_diagonals",
     "aot_path",
+    "cache_dir",
+    "build_aot",
+    "KernelBuildError",
 ]
 
-# status codes of advance() (kernels.py holds the same numbers; a test checks)
-OK = 0
-NOT_CONVERGED = 1
-OUT_OF_MESH = 2
-
 KERNEL_SOURCE = Path(__file__).with_name("kernels.py")
+#: every file the compiled module depends on (the build tag hashes them)
+KERNEL_FILES = (KERNEL_SOURCE, Path(__file__).with_name("kernel_abi.py"))
 AOT_MODULE = "_hsrdyna_kernels"
 
 
@@ -63,32 +68,34 @@ class Kernels:
 
 
 def scaled_factor(cb: np.ndarray) -> np.ndarray:
-    """Pack an upper banded Cholesky factor (bandwidth 3, ``A = Uᵀ U``) for the kernel's solve.
+    """Pack an upper banded Cholesky factor (half-bandwidth ``bw``, ``A = Uᵀ U``) for the
+    kernel's solve.
 
-    Row ``j`` of the result holds ``1 / U[j, j]``, the forward coefficients
-    ``U[j-k, j] / U[j, j]`` (k = 1..3) and the backward ones ``U[j, j+k] / U[j, j]``. Dividing by
-    the diagonal once here leaves one multiply-add on the critical path of each row, and one
-    cache line holds all a row needs.
+    ``cb`` is the (bw + 1, n) upper form of :func:`scipy.linalg.cholesky_banded`. Row ``j`` of
+    the result (n, 2 bw + 1) holds ``1 / U[j, j]``, the forward coefficients
+    ``U[j-k, j] / U[j, j]`` (k = 1..bw) and the backward ones ``U[j, j+k] / U[j, j]``. Dividing
+    by the diagonal once here leaves one multiply-add on the critical path of each row, and one
+    cache line holds all a row needs (bw = 3).
     """
-    n = cb.shape[1]
-    inv = 1.0 / cb[3]
-    fac = np.zeros((n, 7))
+    bw, n = cb.shape[0] - 1, cb.shape[1]
+    inv = 1.0 / cb[bw]
+    fac = np.zeros((n, 2 * bw + 1))
     fac[:, 0] = inv
-    for k in range(1, 4):
-        fac[k:, k] = cb[3 - k, k:] * inv[k:]
-        fac[: n - k, 3 + k] = cb[3 - k, k:] * inv[: n - k]
+    for k in range(1, bw + 1):
+        fac[k:, k] = cb[bw - k, k:] * inv[k:]
+        fac[: n - k, bw + k] = cb[bw - k, k:] * inv[: n - k]
     return fac
 
 
 def band_diagonals(ab: np.ndarray) -> np.ndarray:
-    """Symmetric upper-banded storage (4, n) -> the 7 diagonals (7, n) with
-    ``D[3 + d, i] = A[i, i + d]`` (zero outside the matrix), the kernel's predictor layout."""
-    n = ab.shape[1]
-    D = np.zeros((7, n))
-    D[3] = ab[3]
-    for d in range(1, 4):
-        D[3 + d, : n - d] = ab[3 - d, d:]
-        D[3 - d, d:] = ab[3 - d, d:]
+    """Symmetric upper-banded storage (bw + 1, n) -> the 2 bw + 1 diagonals (2 bw + 1, n) with
+    ``D[bw + d, i] = A[i, i + d]`` (zero outside the matrix), the kernel's predictor layout."""
+    bw, n = ab.shape[0] - 1, ab.shape[1]
+    D = np.zeros((2 * bw + 1, n))
+    D[bw] = ab[bw]
+    for d in range(1, bw + 1):
+        D[bw + d, : n - d] = ab[bw - d, d:]
+        D[bw - d, d:] = ab[bw - d, d:]
     return D
 
 
@@ -103,7 +110,9 @@ def _cpu_signature() -> str:
 
 
 def _build_tag() -> str:
-    h = hashlib.sha256(KERNEL_SOURCE.read_bytes())
+    h = hashlib.sha256()
+    for file in KERNEL_FILES:
+        h.update(file.read_bytes())
     for part in (
         importlib.metadata.version("numba"),
         sys.version,
@@ -114,26 +123,45 @@ def _build_tag() -> str:
     return h.hexdigest()[:16]
 
 
-def _cache_dir() -> Path:
+def cache_dir() -> Path:
+    """Folder of the ahead-of-time builds: ``HSRDYNA_CACHE_DIR``, else the user's cache folder
+    (``platformdirs.user_cache_dir("hsrdyna")``), never the installed package."""
     env = os.environ.get("HSRDYNA_CACHE_DIR")
     if env:
         return Path(env)
-    here = Path(__file__).with_name("__pycache__")
-    if os.access(here if here.exists() else here.parent, os.W_OK):
-        return here
-    return Path.home() / ".cache" / "hsrdyna"
+    import platformdirs
+
+    return Path(platformdirs.user_cache_dir("hsrdyna", appauthor=False))
 
 
 def aot_path() -> Path:
     """Where the ahead-of-time build for this source, numba, Python and CPU lives."""
     suffix = sysconfig.get_config_var("EXT_SUFFIX") or ".so"
-    return _cache_dir() / f"{AOT_MODULE}-{_build_tag()}{suffix}"
+    return cache_dir() / f"{AOT_MODULE}-{_build_tag()}{suffix}"
 
 
-def _build_aot(path: Path) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
+class KernelBuildError(RuntimeError):
+    """The ahead-of-time build failed; the message is one line saying why."""
+
+
+#: prefix of the one line in which the build subprocess states why it failed
+BUILD_FAILURE_PREFIX = "hsrdyna-build-failure: "
+
+
+def build_aot(path: Path) -> None:
+    """Build the ahead-of-time kernel module into ``path`` in a subprocess.
+
+    Raises
+    ------
+    KernelBuildError
+        With one line saying why (no setuptools, no C compiler, a read-only cache folder...).
+    """
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise KernelBuildError(f"cannot create the cache folder {path.parent} ({exc})") from exc
     print(
-        "hsrdyna: compiling the time-stepping kernel for this machine (once, about 15 s)",
+        "hsrdyna: compiling the time-stepping kernel for this machine (once, about 20 s)",
         file=sys.stderr,
     )
     proc = subprocess.run(
@@ -144,7 +172,13 @@ def _build_aot(path: Path) -> None:
         check=False,
     )
     if proc.returncode != 0 or not path.is_file():
-        raise RuntimeError(f"ahead-of-time kernel build failed:\n{proc.stderr[-3000:]}")
+        reasons = [
+            line[len(BUILD_FAILURE_PREFIX) :]
+            for line in proc.stderr.splitlines()
+            if line.startswith(BUILD_FAILURE_PREFIX)
+        ]
+        tail = proc.stderr.strip().splitlines()[-1:] or [f"exit status {proc.returncode}"]
+        raise KernelBuildError((reasons or tail)[-1])
 
 
 def _load_aot(path: Path) -> ModuleType:
@@ -167,9 +201,17 @@ def prepare_kernels() -> None:
     path = aot_path()
     if not path.is_file():
         try:
-            _build_aot(path)
+            build_aot(path)
         except Exception as exc:  # load_kernels falls back to the JIT and says so
-            print(f"hsrdyna: {exc}", file=sys.stderr)
+            print(_fallback_message(exc), file=sys.stderr)
+
+
+def _fallback_message(exc: BaseException) -> str:
+    why = str(exc).strip().replace("\n", " ") or type(exc).__name__
+    return (
+        f"hsrdyna: the ahead-of-time kernel build is not available ({why}); using numba's JIT "
+        "kernels instead (same results; slower start, more memory)"
+    )
 
 
 @cache
@@ -185,13 +227,13 @@ def load_kernels() -> Kernels:
         try:
             path = aot_path()
             if not path.is_file():
-                _build_aot(path)
+                build_aot(path)
             module = _load_aot(path)
             return Kernels(module.advance, module.reinject, "aot")
         except Exception as exc:
             if mode == "aot":
                 raise
-            print(f"hsrdyna: using numba's JIT kernels ({exc})", file=sys.stderr)
+            print(_fallback_message(exc), file=sys.stderr)
     from . import kernels
 
     return Kernels(kernels.advance, kernels.reinject, "jit")

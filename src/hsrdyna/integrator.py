@@ -30,12 +30,13 @@ from scipy.linalg import cholesky_banded
 from scipy.sparse.linalg import splu
 
 from . import backend
+from . import kernel_abi as abi
 from .contact import hertz_force
 from .coupling import contact_vectors, coupled_matrices, gravity_vector
 from .equilibrium import StaticState, static_equilibrium
-from .errors import ConvergenceError, MeshError
+from .errors import ConvergenceError, MeshError, NonFiniteError, SolverError
 from .model import Model
-from .track import hermite_shape
+from .track import rail_deflection_at
 from .vehicle import WHEEL_DOFS
 
 __all__ = [
@@ -45,7 +46,6 @@ __all__ = [
     "State",
     "integrate",
     "integrate_reference",
-    "rail_deflection_at",
 ]
 
 
@@ -148,21 +148,9 @@ def _snapshot_steps(model: Model) -> list[int]:
     return sorted(k for k in steps if 0 <= k <= model.n_steps)
 
 
-def rail_deflection_at(nodes: np.ndarray, rail: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """Rail deflection [m] at positions x [m] by Hermite interpolation; NaN outside the mesh."""
-    x = np.asarray(x, dtype=float)
-    e = np.clip(np.searchsorted(nodes, x, side="right") - 1, 0, nodes.size - 2)
-    L = nodes[e + 1] - nodes[e]
-    N, _ = hermite_shape((x - nodes[e]) / L, L)
-    dofs = 2 * e[:, None] + np.arange(4)
-    w = np.einsum("pk,pk->p", N, rail[dofs])
-    return np.where((x >= nodes[0]) & (x <= nodes[-1]), w, np.nan)
-
-
 def _factor(ab: np.ndarray) -> np.ndarray:
-    """Cholesky factor of a banded SPD matrix, packed for the kernel's solve."""
-    if ab.shape[0] != 4:
-        raise ValueError("the compiled kernel expects bandwidth 3 (Hermite beam elements)")
+    """Cholesky factor of a banded SPD matrix (any half-bandwidth), packed for the kernel's
+    solve."""
     return backend.scaled_factor(cholesky_banded(ab, lower=False))
 
 
@@ -215,38 +203,59 @@ def integrate(
     a = nm.array
     tr, hv = model.track, model.vehicle
     kern = backend.load_kernels()
-    fac = _factor(tr.K + a[0] * tr.M + a[1] * tr.C)
-    Md, Cd = backend.band_diagonals(tr.M), backend.band_diagonals(tr.C)
-    cm_ratio = _proportional(tr.C, tr.M)
-    Avinv = np.linalg.inv(hv.K + a[0] * hv.M + a[1] * hv.C)
     n = model.mesh.n_dof
+    n_nodes = model.mesh.n_nodes
+    x0 = hv.wheel_offsets
+    nw = x0.size
     stride = _stride(model)
     n_out = model.n_steps // stride + 1
-    out = {k: np.empty((n_out, 4)) for k in ("f", "w", "r", "eta")}
-    x0 = hv.wheel_offsets
-    out["f"][0] = initial.f
-    out["w"][0] = initial.q[WHEEL_DOFS]
-    out["eta"][0] = model.irregularity(x0)
-    out["r"][0] = rail_deflection_at(initial.origin + model.mesh.offsets, initial.u, x0)
-    out_n = np.array([1])
-    u, v, acc = initial.u.copy(), initial.v.copy(), initial.a.copy()
-    q, qd, qdd = initial.q.copy(), initial.qd.copy(), initial.qdd.copy()
-    f = initial.f.copy()
-    elem = np.zeros(4, dtype=np.int64)
-    cols = np.zeros((4, 4, n))
-    col_base = -np.ones(4, dtype=np.int64)
-    fmax = f.copy()
-    fmin = f.copy()
-    loss = np.zeros(4, dtype=np.int64)
-    stats = np.zeros(2, dtype=np.int64)
-    info = np.zeros(4)
-    origin = np.array([initial.origin])
-    offsets = model.mesh.offsets
     P0 = hv.static_wheel_load
+    # --- packed kernel arguments (layout: hsrdyna.kernel_abi, docs/kernel.md)
+    ictl = np.zeros(abi.N_ICTL, dtype=np.int64)
+    ictl[abi.I_MAXIT] = sv.max_iterations
+    ictl[abi.I_STRIDE] = stride
+    ictl[abi.I_WINDOW] = int(model.window)
+    ictl[abi.I_OUT_N] = 1
+    par = np.zeros(abi.N_PAR)
+    par[abi.P_DT] = model.time_step
+    par[abi.P_SPEED] = model.speed
+    par[abi.P_A0 : abi.P_A0 + 6] = a
+    par[abi.P_GAMMA] = sv.newmark_delta
+    par[abi.P_CM_RATIO] = _proportional(tr.C, tr.M)
+    par[abi.P_HERTZ] = model.hertz_constant
+    par[abi.P_TOL] = sv.tolerance * P0
+    par[abi.P_SHIFT] = sv.reinjection_interval
+    par[abi.P_ORIGIN] = initial.origin
+    offsets = model.mesh.offsets
+    rail_dof = 2 * np.arange(n_nodes, dtype=np.int64)  # the track is the rail alone
+    carry = np.full(n, abi.CARRY_RAIL, dtype=np.int64)
+    bands = np.stack([backend.band_diagonals(tr.M), backend.band_diagonals(tr.C)])
+    fac = _factor(tr.K + a[0] * tr.M + a[1] * tr.C)
+    vmat = np.ascontiguousarray(
+        np.stack([hv.M, hv.C, np.linalg.inv(hv.K + a[0] * hv.M + a[1] * hv.C)])[:, None]
+    )
+    vload = np.ascontiguousarray(hv.gravity_load, dtype=float)
+    rail = np.stack([initial.u, initial.v, initial.a]).astype(float)
+    veh = np.stack([initial.q, initial.qd, initial.qdd]).astype(float)
+    wheel = np.zeros((abi.N_WHEEL_F, nw))
+    wheel[abi.W_OFFSET] = x0
+    wheel[abi.W_FORCE] = initial.f
+    wheel[abi.W_FMAX] = initial.f
+    wheel[abi.W_FMIN] = initial.f
+    iwheel = np.zeros((abi.N_WHEEL_I, nw), dtype=np.int64)
+    iwheel[abi.IW_CAR] = 0  # one car
+    iwheel[abi.IW_DOF] = WHEEL_DOFS
+    iwheel[abi.IW_COLS] = -1
+    cols = np.zeros((nw, 4, n))
+    out = np.empty((abi.N_OUT, n_out, nw))
+    out[abi.O_FORCE, 0] = initial.f
+    out[abi.O_WHEEL, 0] = initial.q[WHEEL_DOFS]
+    out[abi.O_ETA, 0] = model.irregularity(x0)
+    out[abi.O_RAIL, 0] = rail_deflection_at(initial.origin + offsets, initial.u, x0)
     snaps = _snapshot_steps(model)
     snapshots: list[Snapshot] = []
     if snaps and snaps[0] == 0:
-        snapshots.append(Snapshot(0.0, origin[0] + offsets, u.copy()))
+        snapshots.append(Snapshot(0.0, par[abi.P_ORIGIN] + offsets, rail[abi.S_DISP].copy()))
     step = 0
     bounds = sorted({*(k for k in snaps if k > 0), model.n_steps})
     for target in bounds:
@@ -254,53 +263,82 @@ def integrate(
             m = min(chunk_steps, target - step)
             t_new = (step + 1 + np.arange(m)) * model.time_step
             eta = model.irregularity(model.speed * t_new[:, None] + x0)
-            status, k = kern.advance(
-                m, step, model.time_step, model.speed, a, sv.newmark_delta,
-                Md, Cd, cm_ratio, fac, hv.M, hv.C, Avinv, hv.gravity_load, WHEEL_DOFS, x0,
-                model.hertz_constant, sv.tolerance * P0, sv.max_iterations,
-                offsets, origin, model.window, sv.reinjection_interval,
-                eta,
-                u, v, acc, q, qd, qdd, f, elem, cols, col_base,
-                stride, out["f"], out["w"], out["r"], out["eta"], out_n,
-                fmax, fmin, loss, stats, info,
+            _check_irregularity(eta, model, t_new)
+            ictl[abi.I_N_STEPS] = m
+            ictl[abi.I_STEP0] = step
+            status = kern.advance(
+                ictl, par, offsets, rail_dof, carry, bands, fac, vmat, vload, eta, rail, veh,
+                wheel, iwheel, cols, out,
             )  # fmt: skip
-            if status == backend.NOT_CONVERGED:
-                raise ConvergenceError(
-                    f"Newton-Raphson on the contact forces did not converge at t = {info[0]:.6g}"
-                    f" s (step {k}, car centre at x = {info[2]:.4g} m): residual "
-                    f"{info[1]:.3e} N > tolerance {sv.tolerance * P0:.3e} N after "
-                    f"{sv.max_iterations} iterations; reduce solver.time_step or raise "
-                    f"solver.max_iterations"
-                )
-            if status == backend.OUT_OF_MESH:
-                raise MeshError(
-                    f"a wheel at x = {info[2]:.4g} m left the rail mesh at t = {info[0]:.6g} s;"
-                    f" lengthen track.mesh.window_length or track.mesh.end_margin"
-                )
-            step = k
+            if status != abi.OK:
+                raise _failure(status, ictl, par, model)
+            step = int(ictl[abi.I_STEP])
             if progress is not None:
                 progress(step, model.n_steps)
         if snaps and step in snaps:
-            snapshots.append(Snapshot(step * model.time_step, origin[0] + offsets, u.copy()))
-    k_out = int(out_n[0])
+            snapshots.append(
+                Snapshot(step * model.time_step, par[abi.P_ORIGIN] + offsets, rail[0].copy())
+            )
+    k_out = int(ictl[abi.I_OUT_N])
     assert k_out == n_out, (k_out, n_out)
+    u, v, acc = rail
+    q, qd, qdd = veh
     return RunResult(
         time=np.arange(n_out) * stride * model.time_step,
-        contact_force=out["f"],
-        wheel_displacement=out["w"],
-        rail_displacement_at_wheel=out["r"],
-        irregularity_at_wheel=out["eta"],
-        max_contact_force=fmax,
-        min_contact_force=fmin,
-        loss_fraction=loss / max(model.n_steps, 1),
+        contact_force=out[abi.O_FORCE],
+        wheel_displacement=out[abi.O_WHEEL],
+        rail_displacement_at_wheel=out[abi.O_RAIL],
+        irregularity_at_wheel=out[abi.O_ETA],
+        max_contact_force=wheel[abi.W_FMAX].copy(),
+        min_contact_force=wheel[abi.W_FMIN].copy(),
+        loss_fraction=iwheel[abi.IW_LOSS] / max(model.n_steps, 1),
         snapshots=snapshots,
-        newton_iterations=int(stats[0]),
-        reinjections=int(stats[1]),
+        newton_iterations=int(ictl[abi.I_NEWTON]),
+        reinjections=int(ictl[abi.I_REINJECTIONS]),
         n_steps=model.n_steps,
         stride=stride,
         static=static,
-        final=State(u, v, acc, q, qd, qdd, f, float(origin[0])),
+        final=State(u, v, acc, q, qd, qdd, wheel[abi.W_FORCE].copy(), float(par[abi.P_ORIGIN])),
     )
+
+
+def _check_irregularity(eta: np.ndarray, model: Model, t: np.ndarray) -> None:
+    """Refuse a non-finite irregularity before the kernel sees it."""
+    bad = ~np.isfinite(eta)
+    if bad.any():
+        k, j = np.argwhere(bad)[0]
+        raise NonFiniteError(
+            f"the irregularity under wheel {j + 1} is {eta[k, j]} at t = {t[k]:.6g} s (car "
+            f"centre at x = {model.speed * t[k]:.4g} m); check the irregularity settings"
+        )
+
+
+def _failure(status: int, ictl: np.ndarray, par: np.ndarray, model: Model) -> Exception:
+    """The SolverError that a kernel status other than OK stands for, saying where."""
+    sv = model.config.solver
+    t, x = par[abi.P_FAIL_TIME], par[abi.P_FAIL_X]
+    k = int(ictl[abi.I_STEP])
+    if status == abi.NOT_CONVERGED:
+        return ConvergenceError(
+            f"Newton-Raphson on the contact forces did not converge at t = {t:.6g}"
+            f" s (step {k}, car centre at x = {x:.4g} m): residual "
+            f"{par[abi.P_FAIL_RESIDUAL]:.3e} N > tolerance {par[abi.P_TOL]:.3e} N after "
+            f"{sv.max_iterations} iterations; reduce solver.time_step or raise "
+            f"solver.max_iterations"
+        )
+    if status == abi.OUT_OF_MESH:
+        return MeshError(
+            f"a wheel at x = {x:.4g} m left the rail mesh at t = {t:.6g} s;"
+            f" lengthen track.mesh.window_length or track.mesh.end_margin"
+        )
+    if status == abi.NON_FINITE:
+        return NonFiniteError(
+            f"the contact forces or the wheel displacements became NaN or infinite at "
+            f"t = {t:.6g} s (step {k}, car centre at x = {x:.4g} m); likely cause: an "
+            f"irregularity too large for the contact (amplitude {model.amplitude_mm:g} mm), an "
+            f"extreme contact.hertz_constant, or a solver.time_step too coarse for the speed"
+        )
+    return SolverError(f"the time-stepping kernel returned status {status} at step {k}")
 
 
 def integrate_reference(

@@ -2,8 +2,9 @@
 
 This file is the one source of the kernels. :mod:`hsrdyna.backend` runs it either compiled
 ahead of time from this very source (``numba.pycc``, the default: no JIT runtime in memory) or
-just in time by numba (the fallback). It imports nothing from the package, so that the
-ahead-of-time build can load it on its own.
+just in time by numba (the fallback). Apart from numba and numpy it imports only
+:mod:`hsrdyna.kernel_abi` (the packed-array layout and the status codes, pure constants), so
+that the ahead-of-time build can load it on its own.
 
 Readable reference versions of the same equations live in :mod:`hsrdyna.integrator`
 (``integrate_reference``: monolithic Newton-Raphson with scipy) and :mod:`hsrdyna.window`
@@ -13,9 +14,19 @@ Why numba: a converged case takes 10^4-10^5 time steps on ~200 rail DOFs. Each s
 thousand floating-point operations, far less than the ~5-10 µs interpreter overhead of every
 numpy/scipy call, so a pure-Python loop is dominated by call overhead (≈ 30x slower).
 
-Storage conventions: symmetric banded matrices in LAPACK upper form
-(``ab[u + i - j, j] = A[i, j]``), Cholesky factors from ``scipy.linalg.cholesky_banded``
-(upper, ``A = Uᵀ U``).
+One step of :func:`advance` runs six phases, each a function of its own: :func:`shift_window`
+(window shift and re-injection), :func:`locate_contacts` (contact elements, Hermite weights,
+cached inverse columns), :func:`predict` (track and vehicle without contact),
+:func:`contact_flexibility` and :func:`solve_contact` (flexibility at the contact points and
+the Newton iteration on the contact forces), :func:`correct` (states at t + dt) and
+:func:`record` (extremes and sampled histories). The layout of the packed arguments is that of
+:mod:`hsrdyna.kernel_abi`; ``docs/kernel.md`` describes it.
+
+Storage conventions: symmetric banded matrices of half-bandwidth ``bw`` by diagonals
+(``backend.band_diagonals``), Cholesky factors from ``scipy.linalg.cholesky_banded`` (upper,
+``A = Uᵀ U``) packed by ``backend.scaled_factor``. Floating-point operations run in a fixed
+order (no fastmath), so a result is bitwise reproducible and equal between the ahead-of-time
+and the JIT build.
 """
 
 from __future__ import annotations
@@ -25,15 +36,61 @@ import math
 import numpy as np
 from numba import njit
 
-# status codes returned by advance() (the same numbers as hsrdyna.backend's)
-OK = 0
-NOT_CONVERGED = 1
-OUT_OF_MESH = 2
+from hsrdyna.kernel_abi import (
+    CARRY_RAIL,
+    I_FAIL_ITER,
+    I_MAXIT,
+    I_N_STEPS,
+    I_NEWTON,
+    I_OUT_N,
+    I_REINJECTIONS,
+    I_STEP,
+    I_STEP0,
+    I_STRIDE,
+    I_WINDOW,
+    IW_CAR,
+    IW_COLS,
+    IW_DOF,
+    IW_ELEM,
+    IW_LOSS,
+    NON_FINITE,
+    NOT_CONVERGED,
+    O_ETA,
+    O_FORCE,
+    O_RAIL,
+    O_WHEEL,
+    OK,
+    OUT_OF_MESH,
+    P_A0,
+    P_CM_RATIO,
+    P_DT,
+    P_FAIL_RESIDUAL,
+    P_FAIL_TIME,
+    P_FAIL_X,
+    P_GAMMA,
+    P_HERTZ,
+    P_ORIGIN,
+    P_SHIFT,
+    P_SPEED,
+    P_TOL,
+    S_ACC,
+    S_DISP,
+    S_VEL,
+    V_DAMPING,
+    V_INVERSE,
+    V_MASS,
+    W_FMAX,
+    W_FMIN,
+    W_FORCE,
+    W_OFFSET,
+)
+
+__all__ = ["advance", "reinject", "OK", "NOT_CONVERGED", "OUT_OF_MESH", "NON_FINITE"]
 
 
 @njit(cache=True)
 def cho_solve(fac, b, x):
-    """Solve ``A x = b`` with a factor packed by :func:`hsrdyna.backend.scaled_factor`.
+    """Solve ``A x = b`` with a bandwidth-3 factor packed by :func:`hsrdyna.backend.scaled_factor`.
 
     x may alias b.
 
@@ -65,14 +122,43 @@ def cho_solve(fac, b, x):
 
 
 @njit(cache=True)
+def cho_solve_band(fac, b, x):
+    """Solve ``A x = b`` for any half-bandwidth ``bw = (fac.shape[1] - 1) // 2`` (same packed
+    factor layout as :func:`cho_solve`); x may alias b. The general path for track matrices
+    wider than the rail's (discrete supports)."""
+    n = fac.shape[0]
+    bw = (fac.shape[1] - 1) // 2
+    for j in range(n):  # forward: Uᵀ y = b
+        y = b[j] * fac[j, 0]
+        for k in range(min(bw, j), 0, -1):
+            y -= fac[j, k] * x[j - k]
+        x[j] = y
+    for i in range(n - 1, -1, -1):  # backward: U x = y
+        xi = x[i] * fac[i, 0]
+        for k in range(min(bw, n - 1 - i), 0, -1):
+            xi -= fac[i, bw + k] * x[i + k]
+        x[i] = xi
+
+
+@njit(cache=True)
+def band_solve(fac, b, x):
+    """``x = A⁻¹ b``: the specialised bandwidth-3 solve for the rail, else the general one."""
+    if fac.shape[1] == 7:
+        cho_solve(fac, b, x)
+    else:
+        cho_solve_band(fac, b, x)
+
+
+@njit(cache=True)
 def band_predictor(Md, Cd, p_pad, c_pad, y):
-    """``y = M p + C c`` for M, C given by their diagonals (``backend.band_diagonals``);
-    ``p_pad`` and ``c_pad`` hold p and c at offset 3 with three zeros at each end. Diagonal
-    by diagonal, each inner loop is a contiguous multiply-add that vectorises."""
+    """``y = M p + C c`` for M, C given by their ``2 bw + 1`` diagonals
+    (``backend.band_diagonals``); ``p_pad`` and ``c_pad`` hold p and c at offset bw with bw
+    zeros at each end. Diagonal by diagonal, each inner loop is a contiguous multiply-add that
+    vectorises."""
     n = y.shape[0]
     for i in range(n):
         y[i] = 0.0
-    for d in range(7):
+    for d in range(Md.shape[0]):
         m = Md[d]
         c = Cd[d]
         for i in range(n):
@@ -85,7 +171,13 @@ def band_product(Md, p_pad, y):
     n = y.shape[0]
     for i in range(n):
         y[i] = 0.0
-    for d in range(7):
+    if Md.shape[0] == 7:  # the rail's bandwidth 3: a constant trip count
+        for d in range(7):
+            m = Md[d]
+            for i in range(n):
+                y[i] += m[i] * p_pad[i + d]
+        return
+    for d in range(Md.shape[0]):
         m = Md[d]
         for i in range(n):
             y[i] += m[i] * p_pad[i + d]
@@ -128,32 +220,45 @@ def locate(nodes, x, guess):
 
 
 @njit(cache=True)
-def reinject(offsets, old_origin, new_origin, fields, work):
-    """Map rail fields from the mesh at ``old_origin`` to the same pattern at ``new_origin``.
+def element_dofs(rail_dof, e, out):
+    """The four track DOFs (w, θ of node e, w, θ of node e + 1) of rail element e into out."""
+    out[0] = rail_dof[e]
+    out[1] = rail_dof[e] + 1
+    out[2] = rail_dof[e + 1]
+    out[3] = rail_dof[e + 1] + 1
 
-    ``fields`` (k, n_dof) holds nodal (value, slope) pairs of k fields (deflection, velocity,
-    acceleration); each new node takes the Hermite interpolant of the old element that
-    contains it (value and x-derivative); a node that coincides with an old node copies it;
-    nodes beyond the old mesh (entering at the front) start at rest.
+
+@njit(cache=True)
+def reinject(offsets, rail_dof, carry, old_origin, new_origin, fields, work):
+    """Map track fields from the mesh at ``old_origin`` to the same pattern at ``new_origin``.
+
+    ``fields`` (k, n) holds k fields (displacement, velocity, acceleration) of every track DOF.
+    Rail DOFs (``carry[i] == CARRY_RAIL``; node p's deflection at ``rail_dof[p]``, its slope
+    next to it) take the Hermite interpolant of the old element that contains the node (value
+    and x-derivative); a node that coincides with an old node copies it; nodes beyond the old
+    mesh (entering at the front) start at rest. Every other DOF i takes old DOF ``carry[i]``
+    (it travels with its support), or starts at rest where ``carry[i]`` is -1.
     """
     n_nodes = offsets.shape[0]
     k = fields.shape[0]
     N = np.empty(4)
     dN = np.empty(4)
+    ix = np.empty(4, dtype=np.int64)
     e = 0
     old0 = old_origin + offsets[0]
     old_end = old_origin + offsets[n_nodes - 1]
     for p in range(n_nodes):
         x = new_origin + offsets[p]
+        dp = rail_dof[p]
         if x > old_end + 1e-9:
             for f in range(k):
-                work[f, 2 * p] = 0.0
-                work[f, 2 * p + 1] = 0.0
+                work[f, dp] = 0.0
+                work[f, dp + 1] = 0.0
             continue
         if x < old0 - 1e-9:
             for f in range(k):
-                work[f, 2 * p] = 0.0
-                work[f, 2 * p + 1] = 0.0
+                work[f, dp] = 0.0
+                work[f, dp + 1] = 0.0
             continue
         while e < n_nodes - 2 and old_origin + offsets[e + 1] < x - 1e-9:
             e += 1
@@ -161,15 +266,16 @@ def reinject(offsets, old_origin, new_origin, fields, work):
         xr = old_origin + offsets[e + 1]
         L = xr - xl
         xi = (x - xl) / L
+        element_dofs(rail_dof, e, ix)
         if abs(xi) < 1e-9:
             for f in range(k):
-                work[f, 2 * p] = fields[f, 2 * e]
-                work[f, 2 * p + 1] = fields[f, 2 * e + 1]
+                work[f, dp] = fields[f, ix[0]]
+                work[f, dp + 1] = fields[f, ix[1]]
             continue
         if abs(xi - 1.0) < 1e-9:
             for f in range(k):
-                work[f, 2 * p] = fields[f, 2 * e + 2]
-                work[f, 2 * p + 1] = fields[f, 2 * e + 3]
+                work[f, dp] = fields[f, ix[2]]
+                work[f, dp + 1] = fields[f, ix[3]]
             continue
         hermite_weights(xi, L, N)
         hermite_weights_dx(xi, L, dN)
@@ -177,20 +283,26 @@ def reinject(offsets, old_origin, new_origin, fields, work):
             w = 0.0
             t = 0.0
             for a in range(4):
-                w += N[a] * fields[f, 2 * e + a]
-                t += dN[a] * fields[f, 2 * e + a]
-            work[f, 2 * p] = w
-            work[f, 2 * p + 1] = t
+                w += N[a] * fields[f, ix[a]]
+                t += dN[a] * fields[f, ix[a]]
+            work[f, dp] = w
+            work[f, dp + 1] = t
+    n = fields.shape[1]
+    for i in range(n):
+        c = carry[i]
+        if c == CARRY_RAIL:
+            continue
+        for f in range(k):
+            work[f, i] = fields[f, c] if c >= 0 else 0.0
     for f in range(k):
-        for i in range(2 * n_nodes):
+        for i in range(n):
             fields[f, i] = work[f, i]
 
 
 @njit(cache=True)
-def _solve4(J, g, dx, A, b):
-    """dx = -J^-1 g for a 4x4 system, Gaussian elimination with partial pivoting (A, b are
-    work arrays)."""
-    n = 4
+def _solve_dense(J, g, dx, A, b):
+    """dx = -J⁻¹ g, Gaussian elimination with partial pivoting (A, b are work arrays)."""
+    n = g.shape[0]
     for r in range(n):
         b[r] = -g[r]
         for k in range(n):
@@ -218,30 +330,42 @@ def _solve4(J, g, dx, A, b):
 
 @njit(cache=True)
 def _residual(f, dstar, G, k_h, delta, g):
-    """g = f - K_H max(delta,0)^1.5 with delta = dstar - G f; returns max |g|."""
+    """g = f - K_H max(delta,0)^1.5 with delta = dstar - G f; returns max |g|, or NaN when
+    a component of g or delta is NaN or infinite (so that no comparison can take it for
+    converged: NaN > tol is False)."""
+    n = f.shape[0]
     res = 0.0
-    for i in range(4):
+    finite = True
+    for i in range(n):
         s = dstar[i]
-        for j in range(4):
+        for j in range(n):
             s -= G[i, j] * f[j]
         delta[i] = s
+        if not math.isfinite(s):  # a NaN penetration would otherwise read as no contact
+            finite = False
         h = k_h * s * math.sqrt(s) if s > 0.0 else 0.0
         g[i] = f[i] - h
         if abs(g[i]) > res:
             res = abs(g[i])
+        elif not abs(g[i]) <= res:
+            finite = False
+    if not finite or res == math.inf:
+        return math.nan
     return res
 
 
 @njit(cache=True)
 def solve_contact(f, dstar, G, k_h, tol, maxit, delta, work, J, A):
-    """Newton-Raphson (with backtracking) for the four contact forces of one step.
+    """Newton-Raphson (with backtracking) for the nw contact forces of one step.
 
     Solves ``f_i = K_H max(delta_i, 0)^1.5`` with ``delta = dstar - G f``, where ``G`` is the
-    flexibility of rail + vehicle at the contact points for this step. ``f`` holds the
-    starting guess and receives the solution. ``work`` (6, 4), ``J`` and ``A`` (4, 4) are
+    flexibility of track + vehicle at the contact points for this step. ``f`` holds the
+    starting guess and receives the solution. ``work`` (6, nw), ``J`` and ``A`` (nw, nw) are
     scratch arrays (no allocation per step). Returns (iterations, final residual); the
-    iteration count exceeds ``maxit`` if it did not converge.
+    iteration count exceeds ``maxit`` if it did not converge, and the residual is NaN if it
+    became non-finite (the iteration stops there).
     """
+    n = f.shape[0]
     g = work[0]
     gt = work[1]
     dt_ = work[2]
@@ -250,258 +374,343 @@ def solve_contact(f, dstar, G, k_h, tol, maxit, delta, work, J, A):
     bw = work[5]
     res = _residual(f, dstar, G, k_h, delta, g)
     it = 0
+    if res != res:
+        return it, res
     while res > tol:
         it += 1
         if it > maxit:
             return it, res
-        for i in range(4):
+        for i in range(n):
             kt = 1.5 * k_h * math.sqrt(delta[i]) if delta[i] > 0.0 else 0.0
-            for j in range(4):
+            for j in range(n):
                 J[i, j] = kt * G[i, j]
             J[i, i] += 1.0
-        _solve4(J, g, dx, A, bw)
+        _solve_dense(J, g, dx, A, bw)
         lam = 1.0
         while True:
-            for i in range(4):
+            for i in range(n):
                 ft[i] = f[i] + lam * dx[i]
             rt = _residual(ft, dstar, G, k_h, dt_, gt)
             if rt < res or lam < 1e-6:
                 break
             lam *= 0.5
-        for i in range(4):
+        for i in range(n):
             f[i] = ft[i]
             g[i] = gt[i]
             delta[i] = dt_[i]
         res = rt
+        if res != res:
+            return it, res
     # a wheel out of contact carries exactly no force (not a round-off remainder)
-    for i in range(4):
+    for i in range(n):
         if delta[i] <= 0.0:
             f[i] = 0.0
     return it, res
 
 
 @njit(cache=True)
-def advance(
-    n_steps,
-    step0,
-    dt,
-    speed,
-    nm,
-    gamma,
-    Md,
-    Cd,
-    cm_ratio,
-    fac,
-    Mv,
-    Cv,
-    Avinv,
-    Fg,
-    wdofs,
-    d_off,
-    k_h,
-    tol,
-    maxit,
-    offsets,
-    origin,
-    window,
-    shift,
-    eta,
-    u,
-    v,
-    a,
-    q,
-    qd,
-    qdd,
-    f,
-    elem,
-    cols,
-    col_base,
-    stride,
-    out_f,
-    out_w,
-    out_r,
-    out_eta,
-    out_n,
-    fmax,
-    fmin,
-    loss_steps,
-    stats,
-    info,
-):
-    """Advance the coupled system ``n_steps`` Newmark steps from global step ``step0``.
+def shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel):
+    """Phase 1: move the mesh pattern by one shift and re-inject the track state onto it."""
+    new_origin = par[P_ORIGIN] + par[P_SHIFT]
+    reinject(offsets, rail_dof, carry, par[P_ORIGIN], new_origin, rail, work)
+    par[P_ORIGIN] = new_origin
+    for p in range(offsets.shape[0]):
+        nodes[p] = new_origin + offsets[p]
+    for j in range(iwheel.shape[1]):
+        iwheel[IW_COLS, j] = -1
+    ictl[I_REINJECTIONS] += 1
 
-    Parameters (all SI; arrays are modified in place)
-    -------------------------------------------------
-    nm : (6,) Newmark constants a0..a5; gamma : Newmark delta.
-    Md, Cd : rail mass and damping as diagonals (``backend.band_diagonals``); cm_ratio : c/m when
-        the rail damping is that multiple of its mass matrix (consistent Kelvin foundation), so
-        that one banded product serves both, or -1; fac : the Cholesky
-        factor of the rail's ``K + a0 M + a1 C`` packed by ``backend.scaled_factor``.
-    Mv, Cv, Avinv, Fg : vehicle mass, damping, inverse effective stiffness, gravity load.
-    wdofs, d_off : wheel DOF indices and wheel offsets [m].
-    offsets, origin (1,), window, shift : mesh node offsets, current mesh origin [m], whether the
-        mesh is re-injected, and by how much [m].
-    eta : (n_steps, 4) irregularity at the wheels at each new step.
-    u, v, a, q, qd, qdd, f : rail and vehicle state and contact forces at step0.
-    elem, cols, col_base : per-wheel element index and cached columns of the inverse effective
-        rail matrix for the element's four DOFs (``cols[j, k, :] = A⁻¹ e_{col_base[j]+k}``).
-    stride, out_* , out_n (1,): store every ``stride``-th global step into out_* at out_n[0].
-    fmax, fmin, loss_steps : running extremes of the contact force and count of steps out of
-        contact per wheel. stats (2,): Newton iterations, re-injections (accumulated).
-    info (4,): on failure, time, residual, wheel position, iterations.
 
-    Returns
-    -------
-    status, step : int
-        OK/NOT_CONVERGED/OUT_OF_MESH and the global step index reached.
-    """
-    n = u.shape[0]
-    a0, a1, a2, a3, a4, a5 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5]
-    n_nodes = offsets.shape[0]
-    nodes = np.empty(n_nodes)
-    for p in range(n_nodes):
-        nodes[p] = origin[0] + offsets[p]
-    p_pad = np.zeros(n + 6)
-    c_pad = np.zeros(n + 6)
-    rhs = np.empty(n)
-    ustar = np.empty(n)
-    fields = np.empty((3, n))
-    work = np.empty((3, n))
-    rv = np.empty(10)
-    qstar = np.empty(10)
-    N = np.empty((4, 4))
-    G = np.empty((4, 4))
-    W = np.empty((4, 4))
-    dstar = np.empty(4)
-    delta = np.empty(4)
-    nwork = np.empty((6, 4))
-    nJ = np.empty((4, 4))
-    nA = np.empty((4, 4))
-    for s in range(n_steps):
-        k = step0 + s + 1
-        t = k * dt
-        xc = speed * t
-        # --- move the window: shift the mesh pattern and re-inject the rail state
-        if window and xc > origin[0] + shift + 1e-12:
-            new_origin = origin[0] + shift
-            for i in range(n):
-                fields[0, i] = u[i]
-                fields[1, i] = v[i]
-                fields[2, i] = a[i]
-            reinject(offsets, origin[0], new_origin, fields, work)
-            for i in range(n):
-                u[i] = fields[0, i]
-                v[i] = fields[1, i]
-                a[i] = fields[2, i]
-            origin[0] = new_origin
-            for p in range(n_nodes):
-                nodes[p] = new_origin + offsets[p]
-            for j in range(4):
-                col_base[j] = -1
-            stats[1] += 1
-        # --- contact points: element, Hermite weights, cached inverse columns
-        for j in range(4):
-            x = xc + d_off[j]
-            e = locate(nodes, x, elem[j])
-            if e < 0:
-                info[0] = t
-                info[2] = x
-                return OUT_OF_MESH, k
-            elem[j] = e
-            L = nodes[e + 1] - nodes[e]
-            hermite_weights((x - nodes[e]) / L, L, N[j])
-            if col_base[j] != 2 * e:
-                col_base[j] = 2 * e
-                for c in range(4):
-                    col = cols[j, c]
-                    col[:] = 0.0
-                    col[2 * e + c] = 1.0
-                    cho_solve(fac, col, col)
-        # --- predictor: rail u* = A^-1 (M p + C c), vehicle q* = Av^-1 (Fg + Mv p + Cv c)
-        if cm_ratio >= 0.0:  # C = (c/m) M: R = M (p + (c/m) c)
-            b0 = a0 + cm_ratio * a1
-            b1 = a2 + cm_ratio * a4
-            b2 = a3 + cm_ratio * a5
-            for i in range(n):
-                p_pad[i + 3] = b0 * u[i] + b1 * v[i] + b2 * a[i]
-            band_product(Md, p_pad, rhs)
-        else:
-            for i in range(n):
-                p_pad[i + 3] = a0 * u[i] + a2 * v[i] + a3 * a[i]
-                c_pad[i + 3] = a1 * u[i] + a4 * v[i] + a5 * a[i]
-            band_predictor(Md, Cd, p_pad, c_pad, rhs)
-        cho_solve(fac, rhs, ustar)
-        for i in range(10):
-            s_ = Fg[i]
-            for jj in range(10):
-                s_ += Mv[i, jj] * (a0 * q[jj] + a2 * qd[jj] + a3 * qdd[jj])
-                s_ += Cv[i, jj] * (a1 * q[jj] + a4 * qd[jj] + a5 * qdd[jj])
-            rv[i] = s_
-        for i in range(10):
-            s_ = 0.0
-            for jj in range(10):
-                s_ += Avinv[i, jj] * rv[jj]
-            qstar[i] = s_
-        # --- flexibility at the contact points and trial penetrations
-        for i in range(4):
-            bi = col_base[i]
-            r = 0.0
+@njit(cache=True)
+def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
+    """Phase 2: element, Hermite weights and DOFs under every wheel, and the cached columns
+    ``cols[j, c] = A⁻¹ e_{dofs[j, c]}`` of the inverse effective track matrix (recomputed when
+    the wheel enters another element or the window moved). False if a wheel left the mesh."""
+    for j in range(wheel.shape[1]):
+        x = xc + wheel[W_OFFSET, j]
+        e = locate(nodes, x, iwheel[IW_ELEM, j])
+        if e < 0:
+            par[P_FAIL_TIME] = t
+            par[P_FAIL_X] = x
+            return False
+        iwheel[IW_ELEM, j] = e
+        L = nodes[e + 1] - nodes[e]
+        hermite_weights((x - nodes[e]) / L, L, N[j])
+        element_dofs(rail_dof, e, dofs[j])
+        if iwheel[IW_COLS, j] != e:
+            iwheel[IW_COLS, j] = e
             for c in range(4):
-                r += N[i, c] * ustar[bi + c]
-            dstar[i] = r + eta[s, i] - qstar[wdofs[i]]
-            for j in range(4):
-                g_ = 0.0
-                for c in range(4):
-                    for cc in range(4):
-                        g_ += N[i, c] * cols[j, cc, bi + c] * N[j, cc]
-                G[i, j] = g_ + Avinv[wdofs[i], wdofs[j]]
-        it, res = solve_contact(f, dstar, G, k_h, tol, maxit, delta, nwork, nJ, nA)
-        stats[0] += it
-        if it > maxit:
-            info[0] = t
-            info[1] = res
-            info[2] = xc
-            info[3] = it
-            return NOT_CONVERGED, k
-        # --- corrector: states at t + dt, then Newmark velocities and accelerations
-        for j in range(4):
-            for c in range(4):
-                W[j, c] = f[j] * N[j, c]
+                col = cols[j, c]
+                col[:] = 0.0
+                col[dofs[j, c]] = 1.0
+                band_solve(fac, col, col)
+    return True
+
+
+@njit(cache=True)
+def predict(par, bands, fac, vmat, vload, rail, veh, p_pad, c_pad, rhs, ustar, rv, qstar):
+    """Phase 3: the states at t + dt without contact, track ``u* = A⁻¹ (M p + C c)`` and
+    vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by car, with the Newmark predictors p, c."""
+    n = rail.shape[1]
+    bw = (bands.shape[1] - 1) // 2
+    a0 = par[P_A0]
+    a1 = par[P_A0 + 1]
+    a2 = par[P_A0 + 2]
+    a3 = par[P_A0 + 3]
+    a4 = par[P_A0 + 4]
+    a5 = par[P_A0 + 5]
+    cm_ratio = par[P_CM_RATIO]
+    u = rail[S_DISP]
+    v = rail[S_VEL]
+    a = rail[S_ACC]
+    if cm_ratio >= 0.0:  # C = (c/m) M: R = M (p + (c/m) c)
+        b0 = a0 + cm_ratio * a1
+        b1 = a2 + cm_ratio * a4
+        b2 = a3 + cm_ratio * a5
         for i in range(n):
-            corr = 0.0
+            p_pad[i + bw] = b0 * u[i] + b1 * v[i] + b2 * a[i]
+        band_product(bands[0], p_pad, rhs)
+    else:
+        for i in range(n):
+            p_pad[i + bw] = a0 * u[i] + a2 * v[i] + a3 * a[i]
+            c_pad[i + bw] = a1 * u[i] + a4 * v[i] + a5 * a[i]
+        band_predictor(bands[0], bands[1], p_pad, c_pad, rhs)
+    band_solve(fac, rhs, ustar)
+    q = veh[S_DISP]
+    qd = veh[S_VEL]
+    qdd = veh[S_ACC]
+    nq = vmat.shape[2]
+    for car in range(vmat.shape[1]):
+        o = car * nq
+        Mv = vmat[V_MASS, car]
+        Cv = vmat[V_DAMPING, car]
+        Avinv = vmat[V_INVERSE, car]
+        for i in range(nq):
+            s_ = vload[o + i]
+            for jj in range(nq):
+                s_ += Mv[i, jj] * (a0 * q[o + jj] + a2 * qd[o + jj] + a3 * qdd[o + jj])
+                s_ += Cv[i, jj] * (a1 * q[o + jj] + a4 * qd[o + jj] + a5 * qdd[o + jj])
+            rv[o + i] = s_
+        for i in range(nq):
+            s_ = 0.0
+            for jj in range(nq):
+                s_ += Avinv[i, jj] * rv[o + jj]
+            qstar[o + i] = s_
+
+
+@njit(cache=True)
+def contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G):
+    """Phase 4a: trial penetrations ``dstar`` (no contact force) and the flexibility ``G`` of
+    track + vehicle between the contact points (wheels of different cars couple only through
+    the track)."""
+    nw = iwheel.shape[1]
+    nq = vmat.shape[2]
+    for i in range(nw):
+        ci = iwheel[IW_CAR, i]
+        li = iwheel[IW_DOF, i]
+        r = 0.0
+        for c in range(4):
+            r += N[i, c] * ustar[dofs[i, c]]
+        dstar[i] = r + eta[s, i] - qstar[ci * nq + li]
+        for j in range(nw):
+            g_ = 0.0
+            for c in range(4):
+                for cc in range(4):
+                    g_ += N[i, c] * cols[j, cc, dofs[i, c]] * N[j, cc]
+            if iwheel[IW_CAR, j] == ci:
+                G[i, j] = g_ + vmat[V_INVERSE, ci, li, iwheel[IW_DOF, j]]
+            else:
+                G[i, j] = g_
+
+
+@njit(cache=True)
+def correct(par, N, cols, f, ustar, qstar, vmat, iwheel, rail, veh, W, corr):
+    """Phase 5: the states at t + dt with the contact forces ``f``, then the Newmark
+    velocities and accelerations."""
+    n = rail.shape[1]
+    nw = iwheel.shape[1]
+    dt = par[P_DT]
+    gamma = par[P_GAMMA]
+    a0 = par[P_A0]
+    a2 = par[P_A0 + 2]
+    a3 = par[P_A0 + 3]
+    for j in range(nw):
+        for c in range(4):
+            W[j, c] = f[j] * N[j, c]
+    u = rail[S_DISP]
+    v = rail[S_VEL]
+    a = rail[S_ACC]
+    if nw == 4:  # one car: the wheel loops have constant bounds, fully unrolled
+        for i in range(n):
+            cr = 0.0
             for j in range(4):
                 for c in range(4):
-                    corr += W[j, c] * cols[j, c, i]
-            unew = ustar[i] - corr
+                    cr += W[j, c] * cols[j, c, i]
+            unew = ustar[i] - cr
             anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
             v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
             a[i] = anew
             u[i] = unew
-        for i in range(10):
-            qnew = qstar[i]
-            for j in range(4):
-                qnew += Avinv[i, wdofs[j]] * f[j]
-            anew = a0 * (qnew - q[i]) - a2 * qd[i] - a3 * qdd[i]
-            qd[i] = qd[i] + dt * ((1.0 - gamma) * qdd[i] + gamma * anew)
-            qdd[i] = anew
-            q[i] = qnew
-        for j in range(4):
-            if f[j] > fmax[j]:
-                fmax[j] = f[j]
-            if f[j] < fmin[j]:
-                fmin[j] = f[j]
-            if f[j] <= 0.0:
-                loss_steps[j] += 1
-        if k % stride == 0:
-            o = out_n[0]
-            for j in range(4):
-                bj = col_base[j]
-                r = 0.0
+    else:
+        # corr = Σ_j Σ_c W[j, c] cols[j, c], each corr[i] summed from 0 in the order j, c (the
+        # same order as above), four wheels per pass, i innermost so that it vectorises
+        for i in range(n):
+            corr[i] = 0.0
+        n4 = nw - nw % 4
+        for j0 in range(0, n4, 4):
+            for i in range(n):
+                r = corr[i]
+                for jj in range(4):
+                    for c in range(4):
+                        r += W[j0 + jj, c] * cols[j0 + jj, c, i]
+                corr[i] = r
+        for j in range(n4, nw):
+            for i in range(n):
+                r = corr[i]
                 for c in range(4):
-                    r += N[j, c] * u[bj + c]
-                out_f[o, j] = f[j]
-                out_w[o, j] = q[wdofs[j]]
-                out_r[o, j] = r
-                out_eta[o, j] = eta[s, j]
-            out_n[0] = o + 1
-    return OK, step0 + n_steps
+                    r += W[j, c] * cols[j, c, i]
+                corr[i] = r
+        for i in range(n):
+            unew = ustar[i] - corr[i]
+            anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
+            v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
+            a[i] = anew
+            u[i] = unew
+    q = veh[S_DISP]
+    qd = veh[S_VEL]
+    qdd = veh[S_ACC]
+    nq = vmat.shape[2]
+    for car in range(vmat.shape[1]):
+        o = car * nq
+        Avinv = vmat[V_INVERSE, car]
+        for i in range(nq):
+            qnew = qstar[o + i]
+            for j in range(nw):
+                if iwheel[IW_CAR, j] == car:
+                    qnew += Avinv[i, iwheel[IW_DOF, j]] * f[j]
+            anew = a0 * (qnew - q[o + i]) - a2 * qd[o + i] - a3 * qdd[o + i]
+            qd[o + i] = qd[o + i] + dt * ((1.0 - gamma) * qdd[o + i] + gamma * anew)
+            qdd[o + i] = anew
+            q[o + i] = qnew
+
+
+@njit(cache=True)
+def wheels_finite(wheel, iwheel, veh, nq):
+    """False if a contact force or a wheel displacement is NaN or infinite."""
+    for j in range(wheel.shape[1]):
+        if not math.isfinite(wheel[W_FORCE, j]):
+            return False
+        if not math.isfinite(veh[S_DISP, iwheel[IW_CAR, j] * nq + iwheel[IW_DOF, j]]):
+            return False
+    return True
+
+
+@njit(cache=True)
+def record(k, s, ictl, N, dofs, eta, rail, veh, nq, wheel, iwheel, out):
+    """Phase 6: running extremes and contact-loss count of every step; every stride-th global
+    step, a row of the output block."""
+    nw = wheel.shape[1]
+    for j in range(nw):
+        fj = wheel[W_FORCE, j]
+        if fj > wheel[W_FMAX, j]:
+            wheel[W_FMAX, j] = fj
+        if fj < wheel[W_FMIN, j]:
+            wheel[W_FMIN, j] = fj
+        if fj <= 0.0:
+            iwheel[IW_LOSS, j] += 1
+    if k % ictl[I_STRIDE] == 0:
+        o = ictl[I_OUT_N]
+        u = rail[S_DISP]
+        for j in range(nw):
+            r = 0.0
+            for c in range(4):
+                r += N[j, c] * u[dofs[j, c]]
+            out[O_FORCE, o, j] = wheel[W_FORCE, j]
+            out[O_WHEEL, o, j] = veh[S_DISP, iwheel[IW_CAR, j] * nq + iwheel[IW_DOF, j]]
+            out[O_RAIL, o, j] = r
+            out[O_ETA, o, j] = eta[s, j]
+        ictl[I_OUT_N] = o + 1
+
+
+@njit(cache=True)
+def advance(
+    ictl, par, offsets, rail_dof, carry, bands, fac, vmat, vload, eta, rail, veh, wheel,
+    iwheel, cols, out,
+):  # fmt: skip
+    """Advance the coupled system ``ictl[I_N_STEPS]`` Newmark steps from global step
+    ``ictl[I_STEP0]``.
+
+    The arguments are the packed arrays of :data:`hsrdyna.kernel_abi.ADVANCE_PARAMS` (layout,
+    shapes and slots there and in ``docs/kernel.md``); the state arrays, counters, the mesh
+    origin and the output block are updated in place. ``ictl[I_STEP]`` receives the global
+    step reached (the failing one on an error); on an error ``par[P_FAIL_*]`` and
+    ``ictl[I_FAIL_ITER]`` say where.
+
+    Returns
+    -------
+    status : int
+        OK, NOT_CONVERGED, OUT_OF_MESH or NON_FINITE (:mod:`hsrdyna.kernel_abi`).
+    """
+    n = rail.shape[1]
+    nw = wheel.shape[1]
+    nv = veh.shape[1]
+    nq = vmat.shape[2]
+    bw = (bands.shape[1] - 1) // 2
+    n_steps = ictl[I_N_STEPS]
+    step0 = ictl[I_STEP0]
+    maxit = ictl[I_MAXIT]
+    window = ictl[I_WINDOW] != 0
+    dt = par[P_DT]
+    speed = par[P_SPEED]
+    shift = par[P_SHIFT]
+    n_nodes = offsets.shape[0]
+    nodes = np.empty(n_nodes)
+    for p in range(n_nodes):
+        nodes[p] = par[P_ORIGIN] + offsets[p]
+    p_pad = np.zeros(n + 2 * bw)
+    c_pad = np.zeros(n + 2 * bw)
+    rhs = np.empty(n)
+    ustar = np.empty(n)
+    corr = np.empty(n)
+    work = np.empty((rail.shape[0], n))
+    rv = np.empty(nv)
+    qstar = np.empty(nv)
+    N = np.empty((nw, 4))
+    dofs = np.empty((nw, 4), dtype=np.int64)
+    G = np.empty((nw, nw))
+    W = np.empty((nw, 4))
+    dstar = np.empty(nw)
+    delta = np.empty(nw)
+    nwork = np.empty((6, nw))
+    nJ = np.empty((nw, nw))
+    nA = np.empty((nw, nw))
+    f = wheel[W_FORCE]
+    for s in range(n_steps):
+        k = step0 + s + 1
+        t = k * dt
+        xc = speed * t
+        ictl[I_STEP] = k
+        if window and xc > par[P_ORIGIN] + shift + 1e-12:
+            shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel)
+        if not locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
+            return OUT_OF_MESH
+        predict(par, bands, fac, vmat, vload, rail, veh, p_pad, c_pad, rhs, ustar, rv, qstar)
+        contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G)
+        it, res = solve_contact(f, dstar, G, par[P_HERTZ], par[P_TOL], maxit, delta, nwork, nJ, nA)
+        ictl[I_NEWTON] += it
+        if res != res or it > maxit:
+            par[P_FAIL_TIME] = t
+            par[P_FAIL_RESIDUAL] = res
+            par[P_FAIL_X] = xc
+            ictl[I_FAIL_ITER] = it
+            return NON_FINITE if res != res else NOT_CONVERGED
+        correct(par, N, cols, f, ustar, qstar, vmat, iwheel, rail, veh, W, corr)
+        if not wheels_finite(wheel, iwheel, veh, nq):
+            par[P_FAIL_TIME] = t
+            par[P_FAIL_RESIDUAL] = res
+            par[P_FAIL_X] = xc
+            ictl[I_FAIL_ITER] = it
+            return NON_FINITE
+        record(k, s, ictl, N, dofs, eta, rail, veh, nq, wheel, iwheel, out)
+    ictl[I_STEP] = step0 + n_steps
+    return OK

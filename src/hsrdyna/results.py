@@ -17,8 +17,9 @@ import xarray as xr
 
 from . import __version__
 from .config import dump_yaml
-from .integrator import RunResult, rail_deflection_at
+from .integrator import RunResult
 from .model import Model
+from .track import rail_deflection_at
 
 __all__ = ["to_dataset", "write_netcdf", "case_config_yaml", "NETCDF_ENGINE"]
 

@@ -31,6 +31,7 @@ __all__ = [
     "assemble",
     "banded_to_dense",
     "interpolation_vector",
+    "rail_deflection_at",
 ]
 
 BANDWIDTH = 3
@@ -257,3 +258,24 @@ def interpolation_vector(mesh: Mesh, x: float) -> tuple[np.ndarray, np.ndarray]:
     L = nodes[e + 1] - nodes[e]
     N, _ = hermite_shape((x - nodes[e]) / L, L)
     return 2 * e + np.arange(4), N
+
+
+def rail_deflection_at(nodes: np.ndarray, rail: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Rail deflection [m] at positions x [m] by Hermite interpolation; NaN outside the mesh.
+
+    Parameters
+    ----------
+    nodes : ndarray (n_nodes,)
+        Absolute node positions [m], increasing.
+    rail : ndarray (2 n_nodes,)
+        Nodal deflections [m] and rotations [rad], ``(w, theta)`` per node.
+    x : array_like
+        Positions to evaluate [m].
+    """
+    x = np.asarray(x, dtype=float)
+    e = np.clip(np.searchsorted(nodes, x, side="right") - 1, 0, nodes.size - 2)
+    L = nodes[e + 1] - nodes[e]
+    N, _ = hermite_shape((x - nodes[e]) / L, L)
+    dofs = 2 * e[:, None] + np.arange(4)
+    w = np.einsum("pk,pk->p", N, rail[dofs])
+    return np.where((x >= nodes[0]) & (x <= nodes[-1]), w, np.nan)

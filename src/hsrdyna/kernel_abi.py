@@ -1,0 +1,140 @@
+"""The binary interface of the time-stepping kernel: packed-array layout, status codes and the
+ahead-of-time signatures, each defined once.
+
+:func:`hsrdyna.kernels.advance` takes a few packed arrays instead of one argument per
+quantity. This module names the rows and slots of those arrays, the status codes the kernel
+returns, and the parameter table from which the ``numba.pycc`` signature strings are derived.
+It imports neither numba nor anything else from the package, so that :mod:`hsrdyna.backend`
+(which must not load numba) and the kernel source itself can both use it. ``docs/kernel.md``
+describes the layout in prose.
+
+Sizes: ``n`` track DOFs (today all of them rail DOFs), ``n_nodes`` rail nodes, ``nw`` wheels,
+``ncar`` vehicle blocks of ``nq`` DOFs each (``nv = ncar * nq``), half-bandwidth ``bw`` of the
+symmetric banded track matrices (3 for Hermite beam elements), ``n_out`` recorded samples.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "OK",
+    "NOT_CONVERGED",
+    "OUT_OF_MESH",
+    "NON_FINITE",
+    "STATUS_NAMES",
+    "ADVANCE_PARAMS",
+    "ADVANCE_RETURN",
+    "REINJECT_PARAMS",
+    "REINJECT_RETURN",
+    "signature",
+]
+
+# --- status codes returned by advance()
+OK = 0  #: all steps done
+NOT_CONVERGED = 1  #: the contact Newton iteration of a step did not converge
+OUT_OF_MESH = 2  #: a wheel left the rail mesh
+NON_FINITE = 3  #: a contact force, the contact residual or a wheel displacement is NaN or inf
+STATUS_NAMES = {OK: "ok", NOT_CONVERGED: "not converged", OUT_OF_MESH: "out of mesh",
+                NON_FINITE: "non-finite"}  # fmt: skip
+
+# --- ictl: int64 control and counters (inputs, then in/out counters, then outputs)
+I_N_STEPS = 0  #: steps to advance in this call
+I_STEP0 = 1  #: global index of the step the state refers to
+I_MAXIT = 2  #: Newton iteration limit per step
+I_STRIDE = 3  #: record every I_STRIDE-th global step
+I_WINDOW = 4  #: 1: the mesh travels with the train (re-injection), 0: fixed mesh
+I_OUT_N = 5  #: in/out: next free row of the output block
+I_NEWTON = 6  #: in/out: Newton iterations, accumulated
+I_REINJECTIONS = 7  #: in/out: window shifts, accumulated
+I_STEP = 8  #: out: global step reached (the failing step on an error)
+I_FAIL_ITER = 9  #: out: Newton iterations of the failing step
+N_ICTL = 10
+
+# --- par: float64 parameters (SI) and the mesh origin (in/out), then failure information
+P_DT = 0  #: time step [s]
+P_SPEED = 1  #: train speed [m/s]
+P_A0 = 2  #: Newmark constants a0..a5 at P_A0 .. P_A0 + 5
+P_GAMMA = 8  #: Newmark delta (gamma)
+P_CM_RATIO = 9  #: c/m when the track damping is that multiple of its mass matrix, else -1
+P_HERTZ = 10  #: Hertz constant K_H [N/m^1.5]
+P_TOL = 11  #: Newton tolerance on the contact residual [N]
+P_SHIFT = 12  #: window shift (re-injection interval) [m]
+P_ORIGIN = 13  #: in/out: absolute position of the mesh pattern's reference point [m]
+P_FAIL_TIME = 14  #: out: time of the failing step [s]
+P_FAIL_RESIDUAL = 15  #: out: contact residual of the failing step [N]
+P_FAIL_X = 16  #: out: car-centre (or, out of mesh, wheel) position of the failing step [m]
+N_PAR = 17
+
+# --- wheel: float64 (N_WHEEL_F, nw) per-wheel data
+W_OFFSET = 0  #: wheel position relative to the train's reference point [m] (input)
+W_FORCE = 1  #: contact force [N] (state)
+W_FMAX = 2  #: running maximum of the contact force [N]
+W_FMIN = 3  #: running minimum of the contact force [N]
+N_WHEEL_F = 4
+
+# --- iwheel: int64 (N_WHEEL_I, nw) per-wheel indices and counters
+IW_CAR = 0  #: vehicle block (car) the wheel belongs to (input)
+IW_DOF = 1  #: the wheel's DOF inside its car's block (input)
+IW_ELEM = 2  #: rail element under the wheel (state: search start)
+IW_COLS = 3  #: element whose inverse columns are cached in cols[j], -1 for none (state)
+IW_LOSS = 4  #: steps out of contact, accumulated
+N_WHEEL_I = 5
+
+# --- carry: int64 (n,) how each track DOF is mapped when the window shifts
+CARRY_RAIL = -2  #: a rail DOF: Hermite re-injection at its node's new position
+CARRY_REST = -1  #: a DOF entering the window: starts at rest
+#: any k >= 0: the DOF takes the old DOF k's values (travels with its sleeper)
+
+# --- rail / veh state blocks: rows
+S_DISP, S_VEL, S_ACC = 0, 1, 2  #: rows of rail (3, n) and veh (3, nv)
+
+# --- vmat (3, ncar, nq, nq): vehicle operators per car
+V_MASS, V_DAMPING, V_INVERSE = 0, 1, 2  #: M, C and (K + a0 M + a1 C)^-1
+
+# --- out (N_OUT, n_out, nw): recorded histories
+O_FORCE = 0  #: contact force [N]
+O_WHEEL = 1  #: wheel displacement [m]
+O_RAIL = 2  #: rail deflection under the wheel [m]
+O_ETA = 3  #: irregularity under the wheel [m]
+N_OUT = 4
+
+_I8, _F8 = "i8", "f8"
+_F1, _F2, _F3, _F4, _I1, _I2 = (
+    "f8[::1]", "f8[:, ::1]", "f8[:, :, ::1]", "f8[:, :, :, ::1]", "i8[::1]", "i8[:, ::1]",
+)  # fmt: skip
+
+#: advance's parameters in order, with their numba types (C-contiguous arrays) and meaning
+ADVANCE_PARAMS: tuple[tuple[str, str, str], ...] = (
+    ("ictl", _I1, "(N_ICTL,) control and counters, I_* slots"),
+    ("par", _F1, "(N_PAR,) parameters, mesh origin and failure information, P_* slots"),
+    ("offsets", _F1, "(n_nodes,) rail node offsets of the mesh pattern [m]"),
+    ("rail_dof", _I1, "(n_nodes,) index of node p's deflection DOF (rotation at +1)"),
+    ("carry", _I1, "(n,) window-shift map of every track DOF, CARRY_* or an old index"),
+    ("bands", _F3, "(2, 2 bw + 1, n) track mass and damping by diagonals"),
+    ("fac", _F2, "(n, 2 bw + 1) scaled Cholesky factor of K + a0 M + a1 C"),
+    ("vmat", _F4, "(3, ncar, nq, nq) vehicle M, C and inverse effective stiffness, V_*"),
+    ("vload", _F1, "(nv,) vehicle gravity load [N]"),
+    ("eta", _F2, "(n_steps, nw) irregularity under each wheel at each new step [m]"),
+    ("rail", _F2, "(3, n) track state: displacement, velocity, acceleration, S_*"),
+    ("veh", _F2, "(3, nv) vehicle state, S_*"),
+    ("wheel", _F2, "(N_WHEEL_F, nw) per-wheel floats, W_*"),
+    ("iwheel", _I2, "(N_WHEEL_I, nw) per-wheel indices and counters, IW_*"),
+    ("cols", _F3, "(nw, 4, n) cached columns of the inverse effective track matrix"),
+    ("out", _F3, "(N_OUT, n_out, nw) recorded histories, O_*"),
+)
+ADVANCE_RETURN = _I8  #: the status code
+
+REINJECT_PARAMS: tuple[tuple[str, str, str], ...] = (
+    ("offsets", _F1, "(n_nodes,) rail node offsets [m]"),
+    ("rail_dof", _I1, "(n_nodes,) index of node p's deflection DOF"),
+    ("carry", _I1, "(n,) window-shift map, CARRY_* or an old index"),
+    ("old_origin", _F8, "mesh origin before the shift [m]"),
+    ("new_origin", _F8, "mesh origin after the shift [m]"),
+    ("fields", _F2, "(k, n) fields to map, in place"),
+    ("work", _F2, "(k, n) scratch"),
+)
+REINJECT_RETURN = "void"
+
+
+def signature(params: tuple[tuple[str, str, str], ...], returns: str) -> str:
+    """The numba signature string ``returns(type, type, ...)`` of a parameter table."""
+    return f"{returns}({', '.join(t for _, t, _ in params)})"
