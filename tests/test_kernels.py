@@ -153,7 +153,7 @@ def test_corrector_for_more_wheels_keeps_the_four_wheel_result(extra):
         iwheel[kernel_abi.IW_DOF] = np.arange(nw) % 4 + 6
         rail = np.tile(ustar * 0.9, (3, 1))
         veh = np.tile(qstar * 0.9, (3, 1))
-        kernels.correct(par, N, cols, f, ustar, qstar, vmat, iwheel, rail, veh,
+        kernels.correct(par, N, cols, f, ustar, qstar, vmat, iwheel, *rail, *veh,
                         np.empty((nw, 4)), np.empty(n))  # fmt: skip
         results.append((rail, veh))
     assert np.array_equal(results[0][0], results[1][0])
@@ -162,15 +162,16 @@ def test_corrector_for_more_wheels_keeps_the_four_wheel_result(extra):
 
 def test_contact_residual_is_nan_when_a_force_is_not_finite():
     G = np.eye(4) * 1e-9
-    work = np.empty((6, 4))
+    g = np.empty(4)
     dstar = np.full(4, 1e-4)
     for bad in (np.nan, np.inf):
         f = np.array([1e4, bad, 1e4, 1e4])
-        assert np.isnan(kernels._residual(f, dstar, G, 1e11, np.empty(4), work[0]))
+        assert np.isnan(kernels._residual(f, dstar, G, 1e11, np.empty(4), g))
     # a NaN penetration must not pass for converged (NaN > tol is False)
     f = np.full(4, 1e4)
-    it, res = kernels.solve_contact(f, np.full(4, np.nan), G, 1e11, 1e-3, 50, np.empty(4),
-                                    work, np.empty((4, 4)), np.empty((4, 4)))  # fmt: skip
+    scratch = [np.empty(4) for _ in range(7)]
+    it, res = kernels.solve_contact(f, np.full(4, np.nan), G, 1e11, 1e-3, 50, *scratch,
+                                    np.empty((4, 4)), np.empty((4, 4)))  # fmt: skip
     assert np.isnan(res)
 
 

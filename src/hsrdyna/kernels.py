@@ -159,10 +159,8 @@ def band_predictor(Md, Cd, p_pad, c_pad, y):
     for i in range(n):
         y[i] = 0.0
     for d in range(Md.shape[0]):
-        m = Md[d]
-        c = Cd[d]
         for i in range(n):
-            y[i] += m[i] * p_pad[i + d] + c[i] * c_pad[i + d]
+            y[i] += Md[d, i] * p_pad[i + d] + Cd[d, i] * c_pad[i + d]
 
 
 @njit(cache=True)
@@ -173,25 +171,23 @@ def band_product(Md, p_pad, y):
         y[i] = 0.0
     if Md.shape[0] == 7:  # the rail's bandwidth 3: a constant trip count
         for d in range(7):
-            m = Md[d]
             for i in range(n):
-                y[i] += m[i] * p_pad[i + d]
+                y[i] += Md[d, i] * p_pad[i + d]
         return
     for d in range(Md.shape[0]):
-        m = Md[d]
         for i in range(n):
-            y[i] += m[i] * p_pad[i + d]
+            y[i] += Md[d, i] * p_pad[i + d]
 
 
 @njit(cache=True)
-def hermite_weights(xi, length, N):
-    """Hermite cubic shape functions at local coordinate xi in [0, 1] into N (4,)."""
+def hermite_weights(xi, length, N, j):
+    """Hermite cubic shape functions at local coordinate xi in [0, 1] into row j of N (., 4)."""
     x2 = xi * xi
     x3 = x2 * xi
-    N[0] = 1.0 - 3.0 * x2 + 2.0 * x3
-    N[1] = length * (xi - 2.0 * x2 + x3)
-    N[2] = 3.0 * x2 - 2.0 * x3
-    N[3] = length * (x3 - x2)
+    N[j, 0] = 1.0 - 3.0 * x2 + 2.0 * x3
+    N[j, 1] = length * (xi - 2.0 * x2 + x3)
+    N[j, 2] = 3.0 * x2 - 2.0 * x3
+    N[j, 3] = length * (x3 - x2)
 
 
 @njit(cache=True)
@@ -220,12 +216,13 @@ def locate(nodes, x, guess):
 
 
 @njit(cache=True)
-def element_dofs(rail_dof, e, out):
-    """The four track DOFs (w, θ of node e, w, θ of node e + 1) of rail element e into out."""
-    out[0] = rail_dof[e]
-    out[1] = rail_dof[e] + 1
-    out[2] = rail_dof[e + 1]
-    out[3] = rail_dof[e + 1] + 1
+def element_dofs(rail_dof, e, out, j):
+    """The four track DOFs (w, θ of node e, w, θ of node e + 1) of rail element e into row j
+    of out (., 4)."""
+    out[j, 0] = rail_dof[e]
+    out[j, 1] = rail_dof[e] + 1
+    out[j, 2] = rail_dof[e + 1]
+    out[j, 3] = rail_dof[e + 1] + 1
 
 
 @njit(cache=True)
@@ -241,9 +238,9 @@ def reinject(offsets, rail_dof, carry, old_origin, new_origin, fields, work):
     """
     n_nodes = offsets.shape[0]
     k = fields.shape[0]
-    N = np.empty(4)
+    N = np.empty((1, 4))
     dN = np.empty(4)
-    ix = np.empty(4, dtype=np.int64)
+    ix = np.empty((1, 4), dtype=np.int64)
     e = 0
     old0 = old_origin + offsets[0]
     old_end = old_origin + offsets[n_nodes - 1]
@@ -266,25 +263,25 @@ def reinject(offsets, rail_dof, carry, old_origin, new_origin, fields, work):
         xr = old_origin + offsets[e + 1]
         L = xr - xl
         xi = (x - xl) / L
-        element_dofs(rail_dof, e, ix)
+        element_dofs(rail_dof, e, ix, 0)
         if abs(xi) < 1e-9:
             for f in range(k):
-                work[f, dp] = fields[f, ix[0]]
-                work[f, dp + 1] = fields[f, ix[1]]
+                work[f, dp] = fields[f, ix[0, 0]]
+                work[f, dp + 1] = fields[f, ix[0, 1]]
             continue
         if abs(xi - 1.0) < 1e-9:
             for f in range(k):
-                work[f, dp] = fields[f, ix[2]]
-                work[f, dp + 1] = fields[f, ix[3]]
+                work[f, dp] = fields[f, ix[0, 2]]
+                work[f, dp + 1] = fields[f, ix[0, 3]]
             continue
-        hermite_weights(xi, L, N)
+        hermite_weights(xi, L, N, 0)
         hermite_weights_dx(xi, L, dN)
         for f in range(k):
             w = 0.0
             t = 0.0
             for a in range(4):
-                w += N[a] * fields[f, ix[a]]
-                t += dN[a] * fields[f, ix[a]]
+                w += N[0, a] * fields[f, ix[0, a]]
+                t += dN[a] * fields[f, ix[0, a]]
             work[f, dp] = w
             work[f, dp + 1] = t
     n = fields.shape[1]
@@ -355,23 +352,17 @@ def _residual(f, dstar, G, k_h, delta, g):
 
 
 @njit(cache=True)
-def solve_contact(f, dstar, G, k_h, tol, maxit, delta, work, J, A):
+def solve_contact(f, dstar, G, k_h, tol, maxit, delta, g, gt, dt_, ft, dx, bw, J, A):
     """Newton-Raphson (with backtracking) for the nw contact forces of one step.
 
     Solves ``f_i = K_H max(delta_i, 0)^1.5`` with ``delta = dstar - G f``, where ``G`` is the
     flexibility of track + vehicle at the contact points for this step. ``f`` holds the
-    starting guess and receives the solution. ``work`` (6, nw), ``J`` and ``A`` (nw, nw) are
-    scratch arrays (no allocation per step). Returns (iterations, final residual); the
-    iteration count exceeds ``maxit`` if it did not converge, and the residual is NaN if it
-    became non-finite (the iteration stops there).
+    starting guess and receives the solution. ``g, gt, dt_, ft, dx, bw`` (nw,), ``J`` and
+    ``A`` (nw, nw) are scratch arrays (no allocation per step). Returns (iterations, final
+    residual); the iteration count exceeds ``maxit`` if it did not converge, and the
+    residual is NaN if it became non-finite (the iteration stops there).
     """
     n = f.shape[0]
-    g = work[0]
-    gt = work[1]
-    dt_ = work[2]
-    ft = work[3]
-    dx = work[4]
-    bw = work[5]
     res = _residual(f, dstar, G, k_h, delta, g)
     it = 0
     if res != res:
@@ -435,8 +426,8 @@ def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, co
             return False
         iwheel[IW_ELEM, j] = e
         L = nodes[e + 1] - nodes[e]
-        hermite_weights((x - nodes[e]) / L, L, N[j])
-        element_dofs(rail_dof, e, dofs[j])
+        hermite_weights((x - nodes[e]) / L, L, N, j)
+        element_dofs(rail_dof, e, dofs, j)
         if iwheel[IW_COLS, j] != e:
             iwheel[IW_COLS, j] = e
             for c in range(4):
@@ -448,11 +439,13 @@ def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, co
 
 
 @njit(cache=True)
-def predict(par, bands, fac, vmat, vload, rail, veh, p_pad, c_pad, rhs, ustar, rv, qstar):
+def predict(
+    par, Md, Cd, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar, rv, qstar
+):
     """Phase 3: the states at t + dt without contact, track ``u* = A⁻¹ (M p + C c)`` and
     vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by car, with the Newmark predictors p, c."""
-    n = rail.shape[1]
-    bw = (bands.shape[1] - 1) // 2
+    n = u.shape[0]
+    bw = (Md.shape[0] - 1) // 2
     a0 = par[P_A0]
     a1 = par[P_A0 + 1]
     a2 = par[P_A0 + 2]
@@ -460,41 +453,36 @@ def predict(par, bands, fac, vmat, vload, rail, veh, p_pad, c_pad, rhs, ustar, r
     a4 = par[P_A0 + 4]
     a5 = par[P_A0 + 5]
     cm_ratio = par[P_CM_RATIO]
-    u = rail[S_DISP]
-    v = rail[S_VEL]
-    a = rail[S_ACC]
     if cm_ratio >= 0.0:  # C = (c/m) M: R = M (p + (c/m) c)
         b0 = a0 + cm_ratio * a1
         b1 = a2 + cm_ratio * a4
         b2 = a3 + cm_ratio * a5
         for i in range(n):
             p_pad[i + bw] = b0 * u[i] + b1 * v[i] + b2 * a[i]
-        band_product(bands[0], p_pad, rhs)
+        band_product(Md, p_pad, rhs)
     else:
         for i in range(n):
             p_pad[i + bw] = a0 * u[i] + a2 * v[i] + a3 * a[i]
             c_pad[i + bw] = a1 * u[i] + a4 * v[i] + a5 * a[i]
-        band_predictor(bands[0], bands[1], p_pad, c_pad, rhs)
+        band_predictor(Md, Cd, p_pad, c_pad, rhs)
     band_solve(fac, rhs, ustar)
-    q = veh[S_DISP]
-    qd = veh[S_VEL]
-    qdd = veh[S_ACC]
     nq = vmat.shape[2]
     for car in range(vmat.shape[1]):
         o = car * nq
-        Mv = vmat[V_MASS, car]
-        Cv = vmat[V_DAMPING, car]
-        Avinv = vmat[V_INVERSE, car]
         for i in range(nq):
             s_ = vload[o + i]
             for jj in range(nq):
-                s_ += Mv[i, jj] * (a0 * q[o + jj] + a2 * qd[o + jj] + a3 * qdd[o + jj])
-                s_ += Cv[i, jj] * (a1 * q[o + jj] + a4 * qd[o + jj] + a5 * qdd[o + jj])
+                s_ += vmat[V_MASS, car, i, jj] * (
+                    a0 * q[o + jj] + a2 * qd[o + jj] + a3 * qdd[o + jj]
+                )
+                s_ += vmat[V_DAMPING, car, i, jj] * (
+                    a1 * q[o + jj] + a4 * qd[o + jj] + a5 * qdd[o + jj]
+                )
             rv[o + i] = s_
         for i in range(nq):
             s_ = 0.0
             for jj in range(nq):
-                s_ += Avinv[i, jj] * rv[o + jj]
+                s_ += vmat[V_INVERSE, car, i, jj] * rv[o + jj]
             qstar[o + i] = s_
 
 
@@ -524,10 +512,10 @@ def contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar
 
 
 @njit(cache=True)
-def correct(par, N, cols, f, ustar, qstar, vmat, iwheel, rail, veh, W, corr):
+def correct(par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr):
     """Phase 5: the states at t + dt with the contact forces ``f``, then the Newmark
     velocities and accelerations."""
-    n = rail.shape[1]
+    n = u.shape[0]
     nw = iwheel.shape[1]
     dt = par[P_DT]
     gamma = par[P_GAMMA]
@@ -537,9 +525,6 @@ def correct(par, N, cols, f, ustar, qstar, vmat, iwheel, rail, veh, W, corr):
     for j in range(nw):
         for c in range(4):
             W[j, c] = f[j] * N[j, c]
-    u = rail[S_DISP]
-    v = rail[S_VEL]
-    a = rail[S_ACC]
     if nw == 4:  # one car: the wheel loops have constant bounds, fully unrolled
         for i in range(n):
             cr = 0.0
@@ -576,18 +561,14 @@ def correct(par, N, cols, f, ustar, qstar, vmat, iwheel, rail, veh, W, corr):
             v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
             a[i] = anew
             u[i] = unew
-    q = veh[S_DISP]
-    qd = veh[S_VEL]
-    qdd = veh[S_ACC]
     nq = vmat.shape[2]
     for car in range(vmat.shape[1]):
         o = car * nq
-        Avinv = vmat[V_INVERSE, car]
         for i in range(nq):
             qnew = qstar[o + i]
             for j in range(nw):
                 if iwheel[IW_CAR, j] == car:
-                    qnew += Avinv[i, iwheel[IW_DOF, j]] * f[j]
+                    qnew += vmat[V_INVERSE, car, i, iwheel[IW_DOF, j]] * f[j]
             anew = a0 * (qnew - q[o + i]) - a2 * qd[o + i] - a3 * qdd[o + i]
             qd[o + i] = qd[o + i] + dt * ((1.0 - gamma) * qdd[o + i] + gamma * anew)
             qdd[o + i] = anew
@@ -595,18 +576,18 @@ def correct(par, N, cols, f, ustar, qstar, vmat, iwheel, rail, veh, W, corr):
 
 
 @njit(cache=True)
-def wheels_finite(wheel, iwheel, veh, nq):
+def wheels_finite(f, iwheel, q, nq):
     """False if a contact force or a wheel displacement is NaN or infinite."""
-    for j in range(wheel.shape[1]):
-        if not math.isfinite(wheel[W_FORCE, j]):
+    for j in range(f.shape[0]):
+        if not math.isfinite(f[j]):
             return False
-        if not math.isfinite(veh[S_DISP, iwheel[IW_CAR, j] * nq + iwheel[IW_DOF, j]]):
+        if not math.isfinite(q[iwheel[IW_CAR, j] * nq + iwheel[IW_DOF, j]]):
             return False
     return True
 
 
 @njit(cache=True)
-def record(k, s, ictl, N, dofs, eta, rail, veh, nq, wheel, iwheel, out):
+def record(k, s, ictl, N, dofs, eta, u, q, nq, wheel, iwheel, out):
     """Phase 6: running extremes and contact-loss count of every step; every stride-th global
     step, a row of the output block."""
     nw = wheel.shape[1]
@@ -620,13 +601,12 @@ def record(k, s, ictl, N, dofs, eta, rail, veh, nq, wheel, iwheel, out):
             iwheel[IW_LOSS, j] += 1
     if k % ictl[I_STRIDE] == 0:
         o = ictl[I_OUT_N]
-        u = rail[S_DISP]
         for j in range(nw):
             r = 0.0
             for c in range(4):
                 r += N[j, c] * u[dofs[j, c]]
             out[O_FORCE, o, j] = wheel[W_FORCE, j]
-            out[O_WHEEL, o, j] = veh[S_DISP, iwheel[IW_CAR, j] * nq + iwheel[IW_DOF, j]]
+            out[O_WHEEL, o, j] = q[iwheel[IW_CAR, j] * nq + iwheel[IW_DOF, j]]
             out[O_RAIL, o, j] = r
             out[O_ETA, o, j] = eta[s, j]
         ictl[I_OUT_N] = o + 1
@@ -684,7 +664,22 @@ def advance(
     nwork = np.empty((6, nw))
     nJ = np.empty((nw, nw))
     nA = np.empty((nw, nw))
+    # row views made once per call (a view made inside the step loop costs reference counting)
     f = wheel[W_FORCE]
+    u = rail[S_DISP]
+    v = rail[S_VEL]
+    a = rail[S_ACC]
+    q = veh[S_DISP]
+    qd = veh[S_VEL]
+    qdd = veh[S_ACC]
+    Md = bands[0]
+    Cd = bands[1]
+    g = nwork[0]
+    gt = nwork[1]
+    dtrial = nwork[2]
+    ftrial = nwork[3]
+    dx = nwork[4]
+    bwork = nwork[5]
     for s in range(n_steps):
         k = step0 + s + 1
         t = k * dt
@@ -694,9 +689,27 @@ def advance(
             shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel)
         if not locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
             return OUT_OF_MESH
-        predict(par, bands, fac, vmat, vload, rail, veh, p_pad, c_pad, rhs, ustar, rv, qstar)
+        predict(
+            par, Md, Cd, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar, rv, qstar
+        )
         contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G)
-        it, res = solve_contact(f, dstar, G, par[P_HERTZ], par[P_TOL], maxit, delta, nwork, nJ, nA)
+        it, res = solve_contact(
+            f,
+            dstar,
+            G,
+            par[P_HERTZ],
+            par[P_TOL],
+            maxit,
+            delta,
+            g,
+            gt,
+            dtrial,
+            ftrial,
+            dx,
+            bwork,
+            nJ,
+            nA,
+        )
         ictl[I_NEWTON] += it
         if res != res or it > maxit:
             par[P_FAIL_TIME] = t
@@ -704,13 +717,13 @@ def advance(
             par[P_FAIL_X] = xc
             ictl[I_FAIL_ITER] = it
             return NON_FINITE if res != res else NOT_CONVERGED
-        correct(par, N, cols, f, ustar, qstar, vmat, iwheel, rail, veh, W, corr)
-        if not wheels_finite(wheel, iwheel, veh, nq):
+        correct(par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr)
+        if not wheels_finite(f, iwheel, q, nq):
             par[P_FAIL_TIME] = t
             par[P_FAIL_RESIDUAL] = res
             par[P_FAIL_X] = xc
             ictl[I_FAIL_ITER] = it
             return NON_FINITE
-        record(k, s, ictl, N, dofs, eta, rail, veh, nq, wheel, iwheel, out)
+        record(k, s, ictl, N, dofs, eta, u, q, nq, wheel, iwheel, out)
     ictl[I_STEP] = step0 + n_steps
     return OK
