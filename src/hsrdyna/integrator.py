@@ -188,6 +188,15 @@ def integrate(
         A step's contact Newton iteration did not converge.
     MeshError
         A wheel left the mesh.
+    NonFiniteError
+        A contact force, the contact residual or a wheel displacement became NaN or infinite
+        (or the irregularity is not finite); the message names the time and the car-centre
+        position.
+
+    Notes
+    -----
+    The kernel's arguments are packed as :mod:`hsrdyna.kernel_abi` describes; this function
+    packs today's single car (``nw = 4``, one 10-DOF block) on the rail-only track.
     """
     cfg = model.config
     sv = cfg.solver
