@@ -51,7 +51,7 @@ def build(source: Path, output: Path) -> None:
     # this stand-alone module and break the package's own JIT cache
     kernels = types.ModuleType("hsrdyna_kernels_source")
     kernels.__file__ = str(source)
-    code = source.read_text().replace("@njit(cache=True)", "@njit(cache=False)")
+    code = source.read_text().replace("@njit(cache=True", "@njit(cache=False")
     exec(compile(code, str(source), "exec"), kernels.__dict__)  # noqa: S102 - our own source
     with tempfile.TemporaryDirectory(dir=output.parent) as tmp:
         cc = CC("_hsrdyna_kernels")

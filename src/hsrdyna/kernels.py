@@ -22,6 +22,11 @@ the Newton iteration on the contact forces), :func:`correct` (states at t + dt) 
 :func:`record` (extremes and sampled histories). The layout of the packed arguments is that of
 :mod:`hsrdyna.kernel_abi`; ``docs/kernel.md`` describes it.
 
+Functions that allocate nothing are compiled with ``_nrt=False`` (no numba reference counting):
+otherwise every array argument is reference-counted at every call, which cost about 15 % of a
+step once the body was split into phases. Only :func:`advance` (its scratch arrays),
+:func:`reinject` and :func:`shift_window` allocate.
+
 Storage conventions: symmetric banded matrices of half-bandwidth ``bw`` by diagonals
 (``backend.band_diagonals``), Cholesky factors from ``scipy.linalg.cholesky_banded`` (upper,
 ``A = Uᵀ U``) packed by ``backend.scaled_factor``. Floating-point operations run in a fixed
@@ -88,7 +93,7 @@ from hsrdyna.kernel_abi import (
 __all__ = ["advance", "reinject", "OK", "NOT_CONVERGED", "OUT_OF_MESH", "NON_FINITE"]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def cho_solve(fac, b, x):
     """Solve ``A x = b`` with a bandwidth-3 factor packed by :func:`hsrdyna.backend.scaled_factor`.
 
@@ -121,7 +126,7 @@ def cho_solve(fac, b, x):
         x1 = xi
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def cho_solve_band(fac, b, x):
     """Solve ``A x = b`` for any half-bandwidth ``bw = (fac.shape[1] - 1) // 2`` (same packed
     factor layout as :func:`cho_solve`); x may alias b. The general path for track matrices
@@ -140,7 +145,7 @@ def cho_solve_band(fac, b, x):
         x[i] = xi
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def band_solve(fac, b, x):
     """``x = A⁻¹ b``: the specialised bandwidth-3 solve for the rail, else the general one."""
     if fac.shape[1] == 7:
@@ -149,7 +154,7 @@ def band_solve(fac, b, x):
         cho_solve_band(fac, b, x)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def band_predictor(Md, Cd, p_pad, c_pad, y):
     """``y = M p + C c`` for M, C given by their ``2 bw + 1`` diagonals
     (``backend.band_diagonals``); ``p_pad`` and ``c_pad`` hold p and c at offset bw with bw
@@ -163,7 +168,7 @@ def band_predictor(Md, Cd, p_pad, c_pad, y):
             y[i] += Md[d, i] * p_pad[i + d] + Cd[d, i] * c_pad[i + d]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def band_product(Md, p_pad, y):
     """``y = M p`` for M given by its diagonals, p padded as in :func:`band_predictor`."""
     n = y.shape[0]
@@ -179,7 +184,7 @@ def band_product(Md, p_pad, y):
             y[i] += Md[d, i] * p_pad[i + d]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def hermite_weights(xi, length, N, j):
     """Hermite cubic shape functions at local coordinate xi in [0, 1] into row j of N (., 4)."""
     x2 = xi * xi
@@ -190,7 +195,7 @@ def hermite_weights(xi, length, N, j):
     N[j, 3] = length * (x3 - x2)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def hermite_weights_dx(xi, length, dN):
     """x-derivatives of the Hermite shape functions into dN (4,)."""
     x2 = xi * xi
@@ -200,7 +205,7 @@ def hermite_weights_dx(xi, length, dN):
     dN[3] = 3.0 * x2 - 2.0 * xi
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def locate(nodes, x, guess):
     """Index e of the element with nodes[e] <= x <= nodes[e+1], searching from ``guess``;
     -1 if x is outside the mesh."""
@@ -215,7 +220,7 @@ def locate(nodes, x, guess):
     return e
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def element_dofs(rail_dof, e, out, j):
     """The four track DOFs (w, θ of node e, w, θ of node e + 1) of rail element e into row j
     of out (., 4)."""
@@ -296,7 +301,7 @@ def reinject(offsets, rail_dof, carry, old_origin, new_origin, fields, work):
             fields[f, i] = work[f, i]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _solve_dense(J, g, dx, A, b):
     """dx = -J⁻¹ g, Gaussian elimination with partial pivoting (A, b are work arrays)."""
     n = g.shape[0]
@@ -325,7 +330,7 @@ def _solve_dense(J, g, dx, A, b):
         dx[r] = s / A[r, r]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _residual(f, dstar, G, k_h, delta, g):
     """g = f - K_H max(delta,0)^1.5 with delta = dstar - G f; returns max |g|, or NaN when
     a component of g or delta is NaN or infinite (so that no comparison can take it for
@@ -351,7 +356,7 @@ def _residual(f, dstar, G, k_h, delta, g):
     return res
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def solve_contact(f, dstar, G, k_h, tol, maxit, delta, g, gt, dt_, ft, dx, bw, J, A):
     """Newton-Raphson (with backtracking) for the nw contact forces of one step.
 
@@ -412,7 +417,7 @@ def shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel)
     ictl[I_REINJECTIONS] += 1
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
     """Phase 2: element, Hermite weights and DOFs under every wheel, and the cached columns
     ``cols[j, c] = A⁻¹ e_{dofs[j, c]}`` of the inverse effective track matrix (recomputed when
@@ -438,7 +443,7 @@ def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, co
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def predict(
     par, Md, Cd, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar, rv, qstar
 ):
@@ -486,7 +491,7 @@ def predict(
             qstar[o + i] = s_
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G):
     """Phase 4a: trial penetrations ``dstar`` (no contact force) and the flexibility ``G`` of
     track + vehicle between the contact points (wheels of different cars couple only through
@@ -511,7 +516,7 @@ def contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar
                 G[i, j] = g_
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def correct(par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr):
     """Phase 5: the states at t + dt with the contact forces ``f``, then the Newmark
     velocities and accelerations."""
@@ -575,7 +580,7 @@ def correct(par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W,
             q[o + i] = qnew
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def wheels_finite(f, iwheel, q, nq):
     """False if a contact force or a wheel displacement is NaN or infinite."""
     for j in range(f.shape[0]):
@@ -586,7 +591,7 @@ def wheels_finite(f, iwheel, q, nq):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def record(k, s, ictl, N, dofs, eta, u, q, nq, wheel, iwheel, out):
     """Phase 6: running extremes and contact-loss count of every step; every stride-th global
     step, a row of the output block."""
