@@ -224,3 +224,13 @@ def test_failed_build_says_why_in_one_line(monkeypatch, tmp_path):
     msg = str(err.value)
     assert "\n" not in msg and "missing_kernels.py" in msg
     assert "JIT" in backend._fallback_message(err.value)
+
+
+def test_build_without_setuptools_names_it(monkeypatch, tmp_path):
+    # a fresh Python >= 3.12 venv has no setuptools, which numba.pycc imports
+    shadow = tmp_path / "shadow"
+    shadow.mkdir()
+    (shadow / "setuptools.py").write_text("raise ImportError('no setuptools here')\n")
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join([str(shadow), *sys.path]))
+    with pytest.raises(backend.KernelBuildError, match="setuptools"):
+        backend.build_aot(tmp_path / "cache" / "k.so")
