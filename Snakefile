@@ -1,6 +1,9 @@
-# hsrdyna parametric study: speed x wavelength x amplitude -> one NetCDF per case -> DAF table,
-# summary and Figures 3-6. How to run it, rerun semantics and batching: docs/workflow.md.
+# hsrdyna parametric study: speed x wavelength x amplitude (x any config key of study.axes)
+# -> one NetCDF per case -> DAF table, summary and Figures 3-6. How to run it, rerun
+# semantics, batching and what to do after a crash: docs/workflow.md.
 from snakemake.utils import min_version, validate
+
+from hsrdyna.study import workflow_config_data
 
 min_version("8.20")
 
@@ -8,13 +11,30 @@ min_version("8.20")
 configfile: "config/config.yaml"
 
 
-validate(config, "config/schema.yaml")
+# Snakemake read the config files as YAML 1.1 (8e7 a string, 010 an octal, a repeated key
+# kept silently): read them again with the package's YAML 1.2 reader, merged as Snakemake
+# merges them, so that a file means the same here as to `hsrdyna --config`.
+_CONFIG = workflow_config_data(
+    workflow.configfiles,
+    workflow.config_settings.configfiles,
+    workflow.config_settings.config,
+    workflow.config_settings.replace_workflow_config,
+)
+config.clear()
+config.update(_CONFIG)
 
 
 report: "workflow/report/workflow.rst"
 
 
+# common.smk validates the config with the package (errors name the key), checks every case
+# of the grid with the model and every existing case file, before any job runs
 include: "workflow/rules/common.smk"
+
+
+validate(config, "config/schema.yaml")
+
+
 include: "workflow/rules/solve.smk"
 include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/figures.smk"
@@ -27,11 +47,13 @@ onstart:
     from hsrdyna.backend import prepare_kernels
 
     prepare_kernels()
+    if SKIPPED:
+        print(SKIPPED, file=sys.stderr)
 
 
 rule all:
     default_target: True
     input:
-        rules.daf_table.output,
-        rules.summary.output,
-        FIGURE_FILES,
+        CASE_FILES,
+        str(LAYOUT.table_parquet),
+        PAPER_OUTPUTS,

@@ -202,15 +202,28 @@ class OutputParams:
     snapshot_spacing: float
 
 
+class AxesMapping(dict):
+    """The ``study.axes`` mapping (dotted key -> tuple of values), hashable like the dataclasses."""
+
+    def __hash__(self) -> int:  # type: ignore[override]
+        return hash(tuple(self.items()))
+
+
 @dataclass(frozen=True)
 class StudyParams:
-    """Study grid (km/h, m, mm) and how it is run."""
+    """Study grid (km/h, m, mm), its name and extra axes (dotted config keys), and how it is run."""
 
     speeds_kmh: tuple[float, ...]
     wavelengths_m: tuple[float, ...]
     amplitudes_mm: tuple[float, ...]
     batch_size: int
     repro_sample: int
+    name: str | None = None
+    axes: AxesMapping = dataclasses.field(default_factory=AxesMapping)
+
+    def __post_init__(self) -> None:
+        axes = AxesMapping({str(k): tuple(v) for k, v in dict(self.axes or {}).items()})
+        object.__setattr__(self, "axes", axes)
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ from .track import Mesh, TrackMatrices, assemble, uniform_mesh, window_mesh
 from .units import kmh_to_m_per_s
 from .vehicle import HalfVehicle, half_vehicle, wheel_offsets
 
-__all__ = ["Model", "build_model", "check_case", "run_length"]
+__all__ = ["Model", "build_model", "check_case", "check_model", "run_length"]
 
 
 @dataclass(frozen=True)
@@ -90,6 +90,31 @@ def check_case(speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> No
             raise ConfigError(f"{name} = {value!r}: must be {allowed}")
 
 
+def check_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> int:
+    """Refuse a case the model cannot compute, without building it (what ``build_model`` checks
+    first); cheap enough to check every case of a study before any runs.
+
+    Returns
+    -------
+    int
+        The number of time steps of the run.
+
+    Raises
+    ------
+    ConfigError
+        Naming the key or case parameter, the value and what is allowed.
+    """
+    check_case(speed_kmh, wavelength_m, amplitude_mm)
+    rail, foundation = cfg.track.rail, cfg.track.foundation
+    v_cr = (4 * foundation.stiffness * rail.bending_stiffness / rail.mass_per_length**2) ** 0.25
+    if float(speed_kmh) / 3.6 >= v_cr:
+        raise ConfigError(
+            f"speed_kmh = {speed_kmh}: must be below the track's critical speed "
+            f"{v_cr * 3.6:.0f} km/h (the window model assumes sub-critical motion)"
+        )
+    return run_length(cfg, speed_kmh, wavelength_m, amplitude_mm)[1]
+
+
 def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> Model:
     """Assemble the model of one case.
 
@@ -104,15 +129,9 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
     amplitude_mm : float
         Irregularity amplitude [mm], >= 0.
     """
-    check_case(speed_kmh, wavelength_m, amplitude_mm)
+    check_model(cfg, speed_kmh, wavelength_m, amplitude_mm)
     speed = float(speed_kmh) / 3.6
     rail, foundation = cfg.track.rail, cfg.track.foundation
-    v_cr = (4 * foundation.stiffness * rail.bending_stiffness / rail.mass_per_length**2) ** 0.25
-    if speed >= v_cr:
-        raise ConfigError(
-            f"speed_kmh = {speed_kmh}: must be below the track's critical speed "
-            f"{v_cr * 3.6:.0f} km/h (the window model assumes sub-critical motion)"
-        )
     vehicle = half_vehicle(cfg.vehicle, cfg.scenario.gravity)
     irr = _irregularity(cfg, wavelength_m, amplitude_mm)
     d = vehicle.wheel_offsets

@@ -340,3 +340,31 @@ properties:
         type: integer
         minimum: 1
         default: 4
+      name:
+        description: >-
+          Name of the study: its files go to results/NAME/ (and its logs to logs/NAME/), so
+          that studies with other physics never overwrite each other. null is the default
+          study, in results/ itself. Letters, digits, '_' and '-'; not the name of a folder of
+          the default study.
+        type: [string, "null"]
+        pattern: "^[A-Za-z0-9][A-Za-z0-9_-]*$"
+        not:
+          enum: [cases, figures, repro, benchmarks, verification, report]
+        default: null
+      axes:
+        description: >-
+          More study axes, beside speed x wavelength x amplitude: dotted config keys, each
+          with the list of values the study sweeps (e.g. vehicle.wheelset_mass: [1500, 2003]).
+          Every case is the config with one value of every axis applied; the case path names
+          each value (key~value). Keys of the study section cannot be axes.
+        type: object
+        propertyNames:
+          pattern: "^[a-z_]+(\\.[a-z_0-9]+)+$"
+          not:
+            pattern: "^study\\."
+        additionalProperties:
+          type: array
+          minItems: 1
+          items:
+            type: [number, integer, string, boolean]
+        default: {}

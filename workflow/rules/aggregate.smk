@@ -1,4 +1,4 @@
-# The study table and the summary.
+# The study table and the summary (the summary only for the paper's study, without extra axes).
 
 
 rule daf_table:
@@ -10,7 +10,7 @@ rule daf_table:
             str(LAYOUT.table_csv), caption="../report/daf.rst", category="Tables"
         ),
     log:
-        "logs/daf_table/daf_table.log",
+        f"{LOGS}/daf_table/daf_table.log",
     benchmark:
         f"{LAYOUT.benchmarks}/daf_table/daf_table.tsv"
     localrule: True
@@ -18,7 +18,8 @@ rule daf_table:
         mem_mb=1000,
         runtime=10,
     params:
-        # stored in the Parquet metadata (provenance); the same data as the solver's params
+        # every case file is checked against it (hsrdyna.study.check_case_file), and it is
+        # stored in the Parquet metadata (provenance)
         physics=PHYSICS,
     message:
         f"Collecting the DAF of {len(CASE_FILES)} cases into the study table"
@@ -26,19 +27,21 @@ rule daf_table:
         "../scripts/daf_table.py"
 
 
-rule summary:
-    input:
-        table=rules.daf_table.output.parquet,
-        base=BASE_FILE,
-    output:
-        summary=str(LAYOUT.summary),
-    log:
-        "logs/summary/summary.log",
-    localrule: True
-    resources:
-        mem_mb=1000,
-        runtime=5,
-    message:
-        "Writing the headline numbers to {output.summary}"
-    script:
-        "../scripts/summary.py"
+if PAPER_STUDY:
+
+    rule summary:
+        input:
+            table=rules.daf_table.output.parquet,
+            base=BASE_FILE,
+        output:
+            summary=str(LAYOUT.summary),
+        log:
+            f"{LOGS}/summary/summary.log",
+        localrule: True
+        resources:
+            mem_mb=1000,
+            runtime=5,
+        message:
+            "Writing the headline numbers to {output.summary}"
+        script:
+            "../scripts/summary.py"

@@ -1,7 +1,9 @@
 # Helpers shared by the rules: the grid, its batches, paths and the config subtrees each rule
 # receives as params. The logic lives in hsrdyna.study (paths: hsrdyna.study.StudyLayout, the
-# one place that names them); this file only wires it up.
+# one place that names them); this file only wires it up. Everything here runs when
+# Snakemake plans the jobs, so a bad value stops the workflow before any job runs.
 import math
+import sys
 
 from hsrdyna import study as hs
 from hsrdyna.config import config_from_dict
@@ -13,16 +15,35 @@ CFG = config_from_dict(config)
 # What a case depends on: every physics section, not the study grid.
 PHYSICS = hs.physics_config(CFG)
 
-LAYOUT = hs.StudyLayout()
+# results/ for the default study, results/NAME/ (logs/NAME/) for study.name: NAME
+LAYOUT = hs.StudyLayout.of(CFG.study)
 RESULTS = str(LAYOUT.results)
-CASE = f"{RESULTS}/{hs.CASE_PATTERN}"
-GRID = hs.study_grid(CFG.study)
+LOGS = str(LAYOUT.logs)
+# Every case (extra axes of study.axes validated and resolved), checked with the model's
+# own validation (hsrdyna.model.check_model): a case the model refuses stops the workflow
+# here, naming the case and the key. STEPS: Newmark steps per case, for the job runtimes.
+GRID = hs.study_grid(CFG)
+STEPS = hs.check_cases(CFG, GRID)
 CASE_FILES = [str(LAYOUT.case(case)) for case in GRID]
-CHUNKS = hs.pair_chunks(CFG.study)
+# Existing case files must belong to this study (readable, computed with its physics):
+# a damaged file or one of another study stops the workflow here, naming the file. The
+# others are done; only the missing cases are batched, so a finished case never reruns.
+DONE, MISSING = hs.existing_case_files(CFG, GRID, CASE_FILES)
+BATCHES = hs.batches(MISSING, CFG.study.batch_size)
+
+# The paper's figures and summary need the paper's study: no extra axes.
+PAPER_STUDY = not CFG.study.axes
+SKIPPED = (
+    ""
+    if PAPER_STUDY
+    else "hsrdyna: study.axes is set: Figures 3-6 and the summary (drawn for the paper's "
+    "speed x wavelength x amplitude study) are skipped; the table has one column per axis"
+)
 BASE = hs.base_case(CFG.study)
 BASE_FILE = str(LAYOUT.case(BASE))
-REPRO = hs.repro_cases(CFG.study)
+REPRO = hs.repro_cases(CFG)
 FIGURE_FILES = [str(path) for number in FIGURE_NAMES for path in LAYOUT.figure(number)]
+PAPER_OUTPUTS = [str(LAYOUT.summary), *FIGURE_FILES] if PAPER_STUDY else []
 
 # Measured solver cost (docs/performance.md, "Study pipeline"), used for the resources of the
 # solver jobs: wall time per Newmark step of the default mesh and peak memory of one job.
@@ -33,23 +54,24 @@ SOLVE_MEM_MB = 1000
 
 
 def runtime_min(cases):
-    """Runtime [min] to request for solving ``cases`` in one job (steps: hs.case_steps)."""
-    steps = sum(hs.case_steps(CFG, case) for case in cases)
+    """Runtime [min] to request for solving ``cases`` in one job (steps: hs.check_cases)."""
+    steps = sum(
+        STEPS[case] if case in STEPS else hs.case_steps(CFG, case) for case in cases
+    )
     seconds = JOB_START_S + 2.0 * SECONDS_PER_STEP * steps
     return max(1, math.ceil(seconds / 60.0))
 
 
-def chunk_outputs(chunk):
-    """Named outputs (case_00, case_01, ...) of a solver batch, with the speed a wildcard."""
-    outputs = {}
-    for i, (lam, a) in enumerate(chunk):
-        outputs[f"case_{i:02d}"] = CASE.format(
-            speed_kmh="{speed_kmh}",
-            wavelength_m=hs.format_value("wavelength_m", lam),
-            amplitude_mm=hs.format_value("amplitude_mm", a),
-        )
-    return outputs
-
-
-wildcard_constraints:
-    speed_kmh=hs.WILDCARD_CONSTRAINTS["speed_kmh"],
+def batch_label(batch):
+    """Name of a batch's log and benchmark: its shared axis values and its first case."""
+    first = batch[0]
+    shared, _ = hs.batch_key(first)
+    folders = [f"{k}~{hs.format_value(k, v)}" for k, v in shared]
+    rest = first.wildcards
+    return "/".join(
+        [
+            *folders,
+            f"speed_kmh~{rest['speed_kmh']}",
+            f"from_wavelength_m~{rest['wavelength_m']}_amplitude_mm~{rest['amplitude_mm']}",
+        ]
+    )

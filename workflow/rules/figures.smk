@@ -1,4 +1,5 @@
-# Figures 3-6 as PNG (in the report) and PDF, one rule per figure generated in the loop below.
+# Figures 3-6 as PNG (in the report) and PDF, one rule per figure generated in the loop below,
+# for the paper's study only (no study.axes: common.smk, PAPER_STUDY).
 # Figures 3 and 4 draw the base case, 5 and 6 the study table (hsrdyna.figures.FIGURE_SOURCES);
 # each is drawn by hsrdyna.figures.draw_figure with the options of figure_options.
 FIGURE_MESSAGES = {
@@ -18,33 +19,35 @@ def figure_source(number):
     return rules.daf_table.output.parquet
 
 
-for _n in FIGURE_NAMES:
+if PAPER_STUDY:
 
-    rule:
-        name:
-            f"figure_{_n}"
-        input:
-            source=figure_source(_n),
-        output:
-            png=report(
-                str(LAYOUT.figure(_n)[0]),
-                caption=f"../report/fig{_n}.rst",
-                category="Figures",
-                labels={"figure": str(_n)},
-            ),
-            pdf=str(LAYOUT.figure(_n)[1]),
-        log:
-            f"logs/figure_{_n}/figure_{_n}.log",
-        localrule: True
-        resources:
-            mem_mb=1000,
-            runtime=5,
-        params:
-            figure=_n,
-            options=figure_options(_n, CFG),
-            # for the report caption of Figures 3 and 4
-            case=BASE.label() if FIGURE_SOURCES[_n] == "case" else "",
-        message:
-            FIGURE_MESSAGES[_n]
-        script:
-            "../scripts/figure.py"
+    for _n in FIGURE_NAMES:
+
+        rule:
+            name:
+                f"figure_{_n}"
+            input:
+                source=figure_source(_n),
+            output:
+                png=report(
+                    str(LAYOUT.figure(_n)[0]),
+                    caption=f"../report/fig{_n}.rst",
+                    category="Figures",
+                    labels={"figure": str(_n)},
+                ),
+                pdf=str(LAYOUT.figure(_n)[1]),
+            log:
+                f"{LOGS}/figure_{_n}/figure_{_n}.log",
+            localrule: True
+            resources:
+                mem_mb=1000,
+                runtime=5,
+            params:
+                figure=_n,
+                options=figure_options(_n, CFG),
+                # for the report caption of Figures 3 and 4
+                case=BASE.label() if FIGURE_SOURCES[_n] == "case" else "",
+            message:
+                FIGURE_MESSAGES[_n]
+            script:
+                "../scripts/figure.py"

@@ -8,7 +8,7 @@ rule repro_solve:
     output:
         **{f"case_{i:02d}": str(LAYOUT.repro_case(c)) for i, c in enumerate(REPRO)},
     log:
-        "logs/repro_solve/repro_solve.log",
+        f"{LOGS}/repro_solve/repro_solve.log",
     benchmark:
         f"{LAYOUT.benchmarks}/repro_solve/repro_solve.tsv"
     resources:
@@ -29,7 +29,7 @@ rule repro_check:
     output:
         report=str(LAYOUT.repro_report),
     log:
-        "logs/repro_check/repro_check.log",
+        f"{LOGS}/repro_check/repro_check.log",
     localrule: True
     resources:
         mem_mb=1000,

@@ -1,29 +1,28 @@
-# Solver batches. A batch is one speed and one chunk of at most study.batch_size
-# (wavelength, amplitude) pairs (hsrdyna.study.pair_chunks). One rule per chunk, generated in
-# the loop below, gives each batch its explicit list of case files as outputs, with the speed
-# a wildcard: adding a speed adds jobs and changes none of the existing ones; a changed
-# physics section (params.physics) reruns every case.
-for _k, _chunk in enumerate(CHUNKS):
+# Solver batches, one rule each (solve_0, solve_1, ...), generated in the loop below from the
+# cases whose files are missing (hsrdyna.study.batches: the same speed and every extra-axis
+# value outside irregularity, at most study.batch_size cases). A finished case is never part
+# of a batch again: adding an axis value, a deleted file or a failed neighbour runs only the
+# missing cases. Each case file is written atomically; with the workflow's default profile
+# (profiles/default: keep-incomplete) a failed batch keeps the cases it finished.
+for _k, _batch in enumerate(BATCHES):
 
     rule:
         name:
             f"solve_{_k}"
         output:
-            **chunk_outputs(_chunk),
+            **{f"case_{i:02d}": str(LAYOUT.case(c)) for i, c in enumerate(_batch)},
         log:
-            f"logs/solve_{_k}/speed_kmh~{{speed_kmh}}.log",
+            f"{LOGS}/solve/{batch_label(_batch)}.log",
         benchmark:
-            f"{LAYOUT.benchmarks}/solve_{_k}/speed_kmh~{{speed_kmh}}.tsv"
+            f"{LAYOUT.benchmarks}/solve/{batch_label(_batch)}.tsv"
         group:
             "solve"
         resources:
             mem_mb=SOLVE_MEM_MB,
-            runtime=lambda wc, _chunk=_chunk: runtime_min(
-                hs.chunk_cases(float(wc.speed_kmh), _chunk)
-            ),
+            runtime=runtime_min(_batch),
         params:
             physics=PHYSICS,
         message:
-            f"Solving {len(_chunk)} cases (chunk {_k}) at {{wildcards.speed_kmh}} km/h"
+            f"Solving {len(_batch)} cases from {_batch[0].label()}"
         script:
             "../scripts/solve_batch.py"

@@ -10,4 +10,4 @@ from hsrdyna import study  # noqa: E402
 
 outputs = snakemake.output  # noqa: F821
 cfg = study.config_from_physics(snakemake.params["physics"])  # noqa: F821
-study.solve_case_files(cfg, [outputs[name] for name in outputs.keys()])
+study.solve_case_files(cfg, [outputs[name] for name in outputs.keys()], keep_going=True)

@@ -5,6 +5,9 @@ One module per job:
 - :mod:`~hsrdyna.study.cases`: :class:`Case`, case file paths, the grid, batches, and what a
   case depends on (:func:`physics_config`);
 - :mod:`~hsrdyna.study.layout`: where every file of a study lives (:class:`StudyLayout`);
+- :mod:`~hsrdyna.study.membership`: whether a case file belongs to the study
+  (:func:`check_case_file`);
+- :mod:`~hsrdyna.study.configfiles`: the workflow's config files read as the CLI reads them;
 - :mod:`~hsrdyna.study.runner`: solving cases into case files (:func:`run_cases`);
 - :mod:`~hsrdyna.study.table`: the DAF table, Parquet and CSV (:func:`make_table`);
 - :mod:`~hsrdyna.study.analysis`: resonant speeds, wheel-on-track frequency, base case;
@@ -32,18 +35,26 @@ from .cases import (
     PHYSICS_SECTIONS,
     WILDCARD_CONSTRAINTS,
     Case,
+    batch_key,
+    batches,
     case_path,
+    case_physics,
     case_steps,
+    check_cases,
     chunk_cases,
     config_from_physics,
     format_value,
     open_case,
     pair_chunks,
     parse_case_path,
+    parse_value,
     physics_config,
+    study_axes,
     study_grid,
 )
-from .layout import RESULTS, StudyLayout
+from .configfiles import merge_config_data, read_config_files, workflow_config_data
+from .layout import LOGS, RESULTS, StudyLayout
+from .membership import CaseFileError, check_case_file, existing_case_files, read_case_config
 from .repro import (
     ReproError,
     compare_datasets,
@@ -56,6 +67,8 @@ from .runner import run_cases, solve_case_files
 from .summary import summary_markdown, write_summary
 from .table import (
     DAF_COLUMNS,
+    axis_column,
+    case_coordinates,
     daf_table,
     make_table,
     read_daf_table,
@@ -68,26 +81,40 @@ __all__ = [
     "BASE_CASE",
     "CASE_PATTERN",
     "DAF_COLUMNS",
+    "LOGS",
     "PHYSICS_SECTIONS",
     "RESULTS",
     "WILDCARD_CONSTRAINTS",
     "Case",
+    "CaseFileError",
     "ReproError",
     "StudyLayout",
+    "axis_column",
     "base_case",
+    "batch_key",
+    "batches",
+    "case_coordinates",
     "case_path",
+    "case_physics",
     "case_steps",
+    "check_case_file",
+    "check_cases",
     "chunk_cases",
     "compare_datasets",
     "config_from_physics",
     "daf_table",
+    "existing_case_files",
     "format_value",
     "make_table",
+    "merge_config_data",
     "nearest",
     "open_case",
     "pair_chunks",
     "parse_case_path",
+    "parse_value",
     "physics_config",
+    "read_case_config",
+    "read_config_files",
     "read_daf_table",
     "read_table_metadata",
     "repro_cases",
@@ -97,9 +124,11 @@ __all__ = [
     "rough_zone_step_mm",
     "run_cases",
     "solve_case_files",
+    "study_axes",
     "study_grid",
     "summary_markdown",
     "wheel_track_frequency",
+    "workflow_config_data",
     "write_daf_table",
     "write_repro_report",
     "write_summary",

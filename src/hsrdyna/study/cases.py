@@ -1,33 +1,41 @@
 """The cases of a study: grid points, their file paths, batches, and what a case depends on.
 
 The study is the grid ``study.speeds_kmh x study.wavelengths_m x study.amplitudes_mm`` of the
-configuration. Every grid point ("case") is one call of :func:`hsrdyna.simulate` and one NetCDF
-file whose path states its parameters readably (:data:`CASE_PATTERN`)::
+configuration, times every extra axis of ``study.axes`` (dotted config keys, each with a list
+of values). Every grid point ("case") is one call of :func:`hsrdyna.simulate` with the study
+config and the case's axis values applied, and one NetCDF file whose path states every axis
+value readably (:func:`Case.path`)::
 
     results/cases/speed_kmh~200/wavelength_m~1.0/amplitude_mm~0.5.nc
+    results/NAME/cases/vehicle.wheelset_mass~1500.0/speed_kmh~200/wavelength_m~1.0/amplitude_mm~0.5.nc
+
+The extra axes come first, sorted by key, each as ``key~value`` with the value as the
+resolved config holds it (:func:`format_value`), so the default study keeps its paths.
 
 Batching
 --------
 A solver job costs about 1 s of process start and imports, so the workflow solves several cases
-per job. A batch is **one speed** and a chunk of at most ``study.batch_size`` of the sorted
-``(wavelength, amplitude)`` pairs. Batch membership depends only on the wavelengths and
-amplitudes, never on the list of speeds: adding a speed adds new batches and leaves every
-existing batch (and its files) untouched.
+per job. A batch holds cases that share the speed and every extra-axis value outside the
+``irregularity`` section (:func:`batch_key`: same speed, mesh, time step and vehicle; only the
+excitation differs), at most ``study.batch_size`` of them. Batches are formed from the cases
+whose files are missing (:func:`batches`), so a finished case is never part of a batch again.
 
 What a case depends on
 ----------------------
-:data:`PHYSICS_SECTIONS`, and nothing else: :func:`physics_config` is what a solver job
-receives (Snakemake ``params``) and what every case file records; :func:`config_from_physics`
-turns it back into the :class:`~hsrdyna.config.Config` the runner solves with.
+:data:`PHYSICS_SECTIONS` of the case's own config (:meth:`Case.config`), and nothing else:
+:func:`physics_config` is what every case file records (attribute ``config``) and what
+:mod:`hsrdyna.study.membership` compares a file against.
 
-Units follow the axis names: speeds in km/h, wavelengths in m, amplitudes in mm.
+Units follow the axis names: speeds in km/h, wavelengths in m, amplitudes in mm; an extra
+axis takes the unit of its config key (config/schema.yaml).
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -44,18 +52,24 @@ __all__ = [
     "CASE_PATTERN",
     "Case",
     "format_value",
+    "parse_value",
     "case_path",
     "parse_case_path",
+    "study_axes",
     "study_grid",
+    "batch_key",
+    "batches",
     "pair_chunks",
     "chunk_cases",
     "physics_config",
+    "case_physics",
     "config_from_physics",
     "case_steps",
+    "check_cases",
     "open_case",
 ]
 
-#: The study axes, in the order they appear in a case path (units in the names).
+#: The paper's study axes, in the order they appear in a case path (units in the names).
 AXES: tuple[str, str, str] = ("speed_kmh", "wavelength_m", "amplitude_mm")
 
 #: Config sections a single case depends on (``study`` is deliberately absent: the grid does
@@ -74,10 +88,15 @@ _NUMBER = r"[0-9]+(\.[0-9]+)?(e[-+]?[0-9]+)?"
 #: Snakemake wildcard constraints of the case path (plain decimal numbers, no ``/``).
 WILDCARD_CONSTRAINTS: dict[str, str] = {axis: _NUMBER for axis in AXES}
 
-#: Case path relative to the results directory, with one ``{axis}`` field per study axis.
+#: Case path of the paper's axes relative to the results directory (the extra axes of
+#: ``study.axes``, if any, are folders ``key~value`` before ``speed_kmh~``).
 CASE_PATTERN = (
     "cases/speed_kmh~{speed_kmh}/wavelength_m~{wavelength_m}/amplitude_mm~{amplitude_mm}.nc"
 )
+
+#: Section whose keys only change the excitation of a case; cases that differ only there
+#: share a batch (same speed, mesh, time step and vehicle).
+EXCITATION_SECTION = "irregularity"
 
 
 @dataclass(frozen=True, order=True)
@@ -92,48 +111,95 @@ class Case:
         Irregularity wavelength [m].
     amplitude_mm : float
         Irregularity amplitude [mm].
+    settings : tuple of (str, value)
+        The values of the extra axes (``study.axes``): (dotted config key, value) pairs,
+        sorted by key; empty for the paper's study.
     """
 
     speed_kmh: float
     wavelength_m: float
     amplitude_mm: float
+    settings: tuple[tuple[str, Any], ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "settings", tuple(sorted(tuple(self.settings))))
 
     @property
     def wildcards(self) -> dict[str, str]:
-        """The formatted axis values, as they appear in the case path."""
+        """The formatted paper-axis values, as they appear in the case path."""
         return {axis: format_value(axis, getattr(self, axis)) for axis in AXES}
+
+    @property
+    def values(self) -> dict[str, Any]:
+        """Every axis value of the case: the extra axes (dotted keys), then the paper's."""
+        return {**dict(self.settings), **{axis: getattr(self, axis) for axis in AXES}}
 
     @property
     def kwargs(self) -> dict[str, float]:
         """Keyword arguments of :func:`hsrdyna.simulate` for this case."""
         return {axis: float(getattr(self, axis)) for axis in AXES}
 
+    @property
+    def overrides(self) -> dict[str, Any]:
+        """The dotted-key config overrides of the extra axes."""
+        return dict(self.settings)
+
+    def config(self, cfg: Config) -> Config:
+        """The case's own configuration: ``cfg`` with the extra-axis values applied."""
+        return cfg.replace(self.overrides) if self.settings else cfg
+
     def path(self, results: str | Path = "results") -> Path:
         """Path of the case file under the results directory ``results``."""
-        return Path(results) / CASE_PATTERN.format(**self.wildcards)
+        folders = [f"{key}~{format_value(key, value)}" for key, value in self.settings]
+        pattern = CASE_PATTERN.format(**self.wildcards)
+        return Path(results).joinpath("cases", *folders, pattern.removeprefix("cases/"))
 
     def label(self) -> str:
         """Human-readable label, e.g. ``V = 200 km/h, λ = 1.0 m, a = 0.5 mm``."""
         w = self.wildcards
-        return f"V = {w['speed_kmh']} km/h, λ = {w['wavelength_m']} m, a = {w['amplitude_mm']} mm"
+        extra = "".join(f", {k} = {format_value(k, v)}" for k, v in self.settings)
+        return (
+            f"V = {w['speed_kmh']} km/h, λ = {w['wavelength_m']} m, a = {w['amplitude_mm']} mm"
+            + extra
+        )
 
 
-def format_value(axis: str, value: float) -> str:
+_TEXT_VALUE = re.compile(r"^[A-Za-z_][A-Za-z0-9_.+-]*$")
+
+
+def format_value(axis: str, value: Any) -> str:
     """Canonical text of a study-axis value in a path.
 
-    Speeds that are whole numbers are written without decimals (``200``); wavelengths and
-    amplitudes always carry a decimal point (``1.0``, ``0.25``). The text reads back with
-    ``float()`` to the same value (shortest round-trip representation).
+    Paper axes: speeds that are whole numbers are written without decimals (``200``);
+    wavelengths and amplitudes always carry a decimal point (``1.0``, ``0.25``). Extra axes
+    (dotted config keys): floats as their shortest round-trip text (``2003.0``, ``6e+07``),
+    integers without a point (``3``), booleans ``true``/``false``, text as it is (letters,
+    digits, ``_ . + -``). Every text reads back to the same value (:func:`parse_value`).
 
     Parameters
     ----------
     axis : str
-        One of :data:`AXES`.
-    value : float
-        The value in the axis' unit (km/h, m or mm).
+        One of :data:`AXES` or a dotted config key.
+    value : float, int, bool or str
+        The value in the axis' unit.
     """
     if axis not in AXES:
-        raise ValueError(f"unknown study axis {axis!r}; known: {', '.join(AXES)}")
+        if "." not in axis:
+            raise ValueError(f"unknown study axis {axis!r}; known: {', '.join(AXES)}")
+        if isinstance(value, bool):
+            return "true" if value else "false"
+        if isinstance(value, int):
+            return str(value)
+        if isinstance(value, float):
+            if not math.isfinite(value):
+                raise ValueError(f"{axis} = {value!r}: must be a finite number")
+            return repr(value)
+        if isinstance(value, str) and _TEXT_VALUE.match(value) and value not in _WORDS:
+            return value
+        raise ValueError(
+            f"{axis} = {value!r}: an axis value must be a number, true/false or a word of "
+            "letters, digits and _ . + - (it names a folder)"
+        )
     x = float(value)
     if not math.isfinite(x) or x < 0:
         raise ValueError(f"{axis} = {value!r}: must be a finite number >= 0")
@@ -143,14 +209,31 @@ def format_value(axis: str, value: float) -> str:
     return text
 
 
+_WORDS = {"true": True, "false": False}
+_INT = re.compile(r"^-?[0-9]+$")
+
+
+def parse_value(text: str) -> Any:
+    """The value an extra-axis text of :func:`format_value` stands for."""
+    if text in _WORDS:
+        return _WORDS[text]
+    if _INT.match(text):
+        return int(text)
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
 def case_path(
     speed_kmh: float, wavelength_m: float, amplitude_mm: float, results: str | Path = "results"
 ) -> Path:
-    """Path of the case file of one grid point (see :data:`CASE_PATTERN`)."""
+    """Path of the case file of one paper grid point (see :data:`CASE_PATTERN`)."""
     return Case(float(speed_kmh), float(wavelength_m), float(amplitude_mm)).path(results)
 
 
 _PATH_RX = re.compile(
+    r"(?:^|/)cases/(?P<settings>(?:[^/~]+~[^/]+/)*)"
     r"speed_kmh~(?P<speed_kmh>[^/]+)/wavelength_m~(?P<wavelength_m>[^/]+)/"
     r"amplitude_mm~(?P<amplitude_mm>[^/]+)\.nc$"
 )
@@ -162,16 +245,17 @@ def parse_case_path(path: str | Path) -> Case:
     Raises
     ------
     ValueError
-        If the path does not follow :data:`CASE_PATTERN` or a value is not in its canonical
+        If the path does not follow :meth:`Case.path` or a value is not in its canonical
         form (so that one case can never have two file names).
     """
     text = Path(path).as_posix()
     m = _PATH_RX.search(text)
     if m is None:
         raise ValueError(
-            f"{path}: not a case path (expected .../{CASE_PATTERN.removeprefix('cases/')})"
+            f"{path}: not a case path (expected .../cases/[KEY~VALUE/...]"
+            f"{CASE_PATTERN.removeprefix('cases/')})"
         )
-    values = {}
+    values: dict[str, Any] = {}
     for axis in AXES:
         raw = m.group(axis)
         try:
@@ -184,7 +268,17 @@ def parse_case_path(path: str | Path) -> Case:
                 f"{axis}~{format_value(axis, value)}"
             )
         values[axis] = value
-    return Case(**values)
+    settings = []
+    for folder in filter(None, m.group("settings").split("/")):
+        key, _, raw = folder.partition("~")
+        value = parse_value(raw)
+        if format_value(key, value) != raw:
+            raise ValueError(f"{path}: {key} = {raw!r} is not canonical")
+        settings.append((key, value))
+    keys = [k for k, _ in settings]
+    if keys != sorted(keys) or len(set(keys)) != len(keys):
+        raise ValueError(f"{path}: the axis folders must be sorted by key, each key once")
+    return Case(**values, settings=tuple(settings))
 
 
 def _axis_values(values: Sequence[float], key: str) -> list[float]:
@@ -194,28 +288,105 @@ def _axis_values(values: Sequence[float], key: str) -> list[float]:
     return out
 
 
-def study_grid(study: StudyParams) -> list[Case]:
-    """All cases of the study grid, sorted by speed, wavelength, amplitude.
+def _resolved(cfg: Config, key: str) -> Any:
+    node: Any = cfg.to_dict()
+    for part in key.split("."):
+        node = node[part]
+    return node
+
+
+def study_axes(cfg: Config) -> dict[str, list[Any]]:
+    """The extra axes of ``study.axes``, each value validated and as the config resolves it.
+
+    Each value is applied to the study config on its own (:meth:`Config.replace`), so a bad
+    value is refused with the config's own message naming the key; the value kept is the
+    resolved one (``2003`` for a float key becomes ``2003.0``), which names the case folder.
+
+    Raises
+    ------
+    hsrdyna.ConfigError
+        Naming ``study.axes.KEY`` and the value, for an unknown key, a value of the wrong type
+        or out of range, or one that cannot name a folder.
+    """
+    axes: dict[str, list[Any]] = {}
+    for key, values in sorted(cfg.study.axes.items()):
+        if key.split(".")[0] not in PHYSICS_SECTIONS:
+            raise ConfigError(
+                f"config key 'study.axes.{key}': an axis must be a key of a physics section "
+                f"({', '.join(PHYSICS_SECTIONS)})"
+            )
+        resolved = []
+        for value in values:
+            try:
+                out = _resolved(cfg.replace({key: value}), key)
+                format_value(key, out)
+            except (ConfigError, ValueError) as exc:
+                raise ConfigError(f"config key 'study.axes.{key}' = {value!r}: {exc}") from None
+            if isinstance(out, list | dict) or out is None:
+                raise ConfigError(
+                    f"config key 'study.axes.{key}' = {value!r}: an axis value must be a "
+                    "number, true/false or a word"
+                )
+            if out not in resolved:
+                resolved.append(out)
+        axes[key] = sorted(resolved)
+    return axes
+
+
+def study_grid(study: Config | StudyParams) -> list[Case]:
+    """All cases of the study grid, sorted by extra-axis values, speed, wavelength, amplitude.
 
     Parameters
     ----------
-    study : StudyParams
-        The ``study`` section (``cfg.study``). Duplicated axis values count once.
+    study : Config or StudyParams
+        The configuration (needed when ``study.axes`` is set, to validate and resolve the
+        axis values), or its ``study`` section. Duplicated axis values count once.
     """
+    params = study.study if isinstance(study, Config) else study
+    if params.axes and not isinstance(study, Config):
+        raise TypeError("study_grid: a study with study.axes needs the whole Config")
+    axes = study_axes(study) if isinstance(study, Config) else {}
+    combos = [tuple(zip(axes, combo, strict=True)) for combo in itertools.product(*axes.values())]
     return [
-        Case(v, lam, a)
-        for v in _axis_values(study.speeds_kmh, "speeds_kmh")
-        for lam in _axis_values(study.wavelengths_m, "wavelengths_m")
-        for a in _axis_values(study.amplitudes_mm, "amplitudes_mm")
+        Case(v, lam, a, settings)
+        for settings in combos
+        for v in _axis_values(params.speeds_kmh, "speeds_kmh")
+        for lam in _axis_values(params.wavelengths_m, "wavelengths_m")
+        for a in _axis_values(params.amplitudes_mm, "amplitudes_mm")
     ]
 
 
-def pair_chunks(study: StudyParams) -> list[list[tuple[float, float]]]:
-    """The ``(wavelength_m, amplitude_mm)`` chunks that, with one speed each, form the batches.
+def batch_key(case: Case) -> tuple:
+    """What the cases of one batch share: the speed and every extra-axis value outside the
+    ``irregularity`` section (so the same mesh, time step and vehicle)."""
+    shared = tuple(
+        (k, v) for k, v in case.settings if k.split(".")[0] != EXCITATION_SECTION
+    )
+    return (shared, case.speed_kmh)
 
-    The sorted pairs are cut into chunks of at most ``study.batch_size``. A solver batch is
-    ``(speed, chunk)``: it never spans two speeds, so adding a speed never changes an existing
-    batch.
+
+def batches(cases: Iterable[Case], batch_size: int) -> list[list[Case]]:
+    """Cut ``cases`` into solver batches of at most ``batch_size`` cases of one
+    :func:`batch_key`, in grid order.
+
+    The workflow passes only the cases whose files are missing, so a finished case is never
+    recomputed because a neighbour was added, failed or was deleted.
+    """
+    size = int(batch_size)
+    if size < 1:
+        raise ValueError(f"study.batch_size = {size}: must be >= 1")
+    groups: dict[tuple, list[Case]] = {}
+    for case in cases:
+        groups.setdefault(batch_key(case), []).append(case)
+    out = []
+    for group in groups.values():
+        out.extend(group[i : i + size] for i in range(0, len(group), size))
+    return out
+
+
+def pair_chunks(study: StudyParams) -> list[list[tuple[float, float]]]:
+    """The ``(wavelength_m, amplitude_mm)`` chunks that, with one speed each, form the batches
+    of the full paper grid (what :func:`batches` gives when no case is done yet).
     """
     size = int(study.batch_size)
     if size < 1:
@@ -236,11 +407,17 @@ def chunk_cases(speed_kmh: float, chunk: Sequence[tuple[float, float]]) -> list[
 def physics_config(cfg: Config) -> dict[str, Any]:
     """The config sections one case depends on (:data:`PHYSICS_SECTIONS`), as plain data.
 
-    This is what a solver job receives as Snakemake ``params``: a changed physical value
-    reruns every case, a changed ``study`` section reruns none of the existing ones.
+    This is what every case file records (attribute ``config``) and what a solver job
+    receives as Snakemake ``params``.
     """
     data = cfg.to_dict()
     return {name: data[name] for name in PHYSICS_SECTIONS}
+
+
+def case_physics(cfg: Config, case: Case) -> dict[str, Any]:
+    """What one case depends on: :func:`physics_config` of the case's own config (the study
+    config with the case's extra-axis values applied)."""
+    return physics_config(case.config(cfg))
 
 
 def config_from_physics(physics: Mapping[str, Any]) -> Config:
@@ -270,7 +447,40 @@ def case_steps(cfg: Config, case: Case) -> int:
     """
     from ..model import run_length
 
-    return run_length(cfg, case.speed_kmh, case.wavelength_m, case.amplitude_mm)[1]
+    return run_length(case.config(cfg), case.speed_kmh, case.wavelength_m, case.amplitude_mm)[1]
+
+
+def check_cases(cfg: Config, cases: Iterable[Case]) -> dict[Case, int]:
+    """Check every case with the model's own validation before anything runs.
+
+    Each case goes through :func:`hsrdyna.model.check_model` (what :func:`build_model` checks
+    first, without building matrices), with its own config.
+
+    Returns
+    -------
+    dict
+        The Newmark steps of each case (:func:`case_steps`), for the job resources.
+
+    Raises
+    ------
+    hsrdyna.ConfigError
+        Naming the case (its label) and the model's message, which names the key.
+    """
+    from ..model import check_model
+
+    configs: dict[tuple, Config] = {}
+    steps = {}
+    for case in cases:
+        case_cfg = configs.get(case.settings)
+        if case_cfg is None:
+            case_cfg = configs[case.settings] = case.config(cfg)
+        try:
+            steps[case] = check_model(
+                case_cfg, case.speed_kmh, case.wavelength_m, case.amplitude_mm
+            )
+        except ConfigError as exc:
+            raise ConfigError(f"study case {case.label()}: {exc}") from None
+    return steps
 
 
 def open_case(path: str | Path) -> xr.Dataset:

@@ -2,19 +2,29 @@
 
 The Snakemake rules (``workflow/rules/common.smk``) and the ``hsrdyna study-*`` subcommands
 both take their paths from :class:`StudyLayout`, so the two can never disagree.
+
+Every study has its own folder: the default study (``study.name: null``) lives in ``results/``
+itself, as it always has; a study named ``NAME`` in ``results/NAME/`` (its logs in
+``logs/NAME/``), so studies with other physics sit side by side (:meth:`StudyLayout.of`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .cases import Case
 
-__all__ = ["RESULTS", "StudyLayout", "FIGURE_NAMES", "FIGURE_FORMATS"]
+if TYPE_CHECKING:
+    from ..config import StudyParams
+
+__all__ = ["RESULTS", "LOGS", "StudyLayout", "FIGURE_NAMES", "FIGURE_FORMATS"]
 
 #: Default results folder, relative to the working directory.
 RESULTS = "results"
+#: Default folder of the workflow's job logs.
+LOGS = "logs"
 
 #: File stems of the figures under ``results/figures/``.
 FIGURE_NAMES: dict[int, str] = {
@@ -36,12 +46,39 @@ class StudyLayout:
     ----------
     results : Path
         The results folder (default ``results``).
+    logs : Path
+        The folder of the workflow's job logs (default ``logs``).
     """
 
     results: Path = Path(RESULTS)
+    logs: Path = Path(LOGS)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "results", Path(self.results))
+        object.__setattr__(self, "logs", Path(self.logs))
+
+    @classmethod
+    def of(cls, study: StudyParams, results: str | Path | None = None) -> StudyLayout:
+        """The layout of a study: ``results/`` for the default study, ``results/NAME/`` (and
+        ``logs/NAME/``) for ``study.name: NAME``.
+
+        Parameters
+        ----------
+        study : StudyParams
+            The ``study`` section.
+        results : path, optional
+            Use this results folder instead (the CLI's ``--results``); logs stay per name.
+        """
+        name = study.name
+        logs = Path(LOGS) / name if name else Path(LOGS)
+        if results is not None:
+            return cls(Path(results), logs)
+        return cls(Path(RESULTS) / name if name else Path(RESULTS), logs)
+
+    @property
+    def cases(self) -> Path:
+        """The folder of the case files."""
+        return self.results / "cases"
 
     def case(self, case: Case) -> Path:
         """The file of one case."""

@@ -30,15 +30,17 @@ class ReproError(RuntimeError):
     """A recomputed case differs from the study's file (names the case and the variable)."""
 
 
-def repro_cases(study: StudyParams, n: int | None = None) -> list[Case]:
+def repro_cases(study: Config | StudyParams, n: int | None = None) -> list[Case]:
     """The deterministic sample of cases the reproducibility check recomputes.
 
     ``n`` cases (default ``study.repro_sample``) spread evenly over the sorted grid, first and
-    last case included; all cases if ``n`` is at least the grid size.
+    last case included; all cases if ``n`` is at least the grid size. ``study`` is the Config
+    (needed for a study with ``study.axes``) or its ``study`` section.
     """
     grid = study_grid(study)
     if n is None:
-        n = int(study.repro_sample)
+        params = study.study if isinstance(study, Config) else study
+        n = int(params.repro_sample)
     if n >= len(grid):
         return grid
     idx = np.unique(np.round(np.linspace(0, len(grid) - 1, max(n, 1))).astype(int))

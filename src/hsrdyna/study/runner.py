@@ -10,8 +10,10 @@ from pathlib import Path
 import numpy as np
 
 from ..config import Config
-from ..fileio import check_output_path
+from ..errors import SolverError
+from ..fileio import TMP_SUFFIX, check_output_path
 from .cases import Case, parse_case_path
+from .membership import check_case_file
 
 __all__ = ["run_cases", "solve_case_files"]
 
@@ -24,12 +26,16 @@ def run_cases(
     paths: Iterable[str | Path] | None = None,
     results: str | Path = "results",
     skip_existing: bool = False,
+    keep_going: bool = False,
 ) -> list[Path]:
     """Solve cases one after the other and write one NetCDF file per case.
 
     Every output path is checked before the first case is solved
     (:func:`hsrdyna.fileio.check_output_path`). Each file is written atomically
-    (:func:`hsrdyna.results.write_netcdf`), so an interrupted batch leaves only complete files.
+    (:func:`hsrdyna.results.write_netcdf`), so an interrupted batch leaves only complete files;
+    the temporary files a killed earlier write of these same outputs left behind are removed
+    first. Each case is solved with its own config (:meth:`Case.config`: the extra-axis
+    values of ``study.axes`` applied).
 
     Parameters
     ----------
@@ -42,7 +48,12 @@ def run_cases(
     results : path
         Results directory for the default paths.
     skip_existing : bool
-        Leave cases whose file already exists alone (the CLI's ``--missing``).
+        Leave cases whose file already exists and belongs to the study alone (the CLI's
+        ``--missing``); an existing file of other physics or a damaged one is refused
+        (:func:`~hsrdyna.study.membership.check_case_file`) before anything runs.
+    keep_going : bool
+        After a case fails, solve the others of the batch before raising the first error
+        (the workflow's batches: one bad case costs no neighbour).
 
     Returns
     -------
@@ -55,6 +66,8 @@ def run_cases(
         For a case the model refuses or an output path that cannot be written.
     hsrdyna.errors.SolverError
         When a run fails (the files of the cases solved before stay).
+    hsrdyna.study.CaseFileError
+        With ``skip_existing``, for an existing file that does not belong to the study.
     """
     from ..results import write_netcdf
     from ..simulation import simulate
@@ -65,13 +78,29 @@ def run_cases(
         raise ValueError(f"{len(cases)} cases but {len(out_paths)} output paths")
     for path in out_paths:
         check_output_path(path, "case file")
-    written = []
+    done = set()
+    if skip_existing:
+        for case, path in zip(cases, out_paths, strict=True):
+            if path.exists():
+                check_case_file(path, cfg, case)
+                done.add(path)
+    for path in out_paths:
+        _remove_stale_temporaries_of(path)
+    written: list[Path] = []
+    failures: list[SolverError] = []
     for i, (case, path) in enumerate(zip(cases, out_paths, strict=True), start=1):
-        if skip_existing and path.exists():
+        if path in done:
             log.info("[%d/%d] %s: %s exists, skipped", i, len(cases), case.label(), path)
             continue
         start = time.perf_counter()
-        ds = simulate(cfg, **case.kwargs)
+        try:
+            ds = simulate(case.config(cfg), **case.kwargs)
+        except SolverError as exc:
+            if not keep_going:
+                raise
+            log.error("[%d/%d] %s: FAILED: %s", i, len(cases), case.label(), exc)
+            failures.append(exc)
+            continue
         write_netcdf(ds, path)
         daf = ", ".join(f"{float(x):.4f}" for x in np.asarray(ds["daf"].values))
         log.info(
@@ -84,10 +113,29 @@ def run_cases(
             path,
         )
         written.append(path)
+    if failures:
+        log.error("%d of %d cases failed; the %d others are written", len(failures),
+                  len(cases), len(written))  # fmt: skip
+        raise failures[0]
     return written
 
 
-def solve_case_files(cfg: Config, paths: Sequence[str | Path]) -> list[Path]:
+def _remove_stale_temporaries_of(path: Path) -> None:
+    """Remove the temporaries ``.NAME.XXXX.tmp`` a killed write of ``path`` left behind.
+
+    Only this file's own temporaries: another job may be writing a neighbour in the same
+    folder right now (:func:`hsrdyna.fileio.remove_stale_temporaries` clears a whole folder,
+    for steps that run when no writer does).
+    """
+    if path.parent.is_dir():
+        for tmp in path.parent.glob(f".{path.name}.*{TMP_SUFFIX}"):
+            log.info("removing %s, left by a killed write", tmp)
+            tmp.unlink(missing_ok=True)
+
+
+def solve_case_files(
+    cfg: Config, paths: Sequence[str | Path], keep_going: bool = False
+) -> list[Path]:
     """The "solve a batch" step: solve the cases named by their file paths, in this order.
 
     Parameters
@@ -95,8 +143,9 @@ def solve_case_files(cfg: Config, paths: Sequence[str | Path]) -> list[Path]:
     cfg : Config
         The configuration (e.g. :func:`~hsrdyna.study.cases.config_from_physics`).
     paths : sequence of path
-        Case files to write (:data:`~hsrdyna.study.cases.CASE_PATTERN`); the case is read
-        from each path.
+        Case files to write (:meth:`Case.path`); the case is read from each path.
+    keep_going : bool
+        Solve every case of the batch even after one failed (see :func:`run_cases`).
     """
     cases = [parse_case_path(p) for p in paths]
-    return run_cases(cfg, cases, paths)
+    return run_cases(cfg, cases, paths, keep_going=keep_going)

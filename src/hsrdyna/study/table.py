@@ -1,30 +1,43 @@
 """The study table: the per-wheel DAF of every case file, as Parquet and CSV.
 
-One row per case and wheel (:data:`DAF_COLUMNS`, units in the names). The Parquet file carries
-the units and descriptions as field metadata and, as file metadata, the hsrdyna version, the
-physics configuration the cases were computed with (the ``config`` text every case file
-records) and the study grid, so that a table traces back to its study.
+One row per case and wheel (:data:`DAF_COLUMNS`, units in the names). A study with extra axes
+(``study.axes``) has one more column per axis, first, named by :func:`axis_column`: the dotted
+key, with the unit of the key appended when the key's name does not already end in it
+(``vehicle.wheelset_mass_kg``, ``track.foundation.stiffness_N_per_m2``; a key without a unit,
+such as a seed, is its own name). The Parquet file carries the units and descriptions as field
+metadata and, as file metadata, the hsrdyna version, the physics configuration the cases were
+computed with (the ``config`` text every case file records) and the study grid, so that a
+table traces back to its study.
+
+Before reading, the table step checks that every case file belongs to the study
+(:func:`hsrdyna.study.membership.check_case_file`): a file computed with other physics, or a
+damaged one, is refused by name and nothing is written, so the old table stays.
 """
 
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..fileio import atomic_write
-from .cases import AXES, Case
+from ..fileio import atomic_write, remove_stale_temporaries
+from .cases import AXES, Case, parse_case_path
+from .membership import CaseFileError, check_case_file
 
 if TYPE_CHECKING:
     import pandas as pd
+    import xarray as xr
 
     from ..config import Config
 
 __all__ = [
     "DAF_COLUMNS",
+    "axis_column",
+    "case_coordinates",
     "daf_table",
     "write_daf_table",
     "read_daf_table",
@@ -68,6 +81,73 @@ def _needs_decoding(attrs: Mapping[str, Any]) -> bool:
     return fill is not None and not np.all(np.isnan(np.asarray(fill, dtype=float)))
 
 
+_UNIT_IN_BRACKETS = re.compile(r"\[([^\]]+)\]")
+
+
+def _key_description(key: str) -> str:
+    from ..config import schema
+
+    node: Mapping[str, Any] = schema()
+    for part in key.split("."):
+        node = node.get("properties", {}).get(part, {})
+    return str(node.get("description", "")).strip()
+
+
+def _unit_token(unit: str) -> str:
+    """A unit as part of a column name: ``N s/m^2`` -> ``N_s_per_m2``."""
+    text = unit.replace("^", "").replace("/", " per ").replace(".", "_")
+    return "_".join(text.split())
+
+
+def axis_column(key: str) -> tuple[str, str]:
+    """The table column of an extra axis and its unit.
+
+    The unit is the one in brackets in the key's schema description (``[kg]``). The column
+    is the dotted key with ``_<unit>`` appended (``/`` -> ``_per_``, ``^`` dropped), unless the
+    key already ends in it or has no unit (or unit ``1``).
+
+    Returns
+    -------
+    (column, unit)
+        E.g. ``("vehicle.wheelset_mass_kg", "kg")``; ``("irregularity.random.seed", "")``.
+    """
+    m = _UNIT_IN_BRACKETS.search(_key_description(key))
+    unit = m.group(1).strip() if m else ""
+    if not unit or unit == "1":
+        return key, unit
+    token = _unit_token(unit)
+    return (key if key.endswith("_" + token) else f"{key}_{token}"), unit
+
+
+def _axis_columns(keys: Iterable[str]) -> dict[str, tuple[str, str]]:
+    return {key: axis_column(key) for key in keys}
+
+
+def case_coordinates(ds: xr.Dataset) -> xr.Dataset:
+    """Add a case file's axis values as scalar coordinates (``preprocess`` of
+    :func:`xarray.open_mfdataset`).
+
+    The case is read from the file's path (``ds.encoding["source"]``): the paper's axes
+    ``speed_kmh``, ``wavelength_m``, ``amplitude_mm`` and every extra axis, named by
+    :func:`axis_column`, each with its ``units``. Then::
+
+        xr.open_mfdataset(paths, combine="nested", concat_dim="case",
+                          preprocess=hsrdyna.study.case_coordinates)
+
+    gives every variable a ``case`` dimension and the axis values as coordinates on it.
+    """
+    case = parse_case_path(ds.encoding["source"])
+    coords = {
+        "speed_kmh": ((), case.speed_kmh, {"units": "km/h", "long_name": "train speed"}),
+        "wavelength_m": ((), case.wavelength_m, {"units": "m", "long_name": "wavelength"}),
+        "amplitude_mm": ((), case.amplitude_mm, {"units": "mm", "long_name": "amplitude"}),
+    }
+    for key, value in case.settings:
+        column, unit = axis_column(key)
+        coords[column] = ((), value, {"units": unit or "1", "long_name": key})
+    return ds.assign_coords(coords)
+
+
 def _read_variables(path: str | Path, names: Sequence[str]) -> tuple[dict, dict]:
     """Values of a few (small) variables and the global attributes of a case file.
 
@@ -97,6 +177,21 @@ def _read_variables(path: str | Path, names: Sequence[str]) -> tuple[dict, dict]
         )
 
 
+def _case_of(path: str | Path, attrs: Mapping[str, Any]) -> Case:
+    """The case of a file: from its path (a case path), else from its attributes."""
+    try:
+        case = parse_case_path(path)
+    except ValueError:
+        return Case(*(float(attrs[axis]) for axis in AXES))
+    for axis in AXES:
+        if float(attrs[axis]) != getattr(case, axis):
+            raise CaseFileError(
+                f"case file {path}: attribute {axis} = {attrs[axis]} does not match its path; "
+                "delete it and run again to recompute it"
+            )
+    return case
+
+
 def daf_table(paths: Iterable[str | Path]) -> pd.DataFrame:
     """The study table: one row per case and wheel.
 
@@ -108,16 +203,32 @@ def daf_table(paths: Iterable[str | Path]) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        Columns :data:`DAF_COLUMNS`, sorted by speed, wavelength, amplitude, wheel; the units
-        are in ``df.attrs["units"]``.
+        One column per extra axis (:func:`axis_column`), then :data:`DAF_COLUMNS`, sorted by
+        the axis columns and the wheel; the units are in ``df.attrs["units"]``.
+
+    Raises
+    ------
+    hsrdyna.study.CaseFileError
+        Naming a file that cannot be read, and how to recover.
     """
     import pandas as pd
 
     per_wheel = ["daf", "max_contact_force", "min_contact_force", "static_wheel_load"]
     frames = []
+    extra: dict[str, tuple[str, str]] = {}
     for path in paths:
-        values, attrs = _read_variables(path, [*per_wheel, "contact_loss", "wheel"])
-        case = Case(*(float(attrs[axis]) for axis in AXES))
+        try:
+            values, attrs = _read_variables(path, [*per_wheel, "contact_loss", "wheel"])
+        except CaseFileError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - any reader error means a damaged file
+            raise CaseFileError(
+                f"case file {path} cannot be read ({type(exc).__name__}: {str(exc)[:120]}); "
+                "delete it and run again to recompute it"
+            ) from None
+        case = _case_of(path, attrs)
+        for key, _ in case.settings:
+            extra.setdefault(key, axis_column(key))
         columns = {
             f"{name}_N" if name != "daf" else name: values[name].astype(np.float64)
             for name in per_wheel
@@ -125,6 +236,7 @@ def daf_table(paths: Iterable[str | Path]) -> pd.DataFrame:
         frames.append(
             pd.DataFrame(
                 {
+                    **{extra[key][0]: value for key, value in case.settings},
                     "speed_kmh": case.speed_kmh,
                     "wavelength_m": case.wavelength_m,
                     "amplitude_mm": case.amplitude_mm,
@@ -134,15 +246,18 @@ def daf_table(paths: Iterable[str | Path]) -> pd.DataFrame:
                 }
             )
         )
+    axis_cols = [column for column, _ in extra.values()]
+    order = [*axis_cols, *DAF_COLUMNS]
     if frames:
         df = pd.concat(frames, ignore_index=True)
     else:
         df = pd.DataFrame({name: pd.Series(dtype="float64") for name in DAF_COLUMNS})
         df["wheel"] = df["wheel"].astype("int64")
         df["contact_loss"] = df["contact_loss"].astype(bool)
-    df = df.sort_values(["speed_kmh", "wavelength_m", "amplitude_mm", "wheel"])
-    df = df.reset_index(drop=True)[list(DAF_COLUMNS)]
-    df.attrs["units"] = dict(DAF_COLUMNS)
+    df = df.sort_values([*axis_cols, "speed_kmh", "wavelength_m", "amplitude_mm", "wheel"])
+    df = df.reset_index(drop=True)[order]
+    df.attrs["units"] = {**{c: u or "1" for c, u in extra.values()}, **DAF_COLUMNS}
+    df.attrs["axes"] = {column: key for key, (column, _) in extra.items()}
     return df
 
 
@@ -160,6 +275,10 @@ def _provenance(df: pd.DataFrame, cfg: Config | None) -> dict[bytes, bytes]:
                 "speeds_kmh": sorted({float(v) for v in df["speed_kmh"]}),
                 "wavelengths_m": sorted({float(v) for v in df["wavelength_m"]}),
                 "amplitudes_mm": sorted({float(v) for v in df["amplitude_mm"]}),
+                **{
+                    key: sorted({v.item() if hasattr(v, "item") else v for v in df[column]})
+                    for column, key in df.attrs.get("axes", {}).items()
+                },
             }
         ).encode(),
     }
@@ -198,8 +317,9 @@ def write_daf_table(
         fields = [
             f.with_metadata(
                 {
-                    "units": DAF_COLUMNS.get(f.name, ""),
-                    "long_name": _DAF_DESCRIPTIONS.get(f.name, ""),
+                    "units": df.attrs.get("units", DAF_COLUMNS).get(f.name, ""),
+                    "long_name": _DAF_DESCRIPTIONS.get(f.name)
+                    or df.attrs.get("axes", {}).get(f.name, ""),
                 }
             )
             for f in table.schema
@@ -230,14 +350,38 @@ def make_table(
 ) -> pd.DataFrame:
     """The "table" step: read the case files and write the study table (Parquet and CSV).
 
+    With ``cfg``, every file is first checked to belong to the study
+    (:func:`~hsrdyna.study.membership.check_case_file`: readable and computed with the case's
+    physics under ``cfg``), and the temporaries of killed writes left in the case folders are
+    removed (:func:`hsrdyna.fileio.remove_stale_temporaries`; the step runs when no solver
+    does). Nothing is written unless every file is good, so the old table stays.
+
     Returns
     -------
     pandas.DataFrame
         The table written.
+
+    Raises
+    ------
+    hsrdyna.study.CaseFileError
+        Naming the first bad file and how to recover.
     """
+    if cfg is not None:
+        for path in case_paths:
+            check_case_file(path, cfg)
+        for folder in {_cases_folder(Path(p)) for p in case_paths}:
+            remove_stale_temporaries(folder)
     df = daf_table(case_paths)
     write_daf_table(df, parquet, csv, cfg)
     return df
+
+
+def _cases_folder(path: Path) -> Path:
+    """The ``cases`` folder above a case file (its parent if there is none)."""
+    for parent in path.parents:
+        if parent.name == "cases":
+            return parent
+    return path.parent
 
 
 def read_daf_table(path: str | Path) -> pd.DataFrame:
@@ -250,7 +394,13 @@ def read_daf_table(path: str | Path) -> pd.DataFrame:
         dtypes = {name: "float64" for name in DAF_COLUMNS}
         dtypes.update(wheel="int64", contact_loss="bool")
         df = df.astype(dtypes)
+        df.attrs["units"] = dict(DAF_COLUMNS)
     else:
+        import pyarrow.parquet as pq
+
         df = pd.read_parquet(path)
-    df.attrs["units"] = dict(DAF_COLUMNS)
+        fields = pq.read_schema(path)
+        df.attrs["units"] = {
+            f.name: (f.metadata or {}).get(b"units", b"").decode() for f in fields
+        }
     return df

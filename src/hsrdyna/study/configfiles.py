@@ -1,0 +1,103 @@
+"""The workflow's config files, read as the command line reads them.
+
+Snakemake reads ``configfile:`` and ``--configfile`` files with its own YAML 1.1 loader, where
+``8e7`` is a string, ``010`` is 8 and a repeated key silently keeps the last value. The
+Snakefile therefore reads the same files again with the package's reader
+(:func:`hsrdyna.config.read_yaml`, the one ``hsrdyna --config`` uses) and merges them as
+Snakemake does (:func:`merge_config_data`): the Snakefile's ``configfile`` first, then each
+``--configfile`` in order, then ``--config KEY=VALUE``; nested sections are merged key by key,
+every other value (lists included) is replaced. A file then means the same in both.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+from ..config import ConfigError, read_yaml
+
+__all__ = ["merge_config_data", "read_config_files", "workflow_config_data"]
+
+
+def merge_config_data(base: Mapping[str, Any], update: Mapping[str, Any]) -> dict[str, Any]:
+    """``update`` merged over ``base`` as Snakemake merges config files (a new dict).
+
+    Nested mappings are merged key by key; any other value, lists included, replaces the
+    value of ``base``.
+    """
+    out = copy.deepcopy(dict(base))
+    for key, value in update.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), dict):
+            out[key] = merge_config_data(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def _read(path: Path) -> dict[str, Any]:
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise ConfigError(f"config file {path}: cannot be read ({exc.strerror})") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise ConfigError(f"config file {path} is not UTF-8 text (a binary file?)") from None
+    try:
+        data = read_yaml(text)
+    except ConfigError as exc:
+        raise ConfigError(f"config file {path}: {exc}") from None
+    except Exception as exc:  # noqa: BLE001 - the YAML library's own error types
+        raise ConfigError(f"config file {path} is not valid YAML: {exc}") from None
+    if data is None:
+        return {}
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"config file {path}: expected a mapping at the top level")
+    return dict(data)
+
+
+def read_config_files(paths: Iterable[str | Path]) -> dict[str, Any]:
+    """Read config files with the package's YAML reader and merge them in order.
+
+    Raises
+    ------
+    hsrdyna.ConfigError
+        Naming the file, for a file that cannot be read, is not UTF-8, is not valid YAML to
+        the package's reader (e.g. a repeated key) or is not a mapping.
+    """
+    data: dict[str, Any] = {}
+    for path in paths:
+        data = merge_config_data(data, _read(Path(path)))
+    return data
+
+
+def workflow_config_data(
+    configfiles: Iterable[str | Path],
+    cli_configfiles: Iterable[str | Path],
+    cli_config: Mapping[str, Any] | None = None,
+    replace_workflow_config: bool = False,
+) -> dict[str, Any]:
+    """The workflow's config as the package reads it.
+
+    Parameters
+    ----------
+    configfiles : iterable of path
+        Every config file Snakemake loaded (``workflow.configfiles``: the ``--configfile``
+        files and the Snakefile's ``configfile``).
+    cli_configfiles : iterable of path
+        The ``--configfile`` files, in order (``workflow.config_settings.configfiles``).
+    cli_config : mapping, optional
+        The ``--config KEY=VALUE`` settings, applied last (Snakemake has parsed them).
+    replace_workflow_config : bool
+        Snakemake's ``--replace-workflow-config``: the Snakefile's configfile is dropped.
+    """
+    cli = [Path(p) for p in cli_configfiles]
+    cli_set = {p.resolve() for p in cli}
+    own = [Path(p) for p in configfiles if Path(p).resolve() not in cli_set]
+    files = cli if replace_workflow_config else [*own, *cli]
+    data = read_config_files(files)
+    if cli_config:
+        data = merge_config_data(data, cli_config)
+    return data

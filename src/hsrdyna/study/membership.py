@@ -1,0 +1,166 @@
+"""Whether a case file belongs to a study: readable, complete, and computed with its physics.
+
+Every case file records what it depends on: attribute ``config``, the YAML text of
+:func:`~hsrdyna.study.cases.case_physics` (the study config with the case's axis values
+applied, every physics section). A file belongs to the study when it can be read and that
+record equals the case's physics under the study's config. Three uses, one definition:
+
+- the workflow checks every existing case file when it plans the jobs: a file of another
+  study (other physics) or a damaged file stops it before any job runs, so a finished study
+  is never overwritten by a different one;
+- the table step refuses a file that does not belong, naming it (no mixed table);
+- ``hsrdyna study-solve --missing`` skips only the files that belong.
+
+Each refusal is a :class:`CaseFileError` naming the file and saying how to recover.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..config import Config, ConfigError, read_yaml
+from .cases import Case, case_physics, parse_case_path
+
+__all__ = [
+    "CaseFileError",
+    "read_case_config",
+    "expected_config_text",
+    "check_case_file",
+    "existing_case_files",
+]
+
+
+class CaseFileError(ConfigError):
+    """A case file is damaged or belongs to another study (names the file and the recovery)."""
+
+
+def read_case_config(path: str | Path) -> str:
+    """The ``config`` attribute of a case file (about 1 ms with h5py).
+
+    Raises
+    ------
+    CaseFileError
+        If the file cannot be read as a complete case file (truncated, not NetCDF-4, no
+        ``config`` attribute), saying to delete it and rerun.
+    """
+    try:
+        value = _config_attribute(path)
+    except (OSError, KeyError, ValueError, TypeError) as exc:
+        raise CaseFileError(
+            f"case file {path} is damaged or not a case file ({type(exc).__name__}: "
+            f"{str(exc)[:120]}); delete it and run again to recompute it"
+        ) from None
+    if isinstance(value, bytes):
+        value = value.decode()
+    return str(np.asarray(value).reshape(-1)[0]) if not isinstance(value, str) else value
+
+
+def _config_attribute(path: str | Path) -> Any:
+    """The raw ``config`` attribute: h5py for NetCDF-4 (fast), xarray for other formats."""
+    import h5py
+
+    if h5py.is_hdf5(path):
+        with h5py.File(path, "r") as f:
+            if "config" not in f.attrs or "daf" not in f:
+                raise KeyError("no config attribute or no daf variable")
+            return f.attrs["config"]
+    import xarray as xr
+
+    with xr.open_dataset(path, decode_times=False, decode_timedelta=False) as ds:
+        if "daf" not in ds:
+            raise KeyError("no daf variable")
+        return ds.attrs["config"]
+
+
+def expected_config_text(cfg: Config, case: Case) -> str:
+    """The ``config`` attribute a case file of ``case`` computed with ``cfg`` carries."""
+    from ..results import case_config_yaml
+
+    return case_config_yaml(case.config(cfg))
+
+
+def _first_difference(a: Any, b: Any, prefix: str = "") -> str | None:
+    if isinstance(a, dict) and isinstance(b, dict):
+        for key in sorted(set(a) | set(b), key=str):
+            where = f"{prefix}{key}"
+            if key not in a or key not in b:
+                return f"{where}: {'missing in the file' if key not in a else 'not in the study'}"
+            diff = _first_difference(a[key], b[key], where + ".")
+            if diff:
+                return diff
+        return None
+    if a != b:
+        return f"{prefix.rstrip('.')}: file {a!r}, study {b!r}"
+    return None
+
+
+def check_case_file(
+    path: str | Path, cfg: Config, case: Case | None = None, expected: str | None = None
+) -> None:
+    """Refuse a case file that is damaged or was computed with other physics than ``cfg``.
+
+    Parameters
+    ----------
+    path : path
+        The case file.
+    cfg : Config
+        The study configuration.
+    case : Case, optional
+        The case the file stands for; default: read from the path.
+    expected : str, optional
+        :func:`expected_config_text` of the case, if already known (saves the YAML dump).
+
+    Raises
+    ------
+    CaseFileError
+        Naming the file, the first config key that differs, and what to do.
+    """
+    case = parse_case_path(path) if case is None else case
+    text = read_case_config(path)
+    if expected is None:
+        expected = expected_config_text(cfg, case)
+    if text == expected:
+        return
+    try:
+        diff = _first_difference(read_yaml(text), case_physics(cfg, case))
+    except Exception:  # noqa: BLE001 - any unreadable record is a difference
+        diff = "its config attribute cannot be read"
+    if diff is None:
+        return  # the same values written differently
+    folder = Path(path)
+    while folder.name != "cases" and folder.parent != folder:
+        folder = folder.parent
+    raise CaseFileError(
+        f"case file {path} was computed with other physics than this study ({diff}): "
+        f"{folder.parent}/ holds another study. Give this study its own study.name (its "
+        f"files then go to results/NAME/), or delete {folder}/ to recompute it with this "
+        "config"
+    )
+
+
+def existing_case_files(
+    cfg: Config, cases: Iterable[Case], paths: Iterable[str | Path]
+) -> tuple[list[Case], list[Case]]:
+    """Split cases into done (a file that belongs exists) and missing; refuse a bad file.
+
+    Raises
+    ------
+    CaseFileError
+        For the first existing file that is damaged or belongs to another study.
+    """
+    done, missing = [], []
+    expected: dict[tuple, str] = {}
+    for case, path in zip(cases, paths, strict=True):
+        if not Path(path).exists():
+            missing.append(case)
+            continue
+        text = expected.get(case.settings)
+        if text is None:
+            text = expected[case.settings] = expected_config_text(cfg, case)
+        check_case_file(path, cfg, case, text)
+        done.append(case)
+    return done, missing
