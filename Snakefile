@@ -8,7 +8,8 @@ from hsrdyna.study import workflow_config_data
 min_version("8.20")
 
 
-configfile: "config/config.yaml"
+# next to the Snakefile, not in the working directory (`-d` may be elsewhere)
+configfile: f"{workflow.basedir}/config/config.yaml"
 
 
 # Snakemake read the config files as YAML 1.1 (8e7 a string, 010 an octal, a repeated key

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import re
 from pathlib import Path
 
 import numpy as np
@@ -13,7 +14,8 @@ import xarray as xr
 
 import hsrdyna
 from hsrdyna import study
-from hsrdyna.config import StudyParams
+from hsrdyna.config import StudyParams, config_from_dict
+from hsrdyna.results import case_config_yaml
 from hsrdyna.study import Case
 from hsrdyna.units import M_PER_MM, kmh_to_m_per_s
 from hsrdyna.vehicle import wheel_offsets
@@ -93,7 +95,7 @@ def fake_case(
             "speed_kmh": float(speed_kmh),
             "wavelength_m": float(wavelength_m),
             "amplitude_mm": float(amplitude_mm),
-            "config": cfg.to_yaml(),
+            "config": case_config_yaml(cfg),
             "hsrdyna_version": hsrdyna.__version__,
         },
     )
@@ -398,3 +400,206 @@ def test_layout_names_every_study_file():
     ]
     assert layout.repro_case(case) == case.path("out/repro")
     assert study.StudyLayout().results.as_posix() == study.RESULTS == "results"
+
+
+# --------------------------------------------------------------------------------------------
+# Studies over any config key (study.axes), per-study folders, membership of case files
+def _axes_config(**axes):
+    return hsrdyna.load_config(
+        overrides={
+            "study.speeds_kmh": [200, 300],
+            "study.wavelengths_m": [1.0],
+            "study.amplitudes_mm": [0.5],
+            "study.axes": axes,
+        }
+    )
+
+
+def test_axis_values_name_every_case_path_and_round_trip():
+    cfg = _axes_config(
+        **{"vehicle.wheelset_mass": [2500, 1500.0, 1500], "solver.max_iterations": [40]}
+    )
+    grid = study.study_grid(cfg)
+    assert len(grid) == 2 * 2  # duplicates count once
+    path = grid[0].path("results").as_posix()
+    assert path == (
+        "results/cases/solver.max_iterations~40/vehicle.wheelset_mass~1500.0/speed_kmh~200/"
+        "wavelength_m~1.0/amplitude_mm~0.5.nc"
+    )
+    for case in grid:
+        assert study.parse_case_path(case.path("x")) == case
+    assert grid[0].config(cfg).vehicle.wheelset_mass == 1500.0
+    with pytest.raises(ValueError, match="not canonical"):
+        study.parse_case_path(path.replace("~1500.0", "~1500.00"))
+
+
+def test_default_study_paths_unchanged_without_axes():
+    cfg = hsrdyna.load_config()
+    grid = study.study_grid(cfg)
+    assert grid == study.study_grid(cfg.study) and len(grid) == 496
+    assert all(c.settings == () for c in grid)
+    assert grid[0].path().as_posix() == (
+        "results/cases/speed_kmh~100/wavelength_m~0.5/amplitude_mm~0.25.nc"
+    )
+
+
+@pytest.mark.parametrize(
+    ("axes", "message"),
+    [
+        ({"vehicle.wheelset_mass": [-5.0]}, "study.axes.vehicle.wheelset_mass' = -5.0"),
+        ({"vehicle.no_such_key": [1.0]}, "unknown config key 'vehicle.no_such_key'"),
+        ({"solver.mode": ["sideways"]}, "study.axes.solver.mode' = 'sideways'"),
+        ({"track.mesh.window_length": [10.0]}, "study.axes.track.mesh.window_length' = 10.0"),
+    ],
+)
+def test_bad_axis_value_is_refused_naming_the_key(axes, message):
+    with pytest.raises(hsrdyna.ConfigError, match=re.escape(message)):
+        study.study_grid(_axes_config(**axes))
+
+
+def test_check_cases_refuses_a_case_the_model_refuses_naming_case_and_key():
+    cfg = hsrdyna.load_config(
+        overrides={"irregularity.rough_length": 2.0, "study.wavelengths_m": [1.0, 100.0]}
+    )
+    with pytest.raises(hsrdyna.ConfigError, match=r"λ = 100.0 m.*irregularity.rough_length"):
+        study.check_cases(cfg, study.study_grid(cfg))
+    # an axis value that passes the schema but not the model is refused too
+    cfg = _axes_config(**{"irregularity.rough_length": [25.0, 0.2]})
+    with pytest.raises(hsrdyna.ConfigError, match="irregularity.rough_length = 0.2"):
+        study.check_cases(cfg, study.study_grid(cfg))
+
+
+def test_check_cases_is_quick_for_the_default_grid():
+    import time
+
+    cfg = hsrdyna.load_config()
+    start = time.perf_counter()
+    steps = study.check_cases(cfg, study.study_grid(cfg))
+    assert time.perf_counter() - start < 2.0  # measured: 0.05 s for 496 cases
+    assert len(steps) == 496
+
+
+def test_batches_share_speed_and_non_excitation_axes():
+    cfg = _axes_config(
+        **{"vehicle.wheelset_mass": [1500, 2003], "irregularity.rough_length": [2.0, 4.0]}
+    )
+    grid = study.study_grid(cfg)
+    for batch in study.batches(grid, 16):
+        assert len({study.batch_key(c) for c in batch}) == 1
+    # 2 masses x 2 speeds batches, each with the 2 rough lengths
+    assert [len(b) for b in study.batches(grid, 16)] == [2, 2, 2, 2]
+    assert [len(b) for b in study.batches(grid, 1)] == [1] * 8
+    # only missing cases are batched: a done neighbour never reruns
+    assert study.batches(grid[1:2], 16) == [[grid[1]]]
+
+
+def test_axis_columns_carry_the_unit_of_the_key():
+    assert study.axis_column("vehicle.wheelset_mass") == ("vehicle.wheelset_mass_kg", "kg")
+    assert study.axis_column("track.foundation.damping") == (
+        "track.foundation.damping_N_s_per_m2",
+        "N s/m^2",
+    )
+    assert study.axis_column("solver.max_iterations") == ("solver.max_iterations", "")
+
+
+def test_layout_of_a_named_study_is_its_own_folder():
+    cfg = hsrdyna.load_config(overrides={"study.name": "stiff"})
+    layout = study.StudyLayout.of(cfg.study)
+    assert layout.results.as_posix() == "results/stiff"
+    assert layout.logs.as_posix() == "logs/stiff"
+    assert layout.cases.as_posix() == "results/stiff/cases"
+    default = study.StudyLayout.of(hsrdyna.load_config().study)
+    assert default == study.StudyLayout()
+    for bad in ("cases", "figures", "a/b", "../up", ""):
+        with pytest.raises(hsrdyna.ConfigError, match="study.name"):
+            config_from_dict({"study": {"name": bad}})
+
+
+def _physics_case(tmp_path, cfg, case):
+    """A fake case file recording the physics of ``case`` under ``cfg``."""
+    ds = fake_case(**case.kwargs)
+    ds.attrs["config"] = case_config_yaml(case.config(cfg))
+    return write_fake(ds, case.path(tmp_path))
+
+
+def test_table_refuses_a_case_of_other_physics_naming_the_file(tmp_path):
+    cfg = _axes_config(**{"vehicle.wheelset_mass": [1500, 2003]})
+    paths = [_physics_case(tmp_path, cfg, c) for c in study.study_grid(cfg)]
+    df = study.make_table(paths, tmp_path / "t.parquet", tmp_path / "t.csv", cfg)
+    assert list(df.columns[:2]) == ["vehicle.wheelset_mass_kg", "speed_kmh"]
+    assert sorted(df["vehicle.wheelset_mass_kg"].unique()) == [1500.0, 2003.0]
+    assert (
+        study.read_daf_table(tmp_path / "t.parquet").attrs["units"]["vehicle.wheelset_mass_kg"]
+        == "kg"
+    )
+    before = (tmp_path / "t.parquet").read_bytes()
+    # one case recomputed with another foundation: refused by name, the old table stays
+    other = cfg.replace({"track.foundation.stiffness": 7.0e7})
+    _physics_case(tmp_path, other, study.study_grid(cfg)[1])
+    with pytest.raises(study.CaseFileError, match=re.escape(str(paths[1]))) as err:
+        study.make_table(paths, tmp_path / "t.parquet", tmp_path / "t.csv", cfg)
+    assert "track.foundation.stiffness: file 70000000.0, study 60000000.0" in str(err.value)
+    assert (tmp_path / "t.parquet").read_bytes() == before
+
+
+def test_damaged_case_file_is_named_with_the_recovery(tmp_path):
+    cfg = _axes_config()
+    paths = [_physics_case(tmp_path, cfg, c) for c in study.study_grid(cfg)]
+    paths[0].write_bytes(paths[0].read_bytes()[:300])
+    (paths[0].parent / f".{paths[0].name}.abc123.tmp").write_bytes(b"")
+    with pytest.raises(study.CaseFileError, match="delete it and run again") as err:
+        study.make_table(paths, tmp_path / "t.parquet", tmp_path / "t.csv", cfg)
+    assert str(paths[0]) in str(err.value)
+    assert not (tmp_path / "t.parquet").exists()
+    done, missing = [], []
+    with pytest.raises(study.CaseFileError, match=re.escape(str(paths[0]))):
+        done, missing = study.existing_case_files(cfg, study.study_grid(cfg), paths)
+    # after the recipe (delete it) the file counts as missing, and the table step clears the
+    # temporaries killed writes left behind
+    paths[0].unlink()
+    done, missing = study.existing_case_files(cfg, study.study_grid(cfg), paths)
+    assert missing == study.study_grid(cfg)[:1] and len(done) == 1
+    study.make_table(paths[1:], tmp_path / "t.parquet", tmp_path / "t.csv", cfg)
+    assert not list(tmp_path.rglob("*.tmp"))
+
+
+def test_case_coordinates_make_open_mfdataset_work(tmp_path):
+    cfg = _axes_config(**{"vehicle.wheelset_mass": [1500, 2003]})
+    paths = [_physics_case(tmp_path, cfg, c) for c in study.study_grid(cfg)]
+    with xr.open_mfdataset(
+        paths, combine="nested", concat_dim="case", join="outer", preprocess=study.case_coordinates,
+        decode_times=False,
+    ) as ds:  # fmt: skip
+        assert ds["daf"].dims == ("case", "wheel")
+        assert ds["vehicle.wheelset_mass_kg"].attrs["units"] == "kg"
+        assert list(ds["speed_kmh"].values) == [200.0, 300.0, 200.0, 300.0]
+        assert list(ds["vehicle.wheelset_mass_kg"].values) == [1500.0, 1500.0, 2003.0, 2003.0]
+
+
+def test_workflow_config_files_merge_as_snakemake_with_the_package_reader(tmp_path):
+    from hsrdyna.config import read_yaml
+
+    base = tmp_path / "base.yaml"
+    base.write_text("track:\n  foundation: {stiffness: 6.0e+7, damping: 6.0e+4}\nstudy:\n"
+                    "  speeds_kmh: [100, 200]\n")  # fmt: skip
+    over = tmp_path / "over.yaml"
+    over.write_text("track:\n  foundation:\n    stiffness: 8e7\nstudy:\n  speeds_kmh: [300]\n")
+    data = study.workflow_config_data([over, base], [over], {"study": {"batch_size": 2}})
+    assert data["track"]["foundation"] == {"stiffness": 8e7, "damping": 6e4}  # 8e7 a number
+    assert data["study"] == {"speeds_kmh": [300], "batch_size": 2}  # lists replaced
+    assert study.workflow_config_data([over, base], [over], None, True)["study"] == {
+        "speeds_kmh": [300]
+    }
+    binary = tmp_path / "bin.yaml"
+    binary.write_bytes(b"\xff\xfe\x00")
+    with pytest.raises(hsrdyna.ConfigError, match="not UTF-8"):
+        study.read_config_files([binary])
+    dup = tmp_path / "dup.yaml"
+    dup.write_text("vehicle: {wheelset_mass: 1}\nvehicle: {wheelset_mass: 2}\n")
+    try:
+        read_yaml(dup.read_text())
+    except Exception:  # noqa: BLE001 - the package reader refuses it: the workflow must too
+        with pytest.raises(hsrdyna.ConfigError, match="dup.yaml"):
+            study.read_config_files([dup])
+    else:
+        assert study.read_config_files([dup]) == read_yaml(dup.read_text())

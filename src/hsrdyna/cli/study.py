@@ -29,17 +29,17 @@ if TYPE_CHECKING:
 __all__ = ["register"]
 
 
-def _layout(args: argparse.Namespace) -> StudyLayout:
+def _layout(args: argparse.Namespace, cfg: Config) -> StudyLayout:
     from ..study import StudyLayout
 
-    return StudyLayout() if args.results is None else StudyLayout(Path(args.results))
+    return StudyLayout.of(cfg.study, None if args.results is None else Path(args.results))
 
 
 def _grid_paths(cfg: Config, layout: StudyLayout) -> list[Path]:
     from ..config import ConfigError
     from ..study import study_grid
 
-    paths = [layout.case(c) for c in study_grid(cfg.study)]
+    paths = [layout.case(c) for c in study_grid(cfg)]
     missing = [p for p in paths if not p.exists()]
     if missing:
         raise ConfigError(
@@ -50,27 +50,33 @@ def _grid_paths(cfg: Config, layout: StudyLayout) -> list[Path]:
 
 
 def _cmd_grid(args: argparse.Namespace) -> int:
-    from ..study import chunk_cases, format_value, pair_chunks
+    from ..study import batches, check_cases, study_grid
 
-    cfg, layout = config_from_args(args), _layout(args)
-    chunks = pair_chunks(cfg.study)
-    for v in sorted(set(cfg.study.speeds_kmh)):
-        for k, chunk in enumerate(chunks):
-            for case in chunk_cases(v, chunk):
-                path = layout.case(case)
-                state = "done" if path.exists() else "missing"
-                print(f"{path}\tsolve_{k} speed_kmh={format_value('speed_kmh', v)}\t{state}")
+    cfg = config_from_args(args)
+    layout = _layout(args, cfg)
+    grid = study_grid(cfg)
+    check_cases(cfg, grid)
+    missing = [c for c in grid if not layout.case(c).exists()]
+    batch_of = {
+        c: k for k, batch in enumerate(batches(missing, cfg.study.batch_size)) for c in batch
+    }
+    for case in grid:
+        path = layout.case(case)
+        state = f"solve_{batch_of[case]}\tmissing" if case in batch_of else "-\tdone"
+        print(f"{path}\t{state}")
     return 0
 
 
 def _cmd_solve(args: argparse.Namespace) -> int:
-    from ..study import run_cases, study_grid
+    from ..study import check_cases, run_cases, study_grid
 
-    cfg, layout = config_from_args(args), _layout(args)
-    cases = study_grid(cfg.study)
+    cfg = config_from_args(args)
+    layout = _layout(args, cfg)
+    cases = study_grid(cfg)
     if args.speed_kmh:
         wanted = set(args.speed_kmh)
         cases = [c for c in cases if c.speed_kmh in wanted]
+    check_cases(cfg, cases)
     written = run_cases(cfg, cases, [layout.case(c) for c in cases], skip_existing=args.missing)
     status(f"{len(written)} case files written under {layout.results}")
     return 0
@@ -79,7 +85,8 @@ def _cmd_solve(args: argparse.Namespace) -> int:
 def _cmd_table(args: argparse.Namespace) -> int:
     from ..study import make_table
 
-    cfg, layout = config_from_args(args), _layout(args)
+    cfg = config_from_args(args)
+    layout = _layout(args, cfg)
     df = make_table(_grid_paths(cfg, layout), layout.table_parquet, layout.table_csv, cfg)
     status(f"wrote {layout.table_parquet} and {layout.table_csv} ({len(df)} rows)")
     return 0
@@ -88,7 +95,8 @@ def _cmd_table(args: argparse.Namespace) -> int:
 def _cmd_summary(args: argparse.Namespace) -> int:
     from ..study import base_case, write_summary
 
-    cfg, layout = config_from_args(args), _layout(args)
+    cfg = config_from_args(args)
+    layout = _layout(args, cfg)
     text = write_summary(layout.table_parquet, layout.case(base_case(cfg.study)), layout.summary)
     print(text, end="")
     status(f"wrote {layout.summary}")
@@ -99,7 +107,8 @@ def _cmd_figures(args: argparse.Namespace) -> int:
     from ..figures import study_figures
     from ..study import base_case
 
-    cfg, layout = config_from_args(args), _layout(args)
+    cfg = config_from_args(args)
+    layout = _layout(args, cfg)
     base = layout.case(base_case(cfg.study))
     for path in study_figures(layout.table_parquet, base, layout.figures, cfg):
         print(path)
@@ -109,8 +118,9 @@ def _cmd_figures(args: argparse.Namespace) -> int:
 def _cmd_repro(args: argparse.Namespace) -> int:
     from ..study import ReproError, repro_cases, repro_solve, write_repro_report
 
-    cfg, layout = config_from_args(args), _layout(args)
-    cases = repro_cases(cfg.study, args.sample)
+    cfg = config_from_args(args)
+    layout = _layout(args, cfg)
+    cases = repro_cases(cfg, args.sample)
     repro_solve(cfg, [layout.repro_case(c) for c in cases])
     pairs = [(layout.case(c), layout.repro_case(c)) for c in cases]
     try:
@@ -143,8 +153,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         metavar="V",
         help=f"only this {UNITS['speed_kmh']} (repeatable)",
     )
-    p.add_argument("--missing", action="store_true", help="skip cases whose file exists")
-    add("study-table", _cmd_table, "build results/daf.parquet and daf.csv from the case files")
+    p.add_argument(
+        "--missing",
+        action="store_true",
+        help="skip cases whose file exists and belongs to the study (other files are refused)",
+    )
+    add(
+        "study-table",
+        _cmd_table,
+        "build the study table daf.parquet and daf.csv from the case files",
+    )
     add("study-summary", _cmd_summary, "write results/summary.md from the study table")
     add("figures", _cmd_figures, "draw Figures 3-6 (PNG and PDF) under results/figures/")
     p = add(

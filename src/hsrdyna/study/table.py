@@ -400,7 +400,5 @@ def read_daf_table(path: str | Path) -> pd.DataFrame:
 
         df = pd.read_parquet(path)
         fields = pq.read_schema(path)
-        df.attrs["units"] = {
-            f.name: (f.metadata or {}).get(b"units", b"").decode() for f in fields
-        }
+        df.attrs["units"] = {f.name: (f.metadata or {}).get(b"units", b"").decode() for f in fields}
     return df
