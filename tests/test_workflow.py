@@ -111,9 +111,10 @@ def study_dir(tmp_path_factory) -> Path:
             os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
     mtimes = {p: (work / p).stat().st_mtime_ns for p in first}
-    # a hard kill leaves the lock and the incomplete markers: unlock, rerun the incomplete
+    # a hard kill leaves the lock: unlock, then a plain rerun (docs/workflow.md) solves only
+    # the cases whose files are missing
     snakemake(work, "--unlock")
-    snakemake(work, "--cores", "2", "--rerun-incomplete")
+    snakemake(work, "--cores", "2")
     # the batch finished before the kill was not recomputed
     assert {p: (work / p).stat().st_mtime_ns for p in first} == mtimes
     return work
@@ -128,7 +129,8 @@ def test_outputs_exist_and_no_partial_files(study_dir):
     figs = sorted(p.name for p in (results / "figures").iterdir())
     assert len(figs) == 8 and all(p.endswith((".png", ".pdf")) for p in figs)
     assert not list(results.rglob("*.tmp"))
-    assert (study_dir / "logs" / "solve_0" / "speed_kmh~200.log").is_file()
+    logs = study_dir / "logs" / "solve" / "speed_kmh~300"
+    assert (logs / "from_wavelength_m~1.0_amplitude_mm~0.5.log").is_file()
 
 
 def test_table_columns_and_shape(study_dir):
@@ -185,11 +187,23 @@ def test_adding_a_speed_runs_only_new_cases(study_dir, tmp_path):
     }  # fmt: skip
 
 
-def test_changing_physics_reruns_every_case(study_dir, tmp_path):
+def test_other_physics_under_the_same_name_is_refused_naming_the_folder(study_dir, tmp_path):
     cfg = _variant(tmp_path, "stiff", track__foundation={"stiffness": 7.0e7})
-    counts = job_counts(snakemake(study_dir, "-n", configfile=cfg))
-    assert counts["solve_0"] == 2  # both batches: every case
+    proc = snakemake(study_dir, "-n", configfile=cfg, check=False)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert "computed with other physics than this study" in out
+    assert "track.foundation.stiffness: file 60000000.0, study 70000000.0" in out
+    assert "results/ holds another study" in out and "study.name" in out
+
+
+def test_changing_physics_under_a_new_name_runs_every_case_there(study_dir, tmp_path):
+    cfg = _variant(tmp_path, "stiff", track__foundation={"stiffness": 7.0e7}, study__name="stiff")
+    proc = snakemake(study_dir, "-n", configfile=cfg)
+    counts = job_counts(proc)
+    assert counts["solve_0"] == counts["solve_1"] == 1  # both batches: every case
     assert {"daf_table", "summary", "figure_3", "figure_4", "figure_5", "figure_6"} <= set(counts)
+    assert "results/stiff/cases/speed_kmh~200/" in proc.stdout + proc.stderr
 
 
 @pytest.mark.parametrize(
@@ -205,12 +219,24 @@ def test_changes_that_rerun_nothing(study_dir, tmp_path, changes):
     assert job_counts(snakemake(study_dir, "-n", configfile=cfg)) == {}
 
 
+def test_adding_an_amplitude_runs_only_the_new_cases(study_dir, tmp_path):
+    cfg = _variant(tmp_path, "amps", study__amplitudes_mm=[0.5, 0.75, 1.0])
+    proc = snakemake(study_dir, "-n", "--printshellcmds", configfile=cfg)
+    counts = job_counts(proc)
+    assert counts == {
+        "solve_0": 1, "solve_1": 1, "daf_table": 1, "summary": 1, "figure_5": 1, "figure_6": 1,
+        "all": 1,
+    }  # fmt: skip
+    # each solver job has the one new case of its speed as its only output
+    missing = re.findall(r"Missing output files: (.+)", proc.stdout + proc.stderr)
+    assert len(missing) == 2
+    assert all("," not in m and "amplitude_mm~0.75.nc" in m for m in missing), missing
+
+
 def test_new_amplitude_solved_by_cli_reruns_only_aggregation(study_dir, tmp_path):
-    # adding an amplitude regroups the batches; `hsrdyna study-solve --missing` avoids that
     work = tmp_path / "more"
     shutil.copytree(study_dir, work, symlinks=True)
     cfg = _variant(tmp_path, "amps", study__amplitudes_mm=[0.5, 0.75, 1.0])
-    assert job_counts(snakemake(work, "-n", configfile=cfg))["solve_0"] == 2
     from hsrdyna.cli import main
 
     assert (

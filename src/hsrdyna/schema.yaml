@@ -354,7 +354,8 @@ properties:
       axes:
         description: >-
           More study axes, beside speed x wavelength x amplitude: dotted config keys, each
-          with the list of values the study sweeps (e.g. vehicle.wheelset_mass: [1500, 2003]).
+          with the list of values the study sweeps (for example vehicle.wheelset_mass with the
+          values 1500 and 2003, in the unit of the key, kg).
           Every case is the config with one value of every axis applied; the case path names
           each value (key~value). Keys of the study section cannot be axes.
         type: object

@@ -35,8 +35,6 @@ rule verification_convergence:
         ladder=f"{VER_RESULTS}/convergence_ladder/{{case}}.csv",
     log:
         f"{VER_LOGS}/convergence/{{case}}.log",
-    conda:
-        "../envs/hsrdyna.yaml"
     resources:
         mem_mb=SOLVE_MEM_MB,
         runtime=15,
@@ -54,8 +52,6 @@ rule verification_window_vs_fixed:
         table=f"{VER_RESULTS}/window_vs_fixed/{{case}}.csv",
     log:
         f"{VER_LOGS}/window_vs_fixed/{{case}}.log",
-    conda:
-        "../envs/hsrdyna.yaml"
     resources:
         mem_mb=SOLVE_MEM_MB,
         runtime=10,
@@ -73,8 +69,6 @@ rule verification_window_parameters:
         table=f"{VER_RESULTS}/window_parameters/{{case}}.csv",
     log:
         f"{VER_LOGS}/window_parameters/{{case}}.log",
-    conda:
-        "../envs/hsrdyna.yaml"
     resources:
         mem_mb=SOLVE_MEM_MB,
         runtime=15,
@@ -92,8 +86,6 @@ rule verification_td_fd:
         table=f"{VER_RESULTS}/td_vs_fd/{{setting}}.csv",
     log:
         f"{VER_LOGS}/td_vs_fd/{{setting}}.log",
-    conda:
-        "../envs/hsrdyna.yaml"
     resources:
         mem_mb=SOLVE_MEM_MB,
         runtime=30,
@@ -132,8 +124,6 @@ rule verification_tables:
     log:
         f"{VER_LOGS}/tables.log",
     localrule: True
-    conda:
-        "../envs/hsrdyna.yaml"
     resources:
         mem_mb=1000,
         runtime=5,
@@ -152,8 +142,6 @@ rule verification_report:
     log:
         f"{VER_LOGS}/report.log",
     localrule: True
-    conda:
-        "../envs/hsrdyna.yaml"
     resources:
         mem_mb=2000,
         runtime=10,
