@@ -169,10 +169,12 @@ def test_failed_case_keeps_its_neighbours_and_a_fix_recomputes_nothing(tmp_path)
     # something the model can refuse beforehand) while a = 0.5 mm converges
     work = tmp_path / "failing"
     work.mkdir()
+    solver = {"max_iterations": 3}
     failing = config(
-        tmp_path, "failing",
-        {"solver": {"max_iterations": 3}, "study": {"speeds_kmh": [300], "amplitudes_mm": [0.5, 2.0]}},
-    )  # fmt: skip
+        tmp_path,
+        "failing",
+        {"solver": solver, "study": {"speeds_kmh": [300], "amplitudes_mm": [0.5, 2.0]}},
+    )
     proc = snakemake(work, "--cores", "1", TABLE, configs=(failing,), check=False)
     assert proc.returncode != 0
     good = study.Case(300.0, 1.0, 0.5).path(work / "results")
@@ -182,9 +184,10 @@ def test_failed_case_keeps_its_neighbours_and_a_fix_recomputes_nothing(tmp_path)
     assert "FAILED" in log and "did not converge" in log
     kept = mtimes([good])
     fixed = config(
-        tmp_path, "fixed",
-        {"solver": {"max_iterations": 3}, "study": {"speeds_kmh": [300], "amplitudes_mm": [0.5]}},
-    )  # fmt: skip
+        tmp_path,
+        "fixed",
+        {"solver": solver, "study": {"speeds_kmh": [300], "amplitudes_mm": [0.5]}},
+    )
     proc = snakemake(work, "--cores", "1", TABLE, configs=(fixed,))
     assert "solve_" not in proc.stdout + proc.stderr  # nothing is recomputed
     assert mtimes([good]) == kept
