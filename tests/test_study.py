@@ -603,3 +603,20 @@ def test_workflow_config_files_merge_as_snakemake_with_the_package_reader(tmp_pa
             study.read_config_files([dup])
     else:
         assert study.read_config_files([dup]) == read_yaml(dup.read_text())
+
+
+def test_cli_solve_never_overwrites_another_studys_case(tmp_path):
+    from hsrdyna.cli import main
+
+    cfg = _axes_config()
+    paths = [_physics_case(tmp_path, cfg, c) for c in study.study_grid(cfg)]
+    before = [p.read_bytes() for p in paths]
+    other = tmp_path / "other.yaml"
+    other.write_text(
+        "vehicle: {wheelset_mass: 1800.0}\n"
+        "study: {speeds_kmh: [200, 300], wavelengths_m: [1.0], amplitudes_mm: [0.5]}\n"
+    )
+    for extra in ([], ["--missing"]):
+        args = ["study-solve", "--config", str(other), "--results", str(tmp_path), *extra]
+        assert main(args) == 2
+    assert [p.read_bytes() for p in paths] == before

@@ -54,7 +54,13 @@ from .cases import (
 )
 from .configfiles import merge_config_data, read_config_files, workflow_config_data
 from .layout import LOGS, RESULTS, StudyLayout
-from .membership import CaseFileError, check_case_file, existing_case_files, read_case_config
+from .membership import (
+    CaseFileError,
+    ForeignCaseFileError,
+    check_case_file,
+    existing_case_files,
+    read_case_config,
+)
 from .repro import (
     ReproError,
     compare_datasets,
@@ -87,6 +93,7 @@ __all__ = [
     "WILDCARD_CONSTRAINTS",
     "Case",
     "CaseFileError",
+    "ForeignCaseFileError",
     "ReproError",
     "StudyLayout",
     "axis_column",

@@ -27,6 +27,7 @@ from .cases import Case, case_physics, parse_case_path
 
 __all__ = [
     "CaseFileError",
+    "ForeignCaseFileError",
     "read_case_config",
     "expected_config_text",
     "check_case_file",
@@ -36,6 +37,10 @@ __all__ = [
 
 class CaseFileError(ConfigError):
     """A case file is damaged or belongs to another study (names the file and the recovery)."""
+
+
+class ForeignCaseFileError(CaseFileError):
+    """A complete case file computed with other physics than the study's (another study's)."""
 
 
 def read_case_config(path: str | Path) -> str:
@@ -134,7 +139,7 @@ def check_case_file(
     folder = Path(path)
     while folder.name != "cases" and folder.parent != folder:
         folder = folder.parent
-    raise CaseFileError(
+    raise ForeignCaseFileError(
         f"case file {path} was computed with other physics than this study ({diff}): "
         f"{folder.parent}/ holds another study. Give this study its own study.name (its "
         f"files then go to results/NAME/), or delete {folder}/ to recompute it with this "

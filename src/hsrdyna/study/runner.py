@@ -13,7 +13,7 @@ from ..config import Config
 from ..errors import SolverError
 from ..fileio import TMP_SUFFIX, check_output_path
 from .cases import Case, parse_case_path
-from .membership import check_case_file
+from .membership import CaseFileError, ForeignCaseFileError, check_case_file
 
 __all__ = ["run_cases", "solve_case_files"]
 
@@ -67,7 +67,9 @@ def run_cases(
     hsrdyna.errors.SolverError
         When a run fails (the files of the cases solved before stay).
     hsrdyna.study.CaseFileError
-        With ``skip_existing``, for an existing file that does not belong to the study.
+        With ``skip_existing``, for an existing file that does not belong to the study; in
+        any case for an existing file of other physics (a finished study is never
+        overwritten by a different one), before anything runs.
     """
     from ..results import write_netcdf
     from ..simulation import simulate
@@ -79,11 +81,20 @@ def run_cases(
     for path in out_paths:
         check_output_path(path, "case file")
     done = set()
-    if skip_existing:
-        for case, path in zip(cases, out_paths, strict=True):
-            if path.exists():
-                check_case_file(path, cfg, case)
-                done.add(path)
+    for case, path in zip(cases, out_paths, strict=True):
+        if not path.exists():
+            continue
+        if skip_existing:
+            check_case_file(path, cfg, case)
+            done.add(path)
+            continue
+        # recomputing a case is fine, overwriting another study's case is not
+        try:
+            check_case_file(path, cfg, case)
+        except ForeignCaseFileError:
+            raise
+        except CaseFileError:
+            pass  # a damaged file: recompute it
     for path in out_paths:
         _remove_stale_temporaries_of(path)
     written: list[Path] = []
