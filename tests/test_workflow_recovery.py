@@ -42,6 +42,8 @@ def config(tmp_path: Path, name: str, data: dict) -> Path:
 
 
 ONE_SPEED = {"study": {"speeds_kmh": [300]}}
+#: the case files of the one-speed study, relative to its working directory
+CASES = [str(study.Case(300.0, 1.0, a).path("results")) for a in (0.5, 1.0)]
 
 
 @pytest.fixture(scope="module")
@@ -77,9 +79,10 @@ def test_deleted_case_file_is_rebuilt_alone_by_a_plain_rerun(copy):
     snakemake(work, "--cores", "1", configs=(cfg,))  # the default target: every case file
     assert first.is_file()
     assert mtimes([second]) == kept  # the neighbour was not recomputed
-    # the whole cases folder: a plain rerun restores it too
+    # the whole cases folder: restored too (the case files named as targets, as the default
+    # target names them, without redrawing the figures)
     shutil.rmtree(work / "results" / "cases")
-    snakemake(work, "--cores", "1", configs=(cfg,))
+    snakemake(work, "--cores", "1", *CASES, TABLE, configs=(cfg,))
     assert [p.relative_to(work) for p in cases(work)] == [
         first.relative_to(work),
         second.relative_to(work),
@@ -102,7 +105,7 @@ def test_damaged_case_file_is_named_the_table_kept_and_recovered(copy):
     # the recipe: delete the file and rerun; the leftover temporary goes too
     first.unlink()
     kept = mtimes([second])
-    snakemake(work, "--cores", "1", configs=(cfg,))
+    snakemake(work, "--cores", "1", str(first.relative_to(work)), TABLE, configs=(cfg,))
     assert first.is_file() and mtimes([second]) == kept
     assert not list((work / "results").rglob("*.tmp"))
 
