@@ -19,7 +19,7 @@ from .track import Mesh, TrackMatrices, assemble, uniform_mesh, window_mesh
 from .units import kmh_to_m_per_s
 from .vehicle import HalfVehicle, half_vehicle, wheel_offsets
 
-__all__ = ["Model", "build_model", "check_case", "check_model", "run_length"]
+__all__ = ["Model", "CheckedCase", "build_model", "check_case", "check_model", "run_length"]
 
 
 @dataclass(frozen=True)
@@ -90,14 +90,19 @@ def check_case(speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> No
             raise ConfigError(f"{name} = {value!r}: must be {allowed}")
 
 
-def check_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> int:
-    """Refuse a case the model cannot compute, without building it (what ``build_model`` checks
-    first); cheap enough to check every case of a study before any runs.
+@dataclass(frozen=True)
+class CheckedCase:
+    """A case that passed the checks of :func:`check_model`: its number of time steps."""
 
-    Returns
-    -------
-    int
-        The number of time steps of the run.
+    n_steps: int
+
+
+def check_model(
+    cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float, *, warn: bool = True
+) -> CheckedCase:
+    """Refuse a case the model cannot compute, without building it (what ``build_model`` checks
+    first); cheap enough to check every case of a study before any runs. ``warn`` is accepted
+    for the interface of the later checks (limits that may be waived with a warning).
 
     Raises
     ------
@@ -112,7 +117,7 @@ def check_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
             f"speed_kmh = {speed_kmh}: must be below the track's critical speed "
             f"{v_cr * 3.6:.0f} km/h (the window model assumes sub-critical motion)"
         )
-    return run_length(cfg, speed_kmh, wavelength_m, amplitude_mm)[1]
+    return CheckedCase(run_length(cfg, speed_kmh, wavelength_m, amplitude_mm)[1])
 
 
 def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> Model:

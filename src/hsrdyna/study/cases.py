@@ -473,11 +473,12 @@ def check_cases(cfg: Config, cases: Iterable[Case]) -> dict[Case, int]:
         if case_cfg is None:
             case_cfg = configs[case.settings] = case.config(cfg)
         try:
-            steps[case] = check_model(
-                case_cfg, case.speed_kmh, case.wavelength_m, case.amplitude_mm
+            checked = check_model(
+                case_cfg, case.speed_kmh, case.wavelength_m, case.amplitude_mm, warn=False
             )
         except ConfigError as exc:
             raise ConfigError(f"study case {case.label()}: {exc}") from None
+        steps[case] = checked.n_steps
     return steps
 
 
