@@ -620,3 +620,13 @@ def test_cli_solve_never_overwrites_another_studys_case(tmp_path):
         args = ["study-solve", "--config", str(other), "--results", str(tmp_path), *extra]
         assert main(args) == 2
     assert [p.read_bytes() for p in paths] == before
+
+
+def test_cli_summary_and_figures_refuse_a_study_with_axes(tmp_path, capsys):
+    from hsrdyna.cli import main
+
+    cfg = tmp_path / "axes.yaml"
+    cfg.write_text("study: {axes: {vehicle.wheelset_mass: [1500, 2500]}}\n")
+    for command in ("study-summary", "figures"):
+        assert main([command, "--config", str(cfg), "--results", str(tmp_path)]) == 2
+        assert "study.axes" in capsys.readouterr().err

@@ -53,5 +53,8 @@ latency-wait: 60
 retries: 0
 # After a killed snakemake, rerun the jobs whose outputs were left incomplete.
 rerun-incomplete: true
+# A failed solver batch keeps the case files it finished (each written atomically), as the
+# workflow's default profile does (profiles/default; docs/workflow.md).
+keep-incomplete: true
 printshellcmds: true
 show-failed-logs: true

@@ -92,10 +92,22 @@ def _cmd_table(args: argparse.Namespace) -> int:
     return 0
 
 
+def _paper_study(cfg: Config, what: str) -> None:
+    """Refuse ``what`` (the summary, the figures) for a study with extra axes."""
+    from ..config import ConfigError
+
+    if cfg.study.axes:
+        raise ConfigError(
+            f"config key 'study.axes' is set ({', '.join(cfg.study.axes)}): {what} draw(s) the "
+            "paper's speed x wavelength x amplitude study only; the table has one column per axis"
+        )
+
+
 def _cmd_summary(args: argparse.Namespace) -> int:
     from ..study import base_case, write_summary
 
     cfg = config_from_args(args)
+    _paper_study(cfg, "the summary")
     layout = _layout(args, cfg)
     text = write_summary(layout.table_parquet, layout.case(base_case(cfg.study)), layout.summary)
     print(text, end="")
@@ -108,6 +120,7 @@ def _cmd_figures(args: argparse.Namespace) -> int:
     from ..study import base_case
 
     cfg = config_from_args(args)
+    _paper_study(cfg, "Figures 3-6")
     layout = _layout(args, cfg)
     base = layout.case(base_case(cfg.study))
     for path in study_figures(layout.table_parquet, base, layout.figures, cfg):
