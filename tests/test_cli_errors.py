@@ -25,6 +25,7 @@ SUBCOMMANDS: dict[str, list[str]] = {
     "figures": [],
     "repro-check": [],
     "verify": ["--no-time-domain"],
+    "profile": ["--set", "irregularity.kind=random", "--output", "p.csv"],
 }
 
 #: A one-case study on a short rough zone whose Newton iteration cannot converge.

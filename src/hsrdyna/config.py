@@ -31,6 +31,12 @@ from ruamel.yaml.error import YAMLError
 __all__ = [
     "Config",
     "ConfigError",
+    "DEFECT_PARAMS",
+    "DipParams",
+    "DippedJointParams",
+    "ProfileIrregularityParams",
+    "RandomIrregularityParams",
+    "WheelFlatParams",
     "ConfigTypeError",
     "load_config",
     "read_yaml",
@@ -268,13 +274,98 @@ class ContactParams:
 
 
 @dataclass(frozen=True)
+class RandomIrregularityParams:
+    """``irregularity.random``: a random profile from a one-sided track PSD G(Omega)
+    [m^2/(rad/m)], Omega = 2 pi / lambda [rad/m] (docs/irregularity.md).
+
+    Attributes
+    ----------
+    spectrum : str
+        ``german`` (uses ``level``) or ``fra`` (uses ``track_class``).
+    level : str
+        German high-speed spectrum: ``low`` or ``high`` interference.
+    track_class : int or None
+        FRA class 1 (worst) ... 6 (best); None for ``german``.
+    wavelength_min, wavelength_max : float
+        Band lambda_min < lambda_max [m].
+    harmonics : int
+        N, the number of harmonics.
+    seed : int
+        Seed of ``numpy.random.default_rng`` (a non-negative integer): names one track.
+    start, length : float
+        Start x_s and length L of the random zone [m].
+    taper : float
+        Length T of the raised-cosine taper at each end [m].
+    """
+
+    spectrum: str
+    level: str
+    track_class: int | None
+    wavelength_min: float
+    wavelength_max: float
+    harmonics: int
+    seed: int
+    start: float
+    length: float
+    taper: float
+
+
+@dataclass(frozen=True)
+class ProfileIrregularityParams:
+    """``irregularity.profile``: ``file``, a CSV of ``x_m, eta_m`` [m, m] (None: not set)."""
+
+    file: str | None
+
+
+@dataclass(frozen=True)
+class DippedJointParams:
+    """A dipped joint at ``position`` x0 [m]: half angle alpha [rad], half length b [m]."""
+
+    kind: str
+    position: float
+    half_angle: float
+    half_length: float
+
+
+@dataclass(frozen=True)
+class DipParams:
+    """A cosine dip centred at ``position`` x0 [m]: ``depth`` d [m], ``length`` L [m]."""
+
+    kind: str
+    position: float
+    depth: float
+    length: float
+
+
+@dataclass(frozen=True)
+class WheelFlatParams:
+    """A wheel flat on ``wheel`` (1 leads), ``length`` L_f [m], first touching the rail when
+    the wheel is at ``first_contact`` x_f [m]."""
+
+    wheel: int
+    length: float
+    first_contact: float
+
+
+#: ``kind`` of an ``irregularity.defects`` entry -> its parameter dataclass
+DEFECT_PARAMS: dict[str, type] = {"dipped_joint": DippedJointParams, "dip": DipParams}
+
+
+@dataclass(frozen=True)
 class IrregularityParams:
-    """Rough zone: kind, start x_r0 [m], length L_r [m], whether it ends at a zero of the sine."""
+    """Rail profile: ``kind`` (sinusoidal | random | profile | none); the sinusoidal rough
+    zone's start x_r0 [m], length L_r [m] and whether it ends at a zero of the sine; the
+    random and measured profiles' keys; local defects and wheel flats (tuples of dataclasses,
+    in the order given)."""
 
     kind: str
     rough_start: float
     rough_length: float
     end_at_zero_crossing: bool
+    random: RandomIrregularityParams
+    profile: ProfileIrregularityParams
+    defects: tuple[DippedJointParams | DipParams, ...] = ()
+    wheel_flats: tuple[WheelFlatParams, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -384,6 +475,13 @@ _NESTED_TYPES: dict[str, type] = {
     "rail": RailParams,
     "foundation": FoundationParams,
     "mesh": MeshParams,
+    "random": RandomIrregularityParams,
+    "profile": ProfileIrregularityParams,
+}
+#: lists of mappings: field name -> the dataclass of one entry (from the entry)
+_LIST_ITEM_TYPES: dict[str, Any] = {
+    "defects": lambda entry: DEFECT_PARAMS[entry["kind"]],
+    "wheel_flats": lambda entry: WheelFlatParams,
 }
 
 
@@ -484,7 +582,9 @@ def _known(node: Any) -> str:
 
 
 def _dotted(path: Any) -> str:
-    return ".".join(str(p) for p in path) or "(top level)"
+    """``irregularity.defects[1].half_angle``: list indices in brackets."""
+    text = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in path).lstrip(".")
+    return text or "(top level)"
 
 
 def _schema_at(path: list[Any]) -> Mapping[str, Any]:
@@ -576,6 +676,10 @@ def _build(cls: type, data: Mapping[str, Any]) -> Any:
         value = data[f.name]
         if f.name in _NESTED_TYPES:
             value = _build(_NESTED_TYPES[f.name], value)
+        elif f.name in _LIST_ITEM_TYPES:
+            value = tuple(_build(_LIST_ITEM_TYPES[f.name](e), e) for e in value)
+        elif isinstance(value, float) and value.is_integer() and str(f.type).startswith("int"):
+            value = int(value)  # JSON Schema's "integer" admits 3.0
         elif isinstance(value, list):
             value = tuple(float(x) for x in value)
         elif isinstance(value, int) and not isinstance(value, bool) and "float" in str(f.type):

@@ -149,7 +149,10 @@ def check_physical_case(
 
 
 def check_excitation_crossed(
-    extent: tuple[float, float], wheel_offsets: np.ndarray, amplitude_mm: float
+    extent: tuple[float, float],
+    wheel_offsets: np.ndarray,
+    amplitude_mm: float,
+    key: str = "irregularity.rough_start",
 ) -> None:
     """Refuse a rough zone that the wheels do not all cross from its start.
 
@@ -157,7 +160,8 @@ def check_excitation_crossed(
     leading one, furthest ahead); the train moves towards +x. Every wheel's DAF is reported, so
     the zone must start at or ahead of the leading wheel: a zone that starts behind it is
     partly or wholly never crossed by the leading wheels. Nothing is checked without an
-    excitation (``amplitude_mm = 0``).
+    excitation (``amplitude_mm = 0``). ``key`` is the config key of the zone's start, named
+    in the message (``irregularity.random.start`` for a random zone).
     """
     if amplitude_mm == 0:
         return
@@ -172,11 +176,11 @@ def check_excitation_crossed(
         else:
             how = "misses its first part" if one else "miss its first part"
         raise ConfigError(
-            f"irregularity.rough_start = {start:g} m: the rough zone ({start:g} to {end:g} m) "
+            f"{key} = {start:g} m: the rough zone ({start:g} to {end:g} m) "
             f"must start at or ahead of the leading wheel, which is at x = {lead:g} m at t = 0 "
             f"(wheels at x = {', '.join(f'{x:g}' for x in d)} m; the train moves towards +x); "
             f"{', '.join(missed)} start{'s' if one else ''} past the zone's start and {how}. "
-            f"Use irregularity.rough_start >= {lead:g}"
+            f"Use {key} >= {lead:g}"
         )
 
 
@@ -192,20 +196,30 @@ def hertz_period(cfg: Config) -> float:
     return 2 * math.pi * math.sqrt(m_w / k_h)
 
 
-def rail_wavelength(cfg: Config, speed_kmh: float, wavelength_m: float) -> float:
+def rail_wavelength(cfg: Config, speed_kmh: float, wavelength_m: float | None) -> float:
     """``2 pi / kappa`` [m]: the rail's bending wavelength at the excitation frequency,
     ``kappa = max(beta, (m Omega^2 / EI)^(1/4))``, ``beta = (k / 4 EI)^(1/4)``,
-    ``Omega = 2 pi V / lambda``; the shortest wave of the rail the fine mesh must resolve."""
+    ``Omega = 2 pi V / lambda``; the shortest wave of the rail the fine mesh must resolve
+    (``wavelength_m`` None: no excitation wavelength, Omega = 0)."""
     rail, foundation = cfg.track.rail, cfg.track.foundation
     EI = rail.bending_stiffness
+    if wavelength_m is None:
+        return 2 * math.pi / (foundation.stiffness / (4 * EI)) ** 0.25
     omega = 2 * math.pi * speed_kmh / KMH_PER_M_PER_S / wavelength_m
     beta = (foundation.stiffness / (4 * EI)) ** 0.25
     kappa = max(beta, (rail.mass_per_length * omega**2 / EI) ** 0.25)
     return 2 * math.pi / kappa
 
 
-def resolution_problems(cfg: Config, speed_kmh: float, wavelength_m: float) -> list[str]:
+def resolution_problems(
+    cfg: Config, speed_kmh: float, wavelength_m: float | None, length_name: str = "wavelength_m"
+) -> list[str]:
     """The resolution limits this case breaks, one message each (empty when resolved).
+
+    ``wavelength_m`` is the shortest length [m] the excitation varies over (the sinusoid's
+    wavelength; for the other irregularity kinds see
+    :func:`hsrdyna.excitation.shortest_excitation_length`, named ``length_name`` in the messages);
+    None: only the wheel-on-Hertz-spring period limits the time step.
 
     * time step: at least :data:`MIN_STEPS_PER_PERIOD` steps per ``min(lambda / V, T_H)``;
     * fine elements: at least :data:`MIN_ELEMENTS_PER_WAVELENGTH` per rail bending
@@ -220,7 +234,8 @@ def resolution_problems(cfg: Config, speed_kmh: float, wavelength_m: float) -> l
     problems = []
     speed = speed_kmh / KMH_PER_M_PER_S
     dt = cfg.solver.time_step
-    t_exc = wavelength_m / speed
+    t_exc = math.inf if wavelength_m is None else wavelength_m / speed
+    lam_text = "none" if wavelength_m is None else f"{wavelength_m:g}"
     t_h = hertz_period(cfg)
     period = min(t_exc, t_h)
     if period / dt < MIN_STEPS_PER_PERIOD * (1 - 1e-9):
@@ -232,7 +247,7 @@ def resolution_problems(cfg: Config, speed_kmh: float, wavelength_m: float) -> l
         problems.append(
             f"config key 'solver.time_step' = {dt:g} s: only {period / dt:.3g} steps per "
             f"{what} = {period * 1e3:.4g} ms, fewer than the limit of {MIN_STEPS_PER_PERIOD:g} "
-            f"(speed_kmh = {speed_kmh:g}, wavelength_m = {wavelength_m:g}); use "
+            f"(speed_kmh = {speed_kmh:g}, {length_name} = {lam_text}); use "
             f"solver.time_step <= {period / MIN_STEPS_PER_PERIOD:.3g} s"
         )
     m = cfg.track.mesh
@@ -242,8 +257,8 @@ def resolution_problems(cfg: Config, speed_kmh: float, wavelength_m: float) -> l
         problems.append(
             f"config key 'track.mesh.fine_element_size' = {m.fine_element_size:g} m: only "
             f"{per:.3g} fine elements per rail bending wavelength ({rail_lambda:.3g} m at the "
-            f"excitation frequency of speed_kmh = {speed_kmh:g}, wavelength_m = "
-            f"{wavelength_m:g}), fewer than the limit of {MIN_ELEMENTS_PER_WAVELENGTH:g}; use "
+            f"excitation frequency of speed_kmh = {speed_kmh:g}, {length_name} = "
+            f"{lam_text}), fewer than the limit of {MIN_ELEMENTS_PER_WAVELENGTH:g}; use "
             f"track.mesh.fine_element_size <= {rail_lambda / MIN_ELEMENTS_PER_WAVELENGTH:.3g} m"
         )
     half_vehicle_length = cfg.vehicle.bogie_half_distance + cfg.vehicle.wheelbase_half

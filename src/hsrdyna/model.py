@@ -13,11 +13,11 @@ from dataclasses import dataclass
 
 from .config import Config, ConfigError
 from .contact import hertz_constant
-from .irregularity import Irregularity, from_params
+from .excitation import case_excitation
+from .irregularity import Irregularity
 from .limits import (
     UnresolvedInputWarning,
     case_values,
-    check_excitation_crossed,
     check_physical_case,
     check_run_size,
     estimate_run_size,
@@ -27,7 +27,15 @@ from .track import Mesh, TrackMatrices, assemble, uniform_mesh, window_mesh
 from .units import kmh_to_m_per_s
 from .vehicle import HalfVehicle, half_vehicle
 
-__all__ = ["Model", "CheckedCase", "build_model", "check_model", "check_case", "run_length"]
+__all__ = [
+    "Model",
+    "CheckedCase",
+    "build_model",
+    "case_parameters",
+    "check_model",
+    "check_case",
+    "run_length",
+]
 
 
 @dataclass(frozen=True)
@@ -39,10 +47,15 @@ class Model:
     config : Config
     speed : float
         Train speed V [m/s].
-    speed_kmh, wavelength_m, amplitude_mm : float
-        The study parameters in their study units.
+    speed_kmh : float
+        Train speed [km/h].
+    wavelength_m, amplitude_mm : float or None
+        The sinusoid's wavelength [m] and amplitude [mm]; None for the other
+        ``irregularity.kind`` values.
     vehicle : HalfVehicle
     irregularity : Irregularity
+        The profile the integrator samples at the wheels (eta [m] of x [m]; a
+        :class:`~hsrdyna.irregularity.WheelProfiles`, wheel as last axis, with wheel flats).
     hertz_constant : float
         K_H [N/m^1.5].
     mesh : Mesh
@@ -64,8 +77,8 @@ class Model:
     config: Config
     speed: float
     speed_kmh: float
-    wavelength_m: float
-    amplitude_mm: float
+    wavelength_m: float | None
+    amplitude_mm: float | None
     vehicle: HalfVehicle
     irregularity: Irregularity
     hertz_constant: float
@@ -99,8 +112,10 @@ class CheckedCase:
 
     Attributes
     ----------
-    speed_kmh, wavelength_m, amplitude_mm : float
-        The case, as floats.
+    speed_kmh : float
+        The speed [km/h], as a float.
+    wavelength_m, amplitude_mm : float or None
+        The sinusoid [m, mm] as floats; None for the other irregularity kinds.
     vehicle : HalfVehicle
     irregularity : Irregularity
     end_position : float
@@ -112,8 +127,8 @@ class CheckedCase:
     """
 
     speed_kmh: float
-    wavelength_m: float
-    amplitude_mm: float
+    wavelength_m: float | None
+    amplitude_mm: float | None
     vehicle: HalfVehicle
     irregularity: Irregularity
     end_position: float
@@ -121,27 +136,72 @@ class CheckedCase:
     warnings: tuple[str, ...]
 
 
+def case_parameters(
+    cfg: Config, speed_kmh: object, wavelength_m: object = None, amplitude_mm: object = None
+) -> tuple[float, float | None, float | None]:
+    """The case parameters checked for the configured ``irregularity.kind``.
+
+    ``sinusoidal`` needs ``wavelength_m`` [m] and ``amplitude_mm`` [mm] (as before); the other
+    kinds take their profile from the configuration and refuse them (a value given there
+    would silently do nothing). The speed must be a finite number below the critical speed
+    (:func:`hsrdyna.limits.check_physical_case`).
+
+    Returns
+    -------
+    tuple
+        ``(speed_kmh, wavelength_m, amplitude_mm)`` as floats (None for the other kinds).
+    """
+    kind = cfg.irregularity.kind if isinstance(cfg, Config) else None
+    if kind == "sinusoidal":
+        pairs = (("wavelength_m", wavelength_m), ("amplitude_mm", amplitude_mm))
+        missing = [n for n, v in pairs if v is None]
+        if missing:
+            raise ConfigError(
+                f"{' and '.join(missing)} missing: irregularity.kind = 'sinusoidal' needs the "
+                "sinusoid's wavelength_m [m] and amplitude_mm [mm] (or set irregularity.kind "
+                "to random, profile or none)"
+            )
+        return check_physical_case(cfg, speed_kmh, wavelength_m, amplitude_mm)
+    pairs = (("wavelength_m", wavelength_m), ("amplitude_mm", amplitude_mm))
+    given = [f"{n} = {v!r}" for n, v in pairs if v is not None]
+    if given and kind is not None:
+        raise ConfigError(
+            f"{', '.join(given)}: only irregularity.kind = 'sinusoidal' takes a wavelength and "
+            f"an amplitude; irregularity.kind = {kind!r} takes its profile from the "
+            "configuration (irregularity.random, .profile, .defects, .wheel_flats): leave "
+            "them out (None)"
+        )
+    # only the speed is a case parameter here; 1 m and 0 mm stand in for the absent sinusoid
+    return check_physical_case(cfg, speed_kmh, 1.0, 0.0)[0], None, None
+
+
 def check_model(
     cfg: Config,
     speed_kmh: float,
-    wavelength_m: float,
-    amplitude_mm: float,
+    wavelength_m: float | None = None,
+    amplitude_mm: float | None = None,
     *,
     warn: bool = True,
 ) -> CheckedCase:
     """Every check :func:`build_model` makes, without building the mesh or the matrices.
 
-    Cheap (well under a millisecond a case): a study can check each case of its grid before
-    any job runs. The checks, in order: argument types and ranges, speed below the critical
-    speed, the rough zone (``irregularity.*``) crossed by every wheel, the end of the run, the
+    Cheap (well under a millisecond a case for the sinusoid; a random profile computes its
+    harmonic grid, a measured one reads its file): a study can check each case of its grid
+    before any job runs. The checks, in order: argument types and ranges
+    (:func:`case_parameters`), speed below the critical speed, the profile of
+    ``irregularity.*`` (built and checked by :func:`hsrdyna.excitation.case_excitation`:
+    crossed by every wheel, defects and flats inside the run), the end of the run, the
     resolution limits (refused unless ``solver.allow_unresolved``), ``solver.max_steps`` and
     ``output.max_memory_mb`` (see :mod:`hsrdyna.limits` and docs/limits.md).
 
     Parameters
     ----------
     cfg : Config
-    speed_kmh, wavelength_m, amplitude_mm : float
-        The case [km/h, m, mm].
+    speed_kmh : float
+        Train speed [km/h].
+    wavelength_m, amplitude_mm : float or None
+        The sinusoid [m, mm]: required for ``irregularity.kind: sinusoidal``, refused (must
+        be None) for the other kinds.
     warn : bool
         Issue an :class:`~hsrdyna.limits.UnresolvedInputWarning` per waived limit.
 
@@ -154,28 +214,37 @@ def check_model(
         from .config import ConfigTypeError
 
         raise ConfigTypeError(f"expected a hsrdyna.Config, got {type(cfg).__name__}")
-    speed_kmh, wavelength_m, amplitude_mm = check_physical_case(
+    speed_kmh, wavelength_m, amplitude_mm = case_parameters(
         cfg, speed_kmh, wavelength_m, amplitude_mm
     )
     speed = kmh_to_m_per_s(speed_kmh)
     vehicle = half_vehicle(cfg.vehicle, cfg.scenario.gravity)
-    try:
-        irr = from_params(cfg.irregularity, wavelength_m, amplitude_mm)
-    except ValueError as exc:
-        raise ConfigError(str(exc)) from None
     d = vehicle.wheel_offsets
-    check_excitation_crossed(irr.extent, d, amplitude_mm)
-    # the run ends when the trailing wheel is scenario.run_out past the end of the rough zone
-    end_position = irr.extent[1] + cfg.scenario.run_out - d.min()
-    if end_position <= 0:
+    excitation = case_excitation(cfg, d, wavelength_m, amplitude_mm)
+    irr = excitation.irregularity
+    # the run ends when the trailing wheel is scenario.run_out past the last excitation
+    end_position = excitation.end_position
+    if end_position <= 0 and cfg.irregularity.kind == "sinusoidal":
         raise ConfigError(
             f"irregularity.rough_start = {cfg.irregularity.rough_start:g} m + rough_length = "
             f"{irr.extent[1] - irr.extent[0]:g} m + scenario.run_out = {cfg.scenario.run_out:g}"
             f" m put the end of the run behind its start (the car centre would end at "
             f"{end_position:.3g} m, the trailing wheel starts at x = {d.min():g} m)"
         )
+    if end_position <= 0:
+        raise ConfigError(
+            f"the excitation of irregularity.kind = {cfg.irregularity.kind!r} (with no "
+            f"excitation: irregularity.rough_start = {cfg.irregularity.rough_start:g} m + "
+            f"rough_length = {cfg.irregularity.rough_length:g} m) + scenario.run_out = "
+            f"{cfg.scenario.run_out:g} m put the end of the run behind its start (the car "
+            f"centre would end at {end_position:.3g} m, the trailing wheel starts at x = "
+            f"{d.min():g} m)"
+        )
     n_steps = math.ceil(end_position / speed / cfg.solver.time_step - 1e-9)
-    problems = resolution_problems(cfg, speed_kmh, wavelength_m)
+    length_name = (
+        "wavelength_m" if cfg.irregularity.kind == "sinusoidal" else "shortest excitation length"
+    )
+    problems = resolution_problems(cfg, speed_kmh, excitation.shortest_length, length_name)
     if problems and not cfg.solver.allow_unresolved:
         raise ConfigError(
             "unresolved case (limits and the studies behind them: docs/limits.md; "
@@ -201,7 +270,12 @@ def check_model(
     )
 
 
-def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float) -> Model:
+def build_model(
+    cfg: Config,
+    speed_kmh: float,
+    wavelength_m: float | None = None,
+    amplitude_mm: float | None = None,
+) -> Model:
     """Assemble the model of one case, after every check of :func:`check_model`.
 
     Parameters
@@ -210,10 +284,10 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
         Validated configuration.
     speed_kmh : float
         Train speed [km/h], > 0.
-    wavelength_m : float
-        Irregularity wavelength [m], > 0.
-    amplitude_mm : float
-        Irregularity amplitude [mm], >= 0.
+    wavelength_m : float or None
+        Irregularity wavelength [m], > 0: ``irregularity.kind: sinusoidal`` only (else None).
+    amplitude_mm : float or None
+        Irregularity amplitude [mm], >= 0: ``irregularity.kind: sinusoidal`` only (else None).
 
     Raises
     ------
@@ -252,12 +326,16 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
 
 
 def run_length(
-    cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float
+    cfg: Config,
+    speed_kmh: float,
+    wavelength_m: float | None = None,
+    amplitude_mm: float | None = None,
 ) -> tuple[float, int]:
     """Length of the run of one case, as :func:`build_model` computes it (without the mesh).
 
-    The run ends when the trailing wheel is ``scenario.run_out`` past the end of the rough
-    zone used (``irregularity.end_at_zero_crossing`` included). Cheap (the checks of
+    The run ends when the trailing wheel is ``scenario.run_out`` past the last excitation
+    (the rough zone used, ``irregularity.end_at_zero_crossing`` included; the random zone, a
+    measured profile, the last defect; wheel flats: :mod:`hsrdyna.excitation`). Cheap (the checks of
     :func:`check_model`, no matrices), so the workflow can call it for every case when it
     plans the jobs.
 

@@ -27,6 +27,7 @@ import xarray as xr
 from . import __version__
 from .config import dump_yaml
 from .integrator import RunResult
+from .irregularity import profile_attributes
 from .model import Model
 from .track import rail_deflection_at
 
@@ -175,8 +176,12 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
         ),
         "hsrdyna_version": __version__,
         "speed_kmh": model.speed_kmh,
-        "wavelength_m": model.wavelength_m,
-        "amplitude_mm": model.amplitude_mm,
+        # the sinusoid's case parameters; absent for the other irregularity kinds
+        **{
+            k: v
+            for k, v in (("wavelength_m", model.wavelength_m), ("amplitude_mm", model.amplitude_mm))
+            if v is not None
+        },
         "speed_m_per_s": model.speed,
         "mode": cfg.solver.mode,
         "time_step_s": model.time_step,
@@ -187,8 +192,17 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
         "rail_dofs": model.mesh.n_dof,
         "newton_iterations": run.newton_iterations,
         "reinjections": run.reinjections,
-        "rough_zone_start_m": float(model.irregularity.extent[0]),
-        "rough_zone_end_m": float(model.irregularity.extent[1]),
+        # the track interval of the rail profile (absent when it is zero everywhere)
+        **(
+            {}
+            if model.irregularity.extent is None
+            else {
+                "rough_zone_start_m": float(model.irregularity.extent[0]),
+                "rough_zone_end_m": float(model.irregularity.extent[1]),
+            }
+        ),
+        # what made the profile: kind, spectrum, seed, file checksum, defects, flats
+        **profile_attributes(model.irregularity),
         # every section a case depends on; the study grid does not change a case
         "config": case_config_yaml(cfg),
         **({"warnings": "\n".join(model.warnings)} if getattr(model, "warnings", ()) else {}),

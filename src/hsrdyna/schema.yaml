@@ -177,15 +177,21 @@ properties:
         exclusiveMinimum: 0
         default: null
   irregularity:
-    description: Vertical rail irregularity (a sinusoidal rough zone, MODEL.md section 4).
+    description: >-
+      Vertical rail profile (positive upward): one base profile (kind) plus local defects;
+      wheel flats are felt by their own wheel (docs/irregularity.md, docs/model.md section 4).
     type: object
     additionalProperties: false
     default: {}
     properties:
       kind:
-        description: Irregularity model. Only a sinusoidal rough zone is implemented.
+        description: >-
+          Base profile. sinusoidal - the paper's rough zone (rough_start, rough_length and the
+          case's wavelength_m, amplitude_mm); random - a random profile from a track spectrum
+          (irregularity.random); profile - a measured profile from a CSV file
+          (irregularity.profile.file); none - a perfect rail (defects and flats only).
         type: string
-        enum: [sinusoidal]
+        enum: [sinusoidal, random, profile, none]
         default: sinusoidal
       rough_start:
         description: Track position where the rough zone starts, x_r0 [m].
@@ -205,6 +211,174 @@ properties:
           (0.43 mm for a = 0.5 mm) whose impact dominates the DAF.
         type: boolean
         default: true
+      random:
+        description: >-
+          Random profile (kind random): the sum of harmonics of a one-sided vertical-profile
+          PSD G(Omega) [m^2/(rad/m)], Omega = 2 pi / lambda [rad/m], variance = integral of
+          G dOmega over the band; phases from numpy.random.default_rng(seed), so a seed names
+          one track (docs/irregularity.md).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          spectrum:
+            description: >-
+              Track spectrum. german - the German high-speed spectrum (uses level); fra - the
+              FRA classes of conventional-speed track, far rougher than a high-speed line
+              (uses track_class).
+            type: string
+            enum: [german, fra]
+            default: german
+          level:
+            description: German spectrum - low or high interference (ignored for fra).
+            type: string
+            enum: [low, high]
+            default: low
+          track_class:
+            description: FRA track class, 1 (worst) to 6 (best); null for german.
+            type: [integer, "null"]
+            minimum: 1
+            maximum: 6
+            default: null
+          wavelength_min:
+            description: >-
+              Shortest generated wavelength lambda_min [m]; at least 4 fine rail elements
+              (4 x track.mesh.fine_element_size, 1 m with the default mesh).
+            type: number
+            exclusiveMinimum: 0
+            default: 1.0
+          wavelength_max:
+            description: Longest generated wavelength lambda_max [m], > wavelength_min.
+            type: number
+            exclusiveMinimum: 0
+            default: 50.0
+          harmonics:
+            description: Number of harmonics N at the midpoints of the band [1].
+            type: integer
+            minimum: 1
+            default: 2000
+          seed:
+            description: >-
+              Seed of numpy.random.default_rng for the phases (a non-negative integer); the
+              same seed gives the same track.
+            type: integer
+            minimum: 0
+            default: 0
+          start:
+            description: Track position where the random zone starts, x_s [m].
+            type: number
+            default: 20.0
+          length:
+            description: Length of the random zone, L [m].
+            type: number
+            exclusiveMinimum: 0
+            default: 100.0
+          taper:
+            description: >-
+              Raised-cosine taper at each end of the zone, T [m] (0 <= 2 T <= length).
+            type: number
+            minimum: 0
+            default: 5.0
+      profile:
+        description: Measured profile (kind profile).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          file:
+            description: >-
+              CSV file with the header x_m,eta_m: track position [m] (strictly increasing)
+              and profile [m] (positive upward), linearly interpolated, zero outside; its
+              SHA-256 is stored in the case file. A relative path is relative to the working
+              directory.
+            type: [string, "null"]
+            default: null
+      defects:
+        description: >-
+          Local defects added to the base profile, each a mapping by kind:
+          {kind: dipped_joint, position [m], half_angle [rad], half_length [m]} - a V-shaped
+          dip of depth half_angle x half_length; {kind: dip, position [m], depth [m],
+          length [m]} - a cosine dip (hanging sleeper, weld, settlement). Each must lie ahead
+          of the leading wheel at t = 0.
+        type: array
+        default: []
+        items:
+          type: object
+          required: [kind]
+          properties:
+            kind:
+              description: dipped_joint or dip.
+              type: string
+              enum: [dipped_joint, dip]
+            position:
+              description: Centre of the defect along the track, x0 [m].
+              type: number
+            half_angle:
+              description: dipped_joint - half angle alpha of the V [rad], > 0.
+              type: number
+              exclusiveMinimum: 0
+            half_length:
+              description: dipped_joint - half length b of the V [m], > 0.
+              type: number
+              exclusiveMinimum: 0
+            depth:
+              description: dip - depth d at the centre [m], > 0.
+              type: number
+              exclusiveMinimum: 0
+            length:
+              description: dip - length L [m], > 0.
+              type: number
+              exclusiveMinimum: 0
+          allOf:
+            - if:
+                required: [kind]
+                properties:
+                  kind:
+                    const: dipped_joint
+              then:
+                required: [position, half_angle, half_length]
+                additionalProperties: false
+                properties:
+                  kind: true
+                  position: true
+                  half_angle: true
+                  half_length: true
+            - if:
+                required: [kind]
+                properties:
+                  kind:
+                    const: dip
+              then:
+                required: [position, depth, length]
+                additionalProperties: false
+                properties:
+                  kind: true
+                  position: true
+                  depth: true
+                  length: true
+      wheel_flats:
+        description: >-
+          Wheel flats, each {wheel, length [m], first_contact [m]}: a rounded flat of depth
+          length^2 / (16 vehicle.wheel_radius) on that wheel, first touching the rail when
+          the wheel is at first_contact, then once every turn (2 pi R).
+        type: array
+        default: []
+        items:
+          type: object
+          additionalProperties: false
+          required: [wheel, length, first_contact]
+          properties:
+            wheel:
+              description: Wheel number, 1 (leading) to the number of wheels.
+              type: integer
+              minimum: 1
+            length:
+              description: Flat length L_f [m], > 0 and shorter than the circumference.
+              type: number
+              exclusiveMinimum: 0
+            first_contact:
+              description: Wheel position where the flat first touches the rail, x_f [m].
+              type: number
   scenario:
     description: The run.
     type: object
@@ -212,7 +386,10 @@ properties:
     default: {}
     properties:
       run_out:
-        description: The run ends when the trailing wheel is this far past the rough zone [m].
+        description: >-
+          The run ends when the trailing wheel is this far past the last excitation (the
+          rough or random zone, a measured profile, the last defect) [m]; a wheel flat
+          alone runs until its wheel has turned 4 times past first_contact.
         type: number
         minimum: 0
         default: 5.0

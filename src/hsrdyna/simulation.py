@@ -22,11 +22,11 @@ def simulate(
     config: Config | Mapping[str, Any] | str | Path | None = None,
     *,
     speed_kmh: float,
-    wavelength_m: float,
-    amplitude_mm: float,
+    wavelength_m: float | None = None,
+    amplitude_mm: float | None = None,
     progress: bool = True,
 ) -> xr.Dataset:
-    """Simulate one case: static equilibrium, then the run over the rough zone.
+    """Simulate one case: static equilibrium, then the run over the rail profile.
 
     Parameters
     ----------
@@ -36,10 +36,12 @@ def simulate(
         as a config file is); a YAML file (str or Path); or None for the defaults.
     speed_kmh : float
         Train speed [km/h], a finite int or float > 0 (numpy scalars too; not bool or str).
-    wavelength_m : float
-        Irregularity wavelength [m], > 0.
-    amplitude_mm : float
-        Irregularity amplitude [mm], >= 0.
+    wavelength_m : float, optional
+        Irregularity wavelength [m], > 0: needed for ``irregularity.kind: sinusoidal`` (the
+        default), refused for the other kinds (random, profile, none take their profile
+        from the configuration).
+    amplitude_mm : float, optional
+        Irregularity amplitude [mm], >= 0: as ``wavelength_m``.
     progress : bool
         Draw a progress bar on stderr for long runs (only when stderr is a terminal).
 

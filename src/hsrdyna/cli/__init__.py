@@ -1,8 +1,9 @@
 """The ``hsrdyna`` command line.
 
 One module per group of subcommands (:mod:`~hsrdyna.cli.run`, :mod:`~hsrdyna.cli.steady`,
-:mod:`~hsrdyna.cli.study`, :mod:`~hsrdyna.cli.verify`), each with ``register(subparsers)``
-adding its parsers with ``set_defaults(func=...)``; ``func(args)`` returns the exit code.
+:mod:`~hsrdyna.cli.study`, :mod:`~hsrdyna.cli.verify`, :mod:`~hsrdyna.cli.profile`), each
+with ``register(subparsers)`` adding its parsers with ``set_defaults(func=...)``;
+``func(args)`` returns the exit code.
 Shared options and number parsing live in :mod:`~hsrdyna.cli.common`.
 
 :func:`main` applies one error policy to every subcommand:
@@ -26,13 +27,13 @@ import logging
 import sys
 from collections.abc import Sequence
 
-from . import common, run, steady, study, verify
+from . import common, profile, run, steady, study, verify
 from .common import Parser, UsageError
 
 __all__ = ["main", "build_parser"]
 
 #: The subcommand modules, in the order of ``hsrdyna --help``.
-_GROUPS = (run, steady, study, verify)
+_GROUPS = (run, steady, study, verify, profile)
 
 
 def build_parser() -> Parser:

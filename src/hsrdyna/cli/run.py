@@ -26,11 +26,26 @@ if TYPE_CHECKING:
 __all__ = ["register", "format_table", "case_summary"]
 
 
+def _case_text(ds: xr.Dataset) -> str:
+    """``lambda = 1 m, a = 0.5 mm`` for a sinusoid, else the irregularity kind."""
+    if "wavelength_m" in ds.attrs:
+        return f"lambda = {ds.attrs['wavelength_m']:g} m, a = {ds.attrs['amplitude_mm']:g} mm"
+    kind = ds.attrs.get("irregularity_kind", "?")
+    text = f"irregularity {kind}"
+    if kind == "random":
+        label, seed = ds.attrs["irregularity_spectrum_label"], ds.attrs["irregularity_seed"]
+        text += f" ({label}, seed {seed})"
+    if ds.attrs.get("irregularity_defects", "[]") != "[]":
+        text += ", defects"
+    if ds.attrs.get("irregularity_wheel_flats", "[]") != "[]":
+        text += ", wheel flats"
+    return text
+
+
 def format_table(ds: xr.Dataset) -> str:
     """The per-wheel table printed by ``hsrdyna run``."""
     lines = [
-        f"V = {ds.attrs['speed_kmh']:g} km/h, lambda = {ds.attrs['wavelength_m']:g} m, "
-        f"a = {ds.attrs['amplitude_mm']:g} mm  (mode {ds.attrs['mode']}, "
+        f"V = {ds.attrs['speed_kmh']:g} km/h, {_case_text(ds)}  (mode {ds.attrs['mode']}, "
         f"dt = {ds.attrs['time_step_s']:g} s)",
         f"{'wheel':>5} {'P0 [kN]':>9} {'max f [kN]':>11} {'min f [kN]':>11} {'DAF':>7} "
         f"{'loss [%]':>9}",
@@ -48,7 +63,8 @@ def format_table(ds: xr.Dataset) -> str:
 def case_summary(ds: xr.Dataset) -> dict[str, Any]:
     """The result of one case as plain data (``hsrdyna run --json``); SI units, names say so.
 
-    Keys: ``case`` (``speed_kmh``, ``wavelength_m``, ``amplitude_mm``), ``mode``,
+    Keys: ``case`` (``speed_kmh``, ``wavelength_m``, ``amplitude_mm``; the last two null for
+    an irregularity kind other than sinusoidal), ``irregularity_kind``, ``mode``,
     ``time_step_s``, and ``wheels``: one object per wheel with ``wheel``,
     ``static_wheel_load_N``, ``max_contact_force_N``, ``min_contact_force_N``, ``daf`` and
     ``contact_loss_fraction``.
@@ -66,7 +82,8 @@ def case_summary(ds: xr.Dataset) -> dict[str, Any]:
             }
         )
     return {
-        "case": {axis: float(ds.attrs[axis]) for axis in UNITS},
+        "case": {axis: float(ds.attrs[axis]) if axis in ds.attrs else None for axis in UNITS},
+        "irregularity_kind": str(ds.attrs.get("irregularity_kind", "sinusoidal")),
         "mode": str(ds.attrs["mode"]),
         "time_step_s": float(ds.attrs["time_step_s"]),
         "wheels": wheels,
@@ -78,6 +95,7 @@ def _run(args: argparse.Namespace) -> int:
 
     out = output_path(args.output, "--output")
     cfg = config_from_args(args)
+    _check_case_options(cfg, args)
     ds = simulate(
         cfg,
         speed_kmh=args.speed_kmh,
@@ -98,13 +116,37 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _check_case_options(cfg, args: argparse.Namespace) -> None:
+    """--wavelength-m and --amplitude-mm: needed for irregularity.kind sinusoidal, refused
+    for the other kinds (their profile is in the configuration)."""
+    from ..config import ConfigError
+
+    kind = cfg.irregularity.kind
+    given = [o for o, v in (("--wavelength-m", args.wavelength_m),
+                            ("--amplitude-mm", args.amplitude_mm)) if v is not None]  # fmt: skip
+    if kind == "sinusoidal" and len(given) < 2:
+        missing = [o for o in ("--wavelength-m", "--amplitude-mm") if o not in given]
+        raise ConfigError(
+            f"{' and '.join(missing)} required: irregularity.kind = 'sinusoidal' (the default) "
+            "needs the sinusoid's wavelength [m] and amplitude [mm]; or set irregularity.kind "
+            "(random, profile, none) with --config or --set"
+        )
+    if kind != "sinusoidal" and given:
+        raise ConfigError(
+            f"{' and '.join(given)}: only for irregularity.kind 'sinusoidal'; irregularity.kind "
+            f"= {kind!r} takes its profile from the configuration (leave them out)"
+        )
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``run`` subcommand."""
     p = sub.add_parser(
         "run",
         help="simulate one case; print the DAF of each wheel, optionally write NetCDF",
-        description="Simulate one case (static equilibrium, then the run over the rough "
-        "zone) and print the DAF of each wheel. With --output, write the time histories to "
+        description="Simulate one case (static equilibrium, then the run over the rail "
+        "profile of irregularity.kind: sinusoidal needs --wavelength-m and --amplitude-mm, "
+        "random, profile and none take it from the configuration) and print the DAF of each "
+        "wheel. With --output, write the time histories to "
         "a NetCDF file (none is written otherwise).",
     )
     add_config_arguments(p)
@@ -113,12 +155,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         help=f"{UNITS['speed_kmh']}, > 0",
     )  # fmt: skip
     p.add_argument(
-        "--wavelength-m", type=positive_number, required=True, metavar="L",
-        help=f"{UNITS['wavelength_m']}, > 0",
+        "--wavelength-m", type=positive_number, metavar="L",
+        help=f"{UNITS['wavelength_m']}, > 0 (irregularity.kind sinusoidal only, needed there)",
     )  # fmt: skip
     p.add_argument(
-        "--amplitude-mm", type=nonnegative_number, required=True, metavar="A",
-        help=f"{UNITS['amplitude_mm']}, >= 0",
+        "--amplitude-mm", type=nonnegative_number, metavar="A",
+        help=f"{UNITS['amplitude_mm']}, >= 0 (irregularity.kind sinusoidal only, needed there)",
     )  # fmt: skip
     p.add_argument(
         "--output", "-o", metavar="FILE",
