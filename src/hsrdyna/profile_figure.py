@@ -61,9 +61,12 @@ def profile_figure(
     )
     if target is not None:
         ax2.loglog(target[0], target[1], "k--", lw=1.5, label=target_label)
+        g = np.asarray(target[1])
+        ax2.set_ylim(g.min() * 1e-3, g.max() * 10)
     if band is not None:
         for om in band:
             ax2.axvline(om, color="0.5", lw=0.8, ls=":")
+        ax2.set_xlim(band[0] / 2, band[1] * 4)
         ax2.text(
             band[0], ax2.get_ylim()[0], " generated band", fontsize=8, color="0.4", va="bottom"
         )

@@ -109,7 +109,7 @@ def _profile(args: argparse.Namespace) -> int:
         what = f", {base.spectrum.label}, seed {base.seed}" if label else ""
         title = (
             f"rail profile, irregularity.kind = {attrs['irregularity_kind']}{what}"
-            + f"; σ = {np.std(eta) * 1e3:.3g} mm over the samples; Welch segments "
+            + f"\nσ = {np.std(eta) * 1e3:.3g} mm over the samples; Welch segments "
             f"{min(segment, end - start):.4g} m"
         )
         save_png(
