@@ -100,6 +100,24 @@ rule verification_td_fd:
         "../scripts/verification_td_fd.py"
 
 
+rule verification_tracks:
+    output:
+        convergence=f"{DOCS}/data/{vt.TRACKS_CONVERGENCE}",
+        dipped_joint=f"{DOCS}/data/{vt.TRACKS_DIPPED_JOINT}",
+        wheel_flat=f"{DOCS}/data/{vt.TRACKS_WHEEL_FLAT}",
+    log:
+        f"{VER_LOGS}/tracks.log",
+    resources:
+        mem_mb=SOLVE_MEM_MB,
+        runtime=15,
+    params:
+        config=VER_RUN_CONFIG,
+    message:
+        "Real-track kinds: convergence, dipped joint vs P2, wheel flat vs speed"
+    script:
+        "../scripts/verification_tracks.py"
+
+
 rule verification_tables:
     input:
         convergence_daf=expand(
@@ -136,6 +154,9 @@ rule verification_tables:
 rule verification_report:
     input:
         **rules.verification_tables.output,
+        tracks_convergence=rules.verification_tracks.output.convergence,
+        tracks_dipped_joint=rules.verification_tracks.output.dipped_joint,
+        tracks_wheel_flat=rules.verification_tracks.output.wheel_flat,
     output:
         report=f"{DOCS}/{vr.REPORT_NAME}",
         figures=[f"{DOCS}/figures/{name}" for name in vr.FIGURE_FILES.values()],

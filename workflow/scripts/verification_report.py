@@ -20,6 +20,9 @@ paths = {
     tables.WINDOW_VS_FIXED: inp["window_vs_fixed"],
     tables.WINDOW_PARAMETERS: inp["window_parameters"],
     tables.TD_VS_FD: inp["td_vs_fd"],
+    tables.TRACKS_CONVERGENCE: inp["tracks_convergence"],
+    tables.TRACKS_DIPPED_JOINT: inp["tracks_dipped_joint"],
+    tables.TRACKS_WHEEL_FLAT: inp["tracks_wheel_flat"],
 }
 td = td_fd_check(tables.read_table(inp["td_vs_fd"]), cfg, settings)
 path = render_report(

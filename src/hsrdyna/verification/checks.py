@@ -16,7 +16,10 @@ the pass flag, plus the curves a figure of that check draws. Nothing here draws 
 * :func:`td_fd_check`: time domain vs frequency domain, from the table of
   :func:`hsrdyna.verification.time_domain.td_fd_setting`;
 * :func:`comparison_check` and :func:`bound_check`: the DAF convergence and window tables
-  (:mod:`hsrdyna.verification.tables`).
+  (:mod:`hsrdyna.verification.tables`);
+* :func:`tracks_check`: the real-track kinds (random profile, dipped joint, wheel flat):
+  convergence in dt and mesh; the dipped joint against the British Rail P2 formula with the
+  track mapped to :func:`track_point_model`; the wheel flat against speed.
 """
 
 from __future__ import annotations
@@ -53,6 +56,11 @@ __all__ = [
     "td_fd_check",
     "comparison_check",
     "bound_check",
+    "TrackPointModel",
+    "TracksCheck",
+    "p2_formula",
+    "track_point_model",
+    "tracks_check",
 ]
 
 #: point load of the static and moving-load checks [N]
@@ -855,7 +863,9 @@ class TrackPointModel:
     * ``C_t = (3/4) K_t c / k = 3 c / (2 beta)``,
 
     all per rail and per wheel, as the half model is (``k, c, m`` of one rail; the unsprung
-    mass ``M_u`` is half a wheelset).
+    mass ``M_u`` is half a wheelset). With damping the real part of ``D`` also holds
+    ``+(3/32) K_t (omega c / k)^2``, an apparent mass of ``-(3/32) K_t c^2 / k^2`` (-9 kg with
+    the defaults); it is left out: it changes the P2 force by 0.3 %.
 
     Attributes
     ----------

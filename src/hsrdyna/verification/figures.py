@@ -13,12 +13,14 @@ from matplotlib.figure import Figure
 
 from ..fileio import atomic_write
 from ..units import m_per_s_to_kmh
-from .checks import MovingLoadCheck, TdFdCheck, WinklerCheck
+from .checks import MovingLoadCheck, TdFdCheck, TracksCheck, WinklerCheck
 
 __all__ = [
     "winkler_figure",
     "moving_load_figure",
     "td_fd_figure",
+    "tracks_p2_figure",
+    "tracks_flat_figure",
     "save_png",
 ]
 
@@ -144,4 +146,72 @@ def td_fd_figure(check: TdFdCheck, wheels: tuple[int, ...] = (1, 4)) -> Figure:
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("dynamic contact force amplitude |F| [N]")
     axes[0].legend(fontsize=7)
+    return fig
+
+
+def tracks_p2_figure(check: TracksCheck) -> Figure:
+    """Peak contact force on the dipped joints against the P2 formula, and their ratio."""
+    df = check.dipped_joint
+    fig = Figure(figsize=(10, 4), layout="tight")
+    ax1, ax2 = fig.subplots(1, 2)
+    first = df[df.half_length_m == df.half_length_m.iloc[0]]
+    ax1.plot(first.speed_kmh, first.P2_formula_N / 1e3, "k--", lw=2,
+             label="P2 formula (Jenkins et al. 1974)")  # fmt: skip
+    for i, (b, d) in enumerate(df.groupby("half_length_m", sort=True)):
+        c = f"C{i}"
+        ax1.plot(d.speed_kmh, d.peak_N / 1e3, "o-", color=c, label=f"hsrdyna peak, b = {b:g} m")
+        ax2.plot(d.speed_kmh, d.ratio, "o-", color=c, label=f"b = {b:g} m")
+        lost = d[d.contact_loss]
+        if not lost.empty:
+            ax1.plot(lost.speed_kmh, lost.peak_N / 1e3, "x", color="C3", ms=9)
+    ax1.axhline(df.P0_N.iloc[0] / 1e3, color="0.6", lw=0.8)
+    ax1.set_xlabel("speed [km/h]")
+    ax1.set_ylabel("peak contact force, wheel 1 [kN]")
+    ax1.set_title(f"dipped joint 2α = {2e3 * df.half_angle_rad.iloc[0]:g} mrad "
+                  "(x: contact lost after the peak)", fontsize=9)  # fmt: skip
+    ax1.legend(fontsize=8)
+    ax1.grid(alpha=0.3)
+    ax2.axhline(1.0, color="k", lw=0.8)
+    ax2.set_xlabel("speed [km/h]")
+    ax2.set_ylabel("simulated peak / P2 formula [1]")
+    tm = check.track
+    ax2.set_title(
+        f"Kt = {tm.stiffness:.3g} N/m, Mt = {tm.mass:.3g} kg, Ct = {tm.damping:.3g} N s/m, "
+        f"Mu = {tm.unsprung_mass:.4g} kg",
+        fontsize=8,
+    )
+    ax2.legend(fontsize=8)
+    ax2.grid(alpha=0.3)
+    return fig
+
+
+def tracks_flat_figure(check: TracksCheck) -> Figure:
+    """Peak contact force of the flatted wheel against speed."""
+    df = check.wheel_flat
+    fig = Figure(figsize=(6.5, 4.2), layout="tight")
+    ax = fig.subplots()
+    ax.plot(df.speed_kmh, df.peak_N / 1e3, "o-", color="C0", label="peak contact force")
+    lost = df[df.contact_loss]
+    if not lost.empty:
+        ax.plot(lost.speed_kmh, lost.peak_N / 1e3, "x", color="C3", ms=8, label="contact lost")
+    ax.axhline(df.P0_N.iloc[0] / 1e3, color="0.6", lw=0.8, label="static load P0")
+    v, f = check.flat_maximum
+    ax.annotate(
+        f"maximum {f / 1e3:.0f} kN at {v:g} km/h",
+        (v, f / 1e3),
+        xytext=(10, -25),
+        textcoords="offset points",
+        fontsize=8,
+        arrowprops={"arrowstyle": "->"},
+    )
+    r0 = df.iloc[0]
+    ax.set_title(
+        f"wheel flat L = {r0.flat_length_m * 1e3:g} mm, depth {r0.flat_depth_m * 1e3:.2f} mm, "
+        "perfect rail",
+        fontsize=9,
+    )
+    ax.set_xlabel("speed [km/h]")
+    ax.set_ylabel("peak contact force of the flatted wheel [kN]")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
     return fig

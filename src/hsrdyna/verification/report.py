@@ -29,12 +29,14 @@ from .checks import (
     MovingLoadCheck,
     ReceptanceCheck,
     TdFdCheck,
+    TracksCheck,
     VehicleCheck,
     WinklerCheck,
     bound_check,
     comparison_check,
     moving_load_check,
     receptance_check,
+    tracks_check,
     vehicle_check,
     winkler_check,
 )
@@ -55,6 +57,7 @@ __all__ = [
     "td_fd_section",
     "convergence_section",
     "window_section",
+    "tracks_section",
     "markdown_table",
     "mark",
     "number",
@@ -67,9 +70,43 @@ FIGURE_FILES: dict[str, str] = {
     "winkler": "verification_winkler_fe.png",
     "moving_load": "verification_moving_load.png",
     "td_fd": "verification_td_vs_fd.png",
+    "tracks_p2": "verification_dipped_joint_p2.png",
+    "tracks_flat": "verification_wheel_flat_speed.png",
 }
 #: the columns of the convergence ladder not shown in the report (wall times: not reproducible)
 LADDER_HIDDEN = ("wall_s",)
+#: what section 8 says about the P2 ratios (the numbers are in its table)
+TRACKS_P2_EXPLANATION = (
+    "With ramps of b = 6 m each side (the long ramps the formula assumes) the peak follows the "
+    "formula within 1 to 2.5 % at every speed from 50 to 300 km/h. What is left is the formula's "
+    "own simplification: it reduces the continuous beam to one mass-spring-damper (Kt, Mt, Ct are "
+    "the first-order terms of the beam's point receptance at low frequency, while the P2 response "
+    "near 50 Hz already sees its frequency dependence) and takes the contact as rigid (the Hertz "
+    "spring is left out). With the shorter joint, b = 1 m, the ratio spreads more (0.96 to 1.18): "
+    "the wheel reaches the joint still oscillating from the change of slope where the dip begins "
+    "(x0 − b), b/V earlier, and that oscillation adds to or subtracts from the joint's response "
+    "depending on b/V against the P2 period (about 21 ms): at 150 km/h b/V = 24 ms, about one "
+    "period, and it subtracts; at 250 and 300 km/h b/V = 14 and 12 ms, about half a period, and it "
+    "adds. The formula knows only the angle 2α, not b. Where the table says the wheel lost contact "
+    "(b = 1 m, 250 and 300 km/h), it does so after the peak, where the dip ends (x0 + b) and the "
+    "rail's slope turns back to zero: the loss does not make the peak. The low-passed peak (< 150 "
+    "Hz) is close to the raw one: on the continuous foundation the V excites little above the P2 "
+    "resonance (no separate P1 peak: the rail's effective mass is small and the V has no step)."
+)
+#: what section 8 says about the wheel flat against speed
+TRACKS_FLAT_EXPLANATION = (
+    "At low speed the wheel follows the flat: the force dips as the wheel descends and rises as it "
+    "climbs back, a response of the wheel on the track's P2 spring (the time to cross the flat, "
+    "L_f/V, is 9 ms at 20 km/h, close to half the P2 period; the slightly higher peak at 20 than at"
+    " 30 km/h is probably that resonance). The rail, deflected statically by P0/Kt ≈ 0.48 mm — more"
+    " than the flat's depth — springs up behind the unloading wheel, so contact holds up to about "
+    "55 km/h. Faster, the wheel leaves the rail on the flat and re-impacts on its far side: the "
+    "impact grows with speed as the flat's rising edge lifts the wheel faster (the climbing rate "
+    "grows with V), and it falls again at high speed because the wheel has less time, about L_f/V, "
+    "to fall into the flat (under P0 alone it would need about 4 ms to fall the flat's depth; it "
+    "crosses the flat in 1.1 ms at 160 km/h). The two effects make the maximum; its speed depends "
+    "on the flat (length, depth), the unsprung mass and the track."
+)
 
 
 def number(x: float) -> str:
@@ -130,6 +167,8 @@ class VerificationData:
         Table file name (:mod:`.tables`) -> the path shown in the report.
     static_wheel_load : float
         P0 [N].
+    tracks : TracksCheck or None
+        The real-track kinds (section 8); None when its convergence table is absent.
     """
 
     winkler: WinklerCheck
@@ -144,6 +183,7 @@ class VerificationData:
     window_parameters: BoundCheck | None
     paths: Mapping[str, str]
     static_wheel_load: float
+    tracks: TracksCheck | None = None
 
 
 def gather(
@@ -174,6 +214,14 @@ def gather(
 
     conv, ladder = read(tables.CONVERGENCE_DAF), read(tables.CONVERGENCE_LADDER)
     win, params = read(tables.WINDOW_VS_FIXED), read(tables.WINDOW_PARAMETERS)
+    tracks_conv = read(tables.TRACKS_CONVERGENCE)
+    tracks = (
+        None
+        if tracks_conv is None
+        else tracks_check(
+            cfg, tracks_conv, read(tables.TRACKS_DIPPED_JOINT), read(tables.TRACKS_WHEEL_FLAT)
+        )
+    )
     return VerificationData(
         winkler=winkler_check(cfg),
         moving_load=moving_load_check(cfg),
@@ -191,6 +239,7 @@ def gather(
         ),
         paths=shown,
         static_wheel_load=half_vehicle(cfg.vehicle, cfg.scenario.gravity).static_wheel_load,
+        tracks=tracks,
     )
 
 
@@ -587,6 +636,143 @@ def window_section(
     return Section(title, body, passed)
 
 
+def tracks_section(
+    check: TracksCheck | None, paths: Mapping[str, str], figures: Mapping[str, str]
+) -> Section:
+    """Section 8 from the tables :data:`.tables.TRACKS_CONVERGENCE`, ``TRACKS_DIPPED_JOINT``
+    and ``TRACKS_WHEEL_FLAT`` (:mod:`hsrdyna.verification.track_studies`)."""
+    title = "8. Real-track kinds: random profile, dipped joint, wheel flat"
+    path = paths[tables.TRACKS_CONVERGENCE]
+    if check is None:
+        return Section(title, _missing(path), None)
+    conv = check.convergence
+    body = (
+        "The irregularity kinds beyond the sinusoid (`irregularity.kind: random`, "
+        "`irregularity.defects`, `irregularity.wheel_flats`; docs/model.md §4). "
+        "Command: `snakemake --cores 2 verification` (rule `verification_tracks`).\n\n"
+        "**Convergence** (decides): the DAF of every wheel at the default time step and mesh "
+        "against a run with dt/4 and h/2, for a 30 m German-high random zone at 300 km/h, the "
+        "dipped joint below at 200 km/h and the wheel flat below at 100 km/h. "
+    )
+    if conv.missing_columns:
+        body += _comparison_body(conv, path, "")
+    else:
+        rows = [
+            [
+                r.case,
+                f"{r.speed_kmh:g}",
+                int(r.wheel),
+                f"{r.daf_default:.5f}",
+                f"{r.daf_refined:.5f}",
+                f"{r.rel_diff:.2e}",
+                f"{r.tolerance:g}",
+                mark(p),
+            ]
+            for (_, r), p in zip(conv.table.iterrows(), conv.row_passed, strict=True)
+        ]
+        body += (
+            f"Read from `{path}`; check per row: |rel_diff| ≤ tolerance.\n\n"
+            + markdown_table(
+                [
+                    "case",
+                    "V [km/h]",
+                    "wheel",
+                    "DAF default",
+                    "DAF dt/4, h/2",
+                    "rel. diff.",
+                    "tolerance",
+                    "check",
+                ],
+                rows,
+            )
+            + "\n"
+        )
+    tm = check.track
+    dj = check.dipped_joint
+    body += (
+        "\n**Dipped joint vs the British Rail P2 formula** (information: the formula is an "
+        "approximation). Jenkins et al. (1974): P2 = P0 + 2α V sqrt(Mu/(Mu+Mt)) "
+        "(1 − π Ct/(4 sqrt(Kt (Mu+Mt)))) sqrt(Kt Mu), with 2α the total change of slope at "
+        "the joint. The track is mapped to one mass-spring-damper per wheel and rail from the "
+        "point dynamic stiffness of the infinite beam on the Kelvin foundation, "
+        "D(ω) = 8EIλ³, λ⁴ = (k + iωc − mω²)/(4EI), to first order in ω: "
+        f"Kt = 2k/β = {tm.stiffness:.4g} N/m, Mt = 3m/(2β) = {tm.mass:.4g} kg, "
+        f"Ct = 3c/(2β) = {tm.damping:.4g} N s/m (β = {tm.beta:.4g} 1/m); Mu = half a "
+        f"wheelset = {tm.unsprung_mass:.6g} kg. P2 resonance "
+        f"{tm.p2_frequency:.3g} Hz, damping ratio {tm.p2_damping_ratio:.3g}.\n"
+    )
+    if dj is None:
+        body += "\n" + _missing(paths[tables.TRACKS_DIPPED_JOINT])
+    else:
+        r0 = dj.iloc[0]
+        lengths = ", ".join(f"{b:g}" for b in sorted(dj.half_length_m.unique()))
+        rows = [
+            [
+                f"{r.half_length_m:g}",
+                f"{r.speed_kmh:g}",
+                f"{r.P2_formula_N / 1e3:.2f}",
+                f"{r.peak_N / 1e3:.2f}",
+                f"{r.peak_lowpass_N / 1e3:.2f}",
+                f"{r.ratio:.3f}",
+                f"{r.ratio_lowpass:.3f}",
+                "yes" if r.contact_loss else "no",
+            ]
+            for _, r in dj.iterrows()
+        ]
+        body += (
+            f"\nDipped joints: half angle α = {r0.half_angle_rad:g} rad (2α = "
+            f"{2 * r0.half_angle_rad * 1e3:g} mrad), half length b = {lengths} m (depth αb), "
+            f"at x0 = 20 m on an otherwise perfect rail (`irregularity.kind: none`); wheel 1. "
+            f"From `{paths[tables.TRACKS_DIPPED_JOINT]}`.\n\n"
+            + markdown_table(
+                [
+                    "b [m]",
+                    "V [km/h]",
+                    "P2 formula [kN]",
+                    "peak [kN]",
+                    "peak < 150 Hz [kN]",
+                    "peak / P2",
+                    "(< 150 Hz) / P2",
+                    "contact lost",
+                ],
+                rows,
+            )
+            + "\n\n"
+            + TRACKS_P2_EXPLANATION
+            + f"\n\n![P2 comparison]({figures['tracks_p2']})\n"
+        )
+    wf = check.wheel_flat
+    if wf is None:
+        body += "\n" + _missing(paths[tables.TRACKS_WHEEL_FLAT])
+    else:
+        v_max, f_max = check.flat_maximum
+        r0 = wf.iloc[0]
+        rows = [
+            [
+                f"{r.speed_kmh:g}",
+                f"{r.peak_N / 1e3:.2f}",
+                f"{r.daf:.3f}",
+                f"{r.min_N / 1e3:.2f}",
+                f"{100 * r.contact_loss_fraction:.2f}",
+            ]
+            for _, r in wf.iterrows()
+        ]
+        body += (
+            f"\n**Wheel flat against speed** (information). A rounded flat of length "
+            f"{r0.flat_length_m * 1e3:g} mm (depth L²/(16R) = {r0.flat_depth_m * 1e3:.3g} mm) "
+            f"on wheel 1, perfect rail, dt = 2.5e-5 s and fine elements 0.125 m (resolved up "
+            f"to 300 km/h, docs/limits.md). From `{paths[tables.TRACKS_WHEEL_FLAT]}`. The "
+            f"largest peak is {f_max / 1e3:.1f} kN at {v_max:g} km/h.\n\n"
+            + markdown_table(
+                ["V [km/h]", "peak [kN]", "DAF", "min force [kN]", "loss [% of steps]"], rows
+            )
+            + "\n\n"
+            + TRACKS_FLAT_EXPLANATION
+            + f"\n\n![wheel flat vs speed]({figures['tracks_flat']})\n"
+        )
+    return Section(title, body, check.passed)
+
+
 # --------------------------------------------------------------------------------------------
 def build_report(
     data: VerificationData,
@@ -619,6 +805,7 @@ def build_report(
         td_fd_section(data.td_fd, fig["td_fd"], data.td_fd_note),
         convergence_section(data.convergence, data.ladder, data.paths),
         window_section(data.window, data.window_parameters, data.paths),
+        tracks_section(data.tracks, data.paths, fig),
     ]
     summary = markdown_table(
         ["section", "result"],
@@ -651,6 +838,8 @@ def render_report(
         moving_load_figure,
         save_png,
         td_fd_figure,
+        tracks_flat_figure,
+        tracks_p2_figure,
         winkler_figure,
     )
 
@@ -660,6 +849,10 @@ def render_report(
     save_png(moving_load_figure(data.moving_load), figdir / FIGURE_FILES["moving_load"])
     if data.td_fd is not None:
         save_png(td_fd_figure(data.td_fd), figdir / FIGURE_FILES["td_fd"])
+    if data.tracks is not None and data.tracks.dipped_joint is not None:
+        save_png(tracks_p2_figure(data.tracks), figdir / FIGURE_FILES["tracks_p2"])
+    if data.tracks is not None and data.tracks.wheel_flat is not None:
+        save_png(tracks_flat_figure(data.tracks), figdir / FIGURE_FILES["tracks_flat"])
     text = build_report(data, generator, __version__, config_note)
     return atomic_write(outdir / REPORT_NAME, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
@@ -673,7 +866,7 @@ def write_report(
     ----------
     outdir : path
         Documentation directory; the tables of the solver studies are read from
-        ``<outdir>/data/`` (sections 6 and 7; absent: "not yet produced").
+        ``<outdir>/data/`` (sections 6, 7 and 8; absent: "not yet produced").
     cfg : Config, optional
         Configuration (default: the built-in defaults).
     time_domain : bool

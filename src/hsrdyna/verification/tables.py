@@ -26,6 +26,9 @@ __all__ = [
     "WINDOW_VS_FIXED",
     "WINDOW_PARAMETERS",
     "TD_VS_FD",
+    "TRACKS_CONVERGENCE",
+    "TRACKS_DIPPED_JOINT",
+    "TRACKS_WHEEL_FLAT",
     "DATA_FILES",
     "comparison_row",
     "concat_tables",
@@ -55,6 +58,12 @@ WINDOW_VS_FIXED = "window_vs_fixed.csv"
 WINDOW_PARAMETERS = "window_parameters.csv"
 #: time-domain vs frequency-domain force amplitudes, every discretisation setting
 TD_VS_FD = "td_vs_fd.csv"
+#: real-track kinds: DAF at the default dt and mesh vs dt/4 and h/2 (comparison table + case)
+TRACKS_CONVERGENCE = "tracks_convergence.csv"
+#: dipped joint: peak contact force vs the P2 formula, per speed
+TRACKS_DIPPED_JOINT = "tracks_dipped_joint.csv"
+#: wheel flat: peak contact force vs speed
+TRACKS_WHEEL_FLAT = "tracks_wheel_flat.csv"
 #: every table under ``<docs>/data/``
 DATA_FILES: tuple[str, ...] = (
     CONVERGENCE_DAF,
@@ -62,6 +71,9 @@ DATA_FILES: tuple[str, ...] = (
     WINDOW_VS_FIXED,
     WINDOW_PARAMETERS,
     TD_VS_FD,
+    TRACKS_CONVERGENCE,
+    TRACKS_DIPPED_JOINT,
+    TRACKS_WHEEL_FLAT,
 )
 
 

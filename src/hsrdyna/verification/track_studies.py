@@ -32,6 +32,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DIPPED_JOINT",
+    "LONG_DIPPED_JOINT",
     "P2_SPEEDS_KMH",
     "WHEEL_FLAT",
     "FLAT_SPEEDS_KMH",
@@ -47,6 +48,8 @@ __all__ = [
 
 #: the dipped joint of the P2 study: 2 alpha = 4 mrad, b = 1 m each side (2 mm deep), at 20 m
 DIPPED_JOINT: dict[str, float] = {"position": 20.0, "half_angle": 0.002, "half_length": 1.0}
+#: the same angle with 6 m ramps: the long-ramp limit the P2 formula assumes
+LONG_DIPPED_JOINT: dict[str, float] = {"position": 20.0, "half_angle": 0.002, "half_length": 6.0}
 #: speeds of the P2 study [km/h]
 P2_SPEEDS_KMH: tuple[float, ...] = (50.0, 100.0, 150.0, 200.0, 250.0, 300.0)
 #: the wheel flat of the flat study: 50 mm long on wheel 1 (0.34 mm deep with R = 0.46 m)
@@ -88,14 +91,14 @@ def wheel_flat_overrides(flat: Mapping[str, float] = WHEEL_FLAT) -> dict[str, An
 def dipped_joint_study(
     cfg: Config,
     speeds_kmh: Sequence[float] = P2_SPEEDS_KMH,
-    joint: Mapping[str, float] = DIPPED_JOINT,
+    joints: Sequence[Mapping[str, float]] = (DIPPED_JOINT, LONG_DIPPED_JOINT),
 ) -> pd.DataFrame:
     """Peak contact force of wheel 1 on a dipped joint against the P2 formula, per speed.
 
     Returns
     -------
     DataFrame
-        One row per speed: ``speed_kmh, half_angle_rad, half_length_m, P0_N,
+        One row per joint and speed: ``speed_kmh, half_angle_rad, half_length_m, P0_N,
         P2_formula_N, peak_N`` (largest contact force of wheel 1 over the run),
         ``peak_lowpass_N`` (of the force low-passed at :data:`P2_LOWPASS_HZ`, zero phase),
         ``ratio`` (= peak / P2 formula), ``ratio_lowpass``, ``contact_loss`` (wheel 1 left
@@ -104,11 +107,10 @@ def dipped_joint_study(
     import pandas as pd
     from scipy.signal import butter, sosfiltfilt
 
-    c = cfg.replace(dipped_joint_overrides(joint))
-    tm = track_point_model(c)
+    tm = track_point_model(cfg)
     rows = []
-    for v in speeds_kmh:
-        ds = _simulate(c, v)
+    for joint, v in ((j, v) for j in joints for v in speeds_kmh):
+        ds = _simulate(cfg.replace(dipped_joint_overrides(joint)), v)
         f = ds.contact_force.sel(wheel=1).values
         fs = 1.0 / float(ds.attrs["time_step_s"]) / int(ds.attrs["sample_stride"])
         low = sosfiltfilt(butter(4, P2_LOWPASS_HZ, fs=fs, output="sos"), f)
