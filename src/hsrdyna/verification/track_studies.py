@@ -69,9 +69,12 @@ P2_LOWPASS_HZ = 150.0
 
 
 def _simulate(cfg: Config, speed_kmh: float):
+    """One run; a configuration beyond the resolution limits (e.g. a workflow test's coarse
+    time step) runs anyway, with a warning: with the defaults every case here is resolved."""
     from ..simulation import simulate
 
-    return simulate(cfg, speed_kmh=speed_kmh, progress=False)
+    return simulate(cfg.replace({"solver.allow_unresolved": True}), speed_kmh=speed_kmh,
+                    progress=False)  # fmt: skip
 
 
 def dipped_joint_overrides(joint: Mapping[str, float] = DIPPED_JOINT) -> dict[str, Any]:
