@@ -201,3 +201,15 @@ def test_profile_command_refuses_bad_input_and_writes_nothing(tmp_path, monkeypa
     assert main(["profile", "--set", "irregularity.kind=none", "--output", "p.csv"]) == 2
     assert "zero everywhere" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_steady_state_refuses_a_profile_that_is_not_a_sinusoid(capsys):
+    from hsrdyna.steady import linear_steady_state
+
+    cfg = hsrdyna.load_config(overrides=RANDOM)
+    with pytest.raises(ConfigError, match="irregularity.kind = 'random'"):
+        linear_steady_state(cfg, 300.0, 1.0, 0.5)
+    argv = ["steady", "--speed-kmh", "300", "--wavelength-m", "1", "--amplitude-mm", "0.5",
+            "--set", "irregularity.kind=none"]  # fmt: skip
+    assert main(argv) == 2
+    assert "irregularity.kind = 'none'" in capsys.readouterr().err

@@ -525,11 +525,18 @@ def linear_steady_state(
     ConfigError
         For a case that :func:`hsrdyna.limits.check_physical_case` refuses, as ``run`` does
         (a non-finite or out-of-range case value, a speed at or above the track's critical
-        speed), or a speed with no decaying rail steady state.
+        speed), or a speed with no decaying rail steady state; or an ``irregularity.kind``
+        other than ``sinusoidal`` (the steady state is that of an infinitely long sinusoid).
     """
     speed_kmh, wavelength_m, amplitude_mm = check_physical_case(
         cfg, speed_kmh, wavelength_m, amplitude_mm
     )
+    if cfg.irregularity.kind != "sinusoidal":
+        raise ConfigError(
+            f"irregularity.kind = {cfg.irregularity.kind!r}: the frequency-domain steady state "
+            "is that of a sinusoidal irregularity; use irregularity.kind: sinusoidal (or "
+            "hsrdyna run for this profile)"
+        )
     hv = half_vehicle(cfg.vehicle, cfg.scenario.gravity)
     k_h = linearised_stiffness(
         hertz_constant(cfg.contact.hertz_constant, cfg.vehicle.wheel_radius), hv.static_wheel_load
