@@ -252,12 +252,48 @@ class MeshParams:
 
 
 @dataclass(frozen=True)
+class SleeperParams:
+    """Discrete supports per rail seat (Zhai, Wang & Lin 2004): sleeper ``spacing`` and
+    ``first`` sleeper position [m]; pad, ballast and subgrade stiffness [N/m] and damping
+    [N s/m]; sleeper and ballast masses [kg]; shear coupling of neighbouring ballast masses."""
+
+    spacing: float = 0.6
+    first: float = 0.3
+    pad_stiffness: float = 6.5e7
+    pad_damping: float = 7.5e4
+    sleeper_mass: float = 125.5
+    ballast_stiffness: float = 1.3775e8
+    ballast_damping: float = 5.88e4
+    ballast_mass: float = 531.4
+    subgrade_stiffness: float = 7.75e7
+    subgrade_damping: float = 3.115e4
+    ballast_shear_stiffness: float = 0.0
+    ballast_shear_damping: float = 0.0
+
+
+@dataclass(frozen=True)
+class SectionParams:
+    """A stretch ``[start, end)`` [m] of track with its own foundation and sleeper values
+    (the track's values with the section's overrides applied); ``overrides`` names the
+    groups the section gave (``foundation``, ``sleepers``)."""
+
+    start: float
+    end: float
+    foundation: FoundationParams
+    sleepers: SleeperParams
+    overrides: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
 class TrackParams:
-    """Rail, foundation and mesh."""
+    """Rail, foundation and mesh; the support kind, sleepers and sections."""
 
     rail: RailParams
     foundation: FoundationParams
     mesh: MeshParams
+    support: str = "continuous"
+    sleepers: SleeperParams = SleeperParams()
+    sections: tuple[SectionParams, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -340,7 +376,13 @@ class Config:
 
     def to_dict(self) -> dict[str, Any]:
         """Plain nested dict (lists for tuples), suitable for YAML/JSON."""
-        return _plain(dataclasses.asdict(self))
+        out = _plain(dataclasses.asdict(self))
+        for sec in out["track"]["sections"]:  # a section keeps only the groups it overrides
+            given = sec.pop("overrides")
+            for group in ("foundation", "sleepers"):
+                if group not in given:
+                    del sec[group]
+        return out
 
     def to_yaml(self) -> str:
         """The full resolved configuration as YAML text (stored in every result file)."""
@@ -384,6 +426,7 @@ _NESTED_TYPES: dict[str, type] = {
     "rail": RailParams,
     "foundation": FoundationParams,
     "mesh": MeshParams,
+    "sleepers": SleeperParams,
 }
 
 
@@ -545,7 +588,7 @@ def _check_consistency(cfg: Config) -> None:
             f"vehicle.bogie_half_distance = {v.bogie_half_distance} (the bogies would overlap)"
         )
     ratio = m.coarse_element_size / m.fine_element_size
-    if ratio < 1 - 1e-12 or abs(ratio - round(ratio)) > 1e-9:
+    if cfg.track.support == "continuous" and (ratio < 1 - 1e-12 or abs(ratio - round(ratio)) > 1e-9):
         problems.append(
             f"config key 'track.mesh.coarse_element_size' = {m.coarse_element_size}: must be a "
             f"whole multiple (>= 1) of track.mesh.fine_element_size = {m.fine_element_size}"
@@ -566,8 +609,89 @@ def _check_consistency(cfg: Config) -> None:
             f"track.mesh.end_margin = {m.end_margin} m (needs window_length >= "
             f"{2 * (half_vehicle + s.reinjection_interval + m.end_margin):.4g} m)"
         )
+    problems += _check_supports(cfg)
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
+
+
+def _build_section(track: Mapping[str, Any], sec: Mapping[str, Any]) -> SectionParams:
+    """A track section with the track's foundation and sleeper values, overridden."""
+    found = {**track["foundation"], **sec.get("foundation", {})}
+    sleep = {**track["sleepers"], **sec.get("sleepers", {})}
+    return SectionParams(
+        start=float(sec["start"]),
+        end=float(sec["end"]),
+        foundation=_build(FoundationParams, found),
+        sleepers=_build(SleeperParams, sleep),
+        overrides=tuple(k for k in ("foundation", "sleepers") if k in sec),
+    )
+
+
+def _check_supports(cfg: Config) -> list[str]:
+    """Consistency of track.support, track.sleepers and track.sections with the mesh and the
+    window (the ranges and types are the schema's)."""
+    t, m, s = cfg.track, cfg.track.mesh, cfg.solver
+    problems: list[str] = []
+    for i, sec in enumerate(t.sections):
+        key = f"track.sections[{i}]"
+        if not sec.end > sec.start:
+            problems.append(
+                f"config key '{key}': start = {sec.start:g} m, end = {sec.end:g} m; a section "
+                f"must end after it starts ([start, end) with end > start)"
+            )
+        if i and sec.start < t.sections[i - 1].end - 1e-12:
+            problems.append(
+                f"config key '{key}': start = {sec.start:g} m overlaps the previous section "
+                f"[{t.sections[i - 1].start:g}, {t.sections[i - 1].end:g}) m; sections must "
+                f"not overlap and must be listed in order along the track"
+            )
+        other = "sleepers" if t.support == "continuous" else "foundation"
+        if other in sec.overrides:
+            problems.append(
+                f"config key '{key}.{other}' is given but track.support = {t.support!r} has "
+                f"no {other} (continuous track: foundation; discrete track: sleepers)"
+            )
+    if t.support != "discrete":
+        return problems
+    sleepers = [("track.sleepers", t.sleepers)] + [
+        (f"track.sections[{i}].sleepers", sec.sleepers) for i, sec in enumerate(t.sections)
+    ]
+    for key, sp in sleepers:
+        ballast = (sp.ballast_stiffness, sp.ballast_damping, sp.ballast_mass,
+                   sp.subgrade_stiffness, sp.subgrade_damping)  # fmt: skip
+        if sp.sleeper_mass == 0 and any(v != 0 for v in ballast):
+            problems.append(
+                f"config key '{key}.sleeper_mass' = 0 with a non-zero ballast or subgrade: a "
+                f"massless sleeper between pad and ballast is not allowed (give the sleeper a "
+                f"mass, or set every ballast and subgrade value to 0 for pads on rigid ground)"
+            )
+        if sp.spacing != t.sleepers.spacing or sp.first != t.sleepers.first:
+            problems.append(
+                f"config key '{key}': spacing and first must be those of track.sleepers "
+                f"({t.sleepers.spacing:g} m, {t.sleepers.first:g} m); a section changes the "
+                f"support values, not the sleeper positions"
+            )
+    sp = t.sleepers.spacing
+    hf = m.fine_element_size
+    ratio = sp / hf
+    if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
+        allowed = ", ".join(f"{sp / k:.6g}" for k in range(1, 7))
+        problems.append(
+            f"config key 'track.mesh.fine_element_size' = {hf:g} m: on discrete track "
+            f"(track.support = 'discrete') track.sleepers.spacing = {sp:g} m must be a whole "
+            f"multiple of it, so that a rail node sits at every sleeper; allowed fine element "
+            f"sizes: {allowed} m, ..."
+        )
+    ratio = s.reinjection_interval / sp
+    if s.mode == "window" and (abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio)
+                               or round(ratio) < 1):  # fmt: skip
+        problems.append(
+            f"config key 'solver.reinjection_interval' = {s.reinjection_interval:g} m: on "
+            f"discrete track the window shifts by whole sleeper bays; it must be a whole "
+            f"multiple (>= 1) of track.sleepers.spacing = {sp:g} m (e.g. "
+            f"{max(1, round(ratio)) * sp:.6g} m)"
+        )
+    return problems
 
 
 def _build(cls: type, data: Mapping[str, Any]) -> Any:
@@ -576,6 +700,8 @@ def _build(cls: type, data: Mapping[str, Any]) -> Any:
         value = data[f.name]
         if f.name in _NESTED_TYPES:
             value = _build(_NESTED_TYPES[f.name], value)
+        elif cls is TrackParams and f.name == "sections":
+            value = tuple(_build_section(data, sec) for sec in value)
         elif isinstance(value, list):
             value = tuple(float(x) for x in value)
         elif isinstance(value, int) and not isinstance(value, bool) and "float" in str(f.type):

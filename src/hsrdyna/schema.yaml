@@ -163,6 +163,166 @@ properties:
             type: number
             exclusiveMinimum: 0
             default: 15.0
+      support:
+        description: >-
+          How the rail is supported: continuous (a Kelvin foundation, track.foundation) or
+          discrete (rail pads, sleepers, ballast and subgrade at every sleeper,
+          track.sleepers).
+        type: string
+        enum: [continuous, discrete]
+        default: continuous
+      sleepers:
+        description: >-
+          Discrete supports per rail seat, in series pad - sleeper - ballast - ballast mass -
+          subgrade - ground (defaults: Zhai, Wang and Lin 2004); used when track.support is
+          discrete.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          spacing:
+            description: Sleeper spacing s [m]; on discrete track a whole multiple of track.mesh.fine_element_size.
+            type: number
+            exclusiveMinimum: 0
+            default: 0.6
+          first:
+            description: Position of one sleeper, x_first [m]; sleepers sit at x_first + j s for every integer j.
+            type: number
+            default: 0.3
+          pad_stiffness:
+            description: Rail pad stiffness per rail seat, k_p [N/m].
+            type: number
+            minimum: 0
+            default: 6.5e+7
+          pad_damping:
+            description: Rail pad damping per rail seat, c_p [N s/m].
+            type: number
+            minimum: 0
+            default: 7.5e+4
+          sleeper_mass:
+            description: Sleeper mass per rail seat (half a sleeper), M_s [kg].
+            type: number
+            minimum: 0
+            default: 125.5
+          ballast_stiffness:
+            description: Ballast stiffness per rail seat, k_b [N/m].
+            type: number
+            minimum: 0
+            default: 1.3775e+8
+          ballast_damping:
+            description: Ballast damping per rail seat, c_b [N s/m].
+            type: number
+            minimum: 0
+            default: 5.88e+4
+          ballast_mass:
+            description: Vibrating ballast mass per rail seat, M_b [kg].
+            type: number
+            minimum: 0
+            default: 531.4
+          subgrade_stiffness:
+            description: Subgrade stiffness per rail seat, k_f [N/m].
+            type: number
+            minimum: 0
+            default: 7.75e+7
+          subgrade_damping:
+            description: Subgrade damping per rail seat, c_f [N s/m].
+            type: number
+            minimum: 0
+            default: 3.115e+4
+          ballast_shear_stiffness:
+            description: Shear stiffness between neighbouring ballast masses, k_w [N/m].
+            type: number
+            minimum: 0
+            default: 0.0
+          ballast_shear_damping:
+            description: Shear damping between neighbouring ballast masses, c_w [N s/m].
+            type: number
+            minimum: 0
+            default: 0.0
+      sections:
+        description: >-
+          Stretches [start, end) of track [m] that override foundation (continuous track) or
+          sleeper (discrete track) values, in order along the track and not overlapping; a
+          sleeper belongs to the section containing its position, an element (continuous
+          track) to the section containing its midpoint.
+        type: array
+        default: []
+        items:
+          type: object
+          additionalProperties: false
+          required: [start, end]
+          properties:
+            start:
+              description: Start of the stretch [m].
+              type: number
+            end:
+              description: End of the stretch [m] (excluded).
+              type: number
+            foundation:
+              description: Foundation values of the stretch (continuous track).
+              type: object
+              additionalProperties: false
+              properties:
+                stiffness:
+                  description: Foundation stiffness per unit length of rail, k [N/m^2].
+                  type: number
+                  exclusiveMinimum: 0
+                damping:
+                  description: Foundation damping per unit length of rail, c [N s/m^2].
+                  type: number
+                  minimum: 0
+            sleepers:
+              description: Sleeper and support values of the stretch (discrete track).
+              type: object
+              additionalProperties: false
+              properties:
+                spacing:
+                  description: Sleeper spacing s [m]; on discrete track a whole multiple of track.mesh.fine_element_size.
+                  type: number
+                  exclusiveMinimum: 0
+                first:
+                  description: Position of one sleeper, x_first [m]; sleepers sit at x_first + j s for every integer j.
+                  type: number
+                pad_stiffness:
+                  description: Rail pad stiffness per rail seat, k_p [N/m].
+                  type: number
+                  minimum: 0
+                pad_damping:
+                  description: Rail pad damping per rail seat, c_p [N s/m].
+                  type: number
+                  minimum: 0
+                sleeper_mass:
+                  description: Sleeper mass per rail seat (half a sleeper), M_s [kg].
+                  type: number
+                  minimum: 0
+                ballast_stiffness:
+                  description: Ballast stiffness per rail seat, k_b [N/m].
+                  type: number
+                  minimum: 0
+                ballast_damping:
+                  description: Ballast damping per rail seat, c_b [N s/m].
+                  type: number
+                  minimum: 0
+                ballast_mass:
+                  description: Vibrating ballast mass per rail seat, M_b [kg].
+                  type: number
+                  minimum: 0
+                subgrade_stiffness:
+                  description: Subgrade stiffness per rail seat, k_f [N/m].
+                  type: number
+                  minimum: 0
+                subgrade_damping:
+                  description: Subgrade damping per rail seat, c_f [N s/m].
+                  type: number
+                  minimum: 0
+                ballast_shear_stiffness:
+                  description: Shear stiffness between neighbouring ballast masses, k_w [N/m].
+                  type: number
+                  minimum: 0
+                ballast_shear_damping:
+                  description: Shear damping between neighbouring ballast masses, c_w [N s/m].
+                  type: number
+                  minimum: 0
   contact:
     description: Non-linear Hertz wheel-rail contact.
     type: object
