@@ -588,7 +588,9 @@ def _check_consistency(cfg: Config) -> None:
             f"vehicle.bogie_half_distance = {v.bogie_half_distance} (the bogies would overlap)"
         )
     ratio = m.coarse_element_size / m.fine_element_size
-    if cfg.track.support == "continuous" and (ratio < 1 - 1e-12 or abs(ratio - round(ratio)) > 1e-9):
+    if cfg.track.support == "continuous" and (
+        ratio < 1 - 1e-12 or abs(ratio - round(ratio)) > 1e-9
+    ):
         problems.append(
             f"config key 'track.mesh.coarse_element_size' = {m.coarse_element_size}: must be a "
             f"whole multiple (>= 1) of track.mesh.fine_element_size = {m.fine_element_size}"
