@@ -17,7 +17,8 @@ import numpy as np
 import scipy.sparse as sp
 
 from .model import Model
-from .track import BANDWIDTH, Mesh, interpolation_vector
+from .supports import TrackLayout
+from .track import Mesh, interpolation_vector
 from .vehicle import N_DOF, WHEEL_DOFS
 
 __all__ = ["banded_to_sparse", "coupled_matrices", "contact_vectors", "gravity_vector"]
@@ -26,12 +27,13 @@ __all__ = ["banded_to_sparse", "coupled_matrices", "contact_vectors", "gravity_v
 def banded_to_sparse(ab: np.ndarray) -> sp.csc_array:
     """Symmetric upper-banded storage -> scipy sparse matrix."""
     n = ab.shape[1]
+    bw = ab.shape[0] - 1  # BANDWIDTH for the rail alone; wider with sleepers
     diags, offsets = [], []
-    for d in range(BANDWIDTH + 1):
-        diags.append(ab[BANDWIDTH - d, d:])
+    for d in range(bw + 1):
+        diags.append(ab[bw - d, d:])
         offsets.append(d)
         if d:
-            diags.append(ab[BANDWIDTH - d, d:])
+            diags.append(ab[bw - d, d:])
             offsets.append(-d)
     return sp.diags_array(diags, offsets=offsets, shape=(n, n), format="csc")
 
@@ -45,12 +47,17 @@ def coupled_matrices(model: Model) -> tuple[sp.csc_array, sp.csc_array, sp.csc_a
     return out[0], out[1], out[2]
 
 
-def contact_vectors(mesh: Mesh, positions: np.ndarray) -> np.ndarray:
-    """Dense contact vectors ``b_i`` (rows), shape (4, n_dof + 10), for wheel positions [m]."""
-    n = mesh.n_dof
+def contact_vectors(
+    mesh: Mesh, positions: np.ndarray, layout: TrackLayout | None = None
+) -> np.ndarray:
+    """Dense contact vectors ``b_i`` (rows), shape (4, n_dof + 10), for wheel positions [m];
+    ``layout`` places the rail DOFs among the track's (default: the rail alone)."""
+    n = mesh.n_dof if layout is None else layout.n_dof
     B = np.zeros((len(positions), n + N_DOF))
     for i, x in enumerate(positions):
         dofs, w = interpolation_vector(mesh, float(x))
+        if layout is not None:
+            dofs = layout.rail_dofs[dofs]
         B[i, dofs] = w
         B[i, n + WHEEL_DOFS[i]] = -1.0
     return B
@@ -59,6 +66,7 @@ def contact_vectors(mesh: Mesh, positions: np.ndarray) -> np.ndarray:
 def gravity_vector(model: Model) -> np.ndarray:
     """External load of the coupled system: gravity on the vehicle [N] (the rail carries only
     the wheel loads; its self-weight would add a uniform offset that changes no force)."""
-    F = np.zeros(model.mesh.n_dof + N_DOF)
-    F[model.mesh.n_dof :] = model.vehicle.gravity_load
+    n = model.track.K.shape[1]  # track DOFs (rail, and sleepers on discrete track)
+    F = np.zeros(n + N_DOF)
+    F[n:] = model.vehicle.gravity_load
     return F

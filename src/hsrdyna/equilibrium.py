@@ -51,10 +51,12 @@ class StaticState:
 
 def _initial_guess(model: Model, eta: np.ndarray) -> np.ndarray:
     hv, mesh = model.vehicle, model.mesh
-    P0, n = hv.static_wheel_load, mesh.n_dof
+    P0, n = hv.static_wheel_load, model.track.K.shape[1]
     load = np.zeros(n)
     positions = hv.wheel_offsets
     weights = [interpolation_vector(mesh, float(x)) for x in positions]
+    if model.layout is not None:  # rail DOFs among sleeper DOFs (discrete track)
+        weights = [(model.layout.rail_dofs[dofs], w) for dofs, w in weights]
     for dofs, w in weights:
         load[dofs] -= P0 * w
     u = solveh_banded(model.track.K, load)
@@ -84,9 +86,10 @@ def static_equilibrium(model: Model) -> StaticState:
     eta = model.irregularity(positions)
     _, _, K = coupled_matrices(model)
     F = gravity_vector(model)
-    B = contact_vectors(model.mesh, positions)
+    B = contact_vectors(model.mesh, positions, model.layout)
     Bs = sp.csc_array(B)
     X = _initial_guess(model, eta)
+    nt = model.track.K.shape[1]
     P0 = model.vehicle.static_wheel_load
     tol = cfg.tolerance * P0
     kh = model.hertz_constant
@@ -95,7 +98,7 @@ def static_equilibrium(model: Model) -> StaticState:
         f = hertz_force(delta, kh)
         R = K @ X + B.T @ f - F
         if np.max(np.abs(R)) < tol:
-            return StaticState(X[: model.mesh.n_dof], X[model.mesh.n_dof :], f, delta, it - 1)
+            return StaticState(X[:nt], X[nt:], f, delta, it - 1)
         kt = 1.5 * kh * np.sqrt(np.maximum(delta, 0.0))
         if not np.all(kt > 0):
             raise ConvergenceError(

@@ -36,7 +36,8 @@ from .coupling import contact_vectors, coupled_matrices, gravity_vector
 from .equilibrium import StaticState, static_equilibrium
 from .errors import ConvergenceError, MeshError, NonFiniteError, SolverError
 from .model import Model
-from .track import rail_deflection_at
+from .supports import assemble_track, is_uniform, track_content
+from .track import Mesh, TrackMatrices, rail_deflection_at
 from .vehicle import WHEEL_DOFS
 
 __all__ = [
@@ -212,8 +213,9 @@ def integrate(
     a = nm.array
     tr, hv = model.track, model.vehicle
     kern = backend.load_kernels()
-    n = model.mesh.n_dof
-    n_nodes = model.mesh.n_nodes
+    layout = model.track_layout
+    n = layout.n_dof
+    ridx = layout.rail_dofs  # the rail DOFs among the track's (all of them on continuous track)
     x0 = hv.wheel_offsets
     nw = x0.size
     stride = _stride(model)
@@ -236,10 +238,10 @@ def integrate(
     par[abi.P_SHIFT] = sv.reinjection_interval
     par[abi.P_ORIGIN] = initial.origin
     offsets = model.mesh.offsets
-    rail_dof = 2 * np.arange(n_nodes, dtype=np.int64)  # the track is the rail alone
-    carry = np.full(n, abi.CARRY_RAIL, dtype=np.int64)
-    bands = np.stack([backend.band_diagonals(tr.M), backend.band_diagonals(tr.C)])
-    fac = _factor(tr.K + a[0] * tr.M + a[1] * tr.C)
+    rail_dof = layout.rail_dof
+    carry = layout.carry(offsets, sv.reinjection_interval)
+    bands, fac = _pack_track(tr, a)
+    repack = track_segments(model, initial.origin) if model.layout is not None else {}
     vmat = np.ascontiguousarray(
         np.stack([hv.M, hv.C, np.linalg.inv(hv.K + a[0] * hv.M + a[1] * hv.C)])[:, None]
     )
@@ -260,13 +262,14 @@ def integrate(
     out[abi.O_FORCE, 0] = initial.f
     out[abi.O_WHEEL, 0] = initial.q[WHEEL_DOFS]
     out[abi.O_ETA, 0] = model.irregularity(x0)
-    out[abi.O_RAIL, 0] = rail_deflection_at(initial.origin + offsets, initial.u, x0)
+    out[abi.O_RAIL, 0] = rail_deflection_at(initial.origin + offsets, initial.u[ridx], x0)
     snaps = _snapshot_steps(model)
     snapshots: list[Snapshot] = []
     if snaps and snaps[0] == 0:
-        snapshots.append(Snapshot(0.0, par[abi.P_ORIGIN] + offsets, rail[abi.S_DISP].copy()))
+        snapshots.append(Snapshot(0.0, par[abi.P_ORIGIN] + offsets, rail[abi.S_DISP][ridx]))
     step = 0
-    bounds = sorted({*(k for k in snaps if k > 0), model.n_steps})
+    bounds = sorted({*(k for k in snaps if k > 0), *(k for k in repack if k < model.n_steps),
+                     model.n_steps})  # fmt: skip
     for target in bounds:
         while step < target:
             m = min(chunk_steps, target - step)
@@ -286,8 +289,10 @@ def integrate(
                 progress(step, model.n_steps)
         if snaps and step in snaps:
             snapshots.append(
-                Snapshot(step * model.time_step, par[abi.P_ORIGIN] + offsets, rail[0].copy())
+                Snapshot(step * model.time_step, par[abi.P_ORIGIN] + offsets, rail[0][ridx])
             )
+        if step in repack:  # the window's track changes at the next step's shift
+            bands, fac = _pack_track(repack[step], a)
     k_out = int(ictl[abi.I_OUT_N])
     assert k_out == n_out, (k_out, n_out)
     u, v, acc = rail
@@ -309,6 +314,48 @@ def integrate(
         static=static,
         final=State(u, v, acc, q, qd, qdd, wheel[abi.W_FORCE].copy(), float(par[abi.P_ORIGIN])),
     )
+
+
+def _pack_track(tr: TrackMatrices, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The kernel's ``bands`` (M, C by diagonals) and ``fac`` of one set of track matrices."""
+    bands = np.stack([backend.band_diagonals(tr.M), backend.band_diagonals(tr.C)])
+    return bands, _factor(tr.K + a[0] * tr.M + a[1] * tr.C)
+
+
+def track_segments(model: Model, origin: float) -> dict[int, TrackMatrices]:
+    """Where the moving window's track changes (track sections): step -> new matrices.
+
+    On uniform track (or a fixed mesh) the matrices never change: empty. Otherwise the window
+    content is followed shift by shift (the origins as the kernel computes them: ``origin +
+    shift`` added up; a shift happens at the first step k with ``V k dt > origin + shift +
+    1e-12``); where the content after a shift differs from before, the track is re-assembled
+    for the shifted window, and the integrator swaps the matrices after step k - 1 so that the
+    kernel's shift at step k is followed by the new matrices. Each distinct content is
+    assembled (and cached) once.
+    """
+    tr = model.config.track
+    if not model.window or is_uniform(tr):
+        return {}
+    shift = model.config.solver.reinjection_interval
+    vdt = model.speed * model.time_step
+    end = model.speed * model.n_steps * model.time_step
+    out: dict[int, TrackMatrices] = {}
+    key = track_content(tr, model.mesh.shifted(origin - model.mesh.origin))
+    k = 0
+    while True:
+        threshold = origin + shift + 1e-12
+        if threshold >= end:
+            break
+        k = max(k + 1, int(np.floor(threshold / vdt)) - 1)
+        while model.speed * (k * model.time_step) <= threshold:
+            k += 1
+        origin = origin + shift
+        mesh = Mesh(model.mesh.offsets, origin)
+        new = track_content(tr, mesh)
+        if new != key:
+            out[k - 1] = assemble_track(mesh, tr)[0]
+            key = new
+    return out
 
 
 def _check_irregularity(eta: np.ndarray, model: Model, t: np.ndarray) -> None:
@@ -378,11 +425,12 @@ def integrate_reference(
     Aa = np.zeros_like(X)
     f = static.contact_force.copy()
     d = model.vehicle.wheel_offsets
-    nd = model.mesh.n_dof
+    nd = model.track.K.shape[1]
+    ridx = model.track_layout.rail_dofs
     hist = {k: np.empty((n_steps + 1, 4)) for k in ("f", "w", "r", "eta")}
     hist["f"][0] = f
     hist["w"][0] = static.vehicle[WHEEL_DOFS]
-    hist["r"][0] = rail_deflection_at(model.mesh.nodes, static.rail, d)
+    hist["r"][0] = rail_deflection_at(model.mesh.nodes, static.rail[ridx], d)
     hist["eta"][0] = model.irregularity(d)
     iterations = 0
     for k in range(1, n_steps + 1):
@@ -390,7 +438,7 @@ def integrate_reference(
         pos = model.speed * t + d
         if pos.min() < model.mesh.nodes[0] or pos.max() > model.mesh.nodes[-1]:
             raise MeshError(f"a wheel left the rail mesh at t = {t:.6g} s")
-        B = contact_vectors(model.mesh, pos)
+        B = contact_vectors(model.mesh, pos, model.layout)
         Bs = sp.csc_array(B)
         eta = model.irregularity(pos)
         rhs = F + M @ (a0 * X + a2 * Vv + a3 * Aa) + C @ (a1 * X + a4 * Vv + a5 * Aa)

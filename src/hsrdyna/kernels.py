@@ -127,6 +127,44 @@ def cho_solve(fac, b, x):
 
 
 @njit(cache=True, _nrt=False)
+def cho_solve5(fac, b, x):
+    """Solve ``A x = b`` with a bandwidth-5 factor (the rail on discrete supports, sleeper and
+    ballast DOFs interleaved): :func:`cho_solve`'s register form, the same operation order as
+    :func:`cho_solve_band`. x may alias b."""
+    n = fac.shape[0]
+    y1 = 0.0
+    y2 = 0.0
+    y3 = 0.0
+    y4 = 0.0
+    y5 = 0.0
+    for j in range(n):  # forward: Uᵀ y = b
+        y = b[j] * fac[j, 0] - fac[j, 5] * y5 - fac[j, 4] * y4 - fac[j, 3] * y3
+        y -= fac[j, 2] * y2
+        y -= fac[j, 1] * y1
+        x[j] = y
+        y5 = y4
+        y4 = y3
+        y3 = y2
+        y2 = y1
+        y1 = y
+    x1 = 0.0
+    x2 = 0.0
+    x3 = 0.0
+    x4 = 0.0
+    x5 = 0.0
+    for i in range(n - 1, -1, -1):  # backward: U x = y
+        xi = x[i] * fac[i, 0] - fac[i, 10] * x5 - fac[i, 9] * x4 - fac[i, 8] * x3
+        xi -= fac[i, 7] * x2
+        xi -= fac[i, 6] * x1
+        x[i] = xi
+        x5 = x4
+        x4 = x3
+        x3 = x2
+        x2 = x1
+        x1 = xi
+
+
+@njit(cache=True, _nrt=False)
 def cho_solve_band(fac, b, x):
     """Solve ``A x = b`` for any half-bandwidth ``bw = (fac.shape[1] - 1) // 2`` (same packed
     factor layout as :func:`cho_solve`); x may alias b. The general path for track matrices
@@ -147,9 +185,12 @@ def cho_solve_band(fac, b, x):
 
 @njit(cache=True, _nrt=False)
 def band_solve(fac, b, x):
-    """``x = A⁻¹ b``: the specialised bandwidth-3 solve for the rail, else the general one."""
+    """``x = A⁻¹ b``: the specialised bandwidth-3 solve for the rail, bandwidth 5 for the
+    rail on discrete supports, else the general one."""
     if fac.shape[1] == 7:
         cho_solve(fac, b, x)
+    elif fac.shape[1] == 11:
+        cho_solve5(fac, b, x)
     else:
         cho_solve_band(fac, b, x)
 
@@ -166,6 +207,23 @@ def band_predictor(Md, Cd, p_pad, c_pad, y):
     for d in range(Md.shape[0]):
         for i in range(n):
             y[i] += Md[d, i] * p_pad[i + d] + Cd[d, i] * c_pad[i + d]
+
+
+@njit(cache=True, _nrt=False)
+def band_predictor_masked(Md, Cd, cmask, p_pad, c_pad, y):
+    """:func:`band_predictor` that skips the diagonals of C flagged zero in ``cmask`` (discrete
+    supports: the damping sits at the pads, sleepers and ballast only, on few diagonals); the
+    same sums in the same order where C is not skipped."""
+    n = y.shape[0]
+    for i in range(n):
+        y[i] = 0.0
+    for d in range(Md.shape[0]):
+        if cmask[d]:
+            for i in range(n):
+                y[i] += Md[d, i] * p_pad[i + d] + Cd[d, i] * c_pad[i + d]
+        else:
+            for i in range(n):
+                y[i] += Md[d, i] * p_pad[i + d]
 
 
 @njit(cache=True, _nrt=False)
@@ -445,8 +503,9 @@ def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, co
 
 @njit(cache=True, _nrt=False)
 def predict(
-    par, Md, Cd, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar, rv, qstar
-):
+    par, Md, Cd, cmask, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar, rv,
+    qstar,
+):  # fmt: skip
     """Phase 3: the states at t + dt without contact, track ``u* = A⁻¹ (M p + C c)`` and
     vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by car, with the Newmark predictors p, c."""
     n = u.shape[0]
@@ -469,7 +528,10 @@ def predict(
         for i in range(n):
             p_pad[i + bw] = a0 * u[i] + a2 * v[i] + a3 * a[i]
             c_pad[i + bw] = a1 * u[i] + a4 * v[i] + a5 * a[i]
-        band_predictor(Md, Cd, p_pad, c_pad, rhs)
+        if bw == 3:
+            band_predictor(Md, Cd, p_pad, c_pad, rhs)
+        else:
+            band_predictor_masked(Md, Cd, cmask, p_pad, c_pad, rhs)
     band_solve(fac, rhs, ustar)
     nq = vmat.shape[2]
     for car in range(vmat.shape[1]):
@@ -679,6 +741,12 @@ def advance(
     qdd = veh[S_ACC]
     Md = bands[0]
     Cd = bands[1]
+    cmask = np.zeros(2 * bw + 1, dtype=np.int64)  # diagonals of C that hold a non-zero
+    for d in range(2 * bw + 1):
+        for i in range(n):
+            if Cd[d, i] != 0.0:
+                cmask[d] = 1
+                break
     g = nwork[0]
     gt = nwork[1]
     dtrial = nwork[2]
@@ -695,8 +763,9 @@ def advance(
         if not locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
             return OUT_OF_MESH
         predict(
-            par, Md, Cd, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar, rv, qstar
-        )
+            par, Md, Cd, cmask, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar,
+            rv, qstar,
+        )  # fmt: skip
         contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G)
         it, res = solve_contact(
             f,

@@ -23,6 +23,13 @@ from .limits import (
     estimate_run_size,
     resolution_problems,
 )
+from .supports import (
+    TrackLayout,
+    assemble_track,
+    discrete_fixed_mesh,
+    discrete_window_mesh,
+    rail_layout,
+)
 from .track import Mesh, TrackMatrices, assemble, uniform_mesh, window_mesh
 from .units import kmh_to_m_per_s
 from .vehicle import HalfVehicle, half_vehicle
@@ -59,6 +66,9 @@ class Model:
         Resolution limits this case breaks, run anyway because ``solver.allow_unresolved``
         is true (docs/limits.md); empty for a resolved case. Stored in the case file's
         ``warnings`` attribute.
+    layout : TrackLayout or None
+        Where each track DOF is (rail, sleeper, ballast); None for the rail alone (continuous
+        track: node p's DOFs at 2p, 2p + 1). See :mod:`hsrdyna.supports`.
     """
 
     config: Config
@@ -75,6 +85,12 @@ class Model:
     n_steps: int
     end_position: float
     warnings: tuple[str, ...] = ()
+    layout: TrackLayout | None = None
+
+    @property
+    def track_layout(self) -> TrackLayout:
+        """The DOF layout of the track (the rail-only layout when ``layout`` is None)."""
+        return rail_layout(self.mesh.n_nodes) if self.layout is None else self.layout
 
     @property
     def window(self) -> bool:
@@ -167,6 +183,16 @@ def check_model(
     check_excitation_crossed(irr.extent, d, amplitude_mm)
     # the run ends when the trailing wheel is scenario.run_out past the end of the rough zone
     end_position = irr.extent[1] + cfg.scenario.run_out - d.min()
+    if cfg.track.sections:  # ... and past the end of the last track section
+        end_position = max(end_position, cfg.track.sections[-1].end + cfg.scenario.run_out
+                           - d.min())  # fmt: skip
+        for i, sec in enumerate(cfg.track.sections):
+            if sec.end <= d.min():
+                raise ConfigError(
+                    f"config key 'track.sections[{i}]' = [{sec.start:g}, {sec.end:g}) m lies "
+                    f"outside the run: it ends behind the trailing wheel's start at x = "
+                    f"{d.min():g} m"
+                )
     if end_position <= 0:
         raise ConfigError(
             f"irregularity.rough_start = {cfg.irregularity.rough_start:g} m + rough_length = "
@@ -227,12 +253,23 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
     d = vehicle.wheel_offsets
     dt = cfg.solver.time_step
     m = cfg.track.mesh
-    if cfg.solver.mode == "window":
+    layout = None
+    discrete = cfg.track.support == "discrete"
+    if cfg.solver.mode == "window" and discrete:
+        mesh = discrete_window_mesh(m, cfg.track.sleepers, d, cfg.solver.reinjection_interval)
+    elif cfg.solver.mode == "window":
         mesh = window_mesh(m, d, cfg.solver.reinjection_interval)
     else:
         x0 = d.min() - m.end_margin
         x1 = n_steps * dt * speed + d.max() + m.end_margin
-        mesh = uniform_mesh(x0, x1, m.fine_element_size)
+        if discrete:
+            mesh = discrete_fixed_mesh(x0, x1, m.fine_element_size, cfg.track.sleepers)
+        else:
+            mesh = uniform_mesh(x0, x1, m.fine_element_size)
+    if discrete or cfg.track.sections:
+        track, layout = assemble_track(mesh, cfg.track)
+    else:
+        track = assemble(mesh, rail, foundation)
     return Model(
         config=cfg,
         speed=speed,
@@ -243,11 +280,12 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
         irregularity=irr,
         hertz_constant=hertz_constant(cfg.contact.hertz_constant, cfg.vehicle.wheel_radius),
         mesh=mesh,
-        track=assemble(mesh, rail, foundation),
+        track=track,
         time_step=dt,
         n_steps=n_steps,
         end_position=case.end_position,
         warnings=case.warnings,
+        layout=layout,
     )
 
 
