@@ -45,6 +45,7 @@ __all__ = [
     "rail_receptance_matrix",
     "SteadyState",
     "linear_steady_state",
+    "check_continuous_track",
     "steady_state_grid",
 ]
 
@@ -498,6 +499,23 @@ def _solve(
     return F, sol[WHEEL_DOFS], W @ F, eta
 
 
+def check_continuous_track(cfg: Config) -> None:
+    """Refuse a track the steady-state solver does not model (ConfigError naming the key):
+    it solves the uniform continuous Kelvin foundation only."""
+    tr = cfg.track
+    if tr.support != "continuous":
+        raise ConfigError(
+            f"config key 'track.support' = {tr.support!r}: the steady-state solver models the "
+            f"continuous foundation only (track.support: continuous); run the time-domain "
+            f"solver (hsrdyna run) for discrete supports"
+        )
+    if any(sec.foundation != tr.foundation for sec in tr.sections):
+        raise ConfigError(
+            "config key 'track.sections': the steady-state solver models uniform track only; "
+            "a section changes the foundation (run the time-domain solver, hsrdyna run)"
+        )
+
+
 def linear_steady_state(
     cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float
 ) -> SteadyState:
@@ -525,8 +543,11 @@ def linear_steady_state(
     ConfigError
         For a case that :func:`hsrdyna.limits.check_physical_case` refuses, as ``run`` does
         (a non-finite or out-of-range case value, a speed at or above the track's critical
-        speed), or a speed with no decaying rail steady state.
+        speed), or a speed with no decaying rail steady state; or discrete or sectioned track
+        (``track.support``, ``track.sections``): this solver is for the uniform continuous
+        foundation only.
     """
+    check_continuous_track(cfg)
     speed_kmh, wavelength_m, amplitude_mm = check_physical_case(
         cfg, speed_kmh, wavelength_m, amplitude_mm
     )
@@ -570,6 +591,7 @@ def steady_state_grid(
     """
     import xarray as xr
 
+    check_continuous_track(cfg)
     # every value a real number (not a bool or a string), checked as one case's value is
     for i, given in enumerate((speeds_kmh, wavelengths_m, amplitudes_mm)):
         for value in () if given is None else np.ravel(np.asarray(given, dtype=object)):

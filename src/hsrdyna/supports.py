@@ -107,9 +107,7 @@ class TrackLayout:
         k = np.clip(np.searchsorted(off, target - 1e-9), 0, off.size - 1)
         found = np.abs(off[k] - target) < 1e-9
         for d in range(SUPPORT_DOFS):
-            carry[self.sleeper_dof + d] = np.where(
-                found, self.sleeper_dof[k] + d, abi.CARRY_REST
-            )
+            carry[self.sleeper_dof + d] = np.where(found, self.sleeper_dof[k] + d, abi.CARRY_REST)
         return carry
 
 
