@@ -186,8 +186,10 @@ def test_window_matches_long_fixed_mesh_on_discrete_track_one_corner():
 
 
 def test_window_through_track_sections_matches_the_fixed_mesh():
-    sec = [{"start": 24.0, "end": 30.0, "sleepers": {"pad_stiffness": 1.5e8}},
-           {"start": 30.0, "end": 120.0, "sleepers": {"pad_stiffness": 2.6e8,
+    # 24.3 m and 30.3 m are sleeper positions: a sleeper on a boundary belongs to one section
+    # at every position of the window
+    sec = [{"start": 24.3, "end": 30.3, "sleepers": {"pad_stiffness": 1.5e8}},
+           {"start": 30.3, "end": 120.0, "sleepers": {"pad_stiffness": 2.6e8,
                                                       "ballast_stiffness": 5.5e8}}]  # fmt: skip
     cfg = _cfg(**{"track.sections": sec, "irregularity.rough_length": 5.0})
     with warnings.catch_warnings():
@@ -199,6 +201,7 @@ def test_window_through_track_sections_matches_the_fixed_mesh():
     p0 = mw.vehicle.static_wheel_load
     rms = np.sqrt(((rw.contact_force - rf.contact_force) ** 2).mean(axis=0)) / p0
     assert rms.max() < 0.01, rms
+    assert np.abs(rw.contact_force - rf.contact_force).max() < 0.005 * p0  # measured 0.15 %
     assert np.allclose(rw.max_contact_force, rf.max_contact_force, rtol=5e-3)
     # the stiff stretch changes the force: the sections are in the run
     ru = integrate(build_model(_cfg(**{"irregularity.rough_length": 5.0}), 250.0, 1.0, 0.0))

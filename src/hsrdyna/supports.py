@@ -165,16 +165,28 @@ def discrete_fixed_mesh(x_start: float, x_end: float, h: float, sleepers: Sleepe
 
 
 def _section_index(track: TrackParams, x: np.ndarray) -> np.ndarray:
-    """Index of the section containing each x (``[start, end)``), -1 outside every one."""
+    """Index of the section containing each x (``[start, end)``), -1 outside every one.
+
+    Positions are compared rounded to 1e-9 m, so that a point on a boundary (a sleeper at
+    x = start) belongs to the same section whatever the round-off of ``origin + offset`` at
+    the current window position.
+    """
+    x = np.round(np.asarray(x, dtype=float), 9)
     idx = np.full(x.shape, -1, dtype=np.int64)
     for i, sec in enumerate(track.sections):
-        idx[(x >= sec.start) & (x < sec.end)] = i
+        idx[(x >= round(sec.start, 9)) & (x < round(sec.end, 9))] = i
     return idx
+
+
+def _sleeper_positions(x: np.ndarray, sleepers: SleeperParams) -> np.ndarray:
+    """The exact sleeper positions ``x_first + j s`` of the sleepers at (round-off) x."""
+    j = np.round((np.asarray(x, dtype=float) - sleepers.first) / sleepers.spacing)
+    return sleepers.first + j * sleepers.spacing
 
 
 def sleeper_values(track: TrackParams, x: np.ndarray) -> dict[str, np.ndarray]:
     """Support values of the sleepers at positions x [m] (sections applied), by key name."""
-    idx = _section_index(track, np.asarray(x, dtype=float))
+    idx = _section_index(track, _sleeper_positions(x, track.sleepers))
     groups = [track.sleepers] + [sec.sleepers for sec in track.sections]
     table = np.array([[getattr(g, k) for k in _VALUE_NAMES] for g in groups])
     rows = table[idx + 1]
@@ -203,7 +215,8 @@ def track_content(track: TrackParams, mesh: Mesh) -> bytes:
     if is_uniform(track):
         return b""
     if track.support == "discrete":
-        x = mesh.nodes[_is_sleeper(mesh.nodes, track.sleepers)]
+        x = _sleeper_positions(mesh.nodes[_is_sleeper(mesh.nodes, track.sleepers)],
+                               track.sleepers)  # fmt: skip
     else:
         x = 0.5 * (mesh.nodes[1:] + mesh.nodes[:-1])
     return _section_index(track, x).tobytes()
