@@ -53,14 +53,15 @@ def receptance() -> Path:
     ax.axvline(f_track, color="0.4", lw=0.8, ls=":")
     ax.text(f_track, ax.get_ylim()[1], f" track\n {f_track:.0f} Hz", va="top", fontsize=8)
     ax.axvline(f_pad, color="0.4", lw=0.8, ls=":")
-    ax.text(f_pad, ax.get_ylim()[0], f" rail and sleepers\n on the ballast\n {f_pad:.0f} Hz", va="bottom",
-            fontsize=8)  # fmt: skip
+    label = f" rail and sleepers\n on the ballast\n {f_pad:.0f} Hz"
+    ax.text(f_pad, ax.get_ylim()[0], label, va="bottom", fontsize=8)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("point receptance |w / F| [m/N]")
     ax.set_title("FE track receptance, discrete defaults (s = 0.6 m, UIC60, Zhai et al. 2004)")
     ax.grid(alpha=0.3, which="both")
     ax.legend(loc="lower left")
-    print(f"track resonance {f_track:.1f} Hz, rail and sleepers on the ballast {f_pad:.1f} Hz, pinned-pinned "
+    print(f"track resonance {f_track:.1f} Hz, rail and sleepers on the ballast {f_pad:.1f} Hz, "
+          f"pinned-pinned "
           f"{fpp:.1f} Hz (mid-span peak {f[np.argmax(mid)]:.1f} Hz)")  # fmt: skip
     return save_figure(fig, [FIGURES / "track_receptance.png"])[0]
 
