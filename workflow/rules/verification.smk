@@ -133,9 +133,62 @@ rule verification_tables:
         "../scripts/verification_tables.py"
 
 
+rule verification_discrete_window_vs_fixed:
+    output:
+        table=f"{VER_RESULTS}/discrete_window_vs_fixed/{{case}}.csv",
+    log:
+        f"{VER_LOGS}/discrete_window_vs_fixed/{{case}}.log",
+    resources:
+        mem_mb=SOLVE_MEM_MB,
+        runtime=10,
+    params:
+        config=VER_RUN_CONFIG,
+        case=lambda wc: VERIFICATION.case(wc.case).kwargs,
+    message:
+        "Moving window vs fixed mesh on discrete track: {wildcards.case}"
+    run:
+        from hsrdyna.config import config_from_dict
+        from hsrdyna.verification.discrete import window_vs_fixed_discrete_case
+        from hsrdyna.verification.settings import VerificationCase
+
+        table = window_vs_fixed_discrete_case(
+            config_from_dict(params.config), VerificationCase(**params.case)
+        )
+        vt.write_table(table, output.table)
+        Path(log[0]).write_text(table.to_string(index=False) + "\n")
+
+
+rule verification_discrete_tables:
+    input:
+        window=expand(
+            f"{VER_RESULTS}/discrete_window_vs_fixed/{{case}}.csv", case=VER_CASES
+        ),
+    output:
+        window=f"{DOCS}/data/discrete_window_vs_fixed.csv",
+        sleeper_passing=f"{DOCS}/data/discrete_sleeper_passing.csv",
+    log:
+        f"{VER_LOGS}/discrete_tables.log",
+    resources:
+        mem_mb=SOLVE_MEM_MB,
+        runtime=10,
+    params:
+        config=VER_RUN_CONFIG,
+    message:
+        "Discrete track: joining the window table, smooth rail at V/s"
+    run:
+        from hsrdyna.config import config_from_dict
+        from hsrdyna.verification.discrete import sleeper_passing_check
+
+        vt.write_table(vt.concat_tables(input.window), output.window)
+        table = sleeper_passing_check(config_from_dict(params.config))
+        vt.write_table(table, output.sleeper_passing)
+        Path(log[0]).write_text(table.to_string(index=False) + "\n")
+
+
 rule verification_report:
     input:
         **rules.verification_tables.output,
+        **rules.verification_discrete_tables.output,
     output:
         report=f"{DOCS}/{vr.REPORT_NAME}",
         figures=[f"{DOCS}/figures/{name}" for name in vr.FIGURE_FILES.values()],

@@ -20,6 +20,9 @@ by the workflow (``workflow/rules/verification.smk``).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -38,6 +41,8 @@ from .settings import VerificationCase
 if TYPE_CHECKING:
     import pandas as pd
 
+    from .checks import ComparisonCheck
+
 __all__ = [
     "DISCRETE_OVERRIDES",
     "PINNED_PINNED_TOLERANCE",
@@ -51,6 +56,11 @@ __all__ = [
     "section_step_check",
     "static_deflection",
     "window_vs_fixed_discrete_case",
+    "DISCRETE_FILES",
+    "DISCRETE_WINDOW_VS_FIXED",
+    "DISCRETE_SLEEPER_PASSING",
+    "DiscreteCheck",
+    "discrete_check",
 ]
 
 #: the discrete-track mesh and window of config/examples/discrete_track.yaml
@@ -266,3 +276,69 @@ def window_vs_fixed_discrete_case(cfg: Config, case: VerificationCase) -> pd.Dat
 
     d = cfg if cfg.track.support == "discrete" else discrete_config(cfg)
     return window_vs_fixed_case(d, case)
+
+
+#: the study tables of the discrete-track section, under ``<docs>/data/``
+DISCRETE_WINDOW_VS_FIXED = "discrete_window_vs_fixed.csv"
+DISCRETE_SLEEPER_PASSING = "discrete_sleeper_passing.csv"
+DISCRETE_FILES: tuple[str, ...] = (DISCRETE_WINDOW_VS_FIXED, DISCRETE_SLEEPER_PASSING)
+
+
+@dataclass(frozen=True, eq=False)
+class DiscreteCheck:
+    """The discrete-track checks: the cheap ones run, the study tables read (None: absent).
+
+    Attributes
+    ----------
+    pinned_pinned, continuous_limit, section_step : DataFrame
+        :func:`pinned_pinned_check`, :func:`continuous_limit_check`,
+        :func:`section_step_check`.
+    sleeper_passing : DataFrame or None
+        :func:`sleeper_passing_check` (table :data:`DISCRETE_SLEEPER_PASSING`).
+    window : ComparisonCheck or None
+        :func:`window_vs_fixed_discrete_case` over the cases (table
+        :data:`DISCRETE_WINDOW_VS_FIXED`).
+    paths : mapping
+        Table name -> the path shown.
+    """
+
+    pinned_pinned: pd.DataFrame
+    continuous_limit: pd.DataFrame
+    section_step: pd.DataFrame
+    sleeper_passing: pd.DataFrame | None
+    window: ComparisonCheck | None
+    paths: Mapping[str, str]
+
+    @property
+    def passed(self) -> bool:
+        """Every check shown passed (an absent table counts as not failed)."""
+        ok = all(bool(t.passed.all()) for t in
+                 (self.pinned_pinned, self.continuous_limit, self.section_step))  # fmt: skip
+        if self.sleeper_passing is not None:
+            ok = ok and bool(self.sleeper_passing.passed.all())
+        if self.window is not None:
+            ok = ok and self.window.passed
+        return ok
+
+
+def discrete_check(cfg: Config, paths: Mapping[str, str | Path]) -> DiscreteCheck:
+    """Run the cheap discrete-track checks on ``cfg`` made discrete and read the study tables
+    named in ``paths`` (:data:`DISCRETE_FILES`; a missing file is None)."""
+    from .checks import comparison_check
+    from .tables import read_table
+
+    d = cfg if cfg.track.support == "discrete" else discrete_config(cfg)
+
+    def read(name: str) -> pd.DataFrame | None:
+        p = paths.get(name)
+        return read_table(p) if p is not None and Path(p).exists() else None
+
+    win = read(DISCRETE_WINDOW_VS_FIXED)
+    return DiscreteCheck(
+        pinned_pinned=pinned_pinned_check(d),
+        continuous_limit=continuous_limit_check(d),
+        section_step=section_step_check(d),
+        sleeper_passing=read(DISCRETE_SLEEPER_PASSING),
+        window=None if win is None else comparison_check(win),
+        paths={n: Path(paths.get(n, n)).as_posix() for n in DISCRETE_FILES},
+    )

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from ..config import Config
@@ -38,6 +39,13 @@ from .checks import (
     vehicle_check,
     winkler_check,
 )
+from .discrete import (
+    DISCRETE_FILES,
+    DiscreteCheck,
+    discrete_check,
+)
+from .discrete import DISCRETE_SLEEPER_PASSING as DISCRETE_SLEEPER_PASSING_NAME
+from .discrete import DISCRETE_WINDOW_VS_FIXED as DISCRETE_WINDOW_VS_FIXED_NAME
 
 __all__ = [
     "REPORT_NAME",
@@ -55,6 +63,7 @@ __all__ = [
     "td_fd_section",
     "convergence_section",
     "window_section",
+    "discrete_section",
     "markdown_table",
     "mark",
     "number",
@@ -144,6 +153,7 @@ class VerificationData:
     window_parameters: BoundCheck | None
     paths: Mapping[str, str]
     static_wheel_load: float
+    discrete: DiscreteCheck | None = None
 
 
 def gather(
@@ -191,6 +201,7 @@ def gather(
         ),
         paths=shown,
         static_wheel_load=half_vehicle(cfg.vehicle, cfg.scenario.gravity).static_wheel_load,
+        discrete=discrete_check(cfg, paths),
     )
 
 
@@ -587,6 +598,62 @@ def window_section(
     return Section(title, body, passed)
 
 
+def _frame(df: pd.DataFrame, columns: Sequence[str]) -> str:
+    rows = [[number(v) if isinstance(v, float) else v for v in r] for r in
+            df[list(columns)].itertuples(index=False)]  # fmt: skip
+    rows = [[mark(bool(x)) if isinstance(x, bool | np.bool_) else x for x in r] for r in rows]
+    return markdown_table(list(columns), rows) + "\n"
+
+
+def discrete_section(check: DiscreteCheck) -> Section:
+    """Section 8 from :func:`.discrete.discrete_check`: the track on discrete supports
+    (config/examples/discrete_track.yaml's mesh and window) and track sections."""
+    title = "8. Discrete track: supports, window and sections"
+    body = (
+        "The rail on rail pads, sleepers, ballast and subgrade at every sleeper "
+        "(`track.support: discrete`, the `track.sleepers` defaults, fine elements of 0.3 m, "
+        "window shifts of 1.2 m; docs/model.md §3a).\n\n"
+        "**Pinned-pinned frequency** on rigid supports (pads of 1e13 N/m on rigid ground), FE "
+        "eigenfrequency nearest to (π / (2 s²)) sqrt(EI / m), at the fine element size and "
+        "finer:\n\n"
+        + _frame(check.pinned_pinned, ["fine_element_size", "elements_per_bay", "f_fe_hz",
+                                       "f_closed_form_hz", "rel_diff", "tolerance", "passed"])
+        + "\n**Continuous limit**: static deflection under a point load with k_series / s "
+        "fixed (pad, ballast and subgrade scaled with the spacing) against Winkler's "
+        "closed form with k = k_series / s:\n\n"
+        + _frame(check.continuous_limit, ["spacing", "load", "w_discrete_m", "w_winkler_m",
+                                          "rel_diff", "tolerance", "passed"])
+        + "\n**Track sections**: a static point load at a 1:4 stiffness step on the window's "
+        "graded mesh against a long fixed mesh, and 12 m to either side against uniform "
+        "track of that side (largest difference of three deflections, relative):\n\n"
+        + _frame(check.section_step, ["check", "w_m", "w_reference_m", "rel_diff",
+                                      "tolerance", "passed"])
+    )  # fmt: skip
+    path = check.paths[DISCRETE_SLEEPER_PASSING_NAME]
+    body += (
+        "\n**Smooth rail at V**: the spectrum of the contact force (wheel 1, whole sleeper "
+        "periods of the second half of the run) peaks at V / s; the amplitude of that "
+        f"harmonic at dt/4 and h/2 against the default (`{path}`):\n\n"
+    )
+    if check.sleeper_passing is None:
+        body += _missing(path)
+    else:
+        body += _frame(check.sleeper_passing, ["variant", "speed_kmh", "peak_hz",
+                                               "v_over_s_hz", "amplitude_n", "rel_diff",
+                                               "tolerance", "passed"])  # fmt: skip
+    path = check.paths[DISCRETE_WINDOW_VS_FIXED_NAME]
+    body += "\n**Moving window vs long fixed mesh on discrete track**:\n\n"
+    if check.window is None:
+        body += _missing(path)
+    else:
+        body += _comparison_body(
+            check.window, path,
+            "DAF with the moving window (default) against one long fixed mesh (refined), "
+            "discrete track.",
+        )  # fmt: skip
+    return Section(title, body, check.passed)
+
+
 # --------------------------------------------------------------------------------------------
 def build_report(
     data: VerificationData,
@@ -620,6 +687,8 @@ def build_report(
         convergence_section(data.convergence, data.ladder, data.paths),
         window_section(data.window, data.window_parameters, data.paths),
     ]
+    if data.discrete is not None:
+        sections.append(discrete_section(data.discrete))
     summary = markdown_table(
         ["section", "result"],
         [[s.title, "not yet produced" if s.passed is None else mark(s.passed)] for s in sections],
@@ -691,5 +760,6 @@ def write_report(
         cfg = load_config()
     outdir = Path(outdir)
     td = time_domain_check(cfg) if time_domain else None
-    data = gather(cfg, {name: outdir / "data" / name for name in tables.DATA_FILES}, td_fd=td)
+    names = (*tables.DATA_FILES, *DISCRETE_FILES)
+    data = gather(cfg, {name: outdir / "data" / name for name in names}, td_fd=td)
     return render_report(data, outdir, f"hsrdyna verify --outdir {outdir.as_posix()}")
