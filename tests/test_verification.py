@@ -197,7 +197,8 @@ def test_closed_form_checks_fail_when_the_tolerance_is_below_the_error():
 def test_report_builds_each_section_from_its_data(closed_form):
     text = report.build_report(closed_form, "pytest", "0")
     titles = [line for line in text.splitlines() if line.startswith("## ")]
-    assert titles[0] == "## Summary" and len(titles) == 8
+    assert titles[0] == "## Summary" and len(titles) == 9  # 8: discrete track
+    assert "| 8. Discrete track: supports, window and sections | PASS |" in text
     assert "| 5. Time domain vs frequency domain, small amplitude | not yet produced |" in text
     assert "| 6. DAF convergence in time step and mesh | not yet produced |" in text
     assert "| 1. Static rail deflection: finite elements vs Winkler | PASS |" in text
