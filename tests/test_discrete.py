@@ -227,3 +227,27 @@ def test_discrete_window_mesh_has_a_node_at_every_sleeper():
                                 np.array([-8.75, -6.25, 6.25, 8.75]), 1.2)  # fmt: skip
     xs = np.arange(-29.7, 29.7, 0.6)
     assert np.all(np.min(np.abs(mesh.nodes[:, None] - xs[None]), axis=0) < 1e-9)
+
+
+def test_cli_runs_the_discrete_example_and_writes_the_case_file(tmp_path):
+    import xarray as xr
+
+    out = tmp_path / "case.nc"
+    args = ["run", "--config", "config/examples/discrete_track.yaml", "--speed-kmh", "300",
+            "--wavelength-m", "1", "--amplitude-mm", "0.5", "--output", str(out)]  # fmt: skip
+    assert main(args) == 0
+    with xr.open_dataset(out) as ds:
+        assert ds.daf.size == 4 and bool((ds.daf > 1).all())
+
+
+def test_continuous_track_sections_follow_the_window_and_match_the_fixed_mesh():
+    # a soft spot of 6 m (k / 3) on continuous track: elements by their midpoint
+    sec = [{"start": 25.0, "end": 31.0, "foundation": {"stiffness": 2.0e7}}]
+    cfg = load_config(None, {"track.sections": sec, "irregularity.rough_length": 5.0})
+    mw = build_model(cfg, 300.0, 1.0, 0.0)
+    mf = build_model(cfg.replace({"solver.mode": "fixed"}), 300.0, 1.0, 0.0)
+    assert mw.track.K.shape[0] == 4 and len(track_segments(mw, mw.mesh.origin)) > 5
+    rw, rf = integrate(mw), integrate(mf)
+    p0 = mw.vehicle.static_wheel_load
+    assert np.abs(rw.contact_force - rf.contact_force).max() < 0.005 * p0
+    assert rw.max_contact_force.max() > 1.01 * p0  # the soft spot excites the wheels
