@@ -251,3 +251,17 @@ def test_continuous_track_sections_follow_the_window_and_match_the_fixed_mesh():
     p0 = mw.vehicle.static_wheel_load
     assert np.abs(rw.contact_force - rf.contact_force).max() < 0.005 * p0
     assert rw.max_contact_force.max() > 1.01 * p0  # the soft spot excites the wheels
+
+
+def test_fast_integrator_matches_the_monolithic_reference_on_discrete_track():
+    from hsrdyna.integrator import integrate_reference
+
+    cfg = _cfg(**{"solver.mode": "fixed"})
+    m = build_model(cfg, 300.0, 1.0, 0.5)
+    ref = integrate_reference(m, n_steps=400)
+    fast = integrate(m)
+    p0 = m.vehicle.static_wheel_load
+    s = fast.stride  # the fast integrator records every stride-th step
+    k = 400 // s
+    diff = np.abs(fast.contact_force[: k + 1] - ref.contact_force[::s][: k + 1])
+    assert diff.max() < 1e-7 * p0  # measured 4.5e-10 P0 (continuous track: 5.3e-10 P0)

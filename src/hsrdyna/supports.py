@@ -51,6 +51,7 @@ __all__ = [
     "track_content",
     "ground_support",
     "is_uniform",
+    "foundation_of",
 ]
 
 SUPPORT_DOFS = 2  #: DOFs per rail seat: sleeper z_s, ballast z_b
