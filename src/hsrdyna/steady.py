@@ -547,10 +547,10 @@ def linear_steady_state(
         (``track.support``, ``track.sections``): this solver is for the uniform continuous
         foundation only.
     """
-    check_continuous_track(cfg)
     speed_kmh, wavelength_m, amplitude_mm = check_physical_case(
         cfg, speed_kmh, wavelength_m, amplitude_mm
     )
+    check_continuous_track(cfg)
     hv = half_vehicle(cfg.vehicle, cfg.scenario.gravity)
     k_h = linearised_stiffness(
         hertz_constant(cfg.contact.hertz_constant, cfg.vehicle.wheel_radius), hv.static_wheel_load
@@ -591,7 +591,8 @@ def steady_state_grid(
     """
     import xarray as xr
 
-    check_continuous_track(cfg)
+    if isinstance(cfg, Config):  # (a wrong type is refused by linear_steady_state)
+        check_continuous_track(cfg)
     # every value a real number (not a bool or a string), checked as one case's value is
     for i, given in enumerate((speeds_kmh, wavelengths_m, amplitudes_mm)):
         for value in () if given is None else np.ravel(np.asarray(given, dtype=object)):
