@@ -292,7 +292,8 @@ def integrate(
                 Snapshot(step * model.time_step, par[abi.P_ORIGIN] + offsets, rail[0][ridx])
             )
         if step in repack:  # the window's track changes at the next step's shift
-            bands, fac = _pack_track(repack[step], a)
+            mesh = Mesh(model.mesh.offsets, repack[step])
+            bands, fac = _pack_track(assemble_track(mesh, cfg.track)[0], a)
     k_out = int(ictl[abi.I_OUT_N])
     assert k_out == n_out, (k_out, n_out)
     u, v, acc = rail
@@ -322,16 +323,17 @@ def _pack_track(tr: TrackMatrices, a: np.ndarray) -> tuple[np.ndarray, np.ndarra
     return bands, _factor(tr.K + a[0] * tr.M + a[1] * tr.C)
 
 
-def track_segments(model: Model, origin: float) -> dict[int, TrackMatrices]:
-    """Where the moving window's track changes (track sections): step -> new matrices.
+def track_segments(model: Model, origin: float) -> dict[int, float]:
+    """Where the moving window's track changes (track sections): step -> new mesh origin.
 
     On uniform track (or a fixed mesh) the matrices never change: empty. Otherwise the window
     content is followed shift by shift (the origins as the kernel computes them: ``origin +
     shift`` added up; a shift happens at the first step k with ``V k dt > origin + shift +
-    1e-12``); where the content after a shift differs from before, the track is re-assembled
-    for the shifted window, and the integrator swaps the matrices after step k - 1 so that the
-    kernel's shift at step k is followed by the new matrices. Each distinct content is
-    assembled (and cached) once.
+    1e-12``); where the content after a shift differs from before, the integrator
+    re-assembles the track for the shifted window (its origin is given here) and swaps the
+    matrices in after step k - 1, so that the kernel's shift at step k is followed by the new
+    matrices. Only the origins are kept (memory does not grow with the run); the assembly is
+    cached per distinct content.
     """
     tr = model.config.track
     if not model.window or is_uniform(tr):
@@ -339,7 +341,7 @@ def track_segments(model: Model, origin: float) -> dict[int, TrackMatrices]:
     shift = model.config.solver.reinjection_interval
     vdt = model.speed * model.time_step
     end = model.speed * model.n_steps * model.time_step
-    out: dict[int, TrackMatrices] = {}
+    out: dict[int, float] = {}
     key = track_content(tr, model.mesh.shifted(origin - model.mesh.origin))
     k = 0
     while True:
@@ -353,7 +355,7 @@ def track_segments(model: Model, origin: float) -> dict[int, TrackMatrices]:
         mesh = Mesh(model.mesh.offsets, origin)
         new = track_content(tr, mesh)
         if new != key:
-            out[k - 1] = assemble_track(mesh, tr)[0]
+            out[k - 1] = origin
             key = new
     return out
 
