@@ -244,7 +244,7 @@ def assemble_track(mesh: Mesh, track: TrackParams) -> tuple[TrackMatrices, Track
                              layout.sleeper_node.tobytes(), table), layout  # fmt: skip
 
 
-@lru_cache(maxsize=32)
+@lru_cache(maxsize=128)
 def _assemble_general(
     offsets_b: bytes,
     rail: RailParams,
