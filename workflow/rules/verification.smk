@@ -146,16 +146,8 @@ rule verification_discrete_window_vs_fixed:
         case=lambda wc: VERIFICATION.case(wc.case).kwargs,
     message:
         "Moving window vs fixed mesh on discrete track: {wildcards.case}"
-    run:
-        from hsrdyna.config import config_from_dict
-        from hsrdyna.verification.discrete import window_vs_fixed_discrete_case
-        from hsrdyna.verification.settings import VerificationCase
-
-        table = window_vs_fixed_discrete_case(
-            config_from_dict(params.config), VerificationCase(**params.case)
-        )
-        vt.write_table(table, output.table)
-        Path(log[0]).write_text(table.to_string(index=False) + "\n")
+    script:
+        "../scripts/verification_discrete_window_vs_fixed.py"
 
 
 rule verification_discrete_tables:
@@ -164,8 +156,8 @@ rule verification_discrete_tables:
             f"{VER_RESULTS}/discrete_window_vs_fixed/{{case}}.csv", case=VER_CASES
         ),
     output:
-        window=f"{DOCS}/data/discrete_window_vs_fixed.csv",
-        sleeper_passing=f"{DOCS}/data/discrete_sleeper_passing.csv",
+        discrete_window=f"{DOCS}/data/discrete_window_vs_fixed.csv",
+        discrete_sleeper_passing=f"{DOCS}/data/discrete_sleeper_passing.csv",
     log:
         f"{VER_LOGS}/discrete_tables.log",
     resources:
@@ -175,14 +167,8 @@ rule verification_discrete_tables:
         config=VER_RUN_CONFIG,
     message:
         "Discrete track: joining the window table, smooth rail at V/s"
-    run:
-        from hsrdyna.config import config_from_dict
-        from hsrdyna.verification.discrete import sleeper_passing_check
-
-        vt.write_table(vt.concat_tables(input.window), output.window)
-        table = sleeper_passing_check(config_from_dict(params.config))
-        vt.write_table(table, output.sleeper_passing)
-        Path(log[0]).write_text(table.to_string(index=False) + "\n")
+    script:
+        "../scripts/verification_discrete_tables.py"
 
 
 rule verification_report:

@@ -8,6 +8,10 @@ sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821, SIM115
 from hsrdyna.config import config_from_dict  # noqa: E402
 from hsrdyna.verification import tables  # noqa: E402
 from hsrdyna.verification.checks import td_fd_check  # noqa: E402
+from hsrdyna.verification.discrete import (  # noqa: E402
+    DISCRETE_SLEEPER_PASSING,
+    DISCRETE_WINDOW_VS_FIXED,
+)
 from hsrdyna.verification.report import gather, render_report  # noqa: E402
 from hsrdyna.verification.settings import settings_from_dict  # noqa: E402
 
@@ -20,6 +24,8 @@ paths = {
     tables.WINDOW_VS_FIXED: inp["window_vs_fixed"],
     tables.WINDOW_PARAMETERS: inp["window_parameters"],
     tables.TD_VS_FD: inp["td_vs_fd"],
+    DISCRETE_WINDOW_VS_FIXED: inp["discrete_window"],
+    DISCRETE_SLEEPER_PASSING: inp["discrete_sleeper_passing"],
 }
 td = td_fd_check(tables.read_table(inp["td_vs_fd"]), cfg, settings)
 path = render_report(
