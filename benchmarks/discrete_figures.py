@@ -5,6 +5,7 @@
     python3 benchmarks/discrete_figures.py figure5      # docs/figures/figure5_discrete.png
                                                         # + docs/data/figure5_*.csv (kept;
                                                         # --rerun runs the cases again)
+    python3 benchmarks/discrete_figures.py convergence  # docs/data/discrete_convergence_*.csv
 
 ``figure5`` runs Figure 5's cases (every speed and wavelength of the default grid at
 a = 0.5 mm) on continuous track (the defaults) and on discrete track
@@ -157,7 +158,33 @@ def figure5() -> Path:
     return save_figure(fig, [FIGURES / "figure5_discrete.png"])[0]
 
 
+def convergence() -> Path:
+    """DAF convergence on discrete track: the verification cases at (dt, h) of
+    config/examples/discrete_track.yaml against the refinement ladder (dt/4 and h/2 last)."""
+    import pandas as pd
+
+    from hsrdyna.config import load_config
+    from hsrdyna.verification import tables as vt
+    from hsrdyna.verification.discrete import discrete_config
+    from hsrdyna.verification.settings import read_settings
+    from hsrdyna.verification.studies import convergence_case
+
+    cfg = discrete_config(load_config(None))
+    comparison, ladder = [], []
+    for case in read_settings(ROOT / "config" / "verification.yaml").cases:
+        a, b = convergence_case(cfg, case)
+        comparison.append(a)
+        ladder.append(b)
+    vt.write_table(pd.concat(ladder, ignore_index=True), DATA / "discrete_convergence_ladder.csv")
+    return vt.write_table(pd.concat(comparison, ignore_index=True),
+                          DATA / "discrete_convergence_daf.csv")  # fmt: skip
+
+
 if __name__ == "__main__":
-    what = sys.argv[1:] or ["receptance", "transition", "figure5"]
+    what = [a for a in sys.argv[1:] if not a.startswith("--")] or [
+        "receptance",
+        "transition",
+        "figure5",
+    ]
     for name in what:
         print(globals()[name]())
