@@ -265,3 +265,21 @@ def test_fast_integrator_matches_the_monolithic_reference_on_discrete_track():
     k = 400 // s
     diff = np.abs(fast.contact_force[: k + 1] - ref.contact_force[::s][: k + 1])
     assert diff.max() < 1e-7 * p0  # measured 4.5e-10 P0 (continuous track: 5.3e-10 P0)
+
+
+def test_a_hanging_sleeper_softens_the_rail_above_it():
+    from hsrdyna.supports import discrete_fixed_mesh
+
+    cfg = _cfg()
+    hang = _cfg(**{"track.sections": [{"start": 0.2, "end": 0.4,
+                                       "sleepers": {"pad_stiffness": 1.0e3}}]})  # fmt: skip
+    mesh = discrete_fixed_mesh(-20.0, 20.0, 0.3, cfg.track.sleepers)
+    x = np.array([0.3, 3.3])
+    plain, hanging = D.static_deflection(cfg, mesh, 0.3, x), D.static_deflection(hang, mesh, 0.3, x)
+    assert hanging[0] < 1.2 * plain[0]  # deflections are negative: 20 % more at least
+    # only the sleeper at 0.3 m is in the section: one rail seat's pad changed
+    tr, lay = assemble_track(mesh, hang.track)
+    tr0, _ = assemble_track(mesh, cfg.track)
+    diag = lay.rail_dof[lay.sleeper_node]  # the rail deflection DOF above each sleeper
+    changed = np.flatnonzero(tr.K[-1, diag] != tr0.K[-1, diag])
+    assert changed.size == 1 and mesh.nodes[lay.sleeper_node[changed[0]]] == pytest.approx(0.3)

@@ -119,7 +119,8 @@ def rail_layout(n_nodes: int) -> TrackLayout:
 
 
 def lattice_origin(sleepers: SleeperParams) -> float:
-    """The sleeper position nearest to x = 0 [m] (the origin of the discrete-track meshes)."""
+    """A sleeper position within half a spacing of x = 0 [m] (ties: the one behind), the
+    origin of the discrete-track meshes."""
     s = sleepers.spacing
     return float(sleepers.first - s * np.floor(sleepers.first / s + 0.5))
 
