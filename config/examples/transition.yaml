@@ -5,8 +5,9 @@
 #   python3 benchmarks/discrete_figures.py transition
 # A study over the default grid runs with
 #   snakemake --cores 2 --configfile config/examples/transition.yaml
-# Integrator: give this study its own results folder (study: {name: transition}) once the
-# per-study result folders exist; it was not a key on main when this file was written.
+# Integrator: study.name (per-study result folders) reached main after this branch was made;
+# at the merge, uncomment the line below so that this study's files go to results/transition/.
+# study: {name: transition}
 track:
   support: discrete
   mesh:
