@@ -209,7 +209,10 @@ def case_excitation(
         [dataclasses.asdict(e) for e in p.wheel_flats], cfg.vehicle.wheel_radius, d.size
     )
     rail = compose(base, defects)
-    extents = [base.extent, *(e.extent for e in defects)]
+    # the run ends past the last excitation fixed on the track: the profile, each defect and
+    # each track section (a bridge, a transition)
+    sections = [(s.start, s.end) for s in cfg.track.sections]
+    extents = [base.extent, *(e.extent for e in defects), *sections]
     end = run_end_position(extents, cfg.scenario.run_out, d, p.rough_start, p.rough_length, flats)
     lead = float(d.max())
     for i, e in enumerate(defects):

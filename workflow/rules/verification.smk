@@ -151,12 +151,51 @@ rule verification_tables:
         "../scripts/verification_tables.py"
 
 
+rule verification_discrete_window_vs_fixed:
+    output:
+        table=f"{VER_RESULTS}/discrete_window_vs_fixed/{{case}}.csv",
+    log:
+        f"{VER_LOGS}/discrete_window_vs_fixed/{{case}}.log",
+    resources:
+        mem_mb=SOLVE_MEM_MB,
+        runtime=10,
+    params:
+        config=VER_RUN_CONFIG,
+        case=lambda wc: VERIFICATION.case(wc.case).kwargs,
+    message:
+        "Moving window vs fixed mesh on discrete track: {wildcards.case}"
+    script:
+        "../scripts/verification_discrete_window_vs_fixed.py"
+
+
+rule verification_discrete_tables:
+    input:
+        window=expand(
+            f"{VER_RESULTS}/discrete_window_vs_fixed/{{case}}.csv", case=VER_CASES
+        ),
+    output:
+        discrete_window=f"{DOCS}/data/discrete_window_vs_fixed.csv",
+        discrete_sleeper_passing=f"{DOCS}/data/discrete_sleeper_passing.csv",
+    log:
+        f"{VER_LOGS}/discrete_tables.log",
+    resources:
+        mem_mb=SOLVE_MEM_MB,
+        runtime=10,
+    params:
+        config=VER_RUN_CONFIG,
+    message:
+        "Discrete track: joining the window table, smooth rail at V/s"
+    script:
+        "../scripts/verification_discrete_tables.py"
+
+
 rule verification_report:
     input:
         **rules.verification_tables.output,
         tracks_convergence=rules.verification_tracks.output.convergence,
         tracks_dipped_joint=rules.verification_tracks.output.dipped_joint,
         tracks_wheel_flat=rules.verification_tracks.output.wheel_flat,
+        **rules.verification_discrete_tables.output,
     output:
         report=f"{DOCS}/{vr.REPORT_NAME}",
         figures=[f"{DOCS}/figures/{name}" for name in vr.FIGURE_FILES.values()],
