@@ -51,7 +51,7 @@ def test_reinjection_interval_not_whole_bays_is_refused():
         ([{"start": 0.0, "end": 5.0, "foundation": {"stiffness": 1e8}}],
          r"sections\[0\].foundation.*discrete"),
         ([{"start": 0.0, "end": 5.0, "sleepers": {"pad_stiffness": -1.0}}],
-         r"sections.0.sleepers.pad_stiffness"),
+         r"sections\[0\].sleepers.pad_stiffness"),
     ],
 )  # fmt: skip
 def test_bad_sections_are_refused(sections, match):

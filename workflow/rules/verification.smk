@@ -192,10 +192,10 @@ rule verification_discrete_tables:
 rule verification_report:
     input:
         **rules.verification_tables.output,
+        **rules.verification_discrete_tables.output,
         tracks_convergence=rules.verification_tracks.output.convergence,
         tracks_dipped_joint=rules.verification_tracks.output.dipped_joint,
         tracks_wheel_flat=rules.verification_tracks.output.wheel_flat,
-        **rules.verification_discrete_tables.output,
     output:
         report=f"{DOCS}/{vr.REPORT_NAME}",
         figures=[f"{DOCS}/figures/{name}" for name in vr.FIGURE_FILES.values()],
