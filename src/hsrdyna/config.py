@@ -39,6 +39,7 @@ __all__ = [
     "default_config_dict",
     "schema",
     "SCHEMA_PATH",
+    "TrainParams",
 ]
 
 SCHEMA_PATH = Path(str(resources.files("hsrdyna") / "schema.yaml"))
@@ -312,6 +313,20 @@ class OutputParams:
     snapshot_times: tuple[float, ...]
     snapshot_spacing: float
     max_memory_mb: float
+    observation_points: tuple[float, ...] = ()
+
+
+@dataclass(frozen=True)
+class TrainParams:
+    """The train: ``cars`` [1], ``car_length`` between car centres [m], per-car vehicle data
+    ``vehicles`` (empty: every car is the ``vehicle`` section; else one full
+    :class:`VehicleParams` per car, the section's values overridden by the car's entry) and the
+    whole train's window length [m] (None: automatic)."""
+
+    cars: int = 1
+    car_length: float = 25.0
+    vehicles: tuple[VehicleParams, ...] = ()
+    window_length: float | None = None
 
 
 @dataclass(frozen=True)
@@ -337,6 +352,7 @@ class Config:
     solver: SolverParams
     output: OutputParams
     study: StudyParams
+    train: TrainParams = TrainParams()
 
     def to_dict(self) -> dict[str, Any]:
         """Plain nested dict (lists for tuples), suitable for YAML/JSON."""
@@ -379,6 +395,7 @@ _SECTION_TYPES: dict[str, type] = {
     "solver": SolverParams,
     "output": OutputParams,
     "study": StudyParams,
+    "train": TrainParams,
 }
 _NESTED_TYPES: dict[str, type] = {
     "rail": RailParams,
@@ -536,6 +553,53 @@ def _check_finite(node: Any, path: list[Any]) -> None:
         )
 
 
+def _resolve_train_vehicles(merged: dict[str, Any]) -> None:
+    """Each entry of ``train.vehicles`` becomes the full vehicle section with the car's own
+    values on top (validated data; an entry already complete is left as it is)."""
+    train = merged.get("train")
+    if isinstance(train, dict) and train.get("vehicles"):
+        train["vehicles"] = [{**merged["vehicle"], **v} for v in train["vehicles"]]
+
+
+def _check_train(cfg: Config) -> list[str]:
+    """The train's own consistency: per-car entries, car length, a hand-set window."""
+    t, m, s = cfg.train, cfg.track.mesh, cfg.solver
+    problems = []
+    cars = int(t.cars)
+    vehicles = t.vehicles or (cfg.vehicle,) * cars
+    if t.vehicles and len(t.vehicles) != cars:
+        problems.append(
+            f"config key 'train.vehicles' has {len(t.vehicles)} entries: must be empty or "
+            f"one per car (train.cars = {cars})"
+        )
+        return problems
+    for i, v in enumerate(vehicles):
+        span = 2 * (v.bogie_half_distance + v.wheelbase_half)
+        if t.vehicles and v.wheelbase_half >= v.bogie_half_distance:
+            problems.append(
+                f"config key 'train.vehicles.{i}.wheelbase_half' = {v.wheelbase_half}: must be "
+                f"smaller than bogie_half_distance = {v.bogie_half_distance}"
+            )
+        if cars > 1 and t.car_length < span:
+            problems.append(
+                f"config key 'train.car_length' = {t.car_length}: shorter than the wheelbase "
+                f"span 2 (Lc + Lt) = {span:g} m of car {i + 1} (the wheels of neighbouring cars "
+                f"would overlap); use train.car_length >= {span:g} m"
+            )
+            break
+    if t.window_length is not None and s.mode == "window" and not problems:
+        reach = max(v.bogie_half_distance + v.wheelbase_half for v in (vehicles[0], vehicles[-1]))
+        need = (cars - 1) * t.car_length + 2 * (reach + s.reinjection_interval + m.end_margin)
+        if t.window_length < need - 1e-9:
+            problems.append(
+                f"config key 'train.window_length' = {t.window_length}: too short for the "
+                f"train of {cars} cars (needs >= {need:.4g} m: the train's wheels plus "
+                f"solver.reinjection_interval = {s.reinjection_interval} m and "
+                f"track.mesh.end_margin = {m.end_margin} m at each end)"
+            )
+    return problems
+
+
 def _check_consistency(cfg: Config) -> None:
     v, m, s = cfg.vehicle, cfg.track.mesh, cfg.solver
     problems = []
@@ -566,6 +630,7 @@ def _check_consistency(cfg: Config) -> None:
             f"track.mesh.end_margin = {m.end_margin} m (needs window_length >= "
             f"{2 * (half_vehicle + s.reinjection_interval + m.end_margin):.4g} m)"
         )
+    problems += _check_train(cfg)
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
 
@@ -576,6 +641,8 @@ def _build(cls: type, data: Mapping[str, Any]) -> Any:
         value = data[f.name]
         if f.name in _NESTED_TYPES:
             value = _build(_NESTED_TYPES[f.name], value)
+        elif f.name == "vehicles":  # train.vehicles: one full vehicle section per car
+            value = tuple(_build(VehicleParams, v) for v in value)
         elif isinstance(value, list):
             value = tuple(float(x) for x in value)
         elif isinstance(value, int) and not isinstance(value, bool) and "float" in str(f.type):
@@ -616,6 +683,7 @@ def config_from_dict(
     if overrides:
         apply_overrides(merged, overrides)
     _validate(merged)
+    _resolve_train_vehicles(merged)
     cfg = Config(**{name: _build(cls, merged[name]) for name, cls in _SECTION_TYPES.items()})
     _check_consistency(cfg)
     return cfg

@@ -20,7 +20,13 @@ from .model import Model
 from .track import BANDWIDTH, Mesh, interpolation_vector
 from .vehicle import N_DOF, WHEEL_DOFS
 
-__all__ = ["banded_to_sparse", "coupled_matrices", "contact_vectors", "gravity_vector"]
+__all__ = [
+    "banded_to_sparse",
+    "coupled_matrices",
+    "contact_vectors",
+    "gravity_vector",
+    "train_contact_vectors",
+]
 
 
 def banded_to_sparse(ab: np.ndarray) -> sp.csc_array:
@@ -40,25 +46,45 @@ def coupled_matrices(model: Model) -> tuple[sp.csc_array, sp.csc_array, sp.csc_a
     """Block-diagonal M, C, K of rail and vehicle (no contact), sparse, size n_dof + 10."""
     tr, hv = model.track, model.vehicle
     out = []
-    for rail, veh in ((tr.M, hv.M), (tr.C, hv.C), (tr.K, hv.K)):
+    vm = (hv.M, hv.C, hv.K) if model.train is None else model.train.block_matrices()
+    for rail, veh in zip((tr.M, tr.C, tr.K), vm, strict=True):
         out.append(sp.block_diag([banded_to_sparse(rail), sp.csc_array(veh)], format="csc"))
     return out[0], out[1], out[2]
 
 
-def contact_vectors(mesh: Mesh, positions: np.ndarray) -> np.ndarray:
-    """Dense contact vectors ``b_i`` (rows), shape (4, n_dof + 10), for wheel positions [m]."""
+def contact_vectors(
+    mesh: Mesh,
+    positions: np.ndarray,
+    wheel_dofs: np.ndarray | None = None,
+    n_vehicle: int = N_DOF,
+) -> np.ndarray:
+    """Dense contact vectors ``b_i`` (rows), shape (nw, n_dof + n_vehicle), for wheel
+    positions [m]; ``wheel_dofs`` are the wheels' indices in the vehicle vector (default one
+    car's ``WHEEL_DOFS``), ``n_vehicle`` its size (a train: 10 per car)."""
     n = mesh.n_dof
-    B = np.zeros((len(positions), n + N_DOF))
+    wd = WHEEL_DOFS if wheel_dofs is None else wheel_dofs
+    B = np.zeros((len(positions), n + n_vehicle))
     for i, x in enumerate(positions):
         dofs, w = interpolation_vector(mesh, float(x))
         B[i, dofs] = w
-        B[i, n + WHEEL_DOFS[i]] = -1.0
+        B[i, n + wd[i]] = -1.0
     return B
+
+
+def train_contact_vectors(model: Model, positions: np.ndarray) -> np.ndarray:
+    """:func:`contact_vectors` of the model's train (or its single car) at wheel positions."""
+    if model.train is None:
+        return contact_vectors(model.mesh, positions)
+    return contact_vectors(model.mesh, positions, model.train.global_wheel_dofs, model.train.n_dof)
 
 
 def gravity_vector(model: Model) -> np.ndarray:
     """External load of the coupled system: gravity on the vehicle [N] (the rail carries only
     the wheel loads; its self-weight would add a uniform offset that changes no force)."""
-    F = np.zeros(model.mesh.n_dof + N_DOF)
-    F[model.mesh.n_dof :] = model.vehicle.gravity_load
+    if model.train is None:
+        F = np.zeros(model.mesh.n_dof + N_DOF)
+        F[model.mesh.n_dof :] = model.vehicle.gravity_load
+        return F
+    F = np.zeros(model.mesh.n_dof + model.train.n_dof)
+    F[model.mesh.n_dof :] = model.train.gravity_load
     return F

@@ -15,7 +15,7 @@ from scipy.linalg import solveh_banded
 from scipy.sparse.linalg import spsolve
 
 from .contact import hertz_force
-from .coupling import contact_vectors, coupled_matrices, gravity_vector
+from .coupling import coupled_matrices, gravity_vector, train_contact_vectors
 from .errors import ConvergenceError
 from .model import Model
 from .track import interpolation_vector
@@ -32,11 +32,11 @@ class StaticState:
     ----------
     rail : ndarray (n_dof,)
         Rail nodal deflections [m] and rotations [rad].
-    vehicle : ndarray (10,)
-        Vehicle DOFs [m, rad].
-    contact_force : ndarray (4,)
+    vehicle : ndarray (10 n_cars,)
+        Vehicle DOFs [m, rad], car by car.
+    contact_force : ndarray (4 n_cars,)
         Static wheel-rail forces [N].
-    penetration : ndarray (4,)
+    penetration : ndarray (4 n_cars,)
         Hertz penetrations [m].
     iterations : int
         Newton iterations used.
@@ -49,7 +49,35 @@ class StaticState:
     iterations: int
 
 
+def _initial_guess_train(model: Model, eta: np.ndarray) -> np.ndarray:
+    """:func:`_initial_guess` for a train of several cars: each wheel its car's P0, each car's
+    sprung DOFs from its own block."""
+    tr, mesh = model.train, model.mesh
+    P0, n = tr.static_wheel_load, mesh.n_dof
+    load = np.zeros(n)
+    weights = [interpolation_vector(mesh, float(x)) for x in tr.wheel_offsets]
+    for i, (dofs, w) in enumerate(weights):
+        load[dofs] -= P0[i] * w
+    u = solveh_banded(model.track.K, load)
+    q = np.zeros(tr.n_dof)
+    gw = tr.global_wheel_dofs
+    for i, (dofs, w) in enumerate(weights):
+        delta0 = (P0[i] / model.hertz_constant) ** (2.0 / 3.0)
+        q[gw[i]] = w @ u[dofs] + eta[i] - delta0
+    up = np.arange(6)
+    for c, car in enumerate(tr.cars):
+        o = 10 * c
+        K = car.K
+        q[o + up] = np.linalg.solve(
+            K[np.ix_(up, up)],
+            car.gravity_load[up] - K[np.ix_(up, WHEEL_DOFS)] @ q[o + WHEEL_DOFS],
+        )
+    return np.concatenate([u, q])
+
+
 def _initial_guess(model: Model, eta: np.ndarray) -> np.ndarray:
+    if model.train is not None and model.train.n_cars > 1:
+        return _initial_guess_train(model, eta)
     hv, mesh = model.vehicle, model.mesh
     P0, n = hv.static_wheel_load, mesh.n_dof
     load = np.zeros(n)
@@ -80,11 +108,11 @@ def static_equilibrium(model: Model) -> StaticState:
         ``solver.max_iterations``.
     """
     cfg = model.config.solver
-    positions = model.vehicle.wheel_offsets
+    positions = model.vehicle.wheel_offsets if model.train is None else model.train.wheel_offsets
     eta = model.irregularity(positions)
     _, _, K = coupled_matrices(model)
     F = gravity_vector(model)
-    B = contact_vectors(model.mesh, positions)
+    B = train_contact_vectors(model, positions)
     Bs = sp.csc_array(B)
     X = _initial_guess(model, eta)
     P0 = model.vehicle.static_wheel_load

@@ -36,6 +36,7 @@ from .coupling import contact_vectors, coupled_matrices, gravity_vector
 from .equilibrium import StaticState, static_equilibrium
 from .errors import ConvergenceError, MeshError, NonFiniteError, SolverError
 from .model import Model
+from .observation import GROUND_BAY, observation_row
 from .track import rail_deflection_at
 from .vehicle import WHEEL_DOFS
 
@@ -113,6 +114,10 @@ class RunResult:
     loss_fraction : ndarray (4,)
         Fraction of the steps with the wheel out of contact.
     snapshots : list of Snapshot
+    observation : ndarray (n_out, 3 n_points + 3 n_cars), optional
+        Observation histories (:mod:`hsrdyna.kernel_abi` OBS_* blocks): rail displacement
+        [m], rail acceleration [m/s²] and ground force [N] at each point, then the car-body
+        and bogie bounce accelerations [m/s²]; split by :mod:`hsrdyna.observation`.
     newton_iterations : int
         Total Newton iterations over the run.
     reinjections : int
@@ -130,6 +135,7 @@ class RunResult:
     min_contact_force: np.ndarray
     loss_fraction: np.ndarray
     snapshots: list[Snapshot] = field(default_factory=list)
+    observation: np.ndarray | None = None
     newton_iterations: int = 0
     reinjections: int = 0
     n_steps: int = 0
@@ -166,6 +172,7 @@ def integrate(
     progress: Callable[[int, int], None] | None = None,
     chunk_steps: int = 20000,
     initial: State | None = None,
+    corrector: str = "auto",
 ) -> RunResult:
     """Run the case with the fast split Newton solver (mode window or fixed).
 
@@ -181,6 +188,11 @@ def integrate(
     initial : State, optional
         Start from this state instead of the static equilibrium at rest (used by the
         verification tests: free vibration, energy balance).
+    corrector : {"auto", "columns", "solve"}
+        How the rail state is corrected with the contact forces: ``"columns"`` from the
+        cached inverse columns (16 n multiply-adds per wheel: the single car's bitwise
+        reference), ``"solve"`` with one banded solve of the assembled contact load (O(n)
+        whatever the number of wheels), ``"auto"``: columns for up to 4 wheels, else solve.
 
     Raises
     ------
@@ -196,16 +208,20 @@ def integrate(
     Notes
     -----
     The kernel's arguments are packed as :mod:`hsrdyna.kernel_abi` describes; this function
-    packs today's single car (``nw = 4``, one 10-DOF block) on the rail-only track.
+    packs the train (``nw = 4`` per car, one 10-DOF block per car) on the rail-only track.
     """
+    if corrector not in ("auto", "columns", "solve"):
+        raise ValueError(f"corrector = {corrector!r}: use 'auto', 'columns' or 'solve'")
+    train = model.train
     cfg = model.config
     sv = cfg.solver
     if initial is None:
         if static is None:
             static = static_equilibrium(model)
+        nv0 = static.vehicle.size
         initial = State(
             u=static.rail, v=np.zeros_like(static.rail), a=np.zeros_like(static.rail),
-            q=static.vehicle, qd=np.zeros(10), qdd=np.zeros(10), f=static.contact_force,
+            q=static.vehicle, qd=np.zeros(nv0), qdd=np.zeros(nv0), f=static.contact_force,
             origin=model.mesh.origin,
         )  # fmt: skip
     nm = NewmarkConstants(model.time_step, sv.newmark_alpha, sv.newmark_delta)
@@ -214,8 +230,10 @@ def integrate(
     kern = backend.load_kernels()
     n = model.mesh.n_dof
     n_nodes = model.mesh.n_nodes
-    x0 = hv.wheel_offsets
+    x0 = hv.wheel_offsets if train is None else train.wheel_offsets
     nw = x0.size
+    cars = (hv,) if train is None else train.cars
+    wdofs = WHEEL_DOFS if train is None else train.global_wheel_dofs
     stride = _stride(model)
     n_out = model.n_steps // stride + 1
     P0 = hv.static_wheel_load
@@ -235,15 +253,25 @@ def integrate(
     par[abi.P_TOL] = sv.tolerance * P0
     par[abi.P_SHIFT] = sv.reinjection_interval
     par[abi.P_ORIGIN] = initial.origin
+    use_solve = corrector == "solve" or (corrector == "auto" and nw > 4)
+    par[abi.P_CORRECTOR] = 1.0 if use_solve else 0.0
+    par[abi.P_FOUND_K] = cfg.track.foundation.stiffness
+    par[abi.P_FOUND_C] = cfg.track.foundation.damping
+    par[abi.P_BAY] = GROUND_BAY
     offsets = model.mesh.offsets
     rail_dof = 2 * np.arange(n_nodes, dtype=np.int64)  # the track is the rail alone
     carry = np.full(n, abi.CARRY_RAIL, dtype=np.int64)
     bands = np.stack([backend.band_diagonals(tr.M), backend.band_diagonals(tr.C)])
     fac = _factor(tr.K + a[0] * tr.M + a[1] * tr.C)
     vmat = np.ascontiguousarray(
-        np.stack([hv.M, hv.C, np.linalg.inv(hv.K + a[0] * hv.M + a[1] * hv.C)])[:, None]
+        np.stack(
+            [np.stack([c.M, c.C, np.linalg.inv(c.K + a[0] * c.M + a[1] * c.C)]) for c in cars],
+            axis=1,
+        )
     )
-    vload = np.ascontiguousarray(hv.gravity_load, dtype=float)
+    vload = np.ascontiguousarray(
+        hv.gravity_load if train is None else train.gravity_load, dtype=float
+    )
     rail = np.stack([initial.u, initial.v, initial.a]).astype(float)
     veh = np.stack([initial.q, initial.qd, initial.qdd]).astype(float)
     wheel = np.zeros((abi.N_WHEEL_F, nw))
@@ -252,15 +280,21 @@ def integrate(
     wheel[abi.W_FMAX] = initial.f
     wheel[abi.W_FMIN] = initial.f
     iwheel = np.zeros((abi.N_WHEEL_I, nw), dtype=np.int64)
-    iwheel[abi.IW_CAR] = 0  # one car
-    iwheel[abi.IW_DOF] = WHEEL_DOFS
+    iwheel[abi.IW_CAR] = 0 if train is None else train.wheel_car
+    iwheel[abi.IW_DOF] = WHEEL_DOFS if train is None else train.wheel_dof
     iwheel[abi.IW_COLS] = -1
     cols = np.zeros((nw, 4, n))
     out = np.empty((abi.N_OUT, n_out, nw))
     out[abi.O_FORCE, 0] = initial.f
-    out[abi.O_WHEEL, 0] = initial.q[WHEEL_DOFS]
+    out[abi.O_WHEEL, 0] = initial.q[wdofs]
     out[abi.O_ETA, 0] = model.irregularity(x0)
     out[abi.O_RAIL, 0] = rail_deflection_at(initial.origin + offsets, initial.u, x0)
+    points = np.ascontiguousarray(cfg.output.observation_points, dtype=float)
+    obs = np.zeros((n_out, abi.N_OBS_POINT * points.size + 3 * len(cars)))
+    obs[0] = observation_row(
+        points, initial.origin + offsets, initial.u, initial.v, initial.a, initial.qdd,
+        len(cars), cfg.track.foundation, GROUND_BAY,
+    )  # fmt: skip
     snaps = _snapshot_steps(model)
     snapshots: list[Snapshot] = []
     if snaps and snaps[0] == 0:
@@ -277,7 +311,7 @@ def integrate(
             ictl[abi.I_STEP0] = step
             status = kern.advance(
                 ictl, par, offsets, rail_dof, carry, bands, fac, vmat, vload, eta, rail, veh,
-                wheel, iwheel, cols, out,
+                wheel, iwheel, cols, out, points, obs,
             )  # fmt: skip
             if status != abi.OK:
                 raise _failure(status, ictl, par, model)
@@ -302,6 +336,7 @@ def integrate(
         min_contact_force=wheel[abi.W_FMIN].copy(),
         loss_fraction=iwheel[abi.IW_LOSS] / max(model.n_steps, 1),
         snapshots=snapshots,
+        observation=obs,
         newton_iterations=int(ictl[abi.I_NEWTON]),
         reinjections=int(ictl[abi.I_REINJECTIONS]),
         n_steps=model.n_steps,

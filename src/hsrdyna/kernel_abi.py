@@ -62,7 +62,11 @@ P_ORIGIN = 13  #: in/out: absolute position of the mesh pattern's reference poin
 P_FAIL_TIME = 14  #: out: time of the failing step [s]
 P_FAIL_RESIDUAL = 15  #: out: contact residual of the failing step [N]
 P_FAIL_X = 16  #: out: car-centre (or, out of mesh, wheel) position of the failing step [m]
-N_PAR = 17
+P_CORRECTOR = 17  #: 0: rail correction from the cached columns; 1: one banded solve (trains)
+P_FOUND_K = 18  #: foundation stiffness per length k [N/m^2] (ground force at points)
+P_FOUND_C = 19  #: foundation damping per length c [N s/m^2] (ground force at points)
+P_BAY = 20  #: length of the bay over which the ground force is integrated [m]
+N_PAR = 21
 
 # --- wheel: float64 (N_WHEEL_F, nw) per-wheel data
 W_OFFSET = 0  #: wheel position relative to the train's reference point [m] (input)
@@ -97,6 +101,12 @@ O_RAIL = 2  #: rail deflection under the wheel [m]
 O_ETA = 3  #: irregularity under the wheel [m]
 N_OUT = 4
 
+# --- obs (n_out, 3 n_points + 3 n_cars): observation histories, column blocks in this order
+OBS_DISP = 0  #: block 0: rail displacement at each point [m] (0 outside the window)
+OBS_ACC = 1  #: block 1: rail acceleration at each point [m/s^2]
+OBS_GROUND = 2  #: block 2: ground force over the bay centred on each point [N], downward
+N_OBS_POINT = 3  #: point blocks; then the car bodies (n_cars) and the bogies (2 n_cars)
+
 _I8, _F8 = "i8", "f8"
 _F1, _F2, _F3, _F4, _I1, _I2 = (
     "f8[::1]", "f8[:, ::1]", "f8[:, :, ::1]", "f8[:, :, :, ::1]", "i8[::1]", "i8[:, ::1]",
@@ -120,6 +130,8 @@ ADVANCE_PARAMS: tuple[tuple[str, str, str], ...] = (
     ("iwheel", _I2, "(N_WHEEL_I, nw) per-wheel indices and counters, IW_*"),
     ("cols", _F3, "(nw, 4, n) cached columns of the inverse effective track matrix"),
     ("out", _F3, "(N_OUT, n_out, nw) recorded histories, O_*"),
+    ("points", _F1, "(n_points,) observation points x fixed on the track [m]"),
+    ("obs", _F2, "(n_out, 3 n_points + 3 n_cars) observation histories, OBS_* blocks"),
 )
 ADVANCE_RETURN = _I8  #: the status code
 

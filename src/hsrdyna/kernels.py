@@ -67,11 +67,15 @@ from hsrdyna.kernel_abi import (
     OK,
     OUT_OF_MESH,
     P_A0,
+    P_BAY,
     P_CM_RATIO,
+    P_CORRECTOR,
     P_DT,
     P_FAIL_RESIDUAL,
     P_FAIL_TIME,
     P_FAIL_X,
+    P_FOUND_C,
+    P_FOUND_K,
     P_GAMMA,
     P_HERTZ,
     P_ORIGIN,
@@ -517,9 +521,16 @@ def contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar
 
 
 @njit(cache=True, _nrt=False)
-def correct(par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr):
+def correct(
+    par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr, fac, dofs, b
+):  # fmt: skip
     """Phase 5: the states at t + dt with the contact forces ``f``, then the Newmark
-    velocities and accelerations."""
+    velocities and accelerations.
+
+    The rail correction ``A⁻¹ Σ_j f_j b_j`` comes from the cached columns (``P_CORRECTOR``
+    0: 16 n multiply-adds per wheel, the single car's order) or from one banded solve of the
+    assembled contact load (``P_CORRECTOR`` 1: O(n) whatever the number of wheels, the
+    train's form; the same value to round-off)."""
     n = u.shape[0]
     nw = iwheel.shape[1]
     dt = par[P_DT]
@@ -530,7 +541,20 @@ def correct(par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W,
     for j in range(nw):
         for c in range(4):
             W[j, c] = f[j] * N[j, c]
-    if nw == 4:  # one car: the wheel loops have constant bounds, fully unrolled
+    if par[P_CORRECTOR] != 0.0:  # one banded solve of the assembled contact load
+        for i in range(n):
+            b[i] = 0.0
+        for j in range(nw):
+            for c in range(4):
+                b[dofs[j, c]] += W[j, c]
+        band_solve(fac, b, corr)
+        for i in range(n):
+            unew = ustar[i] - corr[i]
+            anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
+            v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
+            a[i] = anew
+            u[i] = unew
+    elif nw == 4:  # one car: the wheel loops have constant bounds, fully unrolled
         for i in range(n):
             cr = 0.0
             for j in range(4):
@@ -617,10 +641,69 @@ def record(k, s, ictl, N, dofs, eta, u, q, nq, wheel, iwheel, out):
         ictl[I_OUT_N] = o + 1
 
 
+@njit(cache=True, _nrt=False)
+def observe(o, par, points, nodes, rail_dof, u, a_, v, qdd, nq, ncar, pguess, N, obs):
+    """Phase 6b: row ``o`` of the observation block at a stored sample: rail displacement and
+    acceleration at each point and the ground force ``-∫ (k w + c ẇ) dx`` over the bay
+    centred on it (2-point Gauss per element piece: exact for the cubic interpolant), zero
+    when the bay is not inside the mesh; then the car-body and bogie bounce accelerations."""
+    npt = points.shape[0]
+    n_nodes = nodes.shape[0]
+    half = 0.5 * par[P_BAY]
+    kf = par[P_FOUND_K]
+    cf = par[P_FOUND_C]
+    g1 = 0.5 - 0.5 / math.sqrt(3.0)
+    g2 = 0.5 + 0.5 / math.sqrt(3.0)
+    for p in range(npt):
+        x = points[p]
+        x0 = x - half
+        x1 = x + half
+        if x0 < nodes[0] or x1 > nodes[n_nodes - 1]:
+            obs[o, p] = 0.0
+            obs[o, npt + p] = 0.0
+            obs[o, 2 * npt + p] = 0.0
+            continue
+        e = locate(nodes, x, pguess[p])
+        pguess[p] = e
+        L = nodes[e + 1] - nodes[e]
+        hermite_weights((x - nodes[e]) / L, L, N, 0)
+        d0 = rail_dof[e]
+        d1 = rail_dof[e + 1]
+        obs[o, p] = N[0, 0] * u[d0] + N[0, 1] * u[d0 + 1] + N[0, 2] * u[d1] + N[0, 3] * u[d1 + 1]
+        obs[o, npt + p] = (
+            N[0, 0] * a_[d0] + N[0, 1] * a_[d0 + 1] + N[0, 2] * a_[d1] + N[0, 3] * a_[d1 + 1]
+        )
+        e = locate(nodes, x0, e)
+        force = 0.0
+        while e < n_nodes - 1 and nodes[e] < x1:
+            xl = nodes[e]
+            L = nodes[e + 1] - xl
+            s0 = max(x0, xl)
+            s1 = min(x1, nodes[e + 1])
+            if s1 > s0:
+                d0 = rail_dof[e]
+                d1 = rail_dof[e + 1]
+                for gp in range(2):
+                    xg = s0 + (g1 if gp == 0 else g2) * (s1 - s0)
+                    hermite_weights((xg - xl) / L, L, N, 0)
+                    w = N[0, 0] * u[d0] + N[0, 1] * u[d0 + 1] + N[0, 2] * u[d1]
+                    w += N[0, 3] * u[d1 + 1]
+                    wd = N[0, 0] * v[d0] + N[0, 1] * v[d0 + 1] + N[0, 2] * v[d1]
+                    wd += N[0, 3] * v[d1 + 1]
+                    force -= 0.5 * (s1 - s0) * (kf * w + cf * wd)
+            e += 1
+        obs[o, 2 * npt + p] = force
+    c0 = 3 * npt
+    for car in range(ncar):
+        obs[o, c0 + car] = qdd[car * nq]
+        obs[o, c0 + ncar + 2 * car] = qdd[car * nq + 2]
+        obs[o, c0 + ncar + 2 * car + 1] = qdd[car * nq + 4]
+
+
 @njit(cache=True)
 def advance(
     ictl, par, offsets, rail_dof, carry, bands, fac, vmat, vload, eta, rail, veh, wheel,
-    iwheel, cols, out,
+    iwheel, cols, out, points, obs,
 ):  # fmt: skip
     """Advance the coupled system ``ictl[I_N_STEPS]`` Newmark steps from global step
     ``ictl[I_STEP0]``.
@@ -669,6 +752,10 @@ def advance(
     nwork = np.empty((6, nw))
     nJ = np.empty((nw, nw))
     nA = np.empty((nw, nw))
+    bload = np.empty(n)
+    pguess = np.zeros(points.shape[0], dtype=np.int64)
+    N1 = np.empty((1, 4))
+    ncar = vmat.shape[1]
     # row views made once per call (a view made inside the step loop costs reference counting)
     f = wheel[W_FORCE]
     u = rail[S_DISP]
@@ -722,13 +809,19 @@ def advance(
             par[P_FAIL_X] = xc
             ictl[I_FAIL_ITER] = it
             return NON_FINITE if res != res else NOT_CONVERGED
-        correct(par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr)
+        correct(
+            par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr, fac, dofs,
+            bload,
+        )  # fmt: skip
         if not wheels_finite(f, iwheel, q, nq):
             par[P_FAIL_TIME] = t
             par[P_FAIL_RESIDUAL] = res
             par[P_FAIL_X] = xc
             ictl[I_FAIL_ITER] = it
             return NON_FINITE
+        if k % ictl[I_STRIDE] == 0:
+            observe(ictl[I_OUT_N], par, points, nodes, rail_dof, u, a, v, qdd, nq, ncar, pguess,
+                    N1, obs)  # fmt: skip
         record(k, s, ictl, N, dofs, eta, u, q, nq, wheel, iwheel, out)
     ictl[I_STEP] = step0 + n_steps
     return OK

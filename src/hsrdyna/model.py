@@ -24,10 +24,19 @@ from .limits import (
     resolution_problems,
 )
 from .track import Mesh, TrackMatrices, assemble, uniform_mesh, window_mesh
+from .train import Train, train_layout
 from .units import kmh_to_m_per_s
 from .vehicle import HalfVehicle, half_vehicle
 
-__all__ = ["Model", "CheckedCase", "build_model", "check_model", "check_case", "run_length"]
+__all__ = [
+    "Model",
+    "CheckedCase",
+    "build_model",
+    "check_model",
+    "check_case",
+    "run_length",
+    "check_observation_points",
+]
 
 
 @dataclass(frozen=True)
@@ -75,6 +84,7 @@ class Model:
     n_steps: int
     end_position: float
     warnings: tuple[str, ...] = ()
+    train: Train | None = None
 
     @property
     def window(self) -> bool:
@@ -119,6 +129,7 @@ class CheckedCase:
     end_position: float
     n_steps: int
     warnings: tuple[str, ...]
+    train: Train | None = None
 
 
 def check_model(
@@ -163,7 +174,8 @@ def check_model(
         irr = from_params(cfg.irregularity, wavelength_m, amplitude_mm)
     except ValueError as exc:
         raise ConfigError(str(exc)) from None
-    d = vehicle.wheel_offsets
+    train = train_layout(cfg, vehicle)
+    d = train.wheel_offsets
     check_excitation_crossed(irr.extent, d, amplitude_mm)
     # the run ends when the trailing wheel is scenario.run_out past the end of the rough zone
     end_position = irr.extent[1] + cfg.scenario.run_out - d.min()
@@ -175,6 +187,7 @@ def check_model(
             f"{end_position:.3g} m, the trailing wheel starts at x = {d.min():g} m)"
         )
     n_steps = math.ceil(end_position / speed / cfg.solver.time_step - 1e-9)
+    check_observation_points(cfg, d, end_position)
     problems = resolution_problems(cfg, speed_kmh, wavelength_m)
     if problems and not cfg.solver.allow_unresolved:
         raise ConfigError(
@@ -198,6 +211,7 @@ def check_model(
         end_position=float(end_position),
         n_steps=n_steps,
         warnings=tuple(problems),
+        train=train,
     )
 
 
@@ -224,11 +238,16 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
     speed = kmh_to_m_per_s(case.speed_kmh)
     rail, foundation = cfg.track.rail, cfg.track.foundation
     vehicle, irr, n_steps = case.vehicle, case.irregularity, case.n_steps
-    d = vehicle.wheel_offsets
+    train = case.train
+    d = train.wheel_offsets
     dt = cfg.solver.time_step
     m = cfg.track.mesh
-    if cfg.solver.mode == "window":
+    if cfg.solver.mode == "window" and train.n_cars == 1 and cfg.train.window_length is None:
         mesh = window_mesh(m, d, cfg.solver.reinjection_interval)
+    elif cfg.solver.mode == "window":
+        mesh = window_mesh(
+            m, d, cfg.solver.reinjection_interval, train.window_length, train.window_centre
+        )
     else:
         x0 = d.min() - m.end_margin
         x1 = n_steps * dt * speed + d.max() + m.end_margin
@@ -248,7 +267,45 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
         n_steps=n_steps,
         end_position=case.end_position,
         warnings=case.warnings,
+        train=train,
     )
+
+
+def check_observation_points(cfg: Config, wheel_offsets, end_position: float) -> None:
+    """Refuse observation points outside the run or given twice, and on discrete track.
+
+    The run covers the track from the trailing wheel's position at t = 0 to the leading
+    wheel's at the end (``end_position`` is the reference point's, car 1's centre).
+    """
+    pts = cfg.output.observation_points
+    if not pts:
+        return
+    lo = float(min(wheel_offsets))
+    hi = float(end_position + max(wheel_offsets))
+    problems = []
+    seen: set[float] = set()
+    for i, x in enumerate(pts):
+        if not lo <= x <= hi:
+            problems.append(
+                f"config key 'output.observation_points.{i}' = {x:g}: outside the run; the "
+                f"train covers x = {lo:.4g} .. {hi:.4g} m (trailing wheel at t = 0 to leading "
+                f"wheel at the end)"
+            )
+        if x in seen:
+            problems.append(
+                f"config key 'output.observation_points.{i}' = {x:g}: given twice; each point "
+                f"must appear once"
+            )
+        seen.add(x)
+    support = getattr(cfg.track, "support", "continuous")
+    if support != "continuous":
+        problems.append(
+            f"config key 'output.observation_points' with track.support = {support!r}: the "
+            "ground force of discrete track (the nearest sleeper's subgrade force) is not yet "
+            "implemented; observation points need continuous track for now"
+        )
+    if problems:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
 
 
 def run_length(

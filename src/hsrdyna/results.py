@@ -28,6 +28,7 @@ from . import __version__
 from .config import dump_yaml
 from .integrator import RunResult
 from .model import Model
+from .observation import GROUND_BAY, split_observation
 from .track import rail_deflection_at
 
 __all__ = [
@@ -101,18 +102,29 @@ def history(model: Model) -> str:
 def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
     """Build the case Dataset from a model and its integration result."""
     cfg = model.config
+    train = model.train
     P0 = model.vehicle.static_wheel_load
-    wheel = np.arange(1, 5)
+    nw = run.contact_force.shape[1]
+    n_cars = 1 if train is None else train.n_cars
+    wheel = np.arange(1, nw + 1)
+    p0_wheel = np.full(4, P0) if train is None or n_cars == 1 else train.static_wheel_load
+    offsets = model.vehicle.wheel_offsets if train is None else train.wheel_offsets
     spacing = cfg.output.snapshot_spacing
-    half = cfg.track.mesh.window_length / 2
-    n_half = int(np.floor(half / spacing + 1e-9))
-    x_rel = np.arange(-n_half, n_half + 1) * spacing
+    if n_cars == 1:
+        half = cfg.track.mesh.window_length / 2
+        n_half = int(np.floor(half / spacing + 1e-9))
+        x_rel = np.arange(-n_half, n_half + 1) * spacing
+    else:  # the train's window, about its middle, on the snapshot lattice
+        half = train.window_length / 2
+        k0 = int(np.ceil((train.window_centre - half) / spacing - 1e-9))
+        k1 = int(np.floor((train.window_centre + half) / spacing + 1e-9))
+        x_rel = np.arange(k0, k1 + 1) * spacing
     snap_t = np.array([s.time for s in run.snapshots], dtype=float)
     snap_x = np.array([model.speed * s.time + x_rel for s in run.snapshots]).reshape(-1, x_rel.size)
     snap_w = np.array(
         [rail_deflection_at(s.nodes, s.rail, model.speed * s.time + x_rel) for s in run.snapshots]
     ).reshape(-1, x_rel.size)
-    daf = run.max_contact_force / P0
+    daf = run.max_contact_force / (P0 if n_cars == 1 else p0_wheel)
     data_vars = {
         "contact_force": _var(
             ("time", "wheel"), run.contact_force, "N", "wheel-rail contact force",
@@ -130,7 +142,7 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
             ("time", "wheel"), run.irregularity_at_wheel, "m",
             "rail irregularity at the contact point", positive="up",
         ),
-        "static_wheel_load": _var(("wheel",), np.full(4, P0), "N", "static wheel load P0"),
+        "static_wheel_load": _var(("wheel",), p0_wheel, "N", "static wheel load P0"),
         "daf": _var(
             ("wheel",), daf, "1", "dynamic amplification factor max_t f / P0",
             comment="maximum over every time step, not only the stored samples",
@@ -153,16 +165,19 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
         "time": _coord(("time",), run.time, "s", "time since the start of the run"),
         "wheel": xr.Variable(
             ("wheel",), wheel,
-            attrs={"units": "1", "long_name": "wheelset number (1 leads, 4 trails)"},
+            attrs={"units": "1", "long_name": f"wheelset number (1 leads, {nw} trails)"},
         ),
-        "wheel_offset": _coord(("wheel",), model.vehicle.wheel_offsets, "m",
-                               "wheel position relative to the car centre"),
+        "wheel_offset": _coord(("wheel",), offsets, "m",
+                               "wheel position relative to the car centre" if n_cars == 1 else
+                               "wheel position relative to the centre of car 1"),
         "snapshot_time": _coord(("snapshot_time",), snap_t, "s",
                                 "time of the rail snapshot since the start of the run"),
         "x_rel": _coord(("x_rel",), x_rel, "m", "position relative to the car centre"),
         "snapshot_x": _coord(("snapshot_time", "x_rel"), snap_x, "m",
                              "track position x of the snapshot point"),
     }  # fmt: skip
+    data_vars.update(observation_variables(model, run, n_cars))
+    coords.update(observation_coords(model, n_cars))
     attrs = {
         "title": "hsrdyna vehicle-track interaction case",
         "Conventions": "CF-1.10",
@@ -189,11 +204,71 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
         "reinjections": run.reinjections,
         "rough_zone_start_m": float(model.irregularity.extent[0]),
         "rough_zone_end_m": float(model.irregularity.extent[1]),
+        "cars": n_cars,
+        "car_length_m": cfg.train.car_length,
         # every section a case depends on; the study grid does not change a case
         "config": case_config_yaml(cfg),
         **({"warnings": "\n".join(model.warnings)} if getattr(model, "warnings", ()) else {}),
     }
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+
+
+def observation_coords(model: Model, n_cars: int) -> dict[str, xr.Variable]:
+    """Coordinates ``car``, ``bogie``, ``wheel_car`` and (with observation points) ``point``."""
+    coords = {
+        "car": xr.Variable(("car",), np.arange(1, n_cars + 1),
+                           attrs={"units": "1", "long_name": "car number (1 leads)"}),
+        "bogie": xr.Variable(("bogie",), np.arange(1, 2 * n_cars + 1),
+                             attrs={"units": "1", "long_name": "bogie number (1 leads)"}),
+        "wheel_car": xr.Variable(("wheel",), np.repeat(np.arange(1, n_cars + 1), 4),
+                                 attrs={"units": "1", "long_name": "car of the wheelset"}),
+    }  # fmt: skip
+    pts = model.config.output.observation_points
+    if pts:
+        coords["point"] = _coord(("point",), np.asarray(pts, dtype=float), "m",
+                                 "track position x of the observation point")  # fmt: skip
+    return coords
+
+
+def observation_variables(model: Model, run: RunResult, n_cars: int) -> dict[str, xr.Variable]:
+    """The observation outputs: at points (when any) and the car-body and bogie accelerations."""
+    pts = model.config.output.observation_points
+    obs = run.observation
+    if obs is None:
+        return {}
+    h = split_observation(obs, len(pts), n_cars)
+    cover = ("recorded while the computational window covers the bay centred on the point; "
+             "0 before the window arrives and after it has left")  # fmt: skip
+    out = {
+        "car_body_acceleration": _var(
+            ("time", "car"), h.car_body_acceleration, "m s-2",
+            "vertical (bounce) acceleration of the car body at its centre", positive="up",
+        ),
+        "bogie_acceleration": _var(
+            ("time", "bogie"), h.bogie_acceleration, "m s-2",
+            "vertical (bounce) acceleration of the bogie frame at its centre", positive="up",
+        ),
+    }  # fmt: skip
+    if pts:
+        out.update({
+            "rail_displacement_at_point": _var(
+                ("time", "point"), h.rail_displacement, "m",
+                "rail deflection at the observation point", positive="up", comment=cover,
+            ),
+            "rail_acceleration_at_point": _var(
+                ("time", "point"), h.rail_acceleration, "m s-2",
+                "rail vertical acceleration at the observation point", positive="up",
+                comment=cover,
+            ),
+            "ground_force": _var(
+                ("time", "point"), h.ground_force, "N",
+                "force into the ground over one sleeper bay centred on the point",
+                positive="down",
+                comment=(f"continuous track: -integral of (k w + c dw/dt) dx over "
+                         f"{GROUND_BAY:g} m centred on the point; " + cover),
+            ),
+        })  # fmt: skip
+    return out
 
 
 def _umask() -> int:

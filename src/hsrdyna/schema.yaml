@@ -336,6 +336,69 @@ properties:
         type: number
         exclusiveMinimum: 0
         default: 1024.0
+      observation_points:
+        description: >-
+          Positions x fixed on the track [m] where the rail displacement and acceleration
+          and the force into the ground are recorded (ground_force: the foundation force
+          over one sleeper bay of 0.6 m centred on the point, continuous track). Each must
+          lie inside the run (between the trailing wheel at t = 0 and the leading wheel at
+          the end) and appear once; zero while the computational window does not cover it.
+        type: array
+        items:
+          type: number
+        default: []
+  train:
+    description: >-
+      The train: identical cars (or per-car vehicle overrides) whose centres are car_length
+      apart; car 1 leads with its centre at x = 0 at t = 0. Cars are not coupled vertically.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      cars:
+        description: Number of cars [1], a whole number >= 1.
+        type: integer
+        minimum: 1
+        default: 1
+      car_length:
+        description: >-
+          Distance between the centres of neighbouring cars [m]; with more than one car at
+          least the car's wheelbase span 2 (Lc + Lt).
+        type: number
+        exclusiveMinimum: 0
+        default: 25.0
+      vehicles:
+        description: >-
+          Per-car vehicle data, front to back: empty (every car is the vehicle section) or
+          one mapping per car of vehicle keys that override the vehicle section for that car
+          (e.g. heavier power cars at the ends).
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          properties:
+            car_body_mass: {type: number, exclusiveMinimum: 0}
+            car_body_pitch_inertia: {type: number, exclusiveMinimum: 0}
+            bogie_mass: {type: number, exclusiveMinimum: 0}
+            bogie_pitch_inertia: {type: number, exclusiveMinimum: 0}
+            wheelset_mass: {type: number, exclusiveMinimum: 0}
+            primary_stiffness: {type: number, exclusiveMinimum: 0}
+            primary_damping: {type: number, minimum: 0}
+            secondary_stiffness: {type: number, exclusiveMinimum: 0}
+            secondary_damping: {type: number, minimum: 0}
+            bogie_half_distance: {type: number, exclusiveMinimum: 0}
+            wheelbase_half: {type: number, exclusiveMinimum: 0}
+            wheel_radius: {type: number, exclusiveMinimum: 0}
+        default: []
+      window_length:
+        description: >-
+          Length of the computational window of the whole train in mode window [m]; null
+          takes track.mesh.window_length + (cars - 1) car_length (the single car's margins at
+          both ends). Set by hand, it must cover the train with track.mesh.end_margin and one
+          solver.reinjection_interval at each end.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
   study:
     description: The parametric grid (speed x wavelength x amplitude) and how it is run.
     type: object

@@ -159,7 +159,13 @@ def uniform_mesh(x_start: float, x_end: float, element_size: float) -> Mesh:
     return Mesh(np.arange(k0, k1 + 1) * element_size)
 
 
-def window_mesh(mesh: MeshParams, wheel_offsets: np.ndarray, reinjection_interval: float) -> Mesh:
+def window_mesh(
+    mesh: MeshParams,
+    wheel_offsets: np.ndarray,
+    reinjection_interval: float,
+    length: float | None = None,
+    centre: float = 0.0,
+) -> Mesh:
     """Graded window mesh around the car centre (origin 0), fine around the wheels.
 
     The window spans ``±window_length/2`` about the car centre; elements are
@@ -169,12 +175,19 @@ def window_mesh(mesh: MeshParams, wheel_offsets: np.ndarray, reinjection_interva
     ``coarse_element_size`` elsewhere. All nodes lie on a lattice of ``fine_element_size``
     whose coarse part is aligned to ``coarse_element_size``, so that a shift by the
     re-injection interval maps the pattern onto itself.
+
+    A train passes its window ``length`` [m] (default ``window_length``) and ``centre`` [m]
+    relative to the reference point (car 1's centre); the ends are rounded outwards to the
+    coarse lattice.
     """
     hf, hc = mesh.fine_element_size, mesh.coarse_element_size
-    half = mesh.window_length / 2
+    half = (mesh.window_length if length is None else length) / 2
     lo = np.floor((wheel_offsets.min() - mesh.fine_zone_margin) / hc) * hc
     hi = np.ceil((wheel_offsets.max() + mesh.fine_zone_margin + reinjection_interval) / hc) * hc
     w0, w1 = -np.ceil(half / hc - 1e-9) * hc, np.ceil(half / hc - 1e-9) * hc
+    if centre != 0.0:
+        w0 = np.floor((centre - half) / hc + 1e-9) * hc
+        w1 = np.ceil((centre + half) / hc - 1e-9) * hc
     lo, hi = max(lo, w0), min(hi, w1)
     k = np.unique(
         np.concatenate(
