@@ -274,14 +274,16 @@ def build_model(cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm
 def check_observation_points(cfg: Config, wheel_offsets, end_position: float) -> None:
     """Refuse observation points outside the run or given twice, and on discrete track.
 
-    The run covers the track from the trailing wheel's position at t = 0 to the leading
-    wheel's at the end (``end_position`` is the reference point's, car 1's centre).
+    The run covers the track from ``track.mesh.end_margin`` behind the trailing wheel at
+    t = 0 to as far ahead of the leading wheel at the end (``end_position`` is the reference
+    point's, car 1's centre): the rail the run computes in either mode.
     """
     pts = cfg.output.observation_points
     if not pts:
         return
-    lo = float(min(wheel_offsets))
-    hi = float(end_position + max(wheel_offsets))
+    margin = cfg.track.mesh.end_margin
+    lo = float(min(wheel_offsets)) - margin
+    hi = float(end_position + max(wheel_offsets)) + margin
     problems = []
     seen: set[float] = set()
     for i, x in enumerate(pts):

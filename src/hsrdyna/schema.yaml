@@ -341,8 +341,8 @@ properties:
           Positions x fixed on the track [m] where the rail displacement and acceleration
           and the force into the ground are recorded (ground_force: the foundation force
           over one sleeper bay of 0.6 m centred on the point, continuous track). Each must
-          lie inside the run (between the trailing wheel at t = 0 and the leading wheel at
-          the end) and appear once; zero while the computational window does not cover it.
+          lie inside the run (from track.mesh.end_margin behind the trailing wheel at t = 0
+          to as far ahead of the leading wheel at the end) and appear once; zero while the computational window does not cover it.
         type: array
         items:
           type: number
