@@ -107,7 +107,8 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
     nw = run.contact_force.shape[1]
     n_cars = 1 if train is None else train.n_cars
     wheel = np.arange(1, nw + 1)
-    p0_wheel = np.full(4, P0) if train is None or n_cars == 1 else train.static_wheel_load
+    per_car = train is not None and (n_cars > 1 or bool(cfg.train.vehicles))
+    p0_wheel = train.static_wheel_load if per_car else np.full(4, P0)
     offsets = model.vehicle.wheel_offsets if train is None else train.wheel_offsets
     spacing = cfg.output.snapshot_spacing
     if n_cars == 1:
@@ -124,7 +125,7 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
     snap_w = np.array(
         [rail_deflection_at(s.nodes, s.rail, model.speed * s.time + x_rel) for s in run.snapshots]
     ).reshape(-1, x_rel.size)
-    daf = run.max_contact_force / (P0 if n_cars == 1 else p0_wheel)
+    daf = run.max_contact_force / (p0_wheel if per_car else P0)
     data_vars = {
         "contact_force": _var(
             ("time", "wheel"), run.contact_force, "N", "wheel-rail contact force",
