@@ -279,11 +279,17 @@ def integrate(
     wheel[abi.W_FORCE] = initial.f
     wheel[abi.W_FMAX] = initial.f
     wheel[abi.W_FMIN] = initial.f
-    iwheel = np.zeros((abi.N_WHEEL_I, nw), dtype=np.int64)
+    # trains: a store of column sets per wheel, one per element a wheel crosses between
+    # window shifts (+ 2), so that they are solved for once (kernels.locate_contacts)
+    nstore = 0
+    if nw > 4 and model.window:
+        nstore = round(sv.reinjection_interval / cfg.track.mesh.fine_element_size) + 2
+    iwheel = np.full((abi.N_WHEEL_I + nstore + 1, nw), -1, dtype=np.int64)
+    iwheel[: abi.N_WHEEL_I] = 0
     iwheel[abi.IW_CAR] = 0 if train is None else train.wheel_car
     iwheel[abi.IW_DOF] = WHEEL_DOFS if train is None else train.wheel_dof
     iwheel[abi.IW_COLS] = -1
-    cols = np.zeros((nw, 4, n))
+    cols = np.zeros((nw, 4 * (1 + nstore), n))
     out = np.empty((abi.N_OUT, n_out, nw))
     out[abi.O_FORCE, 0] = initial.f
     out[abi.O_WHEEL, 0] = initial.q[wdofs]

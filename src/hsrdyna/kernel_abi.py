@@ -81,7 +81,10 @@ IW_DOF = 1  #: the wheel's DOF inside its car's block (input)
 IW_ELEM = 2  #: rail element under the wheel (state: search start)
 IW_COLS = 3  #: element whose inverse columns are cached in cols[j], -1 for none (state)
 IW_LOSS = 4  #: steps out of contact, accumulated
-N_WHEEL_I = 5
+IW_SLOT = 5  #: column set of cols[j] holding the current element's columns (0 for one car)
+N_WHEEL_I = 6
+#: rows N_WHEEL_I + s (s <= S): element whose columns are in column set s of cols (-1
+#: empty); trains keep S + 1 sets per wheel, a single car S = 0 (one set, row unused)
 
 # --- carry: int64 (n,) how each track DOF is mapped when the window shifts
 CARRY_RAIL = -2  #: a rail DOF: Hermite re-injection at its node's new position
@@ -127,8 +130,8 @@ ADVANCE_PARAMS: tuple[tuple[str, str, str], ...] = (
     ("rail", _F2, "(3, n) track state: displacement, velocity, acceleration, S_*"),
     ("veh", _F2, "(3, nv) vehicle state, S_*"),
     ("wheel", _F2, "(N_WHEEL_F, nw) per-wheel floats, W_*"),
-    ("iwheel", _I2, "(N_WHEEL_I, nw) per-wheel indices and counters, IW_*"),
-    ("cols", _F3, "(nw, 4, n) cached columns of the inverse effective track matrix"),
+    ("iwheel", _I2, "(N_WHEEL_I + S + 1, nw) per-wheel indices and counters, IW_*"),
+    ("cols", _F3, "(nw, 4 (S + 1), n) cached columns of the inverse effective track matrix"),
     ("out", _F3, "(N_OUT, n_out, nw) recorded histories, O_*"),
     ("points", _F1, "(n_points,) observation points x fixed on the track [m]"),
     ("obs", _F2, "(n_out, 3 n_points + 3 n_cars) observation histories, OBS_* blocks"),

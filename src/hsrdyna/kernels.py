@@ -58,6 +58,8 @@ from hsrdyna.kernel_abi import (
     IW_DOF,
     IW_ELEM,
     IW_LOSS,
+    IW_SLOT,
+    N_WHEEL_I,
     NON_FINITE,
     NOT_CONVERGED,
     O_ETA,
@@ -335,6 +337,81 @@ def _solve_dense(J, g, dx, A, b):
 
 
 @njit(cache=True, _nrt=False)
+def _solve_spd(kt, G, g, dx, S, r):
+    """dx = -J⁻¹ g for J = I + diag(kt) G with G symmetric positive definite (the trains'
+    Newton step): wheels out of contact (kt = 0) take dx = -g; the others solve the SPD
+    system ``(diag(1/kt) + G) dx = -g/kt - G dx_out`` by Cholesky on the in-contact set, half
+    the work of an LU with pivoting (G is symmetric: :func:`contact_flexibility` builds it
+    so for trains). False if a pivot is not positive (the caller then falls back to
+    :func:`_solve_dense`); S (nw, nw) and r (nw,) are scratch."""
+    n = g.shape[0]
+    m = 0
+    for i in range(n):
+        if kt[i] > 0.0:
+            m += 1
+        else:
+            dx[i] = -g[i]
+    # the in-contact wheels in order form the compact system (ia-th of them: wheel i)
+    ia = 0
+    for i in range(n):
+        if kt[i] <= 0.0:
+            continue
+        s_ = -g[i] / kt[i]
+        for j in range(n):
+            if kt[j] <= 0.0:
+                s_ -= G[i, j] * dx[j]
+        r[ia] = s_
+        ja = 0
+        for j in range(n):
+            if kt[j] <= 0.0:
+                continue
+            if ja <= ia:  # lower triangle, row ia
+                S[ia, ja] = G[i, j]
+                if ja == ia:
+                    S[ia, ja] += 1.0 / kt[i]
+            ja += 1
+        ia += 1
+    for i in range(m):  # Cholesky S = L Lᵀ row by row (contiguous inner loops)
+        for j in range(i + 1):
+            # four partial sums: the dot product is latency-bound with one accumulator
+            p0 = 0.0
+            p1 = 0.0
+            p2 = 0.0
+            p3 = 0.0
+            k4 = j - j % 4
+            for k in range(0, k4, 4):
+                p0 += S[i, k] * S[j, k]
+                p1 += S[i, k + 1] * S[j, k + 1]
+                p2 += S[i, k + 2] * S[j, k + 2]
+                p3 += S[i, k + 3] * S[j, k + 3]
+            for k in range(k4, j):
+                p0 += S[i, k] * S[j, k]
+            v = S[i, j] - ((p0 + p1) + (p2 + p3))
+            if j < i:
+                S[i, j] = v / S[j, j]
+            elif v > 0.0:
+                S[i, i] = math.sqrt(v)
+            else:
+                return False
+    for i in range(m):  # forward: L y = r
+        v = r[i]
+        for k in range(i):
+            v -= S[i, k] * r[k]
+        r[i] = v / S[i, i]
+    for i in range(m - 1, -1, -1):  # backward: Lᵀ x = y
+        v = r[i]
+        for k in range(i + 1, m):
+            v -= S[k, i] * r[k]
+        r[i] = v / S[i, i]
+    ia = 0
+    for i in range(n):
+        if kt[i] > 0.0:
+            dx[i] = r[ia]
+            ia += 1
+    return True
+
+
+@njit(cache=True, _nrt=False)
 def _residual(f, dstar, G, k_h, delta, g):
     """g = f - K_H max(delta,0)^1.5 with delta = dstar - G f; returns max |g|, or NaN when
     a component of g or delta is NaN or infinite (so that no comparison can take it for
@@ -380,12 +457,22 @@ def solve_contact(f, dstar, G, k_h, tol, maxit, delta, g, gt, dt_, ft, dx, bw, J
         it += 1
         if it > maxit:
             return it, res
-        for i in range(n):
-            kt = 1.5 * k_h * math.sqrt(delta[i]) if delta[i] > 0.0 else 0.0
-            for j in range(n):
-                J[i, j] = kt * G[i, j]
-            J[i, i] += 1.0
-        _solve_dense(J, g, dx, A, bw)
+        if n > 4:  # a train: the symmetric positive definite form, half the work
+            for i in range(n):
+                gt[i] = 1.5 * k_h * math.sqrt(delta[i]) if delta[i] > 0.0 else 0.0
+            if not _solve_spd(gt, G, g, dx, A, bw):
+                for i in range(n):
+                    for j in range(n):
+                        J[i, j] = gt[i] * G[i, j]
+                    J[i, i] += 1.0
+                _solve_dense(J, g, dx, A, bw)
+        else:
+            for i in range(n):
+                kt = 1.5 * k_h * math.sqrt(delta[i]) if delta[i] > 0.0 else 0.0
+                for j in range(n):
+                    J[i, j] = kt * G[i, j]
+                J[i, i] += 1.0
+            _solve_dense(J, g, dx, A, bw)
         lam = 1.0
         while True:
             for i in range(n):
@@ -416,8 +503,10 @@ def shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel)
     par[P_ORIGIN] = new_origin
     for p in range(offsets.shape[0]):
         nodes[p] = new_origin + offsets[p]
-    for j in range(iwheel.shape[1]):
-        iwheel[IW_COLS, j] = -1
+    if iwheel.shape[0] == N_WHEEL_I + 1:  # no column store: drop the cache (single car)
+        for j in range(iwheel.shape[1]):
+            iwheel[IW_COLS, j] = -1
+    # with a store (trains) the columns stay valid: the shifted pattern has the same matrix
     ictl[I_REINJECTIONS] += 1
 
 
@@ -425,7 +514,14 @@ def shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel)
 def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
     """Phase 2: element, Hermite weights and DOFs under every wheel, and the cached columns
     ``cols[j, c] = A⁻¹ e_{dofs[j, c]}`` of the inverse effective track matrix (recomputed when
-    the wheel enters another element or the window moved). False if a wheel left the mesh."""
+    the wheel enters another element or the window moved). False if a wheel left the mesh.
+
+    Trains keep ``S + 1 = iwheel.shape[0] - N_WHEEL_I`` column sets per wheel
+    (``cols[j, 4 s .. 4 s + 3]`` of element ``iwheel[N_WHEEL_I + s, j]``, the current one in
+    set ``iwheel[IW_SLOT, j]``): a wheel cycles through the same few elements of the pattern
+    between window shifts, so after the first cycle its columns are looked up, not solved
+    for."""
+    nstore = iwheel.shape[0] - N_WHEEL_I - 1
     for j in range(wheel.shape[1]):
         x = xc + wheel[W_OFFSET, j]
         e = locate(nodes, x, iwheel[IW_ELEM, j])
@@ -437,6 +533,28 @@ def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, co
         L = nodes[e + 1] - nodes[e]
         hermite_weights((x - nodes[e]) / L, L, N, j)
         element_dofs(rail_dof, e, dofs, j)
+        if iwheel[IW_COLS, j] != e and nstore > 0:
+            slot = -1
+            for s_ in range(nstore + 1):
+                if iwheel[N_WHEEL_I + s_, j] == e:
+                    slot = s_
+            if slot < 0:  # solve into an empty slot, else the one farthest from e
+                far = -1
+                for s_ in range(nstore + 1):
+                    tag = iwheel[N_WHEEL_I + s_, j]
+                    dist = 1 << 40 if tag < 0 else abs(tag - e)
+                    if dist > far:
+                        far = dist
+                        slot = s_
+                iwheel[N_WHEEL_I + slot, j] = e
+                for c in range(4):
+                    col = cols[j, 4 * slot + c]
+                    col[:] = 0.0
+                    col[dofs[j, c]] = 1.0
+                    band_solve(fac, col, col)
+            iwheel[IW_COLS, j] = e
+            iwheel[IW_SLOT, j] = slot
+            continue
         if iwheel[IW_COLS, j] != e:
             iwheel[IW_COLS, j] = e
             for c in range(4):
@@ -502,6 +620,25 @@ def contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar
     the track)."""
     nw = iwheel.shape[1]
     nq = vmat.shape[2]
+    if nw > 4:  # a train: the track part is symmetric, computed once per pair
+        for i in range(nw):
+            ci = iwheel[IW_CAR, i]
+            li = iwheel[IW_DOF, i]
+            r = 0.0
+            for c in range(4):
+                r += N[i, c] * ustar[dofs[i, c]]
+            dstar[i] = r + eta[s, i] - qstar[ci * nq + li]
+            for j in range(i, nw):
+                o4 = 4 * iwheel[IW_SLOT, j]
+                g_ = 0.0
+                for c in range(4):
+                    for cc in range(4):
+                        g_ += N[i, c] * cols[j, o4 + cc, dofs[i, c]] * N[j, cc]
+                if iwheel[IW_CAR, j] == ci:
+                    g_ += vmat[V_INVERSE, ci, li, iwheel[IW_DOF, j]]
+                G[i, j] = g_
+                G[j, i] = g_
+        return
     for i in range(nw):
         ci = iwheel[IW_CAR, i]
         li = iwheel[IW_DOF, i]
@@ -572,17 +709,27 @@ def correct(
             corr[i] = 0.0
         n4 = nw - nw % 4
         for j0 in range(0, n4, 4):
-            for i in range(n):
-                r = corr[i]
-                for jj in range(4):
-                    for c in range(4):
-                        r += W[j0 + jj, c] * cols[j0 + jj, c, i]
-                corr[i] = r
-        for j in range(n4, nw):
+            o0 = 4 * iwheel[IW_SLOT, j0]
+            o1 = 4 * iwheel[IW_SLOT, j0 + 1]
+            o2 = 4 * iwheel[IW_SLOT, j0 + 2]
+            o3 = 4 * iwheel[IW_SLOT, j0 + 3]
             for i in range(n):
                 r = corr[i]
                 for c in range(4):
-                    r += W[j, c] * cols[j, c, i]
+                    r += W[j0, c] * cols[j0, o0 + c, i]
+                for c in range(4):
+                    r += W[j0 + 1, c] * cols[j0 + 1, o1 + c, i]
+                for c in range(4):
+                    r += W[j0 + 2, c] * cols[j0 + 2, o2 + c, i]
+                for c in range(4):
+                    r += W[j0 + 3, c] * cols[j0 + 3, o3 + c, i]
+                corr[i] = r
+        for j in range(n4, nw):
+            o4 = 4 * iwheel[IW_SLOT, j]
+            for i in range(n):
+                r = corr[i]
+                for c in range(4):
+                    r += W[j, c] * cols[j, o4 + c, i]
                 corr[i] = r
         for i in range(n):
             unew = ustar[i] - corr[i]
