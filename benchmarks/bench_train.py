@@ -78,14 +78,16 @@ def main() -> None:
     rows = []
     for cars, repeat, length, run_out in runs:
         cmd = [sys.executable, __file__, "--child", str(cars), "--repeat", str(repeat),
-               "--length", str(length), "--run-out", str(run_out), "--corrector", a.corrector]  # fmt: skip
+               "--length", str(length), "--run-out", str(run_out),
+               "--corrector", a.corrector]  # fmt: skip
         out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
         row = json.loads(out.strip().splitlines()[-1])
         rows.append(row)
         print(
             f"{row['cars']} cars ({row['corrector']}): {row['rail_dofs']} rail DOFs, "
             f"{row['steps']} steps, {row['seconds']:.2f} s, {row['us_per_step']:.2f} us/step, "
-            f"{row['us_per_step_per_wheel']:.3f} us/step/wheel, peak RSS {row['peak_rss_mb']:.0f} MB",
+            f"{row['us_per_step_per_wheel']:.3f} us/step/wheel, "
+            f"peak RSS {row['peak_rss_mb']:.0f} MB",
             flush=True,
         )
     name = "bench_train_long.json" if a.long else f"bench_train_{a.corrector}.json"

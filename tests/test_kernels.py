@@ -154,7 +154,8 @@ def test_corrector_for_more_wheels_keeps_the_four_wheel_result(extra):
         rail = np.tile(ustar * 0.9, (3, 1))
         veh = np.tile(qstar * 0.9, (3, 1))
         kernels.correct(par, N, cols, f, ustar, qstar, vmat, iwheel, *rail, *veh,
-                        np.empty((nw, 4)), np.empty(n))  # fmt: skip
+                        np.empty((nw, 4)), np.empty(n), np.zeros((n, 7)),
+                        np.zeros((nw, 4), dtype=np.int64), np.empty(n))  # fmt: skip
         results.append((rail, veh))
     assert np.array_equal(results[0][0], results[1][0])
     assert np.array_equal(results[0][1], results[1][1])
