@@ -106,3 +106,16 @@ def test_time_is_model_time_in_seconds(case):
     ds, _ = case
     assert ds["time"].attrs == {"units": "s", "long_name": "time since the start of the run"}
     assert ds["time"].dtype == np.float64 and float(ds["time"][0]) == 0.0
+
+
+def test_train_case_with_observation_points_passes_cf_checker(tmp_path):
+    cfg = hsrdyna.load_config(
+        TINY, overrides={"train.cars": 2, "output.observation_points": [20.0, 30.0]}
+    )
+    ds = hsrdyna.simulate(cfg, speed_kmh=200.0, wavelength_m=1.0, amplitude_mm=0.5, progress=False)
+    path = write_netcdf(ds, tmp_path / "train.nc")
+    messages = checker_messages(path, tmp_path / "report.json")
+    assert messages == ACCEPTED, sorted(messages - ACCEPTED)
+    back = xr.open_dataset(path)
+    assert back.ground_force.attrs["units"] == "N" and back.sizes["wheel"] == 8
+    back.close()

@@ -242,3 +242,16 @@ def test_cars_may_differ_per_car_entries():
     assert P0[0] > P0[4] and P0[4] == P0[8] == m.vehicle.static_wheel_load
     st = static_equilibrium(m)
     np.testing.assert_allclose(st.contact_force.sum(), P0.sum(), rtol=1e-9)
+
+
+@pytest.mark.parametrize(
+    "speed, wavelength, amplitude",
+    [(v, lam, a) for v in (100.0, 400.0) for lam in (0.5, 2.0) for a in (0.25, 1.0)],
+)
+def test_two_car_window_matches_the_long_fixed_mesh(speed, wavelength, amplitude):
+    """Measured: at most 0.028 % (400 km/h, 0.5 m, 1 mm) over the default grid's corners."""
+    daf = {}
+    for mode in ("window", "fixed"):
+        m = _model({"train.cars": 2, "solver.mode": mode}, speed, wavelength, amplitude)
+        daf[mode] = integrate(m).max_contact_force / m.train.static_wheel_load
+    assert np.abs(daf["window"] / daf["fixed"] - 1).max() < 0.005

@@ -65,7 +65,9 @@ def main(argv: list[str] | None = None) -> int:
     with xr.open_dataset(a.case) as ds:
         ds = ds.load()
     bands = spectra_dataset(ds)
-    save_figure(pass_figure(ds, a.point, bands), [a.output.with_suffix(s) for s in (".png", ".pdf")])
+    save_figure(
+        pass_figure(ds, a.point, bands), [a.output.with_suffix(s) for s in (".png", ".pdf")]
+    )
     k = int(np.argmin(np.abs(ds.point.values - a.point)))
     table = np.column_stack([bands.band.values, bands.ground_force_level.isel(point=k).values])
     csv = a.output.parent / f"{a.output.name}_bands.csv"
