@@ -63,7 +63,7 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--cars", type=int, nargs="*", default=[1, 2, 4, 8])
     p.add_argument("--repeat", type=int, default=3)
-    p.add_argument("--long", action="store_true", help="8 cars over 1 km (constant memory)")
+    p.add_argument("--long", action="store_true", help="8 cars over 300 m and 1 km (memory)")
     p.add_argument("--corrector", default="auto", choices=["auto", "columns", "solve"])
     p.add_argument("--child", type=int, default=0, help=argparse.SUPPRESS)
     p.add_argument("--length", type=float, default=25.0, help=argparse.SUPPRESS)
@@ -74,7 +74,7 @@ def main() -> None:
         return
     runs = [(c, a.repeat, 25.0, 5.0) for c in a.cars]
     if a.long:
-        runs = [(8, 1, 1000.0, 5.0)]
+        runs = [(8, 1, 300.0, 5.0), (8, 1, 1000.0, 5.0)]
     rows = []
     for cars, repeat, length, run_out in runs:
         cmd = [sys.executable, __file__, "--child", str(cars), "--repeat", str(repeat),
