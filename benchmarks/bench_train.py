@@ -59,6 +59,31 @@ def one(cars: int, repeat: int, length: float, run_out: float, corrector: str) -
     }
 
 
+def interleaved(cars: list[int], rounds: int) -> list[dict]:
+    """Time every train count in one process, alternating, ``rounds`` times; the minimum per
+    count (the least disturbed figure on a shared machine)."""
+    import hsrdyna
+    from hsrdyna.integrator import integrate
+    from hsrdyna.model import build_model
+
+    models = {c: build_model(hsrdyna.load_config(overrides={"train.cars": c}), *CASE) for c in cars}
+    for m in models.values():
+        integrate(m)
+    best = dict.fromkeys(cars, float("inf"))
+    for _ in range(rounds):
+        for c, m in models.items():
+            t0 = time.perf_counter()
+            integrate(m)
+            best[c] = min(best[c], time.perf_counter() - t0)
+    return [
+        {"cars": c, "wheels": 4 * c, "rail_dofs": models[c].mesh.n_dof,
+         "steps": models[c].n_steps, "seconds": best[c],
+         "us_per_step": best[c] / models[c].n_steps * 1e6,
+         "us_per_step_per_wheel": best[c] / models[c].n_steps / (4 * c) * 1e6}
+        for c in cars
+    ]  # fmt: skip
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--cars", type=int, nargs="*", default=[1, 2, 4, 8])
@@ -68,7 +93,18 @@ def main() -> None:
     p.add_argument("--child", type=int, default=0, help=argparse.SUPPRESS)
     p.add_argument("--length", type=float, default=25.0, help=argparse.SUPPRESS)
     p.add_argument("--run-out", type=float, default=5.0, help=argparse.SUPPRESS)
+    p.add_argument("--interleaved", type=int, default=0, metavar="ROUNDS",
+                   help="time all counts alternately in one process, ROUNDS rounds")  # fmt: skip
     a = p.parse_args()
+    if a.interleaved:
+        rows = interleaved(a.cars, a.interleaved)
+        for r in rows:
+            print(f"{r['cars']} cars: {r['us_per_step']:.2f} us/step, "
+                  f"{r['us_per_step_per_wheel']:.3f} us/step/wheel", flush=True)  # fmt: skip
+        doc = {"machine": machine(), "case": CASE, "interleaved_rounds": a.interleaved,
+               "runs": rows}  # fmt: skip
+        (DATA / "bench_train_interleaved.json").write_text(json.dumps(doc, indent=1) + "\n")
+        return
     if a.child:
         print(json.dumps(one(a.child, a.repeat, a.length, a.run_out, a.corrector)))
         return

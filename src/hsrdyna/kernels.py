@@ -900,6 +900,9 @@ def advance(
     nJ = np.empty((nw, nw))
     nA = np.empty((nw, nw))
     bload = np.empty(n)
+    fprev = np.empty(nw)  # trains: the previous step's forces, for the Newton's first guess
+    for j in range(nw):
+        fprev[j] = wheel[W_FORCE, j]
     pguess = np.zeros(points.shape[0], dtype=np.int64)
     N1 = np.empty((1, 4))
     ncar = vmat.shape[1]
@@ -932,6 +935,12 @@ def advance(
             par, Md, Cd, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar, rv, qstar
         )
         contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G)
+        if nw > 4:  # start the Newton from the forces extrapolated linearly in time
+            for j in range(nw):
+                fj = f[j]
+                if fj > 0.0 and fprev[j] > 0.0:
+                    f[j] = max(2.0 * fj - fprev[j], 0.0)
+                fprev[j] = fj
         it, res = solve_contact(
             f,
             dstar,
