@@ -147,8 +147,8 @@ def train_checks(cfg: Config | None = None) -> pd.DataFrame:
         rows.append((f"peak {k}: default vs dt/4 and h/2 (relative)",
                      float(np.abs(base[k] / fine[k] - 1).max()), t))  # fmt: skip
     peak, fb, df = _bounce(cfg)
-    rows.append((f"car body spectrum peak {peak:.3f} Hz vs damped bounce {fb:.3f} Hz: abs. difference [Hz]",
-                 abs(peak - fb), 1.5 * df))  # fmt: skip
+    what = f"car body spectrum peak {peak:.3f} Hz vs damped bounce {fb:.3f} Hz"
+    rows.append((f"{what}: abs. difference [Hz]", abs(peak - fb), 1.5 * df))
     rows.append(("2-car window vs long fixed mesh: max DAF difference over the grid corners",
                  _window_vs_fixed(cfg), 0.005))  # fmt: skip
     return pd.DataFrame(
