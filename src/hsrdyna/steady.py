@@ -530,6 +530,11 @@ def linear_steady_state(
     speed_kmh, wavelength_m, amplitude_mm = check_physical_case(
         cfg, speed_kmh, wavelength_m, amplitude_mm
     )
+    if int(cfg.train.cars) != 1 or cfg.train.vehicles:
+        raise ConfigError(
+            f"config key 'train.cars' = {cfg.train.cars}: the frequency-domain steady state "
+            "models one car (the vehicle section); use hsrdyna run for a train"
+        )
     hv = half_vehicle(cfg.vehicle, cfg.scenario.gravity)
     k_h = linearised_stiffness(
         hertz_constant(cfg.contact.hertz_constant, cfg.vehicle.wheel_radius), hv.static_wheel_load
