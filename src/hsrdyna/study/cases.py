@@ -68,6 +68,7 @@ PHYSICS_SECTIONS: tuple[str, ...] = (
     "scenario",
     "solver",
     "output",
+    "train",
 )
 
 _NUMBER = r"[0-9]+(\.[0-9]+)?(e[-+]?[0-9]+)?"
