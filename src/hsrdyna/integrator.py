@@ -32,10 +32,11 @@ from scipy.sparse.linalg import splu
 from . import backend
 from . import kernel_abi as abi
 from .contact import hertz_force
-from .coupling import contact_vectors, coupled_matrices, gravity_vector
+from .coupling import coupled_matrices, gravity_vector, train_contact_vectors
 from .equilibrium import StaticState, static_equilibrium
 from .errors import ConvergenceError, MeshError, NonFiniteError, SolverError
 from .model import Model
+from .observation import GROUND_BAY, observation_row
 from .supports import assemble_track, is_uniform, track_content
 from .track import Mesh, TrackMatrices, rail_deflection_at
 from .vehicle import WHEEL_DOFS
@@ -114,6 +115,10 @@ class RunResult:
     loss_fraction : ndarray (4,)
         Fraction of the steps with the wheel out of contact.
     snapshots : list of Snapshot
+    observation : ndarray (n_out, 3 n_points + 3 n_cars), optional
+        Observation histories (:mod:`hsrdyna.kernel_abi` OBS_* blocks): rail displacement
+        [m], rail acceleration [m/s²] and ground force [N] at each point, then the car-body
+        and bogie bounce accelerations [m/s²]; split by :mod:`hsrdyna.observation`.
     newton_iterations : int
         Total Newton iterations over the run.
     reinjections : int
@@ -131,6 +136,7 @@ class RunResult:
     min_contact_force: np.ndarray
     loss_fraction: np.ndarray
     snapshots: list[Snapshot] = field(default_factory=list)
+    observation: np.ndarray | None = None
     newton_iterations: int = 0
     reinjections: int = 0
     n_steps: int = 0
@@ -167,6 +173,7 @@ def integrate(
     progress: Callable[[int, int], None] | None = None,
     chunk_steps: int = 20000,
     initial: State | None = None,
+    corrector: str = "auto",
 ) -> RunResult:
     """Run the case with the fast split Newton solver (mode window or fixed).
 
@@ -182,6 +189,11 @@ def integrate(
     initial : State, optional
         Start from this state instead of the static equilibrium at rest (used by the
         verification tests: free vibration, energy balance).
+    corrector : {"auto", "columns", "solve"}
+        How the rail state is corrected with the contact forces: ``"columns"`` from the
+        cached inverse columns (16 n multiply-adds per wheel: the single car's bitwise
+        reference), ``"solve"`` with one banded solve of the assembled contact load (O(n)
+        whatever the number of wheels), ``"auto"``: columns for up to 4 wheels, else solve.
 
     Raises
     ------
@@ -197,16 +209,20 @@ def integrate(
     Notes
     -----
     The kernel's arguments are packed as :mod:`hsrdyna.kernel_abi` describes; this function
-    packs today's single car (``nw = 4``, one 10-DOF block) on the rail-only track.
+    packs the train (``nw = 4`` per car, one 10-DOF block per car) on the rail-only track.
     """
+    if corrector not in ("auto", "columns", "solve"):
+        raise ValueError(f"corrector = {corrector!r}: use 'auto', 'columns' or 'solve'")
+    train = model.train
     cfg = model.config
     sv = cfg.solver
     if initial is None:
         if static is None:
             static = static_equilibrium(model)
+        nv0 = static.vehicle.size
         initial = State(
             u=static.rail, v=np.zeros_like(static.rail), a=np.zeros_like(static.rail),
-            q=static.vehicle, qd=np.zeros(10), qdd=np.zeros(10), f=static.contact_force,
+            q=static.vehicle, qd=np.zeros(nv0), qdd=np.zeros(nv0), f=static.contact_force,
             origin=model.mesh.origin,
         )  # fmt: skip
     nm = NewmarkConstants(model.time_step, sv.newmark_alpha, sv.newmark_delta)
@@ -216,8 +232,10 @@ def integrate(
     layout = model.track_layout
     n = layout.n_dof
     ridx = layout.rail_dofs  # the rail DOFs among the track's (all of them on continuous track)
-    x0 = hv.wheel_offsets
+    x0 = hv.wheel_offsets if train is None else train.wheel_offsets
     nw = x0.size
+    cars = (hv,) if train is None else train.cars
+    wdofs = WHEEL_DOFS if train is None else train.global_wheel_dofs
     stride = _stride(model)
     n_out = model.n_steps // stride + 1
     P0 = hv.static_wheel_load
@@ -237,15 +255,25 @@ def integrate(
     par[abi.P_TOL] = sv.tolerance * P0
     par[abi.P_SHIFT] = sv.reinjection_interval
     par[abi.P_ORIGIN] = initial.origin
+    use_solve = corrector == "solve" or (corrector == "auto" and nw > 4)
+    par[abi.P_CORRECTOR] = 1.0 if use_solve else 0.0
+    par[abi.P_FOUND_K] = cfg.track.foundation.stiffness
+    par[abi.P_FOUND_C] = cfg.track.foundation.damping
+    par[abi.P_BAY] = GROUND_BAY
     offsets = model.mesh.offsets
     rail_dof = layout.rail_dof
     carry = layout.carry(offsets, sv.reinjection_interval)
     bands, fac = _pack_track(tr, a)
     repack = track_segments(model, initial.origin) if model.layout is not None else {}
     vmat = np.ascontiguousarray(
-        np.stack([hv.M, hv.C, np.linalg.inv(hv.K + a[0] * hv.M + a[1] * hv.C)])[:, None]
+        np.stack(
+            [np.stack([c.M, c.C, np.linalg.inv(c.K + a[0] * c.M + a[1] * c.C)]) for c in cars],
+            axis=1,
+        )
     )
-    vload = np.ascontiguousarray(hv.gravity_load, dtype=float)
+    vload = np.ascontiguousarray(
+        hv.gravity_load if train is None else train.gravity_load, dtype=float
+    )
     rail = np.stack([initial.u, initial.v, initial.a]).astype(float)
     veh = np.stack([initial.q, initial.qd, initial.qdd]).astype(float)
     wheel = np.zeros((abi.N_WHEEL_F, nw))
@@ -253,16 +281,28 @@ def integrate(
     wheel[abi.W_FORCE] = initial.f
     wheel[abi.W_FMAX] = initial.f
     wheel[abi.W_FMIN] = initial.f
-    iwheel = np.zeros((abi.N_WHEEL_I, nw), dtype=np.int64)
-    iwheel[abi.IW_CAR] = 0  # one car
-    iwheel[abi.IW_DOF] = WHEEL_DOFS
+    # trains: a store of column sets per wheel, one per element a wheel crosses between
+    # window shifts (+ 2), so that they are solved for once (kernels.locate_contacts)
+    nstore = 0
+    if nw > 4 and model.window:
+        nstore = round(sv.reinjection_interval / cfg.track.mesh.fine_element_size) + 2
+    iwheel = np.full((abi.N_WHEEL_I + nstore + 1, nw), -1, dtype=np.int64)
+    iwheel[: abi.N_WHEEL_I] = 0
+    iwheel[abi.IW_CAR] = 0 if train is None else train.wheel_car
+    iwheel[abi.IW_DOF] = WHEEL_DOFS if train is None else train.wheel_dof
     iwheel[abi.IW_COLS] = -1
-    cols = np.zeros((nw, 4, n))
+    cols = np.zeros((nw, 4 * (1 + nstore), n))
     out = np.empty((abi.N_OUT, n_out, nw))
     out[abi.O_FORCE, 0] = initial.f
-    out[abi.O_WHEEL, 0] = initial.q[WHEEL_DOFS]
+    out[abi.O_WHEEL, 0] = initial.q[wdofs]
     out[abi.O_ETA, 0] = model.irregularity(x0)
     out[abi.O_RAIL, 0] = rail_deflection_at(initial.origin + offsets, initial.u[ridx], x0)
+    points = np.ascontiguousarray(cfg.output.observation_points, dtype=float)
+    obs = np.zeros((n_out, abi.N_OBS_POINT * points.size + 3 * len(cars)))
+    obs[0] = observation_row(
+        points, initial.origin + offsets, initial.u[ridx], initial.v[ridx], initial.a[ridx],
+        initial.qdd, len(cars), cfg.track.foundation, GROUND_BAY,
+    )  # fmt: skip
     snaps = _snapshot_steps(model)
     snapshots: list[Snapshot] = []
     if snaps and snaps[0] == 0:
@@ -280,7 +320,7 @@ def integrate(
             ictl[abi.I_STEP0] = step
             status = kern.advance(
                 ictl, par, offsets, rail_dof, carry, bands, fac, vmat, vload, eta, rail, veh,
-                wheel, iwheel, cols, out,
+                wheel, iwheel, cols, out, points, obs,
             )  # fmt: skip
             if status != abi.OK:
                 raise _failure(status, ictl, par, model)
@@ -294,6 +334,9 @@ def integrate(
         if step in repack:  # the window's track changes at the next step's shift
             mesh = Mesh(model.mesh.offsets, repack[step])
             bands, fac = _pack_track(assemble_track(mesh, cfg.track)[0], a)
+            # the cached inverse columns (and a train's column store) belong to the old matrix
+            iwheel[abi.IW_COLS] = -1
+            iwheel[abi.N_WHEEL_I :] = -1
     k_out = int(ictl[abi.I_OUT_N])
     assert k_out == n_out, (k_out, n_out)
     u, v, acc = rail
@@ -308,6 +351,7 @@ def integrate(
         min_contact_force=wheel[abi.W_FMIN].copy(),
         loss_fraction=iwheel[abi.IW_LOSS] / max(model.n_steps, 1),
         snapshots=snapshots,
+        observation=obs,
         newton_iterations=int(ictl[abi.I_NEWTON]),
         reinjections=int(ictl[abi.I_REINJECTIONS]),
         n_steps=model.n_steps,
@@ -440,7 +484,7 @@ def integrate_reference(
         pos = model.speed * t + d
         if pos.min() < model.mesh.nodes[0] or pos.max() > model.mesh.nodes[-1]:
             raise MeshError(f"a wheel left the rail mesh at t = {t:.6g} s")
-        B = contact_vectors(model.mesh, pos, model.layout)
+        B = train_contact_vectors(model, pos)
         Bs = sp.csc_array(B)
         eta = model.irregularity(pos)
         rhs = F + M @ (a0 * X + a2 * Vv + a3 * Aa) + C @ (a1 * X + a4 * Vv + a5 * Aa)

@@ -58,6 +58,8 @@ from hsrdyna.kernel_abi import (
     IW_DOF,
     IW_ELEM,
     IW_LOSS,
+    IW_SLOT,
+    N_WHEEL_I,
     NON_FINITE,
     NOT_CONVERGED,
     O_ETA,
@@ -67,11 +69,15 @@ from hsrdyna.kernel_abi import (
     OK,
     OUT_OF_MESH,
     P_A0,
+    P_BAY,
     P_CM_RATIO,
+    P_CORRECTOR,
     P_DT,
     P_FAIL_RESIDUAL,
     P_FAIL_TIME,
     P_FAIL_X,
+    P_FOUND_C,
+    P_FOUND_K,
     P_GAMMA,
     P_HERTZ,
     P_ORIGIN,
@@ -389,6 +395,81 @@ def _solve_dense(J, g, dx, A, b):
 
 
 @njit(cache=True, _nrt=False)
+def _solve_spd(kt, G, g, dx, S, r):
+    """dx = -J⁻¹ g for J = I + diag(kt) G with G symmetric positive definite (the trains'
+    Newton step): wheels out of contact (kt = 0) take dx = -g; the others solve the SPD
+    system ``(diag(1/kt) + G) dx = -g/kt - G dx_out`` by Cholesky on the in-contact set, half
+    the work of an LU with pivoting (G is symmetric: :func:`contact_flexibility` builds it
+    so for trains). False if a pivot is not positive (the caller then falls back to
+    :func:`_solve_dense`); S (nw, nw) and r (nw,) are scratch."""
+    n = g.shape[0]
+    m = 0
+    for i in range(n):
+        if kt[i] > 0.0:
+            m += 1
+        else:
+            dx[i] = -g[i]
+    # the in-contact wheels in order form the compact system (ia-th of them: wheel i)
+    ia = 0
+    for i in range(n):
+        if kt[i] <= 0.0:
+            continue
+        s_ = -g[i] / kt[i]
+        for j in range(n):
+            if kt[j] <= 0.0:
+                s_ -= G[i, j] * dx[j]
+        r[ia] = s_
+        ja = 0
+        for j in range(n):
+            if kt[j] <= 0.0:
+                continue
+            if ja <= ia:  # lower triangle, row ia
+                S[ia, ja] = G[i, j]
+                if ja == ia:
+                    S[ia, ja] += 1.0 / kt[i]
+            ja += 1
+        ia += 1
+    for i in range(m):  # Cholesky S = L Lᵀ row by row (contiguous inner loops)
+        for j in range(i + 1):
+            # four partial sums: the dot product is latency-bound with one accumulator
+            p0 = 0.0
+            p1 = 0.0
+            p2 = 0.0
+            p3 = 0.0
+            k4 = j - j % 4
+            for k in range(0, k4, 4):
+                p0 += S[i, k] * S[j, k]
+                p1 += S[i, k + 1] * S[j, k + 1]
+                p2 += S[i, k + 2] * S[j, k + 2]
+                p3 += S[i, k + 3] * S[j, k + 3]
+            for k in range(k4, j):
+                p0 += S[i, k] * S[j, k]
+            v = S[i, j] - ((p0 + p1) + (p2 + p3))
+            if j < i:
+                S[i, j] = v / S[j, j]
+            elif v > 0.0:
+                S[i, i] = math.sqrt(v)
+            else:
+                return False
+    for i in range(m):  # forward: L y = r
+        v = r[i]
+        for k in range(i):
+            v -= S[i, k] * r[k]
+        r[i] = v / S[i, i]
+    for i in range(m - 1, -1, -1):  # backward: Lᵀ x = y
+        v = r[i]
+        for k in range(i + 1, m):
+            v -= S[k, i] * r[k]
+        r[i] = v / S[i, i]
+    ia = 0
+    for i in range(n):
+        if kt[i] > 0.0:
+            dx[i] = r[ia]
+            ia += 1
+    return True
+
+
+@njit(cache=True, _nrt=False)
 def _residual(f, dstar, G, k_h, delta, g):
     """g = f - K_H max(delta,0)^1.5 with delta = dstar - G f; returns max |g|, or NaN when
     a component of g or delta is NaN or infinite (so that no comparison can take it for
@@ -434,12 +515,22 @@ def solve_contact(f, dstar, G, k_h, tol, maxit, delta, g, gt, dt_, ft, dx, bw, J
         it += 1
         if it > maxit:
             return it, res
-        for i in range(n):
-            kt = 1.5 * k_h * math.sqrt(delta[i]) if delta[i] > 0.0 else 0.0
-            for j in range(n):
-                J[i, j] = kt * G[i, j]
-            J[i, i] += 1.0
-        _solve_dense(J, g, dx, A, bw)
+        if n > 4:  # a train: the symmetric positive definite form, half the work
+            for i in range(n):
+                gt[i] = 1.5 * k_h * math.sqrt(delta[i]) if delta[i] > 0.0 else 0.0
+            if not _solve_spd(gt, G, g, dx, A, bw):
+                for i in range(n):
+                    for j in range(n):
+                        J[i, j] = gt[i] * G[i, j]
+                    J[i, i] += 1.0
+                _solve_dense(J, g, dx, A, bw)
+        else:
+            for i in range(n):
+                kt = 1.5 * k_h * math.sqrt(delta[i]) if delta[i] > 0.0 else 0.0
+                for j in range(n):
+                    J[i, j] = kt * G[i, j]
+                J[i, i] += 1.0
+            _solve_dense(J, g, dx, A, bw)
         lam = 1.0
         while True:
             for i in range(n):
@@ -470,8 +561,10 @@ def shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel)
     par[P_ORIGIN] = new_origin
     for p in range(offsets.shape[0]):
         nodes[p] = new_origin + offsets[p]
-    for j in range(iwheel.shape[1]):
-        iwheel[IW_COLS, j] = -1
+    if iwheel.shape[0] == N_WHEEL_I + 1:  # no column store: drop the cache (single car)
+        for j in range(iwheel.shape[1]):
+            iwheel[IW_COLS, j] = -1
+    # with a store (trains) the columns stay valid: the shifted pattern has the same matrix
     ictl[I_REINJECTIONS] += 1
 
 
@@ -479,7 +572,14 @@ def shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel)
 def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
     """Phase 2: element, Hermite weights and DOFs under every wheel, and the cached columns
     ``cols[j, c] = A⁻¹ e_{dofs[j, c]}`` of the inverse effective track matrix (recomputed when
-    the wheel enters another element or the window moved). False if a wheel left the mesh."""
+    the wheel enters another element or the window moved). False if a wheel left the mesh.
+
+    Trains keep ``S + 1 = iwheel.shape[0] - N_WHEEL_I`` column sets per wheel
+    (``cols[j, 4 s .. 4 s + 3]`` of element ``iwheel[N_WHEEL_I + s, j]``, the current one in
+    set ``iwheel[IW_SLOT, j]``): a wheel cycles through the same few elements of the pattern
+    between window shifts, so after the first cycle its columns are looked up, not solved
+    for."""
+    nstore = iwheel.shape[0] - N_WHEEL_I - 1
     for j in range(wheel.shape[1]):
         x = xc + wheel[W_OFFSET, j]
         e = locate(nodes, x, iwheel[IW_ELEM, j])
@@ -491,6 +591,28 @@ def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, co
         L = nodes[e + 1] - nodes[e]
         hermite_weights((x - nodes[e]) / L, L, N, j)
         element_dofs(rail_dof, e, dofs, j)
+        if iwheel[IW_COLS, j] != e and nstore > 0:
+            slot = -1
+            for s_ in range(nstore + 1):
+                if iwheel[N_WHEEL_I + s_, j] == e:
+                    slot = s_
+            if slot < 0:  # solve into an empty slot, else the one farthest from e
+                far = -1
+                for s_ in range(nstore + 1):
+                    tag = iwheel[N_WHEEL_I + s_, j]
+                    dist = 1 << 40 if tag < 0 else abs(tag - e)
+                    if dist > far:
+                        far = dist
+                        slot = s_
+                iwheel[N_WHEEL_I + slot, j] = e
+                for c in range(4):
+                    col = cols[j, 4 * slot + c]
+                    col[:] = 0.0
+                    col[dofs[j, c]] = 1.0
+                    band_solve(fac, col, col)
+            iwheel[IW_COLS, j] = e
+            iwheel[IW_SLOT, j] = slot
+            continue
         if iwheel[IW_COLS, j] != e:
             iwheel[IW_COLS, j] = e
             for c in range(4):
@@ -560,6 +682,25 @@ def contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar
     the track)."""
     nw = iwheel.shape[1]
     nq = vmat.shape[2]
+    if nw > 4:  # a train: the track part is symmetric, computed once per pair
+        for i in range(nw):
+            ci = iwheel[IW_CAR, i]
+            li = iwheel[IW_DOF, i]
+            r = 0.0
+            for c in range(4):
+                r += N[i, c] * ustar[dofs[i, c]]
+            dstar[i] = r + eta[s, i] - qstar[ci * nq + li]
+            for j in range(i, nw):
+                o4 = 4 * iwheel[IW_SLOT, j]
+                g_ = 0.0
+                for c in range(4):
+                    for cc in range(4):
+                        g_ += N[i, c] * cols[j, o4 + cc, dofs[i, c]] * N[j, cc]
+                if iwheel[IW_CAR, j] == ci:
+                    g_ += vmat[V_INVERSE, ci, li, iwheel[IW_DOF, j]]
+                G[i, j] = g_
+                G[j, i] = g_
+        return
     for i in range(nw):
         ci = iwheel[IW_CAR, i]
         li = iwheel[IW_DOF, i]
@@ -579,9 +720,16 @@ def contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar
 
 
 @njit(cache=True, _nrt=False)
-def correct(par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr):
+def correct(
+    par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr, fac, dofs, b
+):  # fmt: skip
     """Phase 5: the states at t + dt with the contact forces ``f``, then the Newmark
-    velocities and accelerations."""
+    velocities and accelerations.
+
+    The rail correction ``A⁻¹ Σ_j f_j b_j`` comes from the cached columns (``P_CORRECTOR``
+    0: 16 n multiply-adds per wheel, the single car's order) or from one banded solve of the
+    assembled contact load (``P_CORRECTOR`` 1: O(n) whatever the number of wheels, the
+    train's form; the same value to round-off)."""
     n = u.shape[0]
     nw = iwheel.shape[1]
     dt = par[P_DT]
@@ -592,7 +740,20 @@ def correct(par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W,
     for j in range(nw):
         for c in range(4):
             W[j, c] = f[j] * N[j, c]
-    if nw == 4:  # one car: the wheel loops have constant bounds, fully unrolled
+    if par[P_CORRECTOR] != 0.0:  # one banded solve of the assembled contact load
+        for i in range(n):
+            b[i] = 0.0
+        for j in range(nw):
+            for c in range(4):
+                b[dofs[j, c]] += W[j, c]
+        band_solve(fac, b, corr)
+        for i in range(n):
+            unew = ustar[i] - corr[i]
+            anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
+            v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
+            a[i] = anew
+            u[i] = unew
+    elif nw == 4:  # one car: the wheel loops have constant bounds, fully unrolled
         for i in range(n):
             cr = 0.0
             for j in range(4):
@@ -610,17 +771,27 @@ def correct(par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W,
             corr[i] = 0.0
         n4 = nw - nw % 4
         for j0 in range(0, n4, 4):
-            for i in range(n):
-                r = corr[i]
-                for jj in range(4):
-                    for c in range(4):
-                        r += W[j0 + jj, c] * cols[j0 + jj, c, i]
-                corr[i] = r
-        for j in range(n4, nw):
+            o0 = 4 * iwheel[IW_SLOT, j0]
+            o1 = 4 * iwheel[IW_SLOT, j0 + 1]
+            o2 = 4 * iwheel[IW_SLOT, j0 + 2]
+            o3 = 4 * iwheel[IW_SLOT, j0 + 3]
             for i in range(n):
                 r = corr[i]
                 for c in range(4):
-                    r += W[j, c] * cols[j, c, i]
+                    r += W[j0, c] * cols[j0, o0 + c, i]
+                for c in range(4):
+                    r += W[j0 + 1, c] * cols[j0 + 1, o1 + c, i]
+                for c in range(4):
+                    r += W[j0 + 2, c] * cols[j0 + 2, o2 + c, i]
+                for c in range(4):
+                    r += W[j0 + 3, c] * cols[j0 + 3, o3 + c, i]
+                corr[i] = r
+        for j in range(n4, nw):
+            o4 = 4 * iwheel[IW_SLOT, j]
+            for i in range(n):
+                r = corr[i]
+                for c in range(4):
+                    r += W[j, c] * cols[j, o4 + c, i]
                 corr[i] = r
         for i in range(n):
             unew = ustar[i] - corr[i]
@@ -679,10 +850,69 @@ def record(k, s, ictl, N, dofs, eta, u, q, nq, wheel, iwheel, out):
         ictl[I_OUT_N] = o + 1
 
 
+@njit(cache=True, _nrt=False)
+def observe(o, par, points, nodes, rail_dof, u, a_, v, qdd, nq, ncar, pguess, N, obs):
+    """Phase 6b: row ``o`` of the observation block at a stored sample: rail displacement and
+    acceleration at each point and the ground force ``-∫ (k w + c ẇ) dx`` over the bay
+    centred on it (2-point Gauss per element piece: exact for the cubic interpolant), zero
+    when the bay is not inside the mesh; then the car-body and bogie bounce accelerations."""
+    npt = points.shape[0]
+    n_nodes = nodes.shape[0]
+    half = 0.5 * par[P_BAY]
+    kf = par[P_FOUND_K]
+    cf = par[P_FOUND_C]
+    g1 = 0.5 - 0.5 / math.sqrt(3.0)
+    g2 = 0.5 + 0.5 / math.sqrt(3.0)
+    for p in range(npt):
+        x = points[p]
+        x0 = x - half
+        x1 = x + half
+        if x0 < nodes[0] or x1 > nodes[n_nodes - 1]:
+            obs[o, p] = 0.0
+            obs[o, npt + p] = 0.0
+            obs[o, 2 * npt + p] = 0.0
+            continue
+        e = locate(nodes, x, pguess[p])
+        pguess[p] = e
+        L = nodes[e + 1] - nodes[e]
+        hermite_weights((x - nodes[e]) / L, L, N, 0)
+        d0 = rail_dof[e]
+        d1 = rail_dof[e + 1]
+        obs[o, p] = N[0, 0] * u[d0] + N[0, 1] * u[d0 + 1] + N[0, 2] * u[d1] + N[0, 3] * u[d1 + 1]
+        obs[o, npt + p] = (
+            N[0, 0] * a_[d0] + N[0, 1] * a_[d0 + 1] + N[0, 2] * a_[d1] + N[0, 3] * a_[d1 + 1]
+        )
+        e = locate(nodes, x0, e)
+        force = 0.0
+        while e < n_nodes - 1 and nodes[e] < x1:
+            xl = nodes[e]
+            L = nodes[e + 1] - xl
+            s0 = max(x0, xl)
+            s1 = min(x1, nodes[e + 1])
+            if s1 > s0:
+                d0 = rail_dof[e]
+                d1 = rail_dof[e + 1]
+                for gp in range(2):
+                    xg = s0 + (g1 if gp == 0 else g2) * (s1 - s0)
+                    hermite_weights((xg - xl) / L, L, N, 0)
+                    w = N[0, 0] * u[d0] + N[0, 1] * u[d0 + 1] + N[0, 2] * u[d1]
+                    w += N[0, 3] * u[d1 + 1]
+                    wd = N[0, 0] * v[d0] + N[0, 1] * v[d0 + 1] + N[0, 2] * v[d1]
+                    wd += N[0, 3] * v[d1 + 1]
+                    force -= 0.5 * (s1 - s0) * (kf * w + cf * wd)
+            e += 1
+        obs[o, 2 * npt + p] = force
+    c0 = 3 * npt
+    for car in range(ncar):
+        obs[o, c0 + car] = qdd[car * nq]
+        obs[o, c0 + ncar + 2 * car] = qdd[car * nq + 2]
+        obs[o, c0 + ncar + 2 * car + 1] = qdd[car * nq + 4]
+
+
 @njit(cache=True)
 def advance(
     ictl, par, offsets, rail_dof, carry, bands, fac, vmat, vload, eta, rail, veh, wheel,
-    iwheel, cols, out,
+    iwheel, cols, out, points, obs,
 ):  # fmt: skip
     """Advance the coupled system ``ictl[I_N_STEPS]`` Newmark steps from global step
     ``ictl[I_STEP0]``.
@@ -731,6 +961,13 @@ def advance(
     nwork = np.empty((6, nw))
     nJ = np.empty((nw, nw))
     nA = np.empty((nw, nw))
+    bload = np.empty(n)
+    fprev = np.empty(nw)  # trains: the previous step's forces, for the Newton's first guess
+    for j in range(nw):
+        fprev[j] = wheel[W_FORCE, j]
+    pguess = np.zeros(points.shape[0], dtype=np.int64)
+    N1 = np.empty((1, 4))
+    ncar = vmat.shape[1]
     # row views made once per call (a view made inside the step loop costs reference counting)
     f = wheel[W_FORCE]
     u = rail[S_DISP]
@@ -767,6 +1004,12 @@ def advance(
             rv, qstar,
         )  # fmt: skip
         contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G)
+        if nw > 4:  # start the Newton from the forces extrapolated linearly in time
+            for j in range(nw):
+                fj = f[j]
+                if fj > 0.0 and fprev[j] > 0.0:
+                    f[j] = max(2.0 * fj - fprev[j], 0.0)
+                fprev[j] = fj
         it, res = solve_contact(
             f,
             dstar,
@@ -791,13 +1034,19 @@ def advance(
             par[P_FAIL_X] = xc
             ictl[I_FAIL_ITER] = it
             return NON_FINITE if res != res else NOT_CONVERGED
-        correct(par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr)
+        correct(
+            par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr, fac, dofs,
+            bload,
+        )  # fmt: skip
         if not wheels_finite(f, iwheel, q, nq):
             par[P_FAIL_TIME] = t
             par[P_FAIL_RESIDUAL] = res
             par[P_FAIL_X] = xc
             ictl[I_FAIL_ITER] = it
             return NON_FINITE
+        if k % ictl[I_STRIDE] == 0:
+            observe(ictl[I_OUT_N], par, points, nodes, rail_dof, u, a, v, qdd, nq, ncar, pguess,
+                    N1, obs)  # fmt: skip
         record(k, s, ictl, N, dofs, eta, u, q, nq, wheel, iwheel, out)
     ictl[I_STEP] = step0 + n_steps
     return OK

@@ -31,6 +31,7 @@ from .supports import (
     rail_layout,
 )
 from .track import Mesh, TrackMatrices, assemble, uniform_mesh, window_mesh
+from .train import Train, train_layout
 from .units import kmh_to_m_per_s
 from .vehicle import HalfVehicle, half_vehicle
 
@@ -42,6 +43,7 @@ __all__ = [
     "check_model",
     "check_case",
     "run_length",
+    "check_observation_points",
 ]
 
 
@@ -99,6 +101,7 @@ class Model:
     end_position: float
     warnings: tuple[str, ...] = ()
     layout: TrackLayout | None = None
+    train: Train | None = None
 
     @property
     def track_layout(self) -> TrackLayout:
@@ -150,6 +153,7 @@ class CheckedCase:
     end_position: float
     n_steps: int
     warnings: tuple[str, ...]
+    train: Train | None = None
 
 
 def case_parameters(
@@ -235,7 +239,8 @@ def check_model(
     )
     speed = kmh_to_m_per_s(speed_kmh)
     vehicle = half_vehicle(cfg.vehicle, cfg.scenario.gravity)
-    d = vehicle.wheel_offsets
+    train = train_layout(cfg, vehicle)
+    d = train.wheel_offsets
     excitation = case_excitation(cfg, d, wavelength_m, amplitude_mm)
     irr = excitation.irregularity
     # the run ends when the trailing wheel is scenario.run_out past the last excitation
@@ -264,6 +269,7 @@ def check_model(
             f"{d.min():g} m)"
         )
     n_steps = math.ceil(end_position / speed / cfg.solver.time_step - 1e-9)
+    check_observation_points(cfg, d, end_position)
     length_name = (
         "wavelength_m" if cfg.irregularity.kind == "sinusoidal" else "shortest excitation length"
     )
@@ -290,6 +296,7 @@ def check_model(
         end_position=float(end_position),
         n_steps=n_steps,
         warnings=tuple(problems),
+        train=train,
     )
 
 
@@ -321,15 +328,27 @@ def build_model(
     speed = kmh_to_m_per_s(case.speed_kmh)
     rail, foundation = cfg.track.rail, cfg.track.foundation
     vehicle, irr, n_steps = case.vehicle, case.irregularity, case.n_steps
-    d = vehicle.wheel_offsets
+    train = case.train
+    d = train.wheel_offsets
     dt = cfg.solver.time_step
     m = cfg.track.mesh
     layout = None
     discrete = cfg.track.support == "discrete"
+    single = train.n_cars == 1 and cfg.train.window_length is None
     if cfg.solver.mode == "window" and discrete:
-        mesh = discrete_window_mesh(m, cfg.track.sleepers, d, cfg.solver.reinjection_interval)
-    elif cfg.solver.mode == "window":
+        shift = cfg.solver.reinjection_interval
+        if single:
+            mesh = discrete_window_mesh(m, cfg.track.sleepers, d, shift)
+        else:
+            mesh = discrete_window_mesh(
+                m, cfg.track.sleepers, d, shift, train.window_length, train.window_centre
+            )
+    elif cfg.solver.mode == "window" and single:
         mesh = window_mesh(m, d, cfg.solver.reinjection_interval)
+    elif cfg.solver.mode == "window":
+        mesh = window_mesh(
+            m, d, cfg.solver.reinjection_interval, train.window_length, train.window_centre
+        )
     else:
         x0 = d.min() - m.end_margin
         x1 = n_steps * dt * speed + d.max() + m.end_margin
@@ -357,7 +376,47 @@ def build_model(
         end_position=case.end_position,
         warnings=case.warnings,
         layout=layout,
+        train=train,
     )
+
+
+def check_observation_points(cfg: Config, wheel_offsets, end_position: float) -> None:
+    """Refuse observation points outside the run or given twice, and on discrete track.
+
+    The run covers the track from ``track.mesh.end_margin`` behind the trailing wheel at
+    t = 0 to as far ahead of the leading wheel at the end (``end_position`` is the reference
+    point's, car 1's centre): the rail the run computes in either mode.
+    """
+    pts = cfg.output.observation_points
+    if not pts:
+        return
+    margin = cfg.track.mesh.end_margin
+    lo = float(min(wheel_offsets)) - margin
+    hi = float(end_position + max(wheel_offsets)) + margin
+    problems = []
+    seen: set[float] = set()
+    for i, x in enumerate(pts):
+        if not lo <= x <= hi:
+            problems.append(
+                f"config key 'output.observation_points.{i}' = {x:g}: outside the run; the "
+                f"train covers x = {lo:.4g} .. {hi:.4g} m (trailing wheel at t = 0 to leading "
+                f"wheel at the end)"
+            )
+        if x in seen:
+            problems.append(
+                f"config key 'output.observation_points.{i}' = {x:g}: given twice; each point "
+                f"must appear once"
+            )
+        seen.add(x)
+    support = getattr(cfg.track, "support", "continuous")
+    if support != "continuous":
+        problems.append(
+            f"config key 'output.observation_points' with track.support = {support!r}: the "
+            "ground force of discrete track (the nearest sleeper's subgrade force) is not yet "
+            "implemented; observation points need continuous track for now"
+        )
+    if problems:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
 
 
 def run_length(

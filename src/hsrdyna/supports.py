@@ -144,18 +144,27 @@ def _layout_of(n_nodes: int, sleeper_nodes: np.ndarray) -> TrackLayout:
 
 
 def discrete_window_mesh(
-    mesh: MeshParams, sleepers: SleeperParams, wheel_offsets: np.ndarray, interval: float
+    mesh: MeshParams,
+    sleepers: SleeperParams,
+    wheel_offsets: np.ndarray,
+    interval: float,
+    length: float | None = None,
+    centre: float = 0.0,
 ) -> Mesh:
     """The window of :func:`hsrdyna.track.window_mesh` on the sleeper lattice.
 
     Fine elements around the wheels, and elements of one sleeper spacing towards the window
     ends (``track.mesh.coarse_element_size`` is not used on discrete track: every sleeper needs
     a node). The pattern's origin is the sleeper nearest to x = 0 (:func:`lattice_origin`), so
-    a node sits at every sleeper and a shift by whole bays maps the pattern onto itself.
+    a node sits at every sleeper and a shift by whole bays maps the pattern onto itself. A
+    train passes its window ``length`` and ``centre`` [m] as for ``window_mesh``.
     """
     o = lattice_origin(sleepers)
     m = replace(mesh, coarse_element_size=sleepers.spacing)
-    return Mesh(window_mesh(m, wheel_offsets - o, interval).offsets, o)
+    if length is None and centre == 0.0:  # one car: the window about its centre
+        return Mesh(window_mesh(m, wheel_offsets - o, interval).offsets, o)
+    # a train: the window of the given length about ``centre`` (relative to car 1's centre)
+    return Mesh(window_mesh(m, wheel_offsets - o, interval, length, centre - o).offsets, o)
 
 
 def discrete_fixed_mesh(x_start: float, x_end: float, h: float, sleepers: SleeperParams) -> Mesh:
