@@ -1,4 +1,4 @@
-# hsrdyna study configuration: the MODEL.md section 8 defaults, SI units unless a key says
+# hsrdyna study configuration: the docs/model.md §8 defaults, SI units unless a key says
 # otherwise. Every key is documented (description, default, allowed range) in
 # config/schema.yaml. Vehicle values are full-vehicle values; the model halves them.
 vehicle:

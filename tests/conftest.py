@@ -9,7 +9,7 @@ import hsrdyna
 
 @pytest.fixture(scope="session")
 def cfg() -> hsrdyna.Config:
-    """The default configuration (MODEL.md section 8, with the study's converged mesh)."""
+    """The default configuration (docs/model.md §8, with the study's converged mesh)."""
     return hsrdyna.load_config()
 
 

@@ -26,7 +26,7 @@ def test_static_equilibrium_carries_p0_on_every_wheel(cfg, mode):
     model = build_model(cfg.replace({"solver.mode": mode}), 200, 1.0, 0.5)
     st = static_equilibrium(model)
     P0 = model.vehicle.static_wheel_load
-    assert P0 == pytest.approx(46.71e3, rel=1e-3)  # MODEL.md: 46.7 kN per wheel
+    assert P0 == pytest.approx(46.71e3, rel=1e-3)  # docs/model.md: 46.7 kN per wheel
     assert np.allclose(st.contact_force / P0, 1.0, rtol=0, atol=1e-9)
     # Hertz law and vehicle equilibrium hold at the solution
     assert np.allclose(hertz_force(st.penetration, model.hertz_constant), st.contact_force)
@@ -39,7 +39,7 @@ def test_static_equilibrium_carries_p0_on_every_wheel(cfg, mode):
 @pytest.mark.parametrize("speed_kmh", [100, 300, 400])
 def test_moving_constant_load_matches_fryba(cfg, speed_kmh):
     # a = 0: after the start transient the rail around the train is the steady state of four
-    # loads P0 moving on the infinite beam (MODEL.md section 9). Measured error: 0.07-0.09 %.
+    # loads P0 moving on the infinite beam (docs/model.md §9). Measured error: 0.07-0.09 %.
     V = speed_kmh / 3.6
     t_snap = 12.0 / V
     c = cfg.replace({

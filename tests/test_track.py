@@ -92,7 +92,7 @@ def _static_error(cfg, mesh, x_load):
 
 @pytest.mark.parametrize("xi", [0.0, 0.3, 0.5])
 def test_static_deflection_default_mesh_within_half_percent(cfg, xi):
-    # MODEL.md section 9 / issue acceptance: 0.5 % of the peak with the default mesh, for a
+    # docs/model.md §9 / issue acceptance: 0.5 % of the peak with the default mesh, for a
     # load anywhere in an element (measured: 0.005 % at a node, 0.11 % mid-element)
     mesh = window_mesh(cfg.track.mesh, wheel_offsets(cfg.vehicle), 1.0)
     h = cfg.track.mesh.fine_element_size

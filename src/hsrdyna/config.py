@@ -2,7 +2,7 @@
 
 The JSON schema ``schema.yaml`` shipped in this package (``config/schema.yaml`` is a link to
 it) is the one source of truth for key names, types, allowed ranges, units and defaults.
-``load_config(None)`` returns the schema defaults, which are the MODEL.md section 8 values.
+``load_config(None)`` returns the schema defaults, which are the docs/model.md §8 values.
 
 Every value is SI unless its key name says otherwise (``speeds_kmh``, ``wavelengths_m``,
 ``amplitudes_mm``). Vehicle values are the published full-vehicle values; the half model in
@@ -30,6 +30,7 @@ from ruamel.yaml.error import YAMLError
 
 __all__ = [
     "Config",
+    "PHYSICS_SECTIONS",
     "ConfigError",
     "DEFECT_PARAMS",
     "DipParams",
@@ -543,6 +544,10 @@ _SECTION_TYPES: dict[str, type] = {
     "study": StudyParams,
     "train": TrainParams,
 }
+#: The config sections one case depends on, in file order: every section but ``study`` (the
+#: grid does not change the physics of a case, so editing it reruns no existing case). What a
+#: case file records (``config`` attribute) and what the study compares files against.
+PHYSICS_SECTIONS: tuple[str, ...] = tuple(s for s in _SECTION_TYPES if s != "study")
 _NESTED_TYPES: dict[str, type] = {
     "rail": RailParams,
     "foundation": FoundationParams,
@@ -572,7 +577,7 @@ def _defaults(node: Mapping[str, Any]) -> Any:
 
 
 def default_config_dict() -> dict[str, Any]:
-    """The schema defaults as a nested dict (MODEL.md section 8)."""
+    """The schema defaults as a nested dict (docs/model.md §8)."""
     return _defaults(schema())
 
 
@@ -962,7 +967,7 @@ def load_config(
     Parameters
     ----------
     path : str or Path, optional
-        YAML file; ``None`` gives the defaults (MODEL.md section 8). Keys left out of the file
+        YAML file; ``None`` gives the defaults (docs/model.md §8). Keys left out of the file
         take their defaults.
     overrides : mapping, optional
         Dotted keys to values, applied after the file (``{"solver.mode": "fixed"}``).

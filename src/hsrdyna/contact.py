@@ -1,4 +1,4 @@
-"""Non-linear Hertz wheel-rail contact (paper eq. 9, MODEL.md section 4).
+"""Non-linear Hertz wheel-rail contact (paper eq. 9, docs/model.md §4).
 
 Penetration ``delta = (r + eta) - v_w`` [m]: rail deflection plus irregularity at the contact
 point minus the wheel displacement (all positive upward). The force ``f = K_H delta**1.5`` [N]

@@ -1,4 +1,4 @@
-"""Static equilibrium of vehicle and rail on the non-linear Hertz springs (MODEL.md section 5).
+"""Static equilibrium of vehicle and rail on the non-linear Hertz springs (docs/model.md §5).
 
 Solved, not assumed: Newton-Raphson on the monolithic static problem
 ``K X + sum_i f_i(delta_i) b_i = F_gravity`` from a starting point in which every wheel carries

@@ -17,15 +17,14 @@ dimension ``time`` and asks for that standard name anyway (docs/model.md §6).
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
 from . import __version__
-from .config import dump_yaml
+from .config import PHYSICS_SECTIONS, dump_yaml
+from .fileio import atomic_write
 from .integrator import RunResult
 from .irregularity import profile_attributes
 from .model import Model
@@ -47,10 +46,10 @@ NETCDF_ENGINE = "netcdf4"
 
 
 def case_config_yaml(cfg) -> str:
-    """The resolved configuration of one case as YAML: every section but ``study``."""
+    """The resolved configuration of one case as YAML: its
+    :data:`~hsrdyna.config.PHYSICS_SECTIONS` (every section but ``study``)."""
     data = cfg.to_dict()
-    data.pop("study")
-    return dump_yaml(data)
+    return dump_yaml({name: data[name] for name in PHYSICS_SECTIONS})
 
 
 #: CF flag variable ``contact_loss`` (int8): its values and their meanings.
@@ -286,28 +285,13 @@ def observation_variables(model: Model, run: RunResult, n_cars: int) -> dict[str
     return out
 
 
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
 def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
-    """Write ``ds`` to NetCDF atomically: a temporary file in the same folder, then a rename.
-
-    An error while writing leaves no file at ``path`` (and removes the temporary file).
+    """Write ``ds`` to NetCDF atomically (:func:`hsrdyna.fileio.atomic_write`: a temporary
+    file in the same folder, then a rename). An error while writing leaves no file at
+    ``path``.
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
     # CF: no _FillValue on coordinates, even for a Dataset rebuilt from a case
     encoding = {name: {"_FillValue": None} for name in ds.coords if ds[name].dtype.kind == "f"}
-    try:
-        ds.to_netcdf(tmp, engine=NETCDF_ENGINE, encoding=encoding)
-        os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return atomic_write(
+        path, lambda tmp: ds.to_netcdf(tmp, engine=NETCDF_ENGINE, encoding=encoding)
+    )

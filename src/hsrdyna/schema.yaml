@@ -5,7 +5,7 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 title: hsrdyna configuration
 description: >-
-  Parameters of the vertical train-track interaction model (MODEL.md), its solver and the
+  Parameters of the vertical train-track interaction model (docs/model.md), its solver and the
   parametric study. Vehicle values are the published full-vehicle values; the model halves them.
 type: object
 additionalProperties: false
@@ -366,7 +366,7 @@ properties:
         description: >-
           End the rough zone at the last zero of the sine within rough_length (a whole number
           of half wavelengths), so that the profile has no step where it ends. false applies
-          MODEL.md eq. 10 literally: with L_r / lambda not a multiple of 1/2 (25 m and
+          paper eq. 10 (docs/model.md §4) literally: with L_r / lambda not a multiple of 1/2 (25 m and
           lambda = 1.5 m) the rail then ends the zone with a step of a |sin(2 pi L_r/lambda)|
           (0.43 mm for a = 0.5 mm) whose impact dominates the DAF.
         type: boolean

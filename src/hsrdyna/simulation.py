@@ -1,4 +1,4 @@
-"""``simulate``: one case from configuration to Dataset (MODEL.md section 7)."""
+"""``simulate``: one case from configuration to Dataset (docs/model.md §7)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Frequency-domain steady state of the linearised train-track system (MODEL.md section 9).
+"""Frequency-domain steady state of the linearised train-track system (docs/model.md §9).
 
 A second solution method, independent of the time integrator, for small irregularities:
 
@@ -10,7 +10,7 @@ A second solution method, independent of the time integrator, for small irregula
 * the Hertz spring linearised at the static wheel load, ``k_H = 1.5 K_H^(2/3) P0^(1/3)``;
 * an infinitely long sinusoidal irregularity ``eta(x) = a sin(2 pi (x - x_r0) / lambda)``.
 
-Conventions (MODEL.md section 1): displacements positive upward; a downward load ``P > 0``
+Conventions (docs/model.md §1): displacements positive upward; a downward load ``P > 0``
 deflects the rail to ``w < 0``. Harmonic quantities are complex amplitudes ``X`` of
 ``x(t) = Im[X exp(i Omega t)]`` (the irregularity is a sine); the beam solution is stated as
 ``Re[W exp(i Omega t)]`` for a load ``P cos(Omega t)``, which is the same linear map. A contact
@@ -30,6 +30,7 @@ from .config import Config, ConfigError, FoundationParams, RailParams
 from .contact import hertz_constant, linearised_stiffness
 from .limits import case_values, check_physical_case
 from .model import check_case
+from .units import KMH_PER_M_PER_S, m_per_s_to_kmh
 from .vehicle import WHEEL_DOFS, HalfVehicle, half_vehicle
 
 __all__ = [
@@ -49,7 +50,7 @@ __all__ = [
     "steady_state_grid",
 ]
 
-KMH = 1.0 / 3.6  # m/s per km/h
+KMH = 1.0 / KMH_PER_M_PER_S  # m/s per km/h
 
 
 # --------------------------------------------------------------------------------------------
@@ -60,7 +61,7 @@ def winkler_deflection(
     """Static deflection of an infinite beam on a Winkler foundation under a point load.
 
     ``w(x) = -(P beta / 2k) exp(-beta|x|) (cos beta|x| + sin beta|x|)``,
-    ``beta = (k / 4EI)^(1/4)`` (MODEL.md section 9).
+    ``beta = (k / 4EI)^(1/4)`` (docs/model.md §9).
 
     Parameters
     ----------
@@ -482,7 +483,7 @@ def _solve(
     try:
         W = rail_receptance_matrix(d, speed, omega, cfg.track.rail, cfg.track.foundation)
     except ValueError as exc:  # no decaying rail steady state at this speed
-        raise ConfigError(f"speed_kmh = {speed * 3.6:.6g}: {exc}") from exc
+        raise ConfigError(f"speed_kmh = {m_per_s_to_kmh(speed):.6g}: {exc}") from exc
     # vehicle + contact as one block system: Z q = E F and F / k_H - W F + E^T q = eta.
     # Equivalent to (I / k_H - W + H_v) F = eta, but regular at Omega = 0 where Z is singular.
     n, nw = hv.M.shape[0], d.size
@@ -519,7 +520,7 @@ def check_continuous_track(cfg: Config) -> None:
 def linear_steady_state(
     cfg: Config, speed_kmh: float, wavelength_m: float, amplitude_mm: float
 ) -> SteadyState:
-    """Periodic steady state of the linearised coupled system (MODEL.md section 9).
+    """Periodic steady state of the linearised coupled system (docs/model.md §9).
 
     Wheel i at ``x_i = V t + d_i`` sees ``eta_i = Im[a exp(i phi_i) exp(i Omega t)]``,
     ``Omega = 2 pi V / lambda``, ``phi_i = 2 pi (d_i - x_r0) / lambda``; the rough zone is
@@ -662,6 +663,9 @@ def steady_state_grid(
             ),
         },
         coords=coords,
-        attrs={"method": "hsrdyna.steady: linearised frequency-domain steady state (MODEL.md §9)"},
+        attrs={
+            "method": "hsrdyna.steady: linearised frequency-domain steady state "
+            "(docs/model.md §9)"
+        },
     )
     return ds

@@ -4,7 +4,7 @@ DOF order (paper eq. 1): ``[v_c, phi_c, v_t1, phi_t1, v_t2, phi_t2, v_w1, v_w2, 
 Displacements [m] positive upward, pitch [rad] positive nose-up: a point of a body at
 longitudinal offset ``s`` (positive towards the front) moves ``v + s*phi``. Bogie 1 and wheel 1
 lead. The model carries half of every published full-vehicle mass, inertia, stiffness and
-damping (one rail, MODEL.md section 1).
+damping (one rail, docs/model.md §1).
 """
 
 from __future__ import annotations
