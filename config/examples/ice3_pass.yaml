@@ -1,17 +1,9 @@
 # An eight-car ICE3 / Velaro E train (intermediate coaches, config/vehicles/ice3_intermediate.yaml)
-# passing an observation point at x = 150 m on continuous track at 300 km/h.
-#
-# STAND-IN: the issue asks for 300 m of German-low random track; the random irregularity kind
-# is not on main yet, so this example uses a sinusoidal rough zone of the same length (the
-# wavelength and amplitude come from the command line). Once `irregularity.kind: random` is
-# available, replace the irregularity section by
-#   irregularity: {kind: random, random: {spectrum: german, level: low, start: 20.0, length: 300.0}}
-# and drop --wavelength-m / --amplitude-mm. Discrete track (track.support: discrete) likewise
-# once it lands; the ground force then becomes the subgrade force of the nearest sleeper.
+# passing an observation point at x = 150 m over 300 m of German-low random track (seed 0) at
+# 300 km/h, on continuous track (the ground force is the foundation force over one 0.6 m bay).
 #
 # Made the figures in docs/figures/ with:
-#   hsrdyna run --config config/examples/ice3_pass.yaml --speed-kmh 300 --wavelength-m 3 \
-#       --amplitude-mm 0.2 --output ice3_pass.nc
+#   hsrdyna run --config config/examples/ice3_pass.yaml --speed-kmh 300 --output ice3_pass.nc
 #   python -m hsrdyna.pass_figure ice3_pass.nc --point 150 --output docs/figures/ice3_pass
 vehicle:
   car_body_mass: 47800.0
@@ -30,9 +22,8 @@ train:
   cars: 8
   car_length: 24.775
 irregularity:
-  kind: sinusoidal
-  rough_start: 20.0
-  rough_length: 300.0
+  kind: random
+  random: {spectrum: german, level: low, seed: 0, start: 20.0, length: 300.0}
 output:
   observation_points: [150.0]
   snapshot_times: []
