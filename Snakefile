@@ -39,6 +39,7 @@ validate(config, "config/schema.yaml")
 include: "workflow/rules/solve.smk"
 include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/stats.smk"
 include: "workflow/rules/repro.smk"
 include: "workflow/rules/verification.smk"
 
@@ -58,3 +59,5 @@ rule all:
         CASE_FILES,
         str(LAYOUT.table_parquet),
         PAPER_OUTPUTS,
+        STATS_OUTPUTS,
+        AXIS_FIGURES,

@@ -31,14 +31,12 @@ CASE_FILES = [str(LAYOUT.case(case)) for case in GRID]
 DONE, MISSING = hs.existing_case_files(CFG, GRID, CASE_FILES)
 BATCHES = hs.batches(MISSING, CFG.study.batch_size)
 
-# The paper's figures and summary need the paper's study: no extra axes.
-PAPER_STUDY = not CFG.study.axes
-SKIPPED = (
-    ""
-    if PAPER_STUDY
-    else "hsrdyna: study.axes is set: Figures 3-6 and the summary (drawn for the paper's "
-    "speed x wavelength x amplitude study) are skipped; the table has one column per axis"
-)
+# The paper's figures and summary need the paper's study: a sinusoid, no extra axes
+# (hsrdyna.study.paper_study_reason says why not). A seed axis adds the DAF statistics over
+# the seeds, their figure against speed and a summary beside Eisenmann's factor.
+SKIPPED = hs.paper_study_reason(CFG)
+PAPER_STUDY = not SKIPPED
+SEED_STUDY = hs.SEED_AXIS in CFG.study.axes
 BASE = hs.base_case(CFG.study)
 BASE_FILE = str(LAYOUT.case(BASE))
 REPRO = hs.repro_cases(CFG)
@@ -68,6 +66,15 @@ def batch_label(batch):
     shared, _ = hs.batch_key(first)
     folders = [f"{k}~{hs.format_value(k, v)}" for k, v in shared]
     rest = first.wildcards
+    if not first.sinusoidal:
+        # the first case's other axis values (the seed, ...), then the speed
+        own = [
+            f"{k}~{hs.format_value(k, v)}"
+            for k, v in first.settings
+            if (k, v) not in shared
+        ]
+        first_label = "from_" + ("_".join(own) or "first")
+        return "/".join([*folders, f"speed_kmh~{rest['speed_kmh']}", first_label])
     return "/".join(
         [
             *folders,

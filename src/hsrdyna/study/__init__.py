@@ -12,6 +12,8 @@ One module per job:
 - :mod:`~hsrdyna.study.table`: the DAF table, Parquet and CSV (:func:`make_table`);
 - :mod:`~hsrdyna.study.analysis`: resonant speeds, wheel-on-track frequency, base case;
 - :mod:`~hsrdyna.study.summary`: the Markdown summary (:func:`write_summary`);
+- :mod:`~hsrdyna.study.stats`: the DAF statistics over seeds and their summary beside
+  Eisenmann's factor (:func:`make_stats`, :func:`write_stats_summary`);
 - :mod:`~hsrdyna.study.repro`: the reproducibility sample and the bitwise check.
 
 Each study step is one function here, called by both the Snakemake scripts and the
@@ -33,6 +35,8 @@ from .cases import (
     AXES,
     CASE_PATTERN,
     PHYSICS_SECTIONS,
+    SEED_AXIS,
+    SPEED_PATTERN,
     WILDCARD_CONSTRAINTS,
     Case,
     batch_key,
@@ -41,6 +45,7 @@ from .cases import (
     case_physics,
     case_steps,
     check_cases,
+    check_seed_axis,
     chunk_cases,
     config_from_physics,
     format_value,
@@ -70,6 +75,17 @@ from .repro import (
     write_repro_report,
 )
 from .runner import run_cases, solve_case_files
+from .stats import (
+    axis_figure_keys,
+    eisenmann_quality,
+    make_stats,
+    paper_study_reason,
+    read_stats,
+    seed_statistics,
+    stats_summary_markdown,
+    write_stats,
+    write_stats_summary,
+)
 from .summary import summary_markdown, write_summary
 from .table import (
     DAF_COLUMNS,
@@ -90,6 +106,8 @@ __all__ = [
     "LOGS",
     "PHYSICS_SECTIONS",
     "RESULTS",
+    "SEED_AXIS",
+    "SPEED_PATTERN",
     "WILDCARD_CONSTRAINTS",
     "Case",
     "CaseFileError",
@@ -97,6 +115,7 @@ __all__ = [
     "ReproError",
     "StudyLayout",
     "axis_column",
+    "axis_figure_keys",
     "base_case",
     "batch_key",
     "batches",
@@ -106,6 +125,15 @@ __all__ = [
     "case_steps",
     "check_case_file",
     "check_cases",
+    "check_seed_axis",
+    "eisenmann_quality",
+    "make_stats",
+    "paper_study_reason",
+    "read_stats",
+    "seed_statistics",
+    "stats_summary_markdown",
+    "write_stats",
+    "write_stats_summary",
     "chunk_cases",
     "compare_datasets",
     "config_from_physics",

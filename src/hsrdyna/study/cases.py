@@ -50,6 +50,8 @@ __all__ = [
     "PHYSICS_SECTIONS",
     "WILDCARD_CONSTRAINTS",
     "CASE_PATTERN",
+    "SPEED_PATTERN",
+    "SEED_AXIS",
     "Case",
     "format_value",
     "parse_value",
@@ -57,6 +59,7 @@ __all__ = [
     "parse_case_path",
     "study_axes",
     "study_grid",
+    "check_seed_axis",
     "batch_key",
     "batches",
     "pair_chunks",
@@ -94,6 +97,14 @@ CASE_PATTERN = (
     "cases/speed_kmh~{speed_kmh}/wavelength_m~{wavelength_m}/amplitude_mm~{amplitude_mm}.nc"
 )
 
+#: Case path of an irregularity kind other than sinusoidal (no wavelength, no amplitude): the
+#: extra axes, then the speed, e.g. ``cases/irregularity.random.seed~3/speed_kmh~300.nc``.
+SPEED_PATTERN = "cases/speed_kmh~{speed_kmh}.nc"
+
+#: The axis of a random profile's seed: its values are independent tracks, and the study
+#: tabulates the DAF statistics over them (:mod:`hsrdyna.study.stats`).
+SEED_AXIS = "irregularity.random.seed"
+
 #: Section whose keys only change the excitation of a case; cases that differ only there
 #: share a batch (same speed, mesh, time step and vehicle).
 EXCITATION_SECTION = "irregularity"
@@ -117,27 +128,43 @@ class Case:
     """
 
     speed_kmh: float
-    wavelength_m: float
-    amplitude_mm: float
+    wavelength_m: float | None
+    amplitude_mm: float | None
     settings: tuple[tuple[str, Any], ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "settings", tuple(sorted(tuple(self.settings))))
+        if (self.wavelength_m is None) != (self.amplitude_mm is None):
+            raise ValueError(
+                "Case: wavelength_m and amplitude_mm are both set (a sinusoidal case) or both "
+                "None (any other irregularity kind)"
+            )
+
+    @property
+    def sinusoidal(self) -> bool:
+        """Whether the case is a sinusoid's (it has a wavelength and an amplitude)."""
+        return self.wavelength_m is not None
+
+    @property
+    def axes(self) -> tuple[str, ...]:
+        """The paper's axes this case has: all three for a sinusoid, else the speed only."""
+        return AXES if self.sinusoidal else AXES[:1]
 
     @property
     def wildcards(self) -> dict[str, str]:
         """The formatted paper-axis values, as they appear in the case path."""
-        return {axis: format_value(axis, getattr(self, axis)) for axis in AXES}
+        return {axis: format_value(axis, getattr(self, axis)) for axis in self.axes}
 
     @property
     def values(self) -> dict[str, Any]:
         """Every axis value of the case: the extra axes (dotted keys), then the paper's."""
-        return {**dict(self.settings), **{axis: getattr(self, axis) for axis in AXES}}
+        return {**dict(self.settings), **{axis: getattr(self, axis) for axis in self.axes}}
 
     @property
     def kwargs(self) -> dict[str, float]:
-        """Keyword arguments of :func:`hsrdyna.simulate` for this case."""
-        return {axis: float(getattr(self, axis)) for axis in AXES}
+        """Keyword arguments of :func:`hsrdyna.simulate` for this case (no wavelength and
+        amplitude for an irregularity kind other than sinusoidal)."""
+        return {axis: float(getattr(self, axis)) for axis in self.axes}
 
     @property
     def overrides(self) -> dict[str, Any]:
@@ -151,13 +178,15 @@ class Case:
     def path(self, results: str | Path = "results") -> Path:
         """Path of the case file under the results directory ``results``."""
         folders = [f"{key}~{format_value(key, value)}" for key, value in self.settings]
-        pattern = CASE_PATTERN.format(**self.wildcards)
+        pattern = (CASE_PATTERN if self.sinusoidal else SPEED_PATTERN).format(**self.wildcards)
         return Path(results).joinpath("cases", *folders, pattern.removeprefix("cases/"))
 
     def label(self) -> str:
         """Human-readable label, e.g. ``V = 200 km/h, λ = 1.0 m, a = 0.5 mm``."""
         w = self.wildcards
         extra = "".join(f", {k} = {format_value(k, v)}" for k, v in self.settings)
+        if not self.sinusoidal:
+            return f"V = {w['speed_kmh']} km/h" + extra
         return (
             f"V = {w['speed_kmh']} km/h, λ = {w['wavelength_m']} m, a = {w['amplitude_mm']} mm"
             + extra
@@ -234,8 +263,8 @@ def case_path(
 
 _PATH_RX = re.compile(
     r"(?:^|/)cases/(?P<settings>(?:[^/~]+~[^/]+/)*)"
-    r"speed_kmh~(?P<speed_kmh>[^/]+)/wavelength_m~(?P<wavelength_m>[^/]+)/"
-    r"amplitude_mm~(?P<amplitude_mm>[^/]+)\.nc$"
+    r"speed_kmh~(?P<speed_kmh>[^/]+)(?:/wavelength_m~(?P<wavelength_m>[^/]+)/"
+    r"amplitude_mm~(?P<amplitude_mm>[^/]+))?\.nc$"
 )
 
 
@@ -253,11 +282,14 @@ def parse_case_path(path: str | Path) -> Case:
     if m is None:
         raise ValueError(
             f"{path}: not a case path (expected .../cases/[KEY~VALUE/...]"
-            f"{CASE_PATTERN.removeprefix('cases/')})"
+            f"{CASE_PATTERN.removeprefix('cases/')} or .../cases/[KEY~VALUE/...]"
+            f"{SPEED_PATTERN.removeprefix('cases/')})"
         )
-    values: dict[str, Any] = {}
+    values: dict[str, Any] = {"wavelength_m": None, "amplitude_mm": None}
     for axis in AXES:
         raw = m.group(axis)
+        if raw is None:
+            continue
         try:
             value = float(raw)
         except ValueError:
@@ -333,27 +365,73 @@ def study_axes(cfg: Config) -> dict[str, list[Any]]:
     return axes
 
 
+def _kind_of(cfg: Config, settings: tuple[tuple[str, Any], ...]) -> str:
+    """The irregularity kind of the cases with extra-axis values ``settings``."""
+    return str(dict(settings).get("irregularity.kind", cfg.irregularity.kind))
+
+
+def check_seed_axis(cfg: Config, axes: Mapping[str, Sequence[Any]]) -> None:
+    """Refuse a seed axis (:data:`SEED_AXIS`) on cases whose profile is not random.
+
+    Raises
+    ------
+    hsrdyna.ConfigError
+        Naming ``study.axes.irregularity.random.seed`` and the kind, if any case of the grid
+        has ``irregularity.kind`` other than ``random`` (the seed would change nothing: every
+        "track" would be the same).
+    """
+    if SEED_AXIS not in axes:
+        return
+    kinds = axes.get("irregularity.kind", [cfg.irregularity.kind])
+    other = sorted({str(k) for k in kinds} - {"random"})
+    if other:
+        raise ConfigError(
+            f"config key 'study.axes.{SEED_AXIS}': a seed axis needs irregularity.kind: random "
+            f"(the seed names a random track), but the study has irregularity.kind = "
+            f"{', '.join(other)}; set irregularity.kind: random or drop the seed axis"
+        )
+
+
 def study_grid(study: Config | StudyParams) -> list[Case]:
     """All cases of the study grid, sorted by extra-axis values, speed, wavelength, amplitude.
+
+    A case whose irregularity kind (``irregularity.kind``, or its axis) is ``sinusoidal`` has
+    the paper's three axes; any other kind has no wavelength and no amplitude (both None:
+    ``study.wavelengths_m`` and ``study.amplitudes_mm`` are not used), so its grid is the
+    extra axes times the speeds.
 
     Parameters
     ----------
     study : Config or StudyParams
         The configuration (needed when ``study.axes`` is set, to validate and resolve the
         axis values), or its ``study`` section. Duplicated axis values count once.
+
+    Raises
+    ------
+    hsrdyna.ConfigError
+        For a bad axis value (:func:`study_axes`) or a seed axis on a profile that is not
+        random (:func:`check_seed_axis`).
     """
     params = study.study if isinstance(study, Config) else study
     if params.axes and not isinstance(study, Config):
         raise TypeError("study_grid: a study with study.axes needs the whole Config")
     axes = study_axes(study) if isinstance(study, Config) else {}
+    if isinstance(study, Config):
+        check_seed_axis(study, axes)
     combos = [tuple(zip(axes, combo, strict=True)) for combo in itertools.product(*axes.values())]
-    return [
-        Case(v, lam, a, settings)
-        for settings in combos
-        for v in _axis_values(params.speeds_kmh, "speeds_kmh")
-        for lam in _axis_values(params.wavelengths_m, "wavelengths_m")
-        for a in _axis_values(params.amplitudes_mm, "amplitudes_mm")
-    ]
+    speeds = _axis_values(params.speeds_kmh, "speeds_kmh")
+    out = []
+    for settings in combos:
+        if isinstance(study, Config) and _kind_of(study, settings) != "sinusoidal":
+            out.extend(Case(v, None, None, settings) for v in speeds)
+            continue
+        out.extend(
+            Case(v, lam, a, settings)
+            for v in speeds
+            for lam in _axis_values(params.wavelengths_m, "wavelengths_m")
+            for a in _axis_values(params.amplitudes_mm, "amplitudes_mm")
+        )
+    return out
 
 
 def batch_key(case: Case) -> tuple:

@@ -19,7 +19,7 @@ from .cases import Case
 if TYPE_CHECKING:
     from ..config import StudyParams
 
-__all__ = ["RESULTS", "LOGS", "StudyLayout", "FIGURE_NAMES", "FIGURE_FORMATS"]
+__all__ = ["RESULTS", "LOGS", "StudyLayout", "FIGURE_NAMES", "FIGURE_FORMATS", "STATS_FIGURE"]
 
 #: Default results folder, relative to the working directory.
 RESULTS = "results"
@@ -33,6 +33,9 @@ FIGURE_NAMES: dict[int, str] = {
     5: "fig5_daf_wavelength",
     6: "fig6_daf_amplitude",
 }
+
+#: File stem of the figure of the seed statistics against speed.
+STATS_FIGURE = "daf_stats_speed"
 
 #: Formats every figure is written in (file suffixes).
 FIGURE_FORMATS: tuple[str, ...] = ("png", "pdf")
@@ -98,6 +101,24 @@ class StudyLayout:
     def summary(self) -> Path:
         """The Markdown summary of the headline numbers."""
         return self.results / "summary.md"
+
+    @property
+    def stats_parquet(self) -> Path:
+        """The DAF statistics over the seeds (a study with a seed axis) as Parquet."""
+        return self.results / "daf_stats.parquet"
+
+    @property
+    def stats_csv(self) -> Path:
+        """The DAF statistics over the seeds as CSV."""
+        return self.results / "daf_stats.csv"
+
+    def stats_figure(self) -> list[Path]:
+        """The figure of the DAF statistics against speed (one file per format)."""
+        return [self.figures / f"{STATS_FIGURE}.{ext}" for ext in FIGURE_FORMATS]
+
+    def axis_figure(self, key: str) -> list[Path]:
+        """The figure of the DAF against the extra axis ``key`` (one file per format)."""
+        return [self.figures / f"daf_vs_{key}.{ext}" for ext in FIGURE_FORMATS]
 
     @property
     def figures(self) -> Path:

@@ -36,6 +36,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DAF_COLUMNS",
+    "SINUSOID_COLUMNS",
     "axis_column",
     "case_coordinates",
     "daf_table",
@@ -44,6 +45,9 @@ __all__ = [
     "read_table_metadata",
     "make_table",
 ]
+
+#: Columns of a sinusoidal study only (a study of another irregularity kind has neither).
+SINUSOID_COLUMNS: tuple[str, str] = ("wavelength_m", "amplitude_mm")
 
 #: Columns of the study table and their units.
 DAF_COLUMNS: dict[str, str] = {
@@ -139,9 +143,10 @@ def case_coordinates(ds: xr.Dataset) -> xr.Dataset:
     case = parse_case_path(ds.encoding["source"])
     coords = {
         "speed_kmh": ((), case.speed_kmh, {"units": "km/h", "long_name": "train speed"}),
-        "wavelength_m": ((), case.wavelength_m, {"units": "m", "long_name": "wavelength"}),
-        "amplitude_mm": ((), case.amplitude_mm, {"units": "mm", "long_name": "amplitude"}),
     }
+    if case.sinusoidal:
+        coords["wavelength_m"] = ((), case.wavelength_m, {"units": "m", "long_name": "wavelength"})
+        coords["amplitude_mm"] = ((), case.amplitude_mm, {"units": "mm", "long_name": "amplitude"})
     for key, value in case.settings:
         column, unit = axis_column(key)
         coords[column] = ((), value, {"units": unit or "1", "long_name": key})
@@ -164,7 +169,7 @@ def _read_variables(path: str | Path, names: Sequence[str]) -> tuple[dict, dict]
                 return (
                     {n: np.asarray(f[n][()]) for n in names},
                     # netCDF4 stores a number attribute as a 1-element array
-                    {k: np.asarray(f.attrs[k]).reshape(-1)[0] for k in AXES},
+                    {k: np.asarray(f.attrs[k]).reshape(-1)[0] for k in AXES if k in f.attrs},
                 )
     except (ImportError, OSError):
         pass
@@ -173,7 +178,7 @@ def _read_variables(path: str | Path, names: Sequence[str]) -> tuple[dict, dict]
     with xr.open_dataset(path, decode_times=False, decode_timedelta=False) as ds:
         return (
             {n: np.asarray(ds[n].values) for n in names},
-            {k: ds.attrs[k] for k in AXES},
+            {k: ds.attrs[k] for k in AXES if k in ds.attrs},
         )
 
 
@@ -182,9 +187,9 @@ def _case_of(path: str | Path, attrs: Mapping[str, Any]) -> Case:
     try:
         case = parse_case_path(path)
     except ValueError:
-        return Case(*(float(attrs[axis]) for axis in AXES))
+        return Case(*(float(attrs[axis]) if axis in attrs else None for axis in AXES))
     for axis in AXES:
-        if float(attrs[axis]) != getattr(case, axis):
+        if (float(attrs[axis]) if axis in attrs else None) != getattr(case, axis):
             raise CaseFileError(
                 f"case file {path}: attribute {axis} = {attrs[axis]} does not match its path; "
                 "delete it and run again to recompute it"
@@ -238,8 +243,8 @@ def daf_table(paths: Iterable[str | Path]) -> pd.DataFrame:
                 {
                     **{extra[key][0]: value for key, value in case.settings},
                     "speed_kmh": case.speed_kmh,
-                    "wavelength_m": case.wavelength_m,
-                    "amplitude_mm": case.amplitude_mm,
+                    "wavelength_m": np.nan if case.wavelength_m is None else case.wavelength_m,
+                    "amplitude_mm": np.nan if case.amplitude_mm is None else case.amplitude_mm,
                     "wheel": values["wheel"].astype(np.int64),
                     **columns,
                     "contact_loss": values["contact_loss"].astype(bool),
@@ -255,8 +260,12 @@ def daf_table(paths: Iterable[str | Path]) -> pd.DataFrame:
         df["wheel"] = df["wheel"].astype("int64")
         df["contact_loss"] = df["contact_loss"].astype(bool)
     df = df.sort_values([*axis_cols, "speed_kmh", "wavelength_m", "amplitude_mm", "wheel"])
+    if frames and df["wavelength_m"].isna().all():
+        # no sinusoidal case: no wavelength and amplitude columns (they would be all NaN)
+        order = [c for c in order if c not in SINUSOID_COLUMNS]
     df = df.reset_index(drop=True)[order]
-    df.attrs["units"] = {**{c: u or "1" for c, u in extra.values()}, **DAF_COLUMNS}
+    units = {**{c: u or "1" for c, u in extra.values()}, **DAF_COLUMNS}
+    df.attrs["units"] = {c: units[c] for c in df.columns}
     df.attrs["axes"] = {column: key for key, (column, _) in extra.items()}
     return df
 
@@ -273,8 +282,14 @@ def _provenance(df: pd.DataFrame, cfg: Config | None) -> dict[bytes, bytes]:
         b"study_grid": json.dumps(
             {
                 "speeds_kmh": sorted({float(v) for v in df["speed_kmh"]}),
-                "wavelengths_m": sorted({float(v) for v in df["wavelength_m"]}),
-                "amplitudes_mm": sorted({float(v) for v in df["amplitude_mm"]}),
+                **{
+                    name: sorted({float(v) for v in df[column].dropna()})
+                    for name, column in (
+                        ("wavelengths_m", "wavelength_m"),
+                        ("amplitudes_mm", "amplitude_mm"),
+                    )
+                    if column in df.columns
+                },
                 **{
                     key: sorted({v.item() if hasattr(v, "item") else v for v in df[column]})
                     for column, key in df.attrs.get("axes", {}).items()
@@ -391,10 +406,10 @@ def read_daf_table(path: str | Path) -> pd.DataFrame:
     path = Path(path)
     if path.suffix == ".csv":
         df = pd.read_csv(path)
-        dtypes = {name: "float64" for name in DAF_COLUMNS}
+        dtypes = {name: "float64" for name in DAF_COLUMNS if name in df.columns}
         dtypes.update(wheel="int64", contact_loss="bool")
         df = df.astype(dtypes)
-        df.attrs["units"] = dict(DAF_COLUMNS)
+        df.attrs["units"] = {k: v for k, v in DAF_COLUMNS.items() if k in df.columns}
     else:
         import pyarrow.parquet as pq
 

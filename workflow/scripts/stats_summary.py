@@ -1,0 +1,15 @@
+"""Write results/NAME/summary.md: the simulated 99.7 % DAF beside Eisenmann's factor."""
+
+import sys
+
+sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821, SIM115
+
+from hsrdyna import study  # noqa: E402
+from hsrdyna.config import config_from_dict  # noqa: E402
+
+text = study.write_stats_summary(
+    snakemake.input["stats"],  # noqa: F821
+    snakemake.output["summary"],  # noqa: F821
+    config_from_dict(snakemake.params["config"]),  # noqa: F821
+)
+print(text, file=sys.stderr)
