@@ -6,6 +6,8 @@
   the worst wheel (per speed, the wheel with the largest statistic). Beside them, Eisenmann's
   dynamic factor ``1 + 3 phi (1 + (V - 60)/140)`` for phi = 0.1 / 0.2 / 0.3 (very good / good /
   poor track; stated for V <= 200 km/h, capped there: dotted above 200 km/h).
+- :func:`speed_figure`: DAF against speed, one panel per wheel, for any other study (e.g.
+  local defects and wheel flats: ``irregularity.kind: none``).
 - :func:`axis_figure`: DAF against one extra axis (e.g. ``vehicle.wheelset_mass`` [kg]) for
   a few speeds, wheel 1 and the worst wheel.
 
@@ -35,6 +37,8 @@ __all__ = [
     "draw_stats_figure",
     "axis_figure",
     "draw_axis_figure",
+    "speed_figure",
+    "draw_speed_figure",
 ]
 
 _QUALITY_NAMES = {"very_good": "very good", "good": "good", "poor": "poor"}
@@ -84,7 +88,7 @@ def stats_figure(stats: pd.DataFrame) -> Figure:
             color = f"C{k % 10}"
             v = group["speed_kmh"].to_numpy(float)
             ax.plot(v, group["daf_mean"], color=color, lw=1.6, marker="o", ms=3,
-                    label=(_label(values, combos) or "mean") + ": mean")  # fmt: skip
+                    label=(_label(values, combos) + ": mean") if combos else "mean")  # fmt: skip
             ax.fill_between(v, group["daf_mean"], group["daf_q95"], color=color, alpha=0.30,
                             lw=0)  # fmt: skip
             ax.fill_between(v, group["daf_q95"], group["daf_q99_7"], color=color, alpha=0.12,
@@ -168,3 +172,46 @@ def draw_axis_figure(
 ) -> list[Path]:
     """The "axis figure" step: draw :func:`axis_figure` from the study table."""
     return save_figure(axis_figure(read_daf_table(table), key, speeds_kmh), outputs)
+
+
+def speed_figure(table: pd.DataFrame, wheels: Sequence[int] | None = None) -> Figure:
+    """DAF [1] against speed [km/h], one panel per wheel, one line per combination of the
+    extra axes (and of wavelength and amplitude, if the study has them).
+
+    The figure of a study that is neither the paper's (Figures 5 and 6) nor a seed study
+    (:func:`stats_figure`), e.g. a track with local defects and wheel flats.
+
+    Parameters
+    ----------
+    table : DataFrame
+        The study table (:func:`hsrdyna.study.daf_table`).
+    wheels : sequence of int, optional
+        The wheels to draw (default: all, at most 8).
+    """
+    wheels = sorted(table["wheel"].unique())[:8] if wheels is None else list(wheels)
+    combos = [c for c in table.columns[: list(table.columns).index("wheel")] if c != "speed_kmh"]
+    ncol = min(len(wheels), 2)
+    nrow = -(-len(wheels) // ncol)
+    fig = Figure(figsize=(5.0 * ncol, 3.4 * nrow), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(nrow, ncol, sharex=True, sharey=True, squeeze=False)).ravel()
+    for ax, wheel in zip(axes, wheels, strict=False):
+        sub = table[table["wheel"] == wheel]
+        groups = sub.groupby(combos, sort=True) if combos else [((), sub)]
+        for k, (values, g) in enumerate(groups):
+            values = values if isinstance(values, tuple) else (values,)
+            ax.plot(g["speed_kmh"], g["daf"], marker="o", ms=3, color=f"C{k % 10}",
+                    label=_label(values, combos) or None)  # fmt: skip
+        ax.set_title(f"wheel {int(wheel)}")
+        ax.grid(True, alpha=0.3)
+        ax.set_xlabel("speed V [km/h]")
+    for ax in axes[len(wheels) :]:
+        ax.set_visible(False)
+    axes[0].set_ylabel("DAF = max f / P0 [1]")
+    if combos:
+        axes[0].legend(fontsize=7)
+    return fig
+
+
+def draw_speed_figure(table: str | Path, outputs: Sequence[str | Path]) -> list[Path]:
+    """The "speed figure" step: draw :func:`speed_figure` from the study table."""
+    return save_figure(speed_figure(read_daf_table(table)), outputs)

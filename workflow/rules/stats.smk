@@ -15,6 +15,30 @@ STATS_OUTPUTS = (
     else []
 )
 AXIS_FIGURES = [str(p) for key in AXIS_FIGURE_KEYS for p in LAYOUT.axis_figure(key)]
+# neither the paper's study nor a seed study: the DAF against speed, one panel per wheel
+SPEED_STUDY = not PAPER_STUDY and not SEED_STUDY
+if SPEED_STUDY:
+    AXIS_FIGURES += [str(p) for p in LAYOUT.speed_figure()]
+
+
+if SPEED_STUDY:
+
+    rule speed_figure:
+        input:
+            table=rules.daf_table.output.parquet,
+        output:
+            png=str(LAYOUT.speed_figure()[0]),
+            pdf=str(LAYOUT.speed_figure()[1]),
+        log:
+            f"{LOGS}/speed_figure/speed_figure.log",
+        localrule: True
+        resources:
+            mem_mb=1000,
+            runtime=5,
+        message:
+            "DAF against speed, one panel per wheel"
+        script:
+            "../scripts/speed_figure.py"
 
 
 if SEED_STUDY:

@@ -1,5 +1,5 @@
-"""The study subcommands: ``study-grid``, ``study-solve``, ``study-table``, ``study-summary``,
-``figures`` and ``repro-check``.
+"""The study subcommands: ``study-grid``, ``study-solve``, ``study-table``, ``study-stats``,
+``study-summary``, ``figures`` and ``repro-check``.
 
 Each calls the same package function as the workflow's script for that step (see
 :mod:`hsrdyna.study`), with its paths from :class:`hsrdyna.study.StudyLayout`.
@@ -93,14 +93,51 @@ def _cmd_table(args: argparse.Namespace) -> int:
 
 
 def _paper_study(cfg: Config, what: str) -> None:
-    """Refuse ``what`` (the summary, the figures) for a study with extra axes."""
+    """Refuse ``what`` (the summary, the figures) for a study other than the paper's (extra
+    axes, or an irregularity kind other than sinusoidal)."""
     from ..config import ConfigError
 
+    key = "study.axes" if cfg.study.axes else "irregularity.kind"
     if cfg.study.axes:
+        value = ", ".join(cfg.study.axes)
+    else:
+        value = cfg.irregularity.kind
+    if cfg.study.axes or cfg.irregularity.kind != "sinusoidal":
         raise ConfigError(
-            f"config key 'study.axes' is set ({', '.join(cfg.study.axes)}): {what} draw(s) the "
-            "paper's speed x wavelength x amplitude study only; the table has one column per axis"
+            f"config key '{key}' = {value}: {what} draw(s) the paper's speed x wavelength x "
+            "amplitude study of a sinusoid only; the table has one column per axis (a seed "
+            "axis: `hsrdyna study-stats`)"
         )
+
+
+def _cmd_stats(args: argparse.Namespace) -> int:
+    from ..config import ConfigError
+    from ..stats_figure import draw_axis_figure, draw_stats_figure
+    from ..study import SEED_AXIS, axis_figure_keys, make_stats, write_stats_summary
+
+    cfg = config_from_args(args)
+    layout = _layout(args, cfg)
+    keys = axis_figure_keys(cfg)
+    if SEED_AXIS not in cfg.study.axes and not keys:
+        raise ConfigError(
+            f"config key 'study.axes' = {dict(cfg.study.axes)!r}: study-stats needs a seed axis "
+            f"(study.axes.{SEED_AXIS}) or a numeric axis to draw the DAF against"
+        )
+    if not layout.table_parquet.exists():
+        raise ConfigError(
+            f"{layout.table_parquet} is missing; run `hsrdyna study-table` or `snakemake` first"
+        )
+    if SEED_AXIS in cfg.study.axes:
+        stats = make_stats(layout.table_parquet, layout.stats_parquet, layout.stats_csv, cfg)
+        status(f"wrote {layout.stats_parquet} and {layout.stats_csv} ({len(stats)} rows)")
+        for path in draw_stats_figure(layout.stats_parquet, layout.stats_figure()):
+            print(path)
+        write_stats_summary(layout.stats_parquet, layout.summary, cfg)
+        status(f"wrote {layout.summary}")
+    for key in keys:
+        for path in draw_axis_figure(layout.table_parquet, key, layout.axis_figure(key)):
+            print(path)
+    return 0
 
 
 def _cmd_summary(args: argparse.Namespace) -> int:
@@ -175,6 +212,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "study-table",
         _cmd_table,
         "build the study table daf.parquet and daf.csv from the case files",
+    )
+    add(
+        "study-stats",
+        _cmd_stats,
+        "seed axis: DAF statistics over the seeds (daf_stats.parquet, .csv), their figure "
+        "against speed beside Eisenmann's factor and summary.md; numeric axes: DAF vs axis",
     )
     add("study-summary", _cmd_summary, "write results/summary.md from the study table")
     add("figures", _cmd_figures, "draw Figures 3-6 (PNG and PDF) under results/figures/")

@@ -116,6 +116,11 @@ class StudyLayout:
         """The figure of the DAF statistics against speed (one file per format)."""
         return [self.figures / f"{STATS_FIGURE}.{ext}" for ext in FIGURE_FORMATS]
 
+    def speed_figure(self) -> list[Path]:
+        """The figure of the DAF against speed per wheel (a study that is neither the paper's
+        nor a seed study), one file per format."""
+        return [self.figures / f"daf_vs_speed.{ext}" for ext in FIGURE_FORMATS]
+
     def axis_figure(self, key: str) -> list[Path]:
         """The figure of the DAF against the extra axis ``key`` (one file per format)."""
         return [self.figures / f"daf_vs_{key}.{ext}" for ext in FIGURE_FORMATS]

@@ -338,6 +338,12 @@ def stats_summary_markdown(
             f"- {_combo_label(first, combos)} (phi = {TRACK_QUALITY[quality]:g}): the "
             f"simulated 99.7 % DAF is {where}."
         )
+    if not high.empty:
+        lines.append(
+            f"- Above {EISENMANN_V_MAX_KMH:g} km/h ({len(high['speed_kmh'].unique())} speeds "
+            "of this study) the formula is outside its stated range: the capped value is a "
+            "practitioners' convention, not a prediction."
+        )
     lines += [
         "",
         "Why: Eisenmann's factor is an empirical envelope of wheel forces measured on "
@@ -350,12 +356,6 @@ def stats_summary_markdown(
         "wheel loses contact the DAF measures the impact that follows, which the formula "
         "does not describe.",
     ]
-    if not high.empty:
-        lines.append(
-            f"- Above {EISENMANN_V_MAX_KMH:g} km/h ({len(high['speed_kmh'].unique())} speeds "
-            "of this study) the formula is outside its stated range: the capped value is a "
-            "practitioners' convention, not a prediction."
-        )
     return "\n".join(lines) + "\n"
 
 
