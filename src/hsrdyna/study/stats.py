@@ -278,8 +278,14 @@ def _spectrum_of(cfg: Config, row: Mapping[str, Any]) -> dict[str, Any]:
     return values
 
 
+def _text(value: Any) -> str:
+    if isinstance(value, float) and value.is_integer():
+        return str(int(value))  # a class or a seed read back through a float Series
+    return str(value)
+
+
 def _combo_label(row: Mapping[str, Any], columns: list[str]) -> str:
-    return ", ".join(f"{c.split('.')[-1]} = {row[c]}" for c in columns) or "all cases"
+    return ", ".join(f"{c.split('.')[-1]} = {_text(row[c])}" for c in columns) or "all cases"
 
 
 def stats_summary_markdown(
