@@ -33,7 +33,10 @@ report: "workflow/report/workflow.rst"
 include: "workflow/rules/common.smk"
 
 
-validate(config, "config/schema.yaml")
+# set_default=False: the package has filled the defaults already (CFG in common.smk), and
+# Snakemake's default filling fails on the schema's boolean subschemas (the per-kind
+# `then: {properties: {KEY: false}}` of the defect and flat entries)
+validate(config, "config/schema.yaml", set_default=False)
 
 
 include: "workflow/rules/solve.smk"

@@ -92,7 +92,7 @@ def paper_study_reason(cfg: Config) -> str:
     return (
         "hsrdyna: "
         + " and ".join(why)
-        + ": Figures 3-6 and the paper's summary (drawn for the paper's speed x wavelength x "
+        + ": Figures 3-6 and the summary (drawn for the paper's speed x wavelength x "
         "amplitude study of a sinusoid) are skipped" + extra
     )
 
