@@ -37,8 +37,18 @@ def snakemake(workdir: Path, *configs: Path, check: bool = True) -> subprocess.C
 
 
 def solver_jobs(proc: subprocess.CompletedProcess) -> int:
+    """Solver jobs of a run, from Snakemake's "Job stats" table."""
     text = proc.stdout + proc.stderr
-    return sum(1 for line in text.splitlines() if line.strip().startswith("rule solve_"))
+    if "Job stats:" not in text:
+        assert "Nothing to be done" in text, text
+        return 0
+    n = 0
+    for line in text.split("Job stats:")[1].splitlines()[3:]:
+        name, _, count = line.strip().partition(" ")
+        if name == "total" or not count.strip():
+            break
+        n += int(count) if name.startswith("solve_") else 0
+    return n
 
 
 def with_seeds(folder: Path, seeds: list[int]) -> Path:
@@ -116,8 +126,15 @@ def test_seed_study_writes_figure_and_summary_but_not_paper_figures(random_study
 
 def test_adding_a_seed_runs_only_the_new_cases(random_study, tmp_path):
     work, _ = random_study
+    cases = work / "results" / "tiny_random" / "cases"
+    before = {p: p.stat().st_mtime_ns for p in cases.rglob("*.nc")}
     proc = snakemake(work, with_seeds(tmp_path, [0, 1, 2, 3]))
-    assert solver_jobs(proc) == 1  # one batch: the two speeds of seed 3
+    assert solver_jobs(proc) == 2  # one batch per speed, each the one case of seed 3
+    after = {p: p.stat().st_mtime_ns for p in cases.rglob("*.nc")}
+    assert {p: after[p] for p in before} == before  # the old cases were not rerun
+    assert sorted(set(after) - set(before)) == [
+        cases / f"{SEED}~3" / f"speed_kmh~{v}.nc" for v in (200, 300)
+    ]
     stats = study.read_stats(work / "results" / "tiny_random" / "daf_stats.parquet")
     assert set(stats["n"]) == {4}
 
@@ -156,7 +173,7 @@ def test_study_stats_cli_writes_the_statistics(random_study, tmp_path):
     out = tmp_path / "copy"
     out.mkdir()
     (out / "daf.parquet").write_bytes((results / "daf.parquet").read_bytes())
-    cmd = [sys.executable, "-m", "hsrdyna", "study-stats", "--config", str(TINY_RANDOM),
+    cmd = [sys.executable, "-m", "hsrdyna.cli", "study-stats", "--config", str(TINY_RANDOM),
            "--results", str(out)]  # fmt: skip
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
@@ -167,7 +184,7 @@ def test_study_stats_cli_writes_the_statistics(random_study, tmp_path):
 
 
 def test_study_stats_cli_without_seed_axis_exits_2(tmp_path):
-    cmd = [sys.executable, "-m", "hsrdyna", "study-stats", "--results", str(tmp_path)]
+    cmd = [sys.executable, "-m", "hsrdyna.cli", "study-stats", "--results", str(tmp_path)]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2
     assert "study.axes" in proc.stderr
