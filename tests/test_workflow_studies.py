@@ -131,7 +131,10 @@ def test_axis_study_names_every_value_and_tabulates_one_column_per_axis(axes_stu
     direct = hsrdyna.simulate(cfg, speed_kmh=300, wavelength_m=1.0, amplitude_mm=1.0)
     row = df[df["vehicle.wheelset_mass_kg"] == 2500.0].sort_values("wheel")
     np.testing.assert_array_equal(row["daf"].to_numpy(), direct["daf"].values)
-    assert not (results / "figures").exists() and not (results / "summary.md").exists()
+    # no paper figures and no summary; the DAF against the mass axis and against speed
+    figures = sorted(p.name for p in (results / "figures").glob("*.png"))
+    assert figures == ["daf_vs_speed.png", "daf_vs_vehicle.wheelset_mass.png"]
+    assert not (results / "summary.md").exists()
 
 
 def test_adding_an_axis_value_runs_only_the_new_cases(axes_study, tmp_path):

@@ -74,7 +74,8 @@ def batch_label(batch):
             if (k, v) not in shared
         ]
         first_label = "from_" + ("_".join(own) or "first")
-        return "/".join([*folders, f"speed_kmh~{rest['speed_kmh']}", first_label])
+        parts = [*folders, f"speed_kmh~{rest['speed_kmh']}", first_label]
+        return "/".join(parts)
     return "/".join(
         [
             *folders,
