@@ -21,6 +21,7 @@ SUBCOMMANDS: dict[str, list[str]] = {
     "study-grid": [],
     "study-solve": [],
     "study-table": [],
+    "study-stats": [],
     "study-summary": [],
     "figures": [],
     "repro-check": [],
