@@ -33,12 +33,16 @@ report: "workflow/report/workflow.rst"
 include: "workflow/rules/common.smk"
 
 
-validate(config, "config/schema.yaml")
+# set_default=False: the package has filled the defaults already (CFG in common.smk), and
+# Snakemake's default filling fails on the schema's boolean subschemas (the per-kind
+# `then: {properties: {KEY: false}}` of the defect and flat entries)
+validate(config, "config/schema.yaml", set_default=False)
 
 
 include: "workflow/rules/solve.smk"
 include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/stats.smk"
 include: "workflow/rules/repro.smk"
 include: "workflow/rules/verification.smk"
 
@@ -58,3 +62,5 @@ rule all:
         CASE_FILES,
         str(LAYOUT.table_parquet),
         PAPER_OUTPUTS,
+        STATS_OUTPUTS,
+        AXIS_FIGURES,
