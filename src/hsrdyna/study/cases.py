@@ -40,6 +40,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ..config import PHYSICS_SECTIONS as CONFIG_PHYSICS_SECTIONS
 from ..config import Config, ConfigError, StudyParams, config_from_dict
 
 if TYPE_CHECKING:
@@ -75,18 +76,8 @@ __all__ = [
 #: The paper's study axes, in the order they appear in a case path (units in the names).
 AXES: tuple[str, str, str] = ("speed_kmh", "wavelength_m", "amplitude_mm")
 
-#: Config sections a single case depends on (``study`` is deliberately absent: the grid does
-#: not change the physics of a case, so editing it must not rerun existing cases).
-PHYSICS_SECTIONS: tuple[str, ...] = (
-    "vehicle",
-    "track",
-    "contact",
-    "irregularity",
-    "scenario",
-    "solver",
-    "output",
-    "train",
-)
+#: Config sections a single case depends on (defined once, in :mod:`hsrdyna.config`).
+PHYSICS_SECTIONS = CONFIG_PHYSICS_SECTIONS
 
 _NUMBER = r"[0-9]+(\.[0-9]+)?(e[-+]?[0-9]+)?"
 #: Snakemake wildcard constraints of the case path (plain decimal numbers, no ``/``).
