@@ -53,9 +53,11 @@ def _initial_guess_train(model: Model, eta: np.ndarray) -> np.ndarray:
     """:func:`_initial_guess` for a train of several cars: each wheel its car's P0, each car's
     sprung DOFs from its own block."""
     tr, mesh = model.train, model.mesh
-    P0, n = tr.static_wheel_load, mesh.n_dof
+    P0, n = tr.static_wheel_load, model.track.K.shape[1]
     load = np.zeros(n)
     weights = [interpolation_vector(mesh, float(x)) for x in tr.wheel_offsets]
+    if model.layout is not None:  # rail DOFs among sleeper DOFs (discrete track)
+        weights = [(model.layout.rail_dofs[dofs], w) for dofs, w in weights]
     for i, (dofs, w) in enumerate(weights):
         load[dofs] -= P0[i] * w
     u = solveh_banded(model.track.K, load)

@@ -36,7 +36,7 @@ from .coupling import coupled_matrices, gravity_vector, train_contact_vectors
 from .equilibrium import StaticState, static_equilibrium
 from .errors import ConvergenceError, MeshError, NonFiniteError, SolverError
 from .model import Model
-from .observation import GROUND_BAY, observation_row
+from .observation import ground_bay, observation_row, pack_points, sleeper_ground_force
 from .supports import assemble_track, is_uniform, track_content
 from .track import Mesh, TrackMatrices, rail_deflection_at
 from .vehicle import WHEEL_DOFS
@@ -259,7 +259,10 @@ def integrate(
     par[abi.P_CORRECTOR] = 1.0 if use_solve else 0.0
     par[abi.P_FOUND_K] = cfg.track.foundation.stiffness
     par[abi.P_FOUND_C] = cfg.track.foundation.damping
-    par[abi.P_BAY] = GROUND_BAY
+    bay = ground_bay(cfg.track)
+    discrete = cfg.track.support == "discrete"
+    par[abi.P_BAY] = bay
+    par[abi.P_DISCRETE] = 1.0 if discrete else 0.0
     offsets = model.mesh.offsets
     rail_dof = layout.rail_dof
     carry = layout.carry(offsets, sv.reinjection_interval)
@@ -297,11 +300,16 @@ def integrate(
     out[abi.O_WHEEL, 0] = initial.q[wdofs]
     out[abi.O_ETA, 0] = model.irregularity(x0)
     out[abi.O_RAIL, 0] = rail_deflection_at(initial.origin + offsets, initial.u[ridx], x0)
-    points = np.ascontiguousarray(cfg.output.observation_points, dtype=float)
-    obs = np.zeros((n_out, abi.N_OBS_POINT * points.size + 3 * len(cars)))
+    points = pack_points(cfg.track, np.asarray(cfg.output.observation_points, dtype=float))
+    npt = points.shape[1]
+    obs = np.zeros((n_out, abi.N_OBS_POINT * npt + 3 * len(cars)))
+    ground = None
+    if discrete and npt:
+        ground = sleeper_ground_force(points, initial.origin + offsets, layout, initial.u,
+                                      initial.v)  # fmt: skip
     obs[0] = observation_row(
-        points, initial.origin + offsets, initial.u[ridx], initial.v[ridx], initial.a[ridx],
-        initial.qdd, len(cars), cfg.track.foundation, GROUND_BAY,
+        points[abi.PT_X], initial.origin + offsets, initial.u[ridx], initial.v[ridx],
+        initial.a[ridx], initial.qdd, len(cars), cfg.track.foundation, bay, ground,
     )  # fmt: skip
     snaps = _snapshot_steps(model)
     snapshots: list[Snapshot] = []

@@ -65,8 +65,10 @@ P_FAIL_X = 16  #: out: car-centre (or, out of mesh, wheel) position of the faili
 P_CORRECTOR = 17  #: 0: rail correction from the cached columns; 1: one banded solve (trains)
 P_FOUND_K = 18  #: foundation stiffness per length k [N/m^2] (ground force at points)
 P_FOUND_C = 19  #: foundation damping per length c [N s/m^2] (ground force at points)
-P_BAY = 20  #: length of the bay over which the ground force is integrated [m]
-N_PAR = 21
+P_BAY = 20  #: bay length [m]: continuous track integrates the ground force over it; a point
+#: is recorded while the bay centred on it lies inside the window
+P_DISCRETE = 21  #: 1: discrete track (ground force = the nearest sleeper's subgrade force), 0: not
+N_PAR = 22
 
 # --- wheel: float64 (N_WHEEL_F, nw) per-wheel data
 W_OFFSET = 0  #: wheel position relative to the train's reference point [m] (input)
@@ -104,10 +106,18 @@ O_RAIL = 2  #: rail deflection under the wheel [m]
 O_ETA = 3  #: irregularity under the wheel [m]
 N_OUT = 4
 
+# --- points: float64 (N_POINT_F, n_points) per observation point
+PT_X = 0  #: position x fixed on the track [m]
+PT_SLEEPER = 1  #: discrete track: position of the sleeper nearest to x [m] (else unused)
+PT_KF = 2  #: discrete track: that sleeper's subgrade stiffness k_f [N/m]
+PT_CF = 3  #: discrete track: that sleeper's subgrade damping c_f [N s/m]
+N_POINT_F = 4
+
 # --- obs (n_out, 3 n_points + 3 n_cars): observation histories, column blocks in this order
 OBS_DISP = 0  #: block 0: rail displacement at each point [m] (0 outside the window)
 OBS_ACC = 1  #: block 1: rail acceleration at each point [m/s^2]
-OBS_GROUND = 2  #: block 2: ground force over the bay centred on each point [N], downward
+OBS_GROUND = 2  #: block 2: ground force at each point [N], downward: over the bay centred on
+#: it (continuous track) or -(k_f z_b + c_f dz_b/dt) of its nearest sleeper (discrete track)
 N_OBS_POINT = 3  #: point blocks; then the car bodies (n_cars) and the bogies (2 n_cars)
 
 _I8, _F8 = "i8", "f8"
@@ -133,7 +143,7 @@ ADVANCE_PARAMS: tuple[tuple[str, str, str], ...] = (
     ("iwheel", _I2, "(N_WHEEL_I + S + 1, nw) per-wheel indices and counters, IW_*"),
     ("cols", _F3, "(nw, 4 (S + 1), n) cached columns of the inverse effective track matrix"),
     ("out", _F3, "(N_OUT, n_out, nw) recorded histories, O_*"),
-    ("points", _F1, "(n_points,) observation points x fixed on the track [m]"),
+    ("points", _F2, "(N_POINT_F, n_points) observation points fixed on the track, PT_*"),
     ("obs", _F2, "(n_out, 3 n_points + 3 n_cars) observation histories, OBS_* blocks"),
 )
 ADVANCE_RETURN = _I8  #: the status code

@@ -72,6 +72,7 @@ from hsrdyna.kernel_abi import (
     P_BAY,
     P_CM_RATIO,
     P_CORRECTOR,
+    P_DISCRETE,
     P_DT,
     P_FAIL_RESIDUAL,
     P_FAIL_TIME,
@@ -84,6 +85,10 @@ from hsrdyna.kernel_abi import (
     P_SHIFT,
     P_SPEED,
     P_TOL,
+    PT_CF,
+    PT_KF,
+    PT_SLEEPER,
+    PT_X,
     S_ACC,
     S_DISP,
     S_VEL,
@@ -851,20 +856,46 @@ def record(k, s, ictl, N, dofs, eta, u, q, nq, wheel, iwheel, out):
 
 
 @njit(cache=True, _nrt=False)
+def sleeper_force(points, p, nodes, rail_dof, n, u, v, guess):
+    """The subgrade force ``-(k_f z_b + c_f ż_b)`` [N] (downward) of point p's nearest sleeper
+    (at ``points[PT_SLEEPER, p]``) in the current mesh, searching from element ``guess``; 0 if
+    no sleeper node of the mesh is there."""
+    xs = points[PT_SLEEPER, p]
+    n_nodes = nodes.shape[0]
+    e = locate(nodes, xs, guess)
+    if e < 0:
+        return 0.0
+    for q in range(e, min(e + 2, n_nodes)):
+        if abs(nodes[q] - xs) < 1e-6:
+            nxt = rail_dof[q + 1] if q + 1 < n_nodes else n
+            if nxt - rail_dof[q] != 4:  # not a sleeper node
+                return 0.0
+            zb = rail_dof[q] + 3
+            return -(points[PT_KF, p] * u[zb] + points[PT_CF, p] * v[zb])
+    return 0.0
+
+
+@njit(cache=True, _nrt=False)
 def observe(o, par, points, nodes, rail_dof, u, a_, v, qdd, nq, ncar, pguess, N, obs):
     """Phase 6b: row ``o`` of the observation block at a stored sample: rail displacement and
-    acceleration at each point and the ground force ``-∫ (k w + c ẇ) dx`` over the bay
-    centred on it (2-point Gauss per element piece: exact for the cubic interpolant), zero
-    when the bay is not inside the mesh; then the car-body and bogie bounce accelerations."""
-    npt = points.shape[0]
+    acceleration at each point and the ground force (positive downward): on continuous track
+    ``-∫ (k w + c ẇ) dx`` over the bay centred on the point (2-point Gauss per element piece:
+    exact for the cubic interpolant), on discrete track (``par[P_DISCRETE]``) the subgrade
+    force ``-(k_f z_b + c_f ż_b)`` of the point's nearest sleeper (``points[PT_SLEEPER]``, found
+    among the current window's sleeper nodes: a node with four DOFs, its ballast mass z_b at
+    ``rail_dof + 3``); all zero when the bay is not inside the mesh; then the car-body and
+    bogie bounce accelerations."""
+    npt = points.shape[1]
     n_nodes = nodes.shape[0]
+    n = u.shape[0]
     half = 0.5 * par[P_BAY]
     kf = par[P_FOUND_K]
     cf = par[P_FOUND_C]
+    discrete = par[P_DISCRETE] != 0.0
     g1 = 0.5 - 0.5 / math.sqrt(3.0)
     g2 = 0.5 + 0.5 / math.sqrt(3.0)
     for p in range(npt):
-        x = points[p]
+        x = points[PT_X, p]
         x0 = x - half
         x1 = x + half
         if x0 < nodes[0] or x1 > nodes[n_nodes - 1]:
@@ -882,6 +913,9 @@ def observe(o, par, points, nodes, rail_dof, u, a_, v, qdd, nq, ncar, pguess, N,
         obs[o, npt + p] = (
             N[0, 0] * a_[d0] + N[0, 1] * a_[d0 + 1] + N[0, 2] * a_[d1] + N[0, 3] * a_[d1 + 1]
         )
+        if discrete:
+            obs[o, 2 * npt + p] = sleeper_force(points, p, nodes, rail_dof, n, u, v, e)
+            continue
         e = locate(nodes, x0, e)
         force = 0.0
         while e < n_nodes - 1 and nodes[e] < x1:
@@ -965,7 +999,7 @@ def advance(
     fprev = np.empty(nw)  # trains: the previous step's forces, for the Newton's first guess
     for j in range(nw):
         fprev[j] = wheel[W_FORCE, j]
-    pguess = np.zeros(points.shape[0], dtype=np.int64)
+    pguess = np.zeros(points.shape[1], dtype=np.int64)
     N1 = np.empty((1, 4))
     ncar = vmat.shape[1]
     # row views made once per call (a view made inside the step loop costs reference counting)

@@ -381,7 +381,7 @@ def build_model(
 
 
 def check_observation_points(cfg: Config, wheel_offsets, end_position: float) -> None:
-    """Refuse observation points outside the run or given twice, and on discrete track.
+    """Refuse observation points outside the run or given twice (on either kind of track).
 
     The run covers the track from ``track.mesh.end_margin`` behind the trailing wheel at
     t = 0 to as far ahead of the leading wheel at the end (``end_position`` is the reference
@@ -408,13 +408,6 @@ def check_observation_points(cfg: Config, wheel_offsets, end_position: float) ->
                 f"must appear once"
             )
         seen.add(x)
-    support = getattr(cfg.track, "support", "continuous")
-    if support != "continuous":
-        problems.append(
-            f"config key 'output.observation_points' with track.support = {support!r}: the "
-            "ground force of discrete track (the nearest sleeper's subgrade force) is not yet "
-            "implemented; observation points need continuous track for now"
-        )
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
 

@@ -25,11 +25,11 @@ import numpy as np
 import xarray as xr
 
 from . import __version__
-from .config import dump_yaml
+from .config import TrackParams, dump_yaml
 from .integrator import RunResult
 from .irregularity import profile_attributes
 from .model import Model
-from .observation import GROUND_BAY, split_observation
+from .observation import GROUND_BAY, ground_bay, split_observation
 from .track import rail_deflection_at
 
 __all__ = [
@@ -254,6 +254,7 @@ def observation_variables(model: Model, run: RunResult, n_cars: int) -> dict[str
     h = split_observation(obs, len(pts), n_cars)
     cover = ("recorded while the computational window covers the bay centred on the point; "
              "0 before the window arrives and after it has left")  # fmt: skip
+    ground_name, ground_comment = _ground_text(model.config.track, cover)
     out = {
         "car_body_acceleration": _var(
             ("time", "car"), h.car_body_acceleration, "m s-2",
@@ -276,14 +277,25 @@ def observation_variables(model: Model, run: RunResult, n_cars: int) -> dict[str
                 comment=cover,
             ),
             "ground_force": _var(
-                ("time", "point"), h.ground_force, "N",
-                "force into the ground over one sleeper bay centred on the point",
-                positive="down",
-                comment=(f"continuous track: -integral of (k w + c dw/dt) dx over "
-                         f"{GROUND_BAY:g} m centred on the point; " + cover),
+                ("time", "point"), h.ground_force, "N", ground_name, positive="down",
+                comment=ground_comment,
             ),
         })  # fmt: skip
     return out
+
+
+def _ground_text(track: TrackParams, cover: str) -> tuple[str, str]:
+    """long_name and comment of ``ground_force`` for the track's kind of support."""
+    if track.support == "discrete":
+        return (
+            "subgrade force into the ground under the sleeper nearest to the point",
+            "discrete track: -(k_f z_b + c_f dz_b/dt) of the nearest sleeper's ballast mass "
+            "(z_b upward positive; that sleeper's subgrade values); "
+            + cover.replace("the bay centred", f"the {ground_bay(track):g} m bay centred"),
+        )
+    return ("force into the ground over one sleeper bay centred on the point",
+            f"continuous track: -integral of (k w + c dw/dt) dx over {GROUND_BAY:g} m centred "
+            "on the point; " + cover)  # fmt: skip
 
 
 def _umask() -> int:
