@@ -134,6 +134,47 @@ def add_results_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--results", metavar="DIR", help="results folder (default: results)")
 
 
+def add_sinusoid_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add ``--wavelength-m`` and ``--amplitude-mm``: the case of ``irregularity.kind:
+    sinusoidal`` (checked against the kind by :func:`check_sinusoid_arguments`)."""
+    parser.add_argument(
+        "--wavelength-m", type=positive_number, metavar="L",
+        help=f"{UNITS['wavelength_m']}, > 0 (irregularity.kind sinusoidal only, needed there)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--amplitude-mm", type=nonnegative_number, metavar="A",
+        help=f"{UNITS['amplitude_mm']}, >= 0 (irregularity.kind sinusoidal only, needed there)",
+    )  # fmt: skip
+
+
+def check_sinusoid_arguments(cfg: Config, args: argparse.Namespace) -> None:
+    """``--wavelength-m`` and ``--amplitude-mm``: needed for ``irregularity.kind:
+    sinusoidal``, refused for the other kinds (their profile is in the configuration).
+
+    Raises
+    ------
+    hsrdyna.ConfigError
+        Naming the options missing or given in vain.
+    """
+    from ..config import ConfigError
+
+    kind = cfg.irregularity.kind
+    given = [o for o, v in (("--wavelength-m", args.wavelength_m),
+                            ("--amplitude-mm", args.amplitude_mm)) if v is not None]  # fmt: skip
+    if kind == "sinusoidal" and len(given) < 2:
+        missing = [o for o in ("--wavelength-m", "--amplitude-mm") if o not in given]
+        raise ConfigError(
+            f"{' and '.join(missing)} required: irregularity.kind = 'sinusoidal' (the default) "
+            "needs the sinusoid's wavelength [m] and amplitude [mm]; or set irregularity.kind "
+            "(random, profile, none) with --config or --set"
+        )
+    if kind != "sinusoidal" and given:
+        raise ConfigError(
+            f"{' and '.join(given)}: only for irregularity.kind 'sinusoidal'; irregularity.kind "
+            f"= {kind!r} takes its profile from the configuration (leave them out)"
+        )
+
+
 def config_from_args(args: argparse.Namespace) -> Config:
     """The validated Config named by ``--config``/``--set``."""
     from ..config import load_config

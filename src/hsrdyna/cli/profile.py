@@ -16,11 +16,11 @@ from __future__ import annotations
 import argparse
 
 from .common import (
-    UNITS,
     add_config_arguments,
+    add_sinusoid_arguments,
+    check_sinusoid_arguments,
     config_from_args,
     dumps_json,
-    nonnegative_number,
     output_path,
     positive_number,
     status,
@@ -52,17 +52,7 @@ def _profile(args: argparse.Namespace) -> int:
     if csv_path is not None and png_path is not None and csv_path.resolve() == png_path.resolve():
         raise ConfigError("--output and --figure name the same file")
     cfg = config_from_args(args)
-    sinus = cfg.irregularity.kind == "sinusoidal"
-    if sinus and (args.wavelength_m is None or args.amplitude_mm is None):
-        raise ConfigError(
-            "irregularity.kind = 'sinusoidal' (the default): give --wavelength-m and "
-            "--amplitude-mm, or set irregularity.kind (random, profile, none)"
-        )
-    if not sinus and (args.wavelength_m is not None or args.amplitude_mm is not None):
-        raise ConfigError(
-            f"--wavelength-m and --amplitude-mm apply only to irregularity.kind 'sinusoidal' "
-            f"(here {cfg.irregularity.kind!r})"
-        )
+    check_sinusoid_arguments(cfg, args)
 
     import numpy as np
 
@@ -162,13 +152,6 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--segment-length", type=positive_number, metavar="M",
         help="Welch segment length [m] (default: a quarter of the profile, at most 512 m)",
     )  # fmt: skip
-    p.add_argument(
-        "--wavelength-m", type=positive_number, metavar="L",
-        help=f"{UNITS['wavelength_m']} (irregularity.kind sinusoidal only)",
-    )  # fmt: skip
-    p.add_argument(
-        "--amplitude-mm", type=nonnegative_number, metavar="A",
-        help=f"{UNITS['amplitude_mm']} (irregularity.kind sinusoidal only)",
-    )  # fmt: skip
+    add_sinusoid_arguments(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_profile)

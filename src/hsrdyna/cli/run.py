@@ -12,9 +12,10 @@ from typing import TYPE_CHECKING, Any
 from .common import (
     UNITS,
     add_config_arguments,
+    add_sinusoid_arguments,
+    check_sinusoid_arguments,
     config_from_args,
     dumps_json,
-    nonnegative_number,
     output_path,
     positive_number,
     status,
@@ -95,7 +96,7 @@ def _run(args: argparse.Namespace) -> int:
 
     out = output_path(args.output, "--output")
     cfg = config_from_args(args)
-    _check_case_options(cfg, args)
+    check_sinusoid_arguments(cfg, args)
     ds = simulate(
         cfg,
         speed_kmh=args.speed_kmh,
@@ -116,28 +117,6 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _check_case_options(cfg, args: argparse.Namespace) -> None:
-    """--wavelength-m and --amplitude-mm: needed for irregularity.kind sinusoidal, refused
-    for the other kinds (their profile is in the configuration)."""
-    from ..config import ConfigError
-
-    kind = cfg.irregularity.kind
-    given = [o for o, v in (("--wavelength-m", args.wavelength_m),
-                            ("--amplitude-mm", args.amplitude_mm)) if v is not None]  # fmt: skip
-    if kind == "sinusoidal" and len(given) < 2:
-        missing = [o for o in ("--wavelength-m", "--amplitude-mm") if o not in given]
-        raise ConfigError(
-            f"{' and '.join(missing)} required: irregularity.kind = 'sinusoidal' (the default) "
-            "needs the sinusoid's wavelength [m] and amplitude [mm]; or set irregularity.kind "
-            "(random, profile, none) with --config or --set"
-        )
-    if kind != "sinusoidal" and given:
-        raise ConfigError(
-            f"{' and '.join(given)}: only for irregularity.kind 'sinusoidal'; irregularity.kind "
-            f"= {kind!r} takes its profile from the configuration (leave them out)"
-        )
-
-
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``run`` subcommand."""
     p = sub.add_parser(
@@ -154,14 +133,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--speed-kmh", type=positive_number, required=True, metavar="V",
         help=f"{UNITS['speed_kmh']}, > 0",
     )  # fmt: skip
-    p.add_argument(
-        "--wavelength-m", type=positive_number, metavar="L",
-        help=f"{UNITS['wavelength_m']}, > 0 (irregularity.kind sinusoidal only, needed there)",
-    )  # fmt: skip
-    p.add_argument(
-        "--amplitude-mm", type=nonnegative_number, metavar="A",
-        help=f"{UNITS['amplitude_mm']}, >= 0 (irregularity.kind sinusoidal only, needed there)",
-    )  # fmt: skip
+    add_sinusoid_arguments(p)
     p.add_argument(
         "--output", "-o", metavar="FILE",
         help="NetCDF file to write (default: none); checked before the run",
