@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING, Any
 from ..fileio import atomic_write
 from ..statistics import EISENMANN_V_MAX_KMH, TRACK_QUALITY, daf_statistics, eisenmann_factor
 from .cases import SEED_AXIS
-from .table import axis_column, read_daf_table
+from .table import axis_column, read_daf_table, write_frame
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -191,28 +191,18 @@ def write_stats(
     """Write the statistics as Parquet (units as field metadata; as file metadata the
     hsrdyna version, the physics config ``config`` and the ``study`` section as JSON) and/or
     CSV, each atomically."""
-    import pyarrow as pa
-    import pyarrow.parquet as pq
-
-    if parquet is not None:
-        table = pa.Table.from_pandas(stats, preserve_index=False)
-        units = stats.attrs.get("units", {})
-        fields = [
-            f.with_metadata(
-                {
-                    "units": units.get(f.name, ""),
-                    "long_name": _STATS_DESCRIPTIONS.get(f.name)
-                    or stats.attrs.get("axes", {}).get(f.name, f.name),
-                }
-            )
-            for f in table.schema
-        ]
-        meta = dict(table.schema.metadata or {})
-        meta.update(_metadata(stats, cfg))
-        table = pa.Table.from_arrays(table.columns, schema=pa.schema(fields, metadata=meta))
-        atomic_write(parquet, lambda tmp: pq.write_table(table, tmp))
-    if csv is not None:
-        atomic_write(csv, lambda tmp: stats.to_csv(tmp, index=False, float_format="%.10g"))
+    units = stats.attrs.get("units", {})
+    axes = stats.attrs.get("axes", {})
+    write_frame(
+        stats,
+        parquet,
+        csv,
+        field_metadata=lambda name: {
+            "units": units.get(name, ""),
+            "long_name": _STATS_DESCRIPTIONS.get(name) or axes.get(name, name),
+        },
+        metadata=lambda: _metadata(stats, cfg),
+    )
 
 
 def read_stats(path: str | Path) -> pd.DataFrame:

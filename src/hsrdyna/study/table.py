@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -324,23 +324,39 @@ def write_daf_table(
         The study's configuration; its physics sections are stored in the Parquet metadata
         (key ``config``), beside ``hsrdyna_version`` and ``study_grid`` (JSON).
     """
+    units = df.attrs.get("units", DAF_COLUMNS)
+    axes = df.attrs.get("axes", {})
+    write_frame(
+        df,
+        parquet,
+        csv,
+        field_metadata=lambda name: {
+            "units": units.get(name, ""),
+            "long_name": _DAF_DESCRIPTIONS.get(name) or axes.get(name, ""),
+        },
+        metadata=(lambda: _provenance(df, cfg)) if parquet is not None else None,
+    )
+
+
+def write_frame(
+    df: pd.DataFrame,
+    parquet: str | Path | None,
+    csv: str | Path | None,
+    field_metadata: Callable[[str], dict[str, str]],
+    metadata: Callable[[], dict[bytes, bytes]] | None = None,
+) -> None:
+    """Write a table as Parquet (per-column metadata from ``field_metadata(name)``, file
+    metadata from ``metadata()``) and/or CSV (10 significant digits), each atomically
+    (:func:`hsrdyna.fileio.atomic_write`): the one writer of the study's tables."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
     if parquet is not None:
         table = pa.Table.from_pandas(df, preserve_index=False)
-        fields = [
-            f.with_metadata(
-                {
-                    "units": df.attrs.get("units", DAF_COLUMNS).get(f.name, ""),
-                    "long_name": _DAF_DESCRIPTIONS.get(f.name)
-                    or df.attrs.get("axes", {}).get(f.name, ""),
-                }
-            )
-            for f in table.schema
-        ]
+        fields = [f.with_metadata(field_metadata(f.name)) for f in table.schema]
         meta = dict(table.schema.metadata or {})
-        meta.update(_provenance(df, cfg))
+        if metadata is not None:
+            meta.update(metadata())
         table = pa.Table.from_arrays(table.columns, schema=pa.schema(fields, metadata=meta))
         atomic_write(parquet, lambda tmp: pq.write_table(table, tmp))
     if csv is not None:
