@@ -1,7 +1,10 @@
-"""Build the ahead-of-time kernel module: ``python -m hsrdyna._aot_build KERNELS_PY OUTPUT``.
+"""Build an ahead-of-time kernel module:
+``python -m hsrdyna._aot_build OUTPUT KERNELS_PY [KERNELS_BATCH_PY]``.
 
-Called by :mod:`hsrdyna.backend` in a subprocess (so that numba's compiler never loads into
-the process that runs cases). Compiles :mod:`hsrdyna.kernels` with ``numba.pycc`` for this
+With one source the module holds the one-at-a-time kernel (``advance``, ``reinject``); with
+the batch source too, the batched kernel (``advance_batch``). Called by :mod:`hsrdyna.backend`
+in a subprocess per module (so that numba's compiler never loads into the process that runs
+cases, and the two modules build in parallel). Compiles the kernels with ``numba.pycc`` for this
 machine's CPU, with the C-contiguous array signatures derived from the parameter tables of
 :mod:`hsrdyna.kernel_abi` (what the integrator passes; contiguous layouts let LLVM vectorise
 as the JIT does), and moves the result into place atomically.
@@ -21,6 +24,7 @@ import warnings
 from pathlib import Path
 
 from hsrdyna.kernel_abi import (
+    ADVANCE_BATCH_PARAMS,
     ADVANCE_PARAMS,
     ADVANCE_RETURN,
     REINJECT_PARAMS,
@@ -30,12 +34,24 @@ from hsrdyna.kernel_abi import (
 
 ADVANCE = signature(ADVANCE_PARAMS, ADVANCE_RETURN)
 REINJECT = signature(REINJECT_PARAMS, REINJECT_RETURN)
+ADVANCE_BATCH = signature(ADVANCE_BATCH_PARAMS, ADVANCE_RETURN)
 FAILURE_PREFIX = "hsrdyna-build-failure: "  # the same as backend.BUILD_FAILURE_PREFIX
 
 
-def build(source: Path, output: Path) -> None:
-    """Compile the kernels in ``source`` into the extension module file ``output``."""
-    # numba's deprecation warning for pycc is expected: numba is pinned to a tested range
+def _private_copy(name: str, source: Path) -> types.ModuleType:
+    """A private copy of a kernel module, with numba's on-disk JIT cache off: its entries
+    would name this stand-alone module and break the package's own JIT cache."""
+    module = types.ModuleType(name)
+    module.__file__ = str(source)
+    code = source.read_text().replace("@njit(cache=True", "@njit(cache=False")
+    exec(compile(code, str(source), "exec"), module.__dict__)  # noqa: S102 - our own source
+    return module
+
+
+def build(output: Path, source: Path, batch_source: Path | None = None) -> None:
+    """Compile the kernels in ``source`` (and ``batch_source``) into the extension module
+    file ``output``."""
+    # numba's deprecation warning for pycc is expected (docs/kernel.md: the JIT fallback)
     warnings.simplefilter("ignore")
     import llvmlite.binding as llvm
 
@@ -47,28 +63,30 @@ def build(source: Path, output: Path) -> None:
             "python -m pip install setuptools"
         ) from exc
 
-    # a private copy of the module, with numba's on-disk JIT cache off: its entries would name
-    # this stand-alone module and break the package's own JIT cache
-    kernels = types.ModuleType("hsrdyna_kernels_source")
-    kernels.__file__ = str(source)
-    code = source.read_text().replace("@njit(cache=True", "@njit(cache=False")
-    exec(compile(code, str(source), "exec"), kernels.__dict__)  # noqa: S102 - our own source
+    kernels = _private_copy("hsrdyna_kernels_source", source)
+    name = "_hsrdyna_kernels" if batch_source is None else "_hsrdyna_batch"
     with tempfile.TemporaryDirectory(dir=output.parent) as tmp:
-        cc = CC("_hsrdyna_kernels")
+        cc = CC(name)
         cc.output_dir = tmp
         cc.target_cpu = llvm.get_host_cpu_name()
         cc.verbose = False
-        cc.export("advance", ADVANCE)(kernels.advance.py_func)
-        cc.export("reinject", REINJECT)(kernels.reinject.py_func)
+        if batch_source is None:
+            cc.export("advance", ADVANCE)(kernels.advance.py_func)
+            cc.export("reinject", REINJECT)(kernels.reinject.py_func)
+        else:
+            # the batch source imports the one-case phases from hsrdyna.kernels: this copy
+            sys.modules["hsrdyna.kernels"] = kernels
+            batch = _private_copy("hsrdyna_kernels_batch_source", batch_source)
+            cc.export("advance_batch", ADVANCE_BATCH)(batch.advance_batch.py_func)
         cc.compile()
-        (built,) = Path(tmp).glob("_hsrdyna_kernels*")
+        (built,) = Path(tmp).glob(f"{name}*")
         os.replace(built, output)
 
 
 def main(argv: list[str]) -> int:
     """Build, and on failure print the one-line reason; the exit status says which."""
     try:
-        build(Path(argv[0]), Path(argv[1]))
+        build(Path(argv[0]), *(Path(a) for a in argv[1:]))
     except Exception as exc:  # the caller falls back to the JIT and reports this line
         import traceback
 

@@ -42,7 +42,10 @@ __all__ = [
     "OUT_OF_MESH",
     "NON_FINITE",
     "Kernels",
+    "BatchKernels",
     "load_kernels",
+    "load_batch_kernels",
+    "build_all",
     "prepare_kernels",
     "scaled_factor",
     "band_diagonals",
@@ -53,9 +56,13 @@ __all__ = [
 ]
 
 KERNEL_SOURCE = Path(__file__).with_name("kernels.py")
-#: every file the compiled module depends on (the build tag hashes them)
-KERNEL_FILES = (KERNEL_SOURCE, Path(__file__).with_name("kernel_abi.py"))
+BATCH_SOURCE = Path(__file__).with_name("kernels_batch.py")
+#: every file the compiled modules depend on (the build tag hashes them)
+KERNEL_FILES = (KERNEL_SOURCE, BATCH_SOURCE, Path(__file__).with_name("kernel_abi.py"))
 AOT_MODULE = "_hsrdyna_kernels"
+#: the two ahead-of-time modules: the one-at-a-time kernel and the batched one (built in
+#: parallel, each from the same sources)
+AOT_MODULES = {"single": AOT_MODULE, "batch": "_hsrdyna_batch"}
 
 
 @dataclass(frozen=True)
@@ -64,6 +71,14 @@ class Kernels:
 
     advance: object
     reinject: object
+    kind: str
+
+
+@dataclass(frozen=True)
+class BatchKernels:
+    """The batched kernel's entry point (:mod:`hsrdyna.kernels_batch`) and its build."""
+
+    advance_batch: object
     kind: str
 
 
@@ -134,10 +149,11 @@ def cache_dir() -> Path:
     return Path(platformdirs.user_cache_dir("hsrdyna", appauthor=False))
 
 
-def aot_path() -> Path:
-    """Where the ahead-of-time build for this source, numba, Python and CPU lives."""
+def aot_path(kind: str = "single") -> Path:
+    """Where the ahead-of-time build of module ``kind`` (``"single"``: the one-at-a-time
+    kernel, ``"batch"``: the batched one) for this source, numba, Python and CPU lives."""
     suffix = sysconfig.get_config_var("EXT_SUFFIX") or ".so"
-    return cache_dir() / f"{AOT_MODULE}-{_build_tag()}{suffix}"
+    return cache_dir() / f"{AOT_MODULES[kind]}-{_build_tag()}{suffix}"
 
 
 class KernelBuildError(RuntimeError):
@@ -148,42 +164,69 @@ class KernelBuildError(RuntimeError):
 BUILD_FAILURE_PREFIX = "hsrdyna-build-failure: "
 
 
-def build_aot(path: Path) -> None:
-    """Build the ahead-of-time kernel module into ``path`` in a subprocess.
+def _start_build(path: Path, kind: str) -> subprocess.Popen:
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise KernelBuildError(f"cannot create the cache folder {path.parent} ({exc})") from exc
+    sources = [str(KERNEL_SOURCE)] + ([str(BATCH_SOURCE)] if kind == "batch" else [])
+    return subprocess.Popen(
+        [sys.executable, "-m", "hsrdyna._aot_build", str(path), *sources],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def _finish_build(proc: subprocess.Popen, path: Path) -> None:
+    try:
+        _, stderr = proc.communicate(timeout=900)
+    except subprocess.TimeoutExpired as exc:
+        proc.kill()
+        raise KernelBuildError("the kernel build took more than 900 s") from exc
+    if proc.returncode != 0 or not path.is_file():
+        reasons = [
+            line[len(BUILD_FAILURE_PREFIX) :]
+            for line in stderr.splitlines()
+            if line.startswith(BUILD_FAILURE_PREFIX)
+        ]
+        tail = stderr.strip().splitlines()[-1:] or [f"exit status {proc.returncode}"]
+        raise KernelBuildError((reasons or tail)[-1])
+
+
+def build_aot(path: Path, kind: str = "single") -> None:
+    """Build the ahead-of-time kernel module ``kind`` into ``path`` in a subprocess.
 
     Raises
     ------
     KernelBuildError
         With one line saying why (no setuptools, no C compiler, a read-only cache folder...).
     """
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise KernelBuildError(f"cannot create the cache folder {path.parent} ({exc})") from exc
+    build_all({kind: path})
+
+
+def build_all(paths: dict[str, Path]) -> None:
+    """Build the ahead-of-time modules ``{kind: path}`` at the same time, one subprocess
+    each (the two modules take about the same time: on two cores the build costs the time
+    of one)."""
     print(
-        "hsrdyna: compiling the time-stepping kernel for this machine (once, about 20 s)",
+        "hsrdyna: compiling the time-stepping kernels for this machine (once, about 20 s)",
         file=sys.stderr,
     )
-    proc = subprocess.run(
-        [sys.executable, "-m", "hsrdyna._aot_build", str(KERNEL_SOURCE), str(path)],
-        capture_output=True,
-        text=True,
-        timeout=900,
-        check=False,
-    )
-    if proc.returncode != 0 or not path.is_file():
-        reasons = [
-            line[len(BUILD_FAILURE_PREFIX) :]
-            for line in proc.stderr.splitlines()
-            if line.startswith(BUILD_FAILURE_PREFIX)
-        ]
-        tail = proc.stderr.strip().splitlines()[-1:] or [f"exit status {proc.returncode}"]
-        raise KernelBuildError((reasons or tail)[-1])
+    procs = {kind: _start_build(path, kind) for kind, path in paths.items()}
+    errors = []
+    for kind, proc in procs.items():
+        try:
+            _finish_build(proc, paths[kind])
+        except KernelBuildError as exc:
+            errors.append(exc)
+    if errors:
+        raise errors[0]
 
 
-def _load_aot(path: Path) -> ModuleType:
-    loader = importlib.machinery.ExtensionFileLoader(AOT_MODULE, str(path))
-    spec = importlib.util.spec_from_file_location(AOT_MODULE, str(path), loader=loader)
+def _load_aot(path: Path, name: str = AOT_MODULE) -> ModuleType:
+    loader = importlib.machinery.ExtensionFileLoader(name, str(path))
+    spec = importlib.util.spec_from_file_location(name, str(path), loader=loader)
     module = importlib.util.module_from_spec(spec)
     loader.exec_module(module)
     return module
@@ -193,15 +236,16 @@ def prepare_kernels() -> None:
     """Build the ahead-of-time kernels now if they are missing (without loading them).
 
     The study calls this once before its jobs start (Snakefile ``onstart``), so that parallel
-    jobs do not each build them. Does nothing with ``HSRDYNA_KERNEL=jit``; a failed build is
-    left for :func:`load_kernels` to report and fall back from.
+    jobs do not each build them; the two modules build in parallel. Does nothing with
+    ``HSRDYNA_KERNEL=jit``; a failed build is left for :func:`load_kernels` to report and
+    fall back from.
     """
     if os.environ.get("HSRDYNA_KERNEL", "auto") == "jit":
         return
-    path = aot_path()
-    if not path.is_file():
+    missing = {k: aot_path(k) for k in AOT_MODULES if not aot_path(k).is_file()}
+    if missing:
         try:
-            build_aot(path)
+            build_all(missing)
         except Exception as exc:  # load_kernels falls back to the JIT and says so
             print(_fallback_message(exc), file=sys.stderr)
 
@@ -237,3 +281,25 @@ def load_kernels() -> Kernels:
     from . import kernels
 
     return Kernels(kernels.advance, kernels.reinject, "jit")
+
+
+@cache
+def load_batch_kernels() -> BatchKernels:
+    """The batched kernel this process runs (:func:`load_kernels`'s choice and fallback)."""
+    mode = os.environ.get("HSRDYNA_KERNEL", "auto")
+    if mode not in ("auto", "aot", "jit"):
+        raise ValueError(f"HSRDYNA_KERNEL = {mode!r}: must be auto, aot or jit")
+    if mode != "jit":
+        try:
+            path = aot_path("batch")
+            if not path.is_file():
+                build_aot(path, "batch")
+            module = _load_aot(path, AOT_MODULES["batch"])
+            return BatchKernels(module.advance_batch, "aot")
+        except Exception as exc:
+            if mode == "aot":
+                raise
+            print(_fallback_message(exc), file=sys.stderr)
+    from . import kernels_batch
+
+    return BatchKernels(kernels_batch.advance_batch, "jit")

@@ -48,6 +48,12 @@ __all__ = [
     "State",
     "integrate",
     "integrate_reference",
+    "pack_case",
+    "pack_track",
+    "rest_state",
+    "snapshot_steps",
+    "check_irregularity",
+    "failure",
 ]
 
 
@@ -150,7 +156,8 @@ def _stride(model: Model) -> int:
     return 1 if si is None else max(1, round(si / model.time_step))
 
 
-def _snapshot_steps(model: Model) -> list[int]:
+def snapshot_steps(model: Model) -> list[int]:
+    """The steps at which ``output.snapshot_times`` are recorded (those inside the run)."""
     steps = {round(t / model.time_step) for t in model.config.output.snapshot_times}
     return sorted(k for k in steps if 0 <= k <= model.n_steps)
 
@@ -213,22 +220,123 @@ def integrate(
     """
     if corrector not in ("auto", "columns", "solve"):
         raise ValueError(f"corrector = {corrector!r}: use 'auto', 'columns' or 'solve'")
-    train = model.train
     cfg = model.config
-    sv = cfg.solver
     if initial is None:
         if static is None:
             static = static_equilibrium(model)
-        nv0 = static.vehicle.size
-        initial = State(
-            u=static.rail, v=np.zeros_like(static.rail), a=np.zeros_like(static.rail),
-            q=static.vehicle, qd=np.zeros(nv0), qdd=np.zeros(nv0), f=static.contact_force,
-            origin=model.mesh.origin,
-        )  # fmt: skip
+        initial = rest_state(model, static)
+    pk = pack_case(model, initial, corrector)
+    kern = backend.load_kernels()
+    ictl, par, offsets, rail_dof, carry = pk.ictl, pk.par, pk.offsets, pk.rail_dof, pk.carry
+    bands, fac, vmat, vload, rail, veh = pk.bands, pk.fac, pk.vmat, pk.vload, pk.rail, pk.veh
+    wheel, iwheel, cols, out, points, obs = pk.wheel, pk.iwheel, pk.cols, pk.out, pk.points, pk.obs
+    x0, ridx, stride, n_out, repack, a = pk.x0, pk.ridx, pk.stride, pk.n_out, pk.repack, pk.a
+    snaps = snapshot_steps(model)
+    snapshots: list[Snapshot] = []
+    if snaps and snaps[0] == 0:
+        snapshots.append(Snapshot(0.0, par[abi.P_ORIGIN] + offsets, rail[abi.S_DISP][ridx]))
+    step = 0
+    bounds = sorted({*(k for k in snaps if k > 0), *(k for k in repack if k < model.n_steps),
+                     model.n_steps})  # fmt: skip
+    for target in bounds:
+        while step < target:
+            m = min(chunk_steps, target - step)
+            t_new = (step + 1 + np.arange(m)) * model.time_step
+            eta = model.irregularity(model.speed * t_new[:, None] + x0)
+            check_irregularity(eta, model, t_new)
+            ictl[abi.I_N_STEPS] = m
+            ictl[abi.I_STEP0] = step
+            status = kern.advance(
+                ictl, par, offsets, rail_dof, carry, bands, fac, vmat, vload, eta, rail, veh,
+                wheel, iwheel, cols, out, points, obs,
+            )  # fmt: skip
+            if status != abi.OK:
+                raise failure(status, ictl, par, model)
+            step = int(ictl[abi.I_STEP])
+            if progress is not None:
+                progress(step, model.n_steps)
+        if snaps and step in snaps:
+            snapshots.append(
+                Snapshot(step * model.time_step, par[abi.P_ORIGIN] + offsets, rail[0][ridx])
+            )
+        if step in repack:  # the window's track changes at the next step's shift
+            mesh = Mesh(model.mesh.offsets, repack[step])
+            bands, fac = pack_track(assemble_track(mesh, cfg.track)[0], a)
+            # the cached inverse columns (and a train's column store) belong to the old matrix
+            iwheel[abi.IW_COLS] = -1
+            iwheel[abi.N_WHEEL_I :] = -1
+    k_out = int(ictl[abi.I_OUT_N])
+    assert k_out == n_out, (k_out, n_out)
+    u, v, acc = rail
+    q, qd, qdd = veh
+    return RunResult(
+        time=np.arange(n_out) * stride * model.time_step,
+        contact_force=out[abi.O_FORCE],
+        wheel_displacement=out[abi.O_WHEEL],
+        rail_displacement_at_wheel=out[abi.O_RAIL],
+        irregularity_at_wheel=out[abi.O_ETA],
+        max_contact_force=wheel[abi.W_FMAX].copy(),
+        min_contact_force=wheel[abi.W_FMIN].copy(),
+        loss_fraction=iwheel[abi.IW_LOSS] / max(model.n_steps, 1),
+        snapshots=snapshots,
+        observation=obs,
+        newton_iterations=int(ictl[abi.I_NEWTON]),
+        reinjections=int(ictl[abi.I_REINJECTIONS]),
+        n_steps=model.n_steps,
+        stride=stride,
+        static=static,
+        final=State(u, v, acc, q, qd, qdd, wheel[abi.W_FORCE].copy(), float(par[abi.P_ORIGIN])),
+    )
+
+
+def rest_state(model: Model, static: StaticState) -> State:
+    """The state at rest in the static equilibrium ``static``, on the mesh at t = 0."""
+    nv0 = static.vehicle.size
+    return State(
+        u=static.rail, v=np.zeros_like(static.rail), a=np.zeros_like(static.rail),
+        q=static.vehicle, qd=np.zeros(nv0), qdd=np.zeros(nv0), f=static.contact_force,
+        origin=model.mesh.origin,
+    )  # fmt: skip
+
+
+@dataclass
+class PackedCase:
+    """One case packed for the kernel (:mod:`hsrdyna.kernel_abi`): the arguments of
+    :func:`hsrdyna.kernels.advance` but ``eta``, and what the driver needs around them."""
+
+    ictl: np.ndarray
+    par: np.ndarray
+    offsets: np.ndarray
+    rail_dof: np.ndarray
+    carry: np.ndarray
+    bands: np.ndarray
+    fac: np.ndarray
+    vmat: np.ndarray
+    vload: np.ndarray
+    rail: np.ndarray
+    veh: np.ndarray
+    wheel: np.ndarray
+    iwheel: np.ndarray
+    cols: np.ndarray
+    out: np.ndarray
+    points: np.ndarray
+    obs: np.ndarray
+    x0: np.ndarray
+    ridx: np.ndarray
+    stride: int
+    n_out: int
+    repack: dict[int, float]
+    a: np.ndarray
+
+
+def pack_case(model: Model, initial: State, corrector: str = "auto") -> PackedCase:
+    """Pack a case and its initial state into the kernel's arrays (docs/kernel.md)."""
+    train = model.train
+    cfg = model.config
+    sv = cfg.solver
     nm = NewmarkConstants(model.time_step, sv.newmark_alpha, sv.newmark_delta)
     a = nm.array
     tr, hv = model.track, model.vehicle
-    kern = backend.load_kernels()
     layout = model.track_layout
     n = layout.n_dof
     ridx = layout.rail_dofs  # the rail DOFs among the track's (all of them on continuous track)
@@ -266,7 +374,7 @@ def integrate(
     offsets = model.mesh.offsets
     rail_dof = layout.rail_dof
     carry = layout.carry(offsets, sv.reinjection_interval)
-    bands, fac = _pack_track(tr, a)
+    bands, fac = pack_track(tr, a)
     repack = track_segments(model, initial.origin) if model.layout is not None else {}
     vmat = np.ascontiguousarray(
         np.stack(
@@ -311,65 +419,13 @@ def integrate(
         points[abi.PT_X], initial.origin + offsets, initial.u[ridx], initial.v[ridx],
         initial.a[ridx], initial.qdd, len(cars), cfg.track.foundation, bay, ground,
     )  # fmt: skip
-    snaps = _snapshot_steps(model)
-    snapshots: list[Snapshot] = []
-    if snaps and snaps[0] == 0:
-        snapshots.append(Snapshot(0.0, par[abi.P_ORIGIN] + offsets, rail[abi.S_DISP][ridx]))
-    step = 0
-    bounds = sorted({*(k for k in snaps if k > 0), *(k for k in repack if k < model.n_steps),
-                     model.n_steps})  # fmt: skip
-    for target in bounds:
-        while step < target:
-            m = min(chunk_steps, target - step)
-            t_new = (step + 1 + np.arange(m)) * model.time_step
-            eta = model.irregularity(model.speed * t_new[:, None] + x0)
-            _check_irregularity(eta, model, t_new)
-            ictl[abi.I_N_STEPS] = m
-            ictl[abi.I_STEP0] = step
-            status = kern.advance(
-                ictl, par, offsets, rail_dof, carry, bands, fac, vmat, vload, eta, rail, veh,
-                wheel, iwheel, cols, out, points, obs,
-            )  # fmt: skip
-            if status != abi.OK:
-                raise _failure(status, ictl, par, model)
-            step = int(ictl[abi.I_STEP])
-            if progress is not None:
-                progress(step, model.n_steps)
-        if snaps and step in snaps:
-            snapshots.append(
-                Snapshot(step * model.time_step, par[abi.P_ORIGIN] + offsets, rail[0][ridx])
-            )
-        if step in repack:  # the window's track changes at the next step's shift
-            mesh = Mesh(model.mesh.offsets, repack[step])
-            bands, fac = _pack_track(assemble_track(mesh, cfg.track)[0], a)
-            # the cached inverse columns (and a train's column store) belong to the old matrix
-            iwheel[abi.IW_COLS] = -1
-            iwheel[abi.N_WHEEL_I :] = -1
-    k_out = int(ictl[abi.I_OUT_N])
-    assert k_out == n_out, (k_out, n_out)
-    u, v, acc = rail
-    q, qd, qdd = veh
-    return RunResult(
-        time=np.arange(n_out) * stride * model.time_step,
-        contact_force=out[abi.O_FORCE],
-        wheel_displacement=out[abi.O_WHEEL],
-        rail_displacement_at_wheel=out[abi.O_RAIL],
-        irregularity_at_wheel=out[abi.O_ETA],
-        max_contact_force=wheel[abi.W_FMAX].copy(),
-        min_contact_force=wheel[abi.W_FMIN].copy(),
-        loss_fraction=iwheel[abi.IW_LOSS] / max(model.n_steps, 1),
-        snapshots=snapshots,
-        observation=obs,
-        newton_iterations=int(ictl[abi.I_NEWTON]),
-        reinjections=int(ictl[abi.I_REINJECTIONS]),
-        n_steps=model.n_steps,
-        stride=stride,
-        static=static,
-        final=State(u, v, acc, q, qd, qdd, wheel[abi.W_FORCE].copy(), float(par[abi.P_ORIGIN])),
-    )
+    return PackedCase(
+        ictl, par, offsets, rail_dof, carry, bands, fac, vmat, vload, rail, veh, wheel, iwheel,
+        cols, out, points, obs, x0, ridx, stride, n_out, repack, a,
+    )  # fmt: skip
 
 
-def _pack_track(tr: TrackMatrices, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def pack_track(tr: TrackMatrices, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The kernel's ``bands`` (M, C by diagonals) and ``fac`` of one set of track matrices."""
     bands = np.stack([backend.band_diagonals(tr.M), backend.band_diagonals(tr.C)])
     return bands, _factor(tr.K + a[0] * tr.M + a[1] * tr.C)
@@ -412,7 +468,7 @@ def track_segments(model: Model, origin: float) -> dict[int, float]:
     return out
 
 
-def _check_irregularity(eta: np.ndarray, model: Model, t: np.ndarray) -> None:
+def check_irregularity(eta: np.ndarray, model: Model, t: np.ndarray) -> None:
     """Refuse a non-finite irregularity before the kernel sees it."""
     bad = ~np.isfinite(eta)
     if bad.any():
@@ -423,7 +479,7 @@ def _check_irregularity(eta: np.ndarray, model: Model, t: np.ndarray) -> None:
         )
 
 
-def _failure(status: int, ictl: np.ndarray, par: np.ndarray, model: Model) -> Exception:
+def failure(status: int, ictl: np.ndarray, par: np.ndarray, model: Model) -> Exception:
     """The SolverError that a kernel status other than OK stands for, saying where."""
     sv = model.config.solver
     t, x = par[abi.P_FAIL_TIME], par[abi.P_FAIL_X]

@@ -23,6 +23,7 @@ __all__ = [
     "STATUS_NAMES",
     "ADVANCE_PARAMS",
     "ADVANCE_RETURN",
+    "ADVANCE_BATCH_PARAMS",
     "REINJECT_PARAMS",
     "REINJECT_RETURN",
     "signature",
@@ -48,6 +49,8 @@ I_REINJECTIONS = 7  #: in/out: window shifts, accumulated
 I_STEP = 8  #: out: global step reached (the failing step on an error)
 I_FAIL_ITER = 9  #: out: Newton iterations of the failing step
 N_ICTL = 10
+I_FAIL_CASE = 10  #: batched kernel, out: the case that failed (-1: all, a wheel off the mesh)
+N_ICTL_BATCH = 11
 
 # --- par: float64 parameters (SI) and the mesh origin (in/out), then failure information
 P_DT = 0  #: time step [s]
@@ -76,6 +79,8 @@ W_FORCE = 1  #: contact force [N] (state)
 W_FMAX = 2  #: running maximum of the contact force [N]
 W_FMIN = 3  #: running minimum of the contact force [N]
 N_WHEEL_F = 4
+W_FPREV = 4  #: batched kernel: the previous step's contact force [N] (trains' Newton start)
+N_WHEEL_F_BATCH = 5
 
 # --- iwheel: int64 (N_WHEEL_I, nw) per-wheel indices and counters
 IW_CAR = 0  #: vehicle block (car) the wheel belongs to (input)
@@ -147,6 +152,31 @@ ADVANCE_PARAMS: tuple[tuple[str, str, str], ...] = (
     ("obs", _F2, "(n_out, 3 n_points + 3 n_cars) observation histories, OBS_* blocks"),
 )
 ADVANCE_RETURN = _I8  #: the status code
+
+#: advance_batch's parameters: advance's with a case axis (B cases sharing all but the
+#: irregularity; hsrdyna.kernels_batch)
+ADVANCE_BATCH_PARAMS: tuple[tuple[str, str, str], ...] = (
+    ("ictl", _I1, "(N_ICTL_BATCH,) control and counters shared by the cases, I_* slots"),
+    ("par", _F1, "(N_PAR,) parameters, mesh origin and failure information, P_* slots"),
+    ("offsets", _F1, "(n_nodes,) rail node offsets of the mesh pattern [m]"),
+    ("rail_dof", _I1, "(n_nodes,) index of node p's deflection DOF (rotation at +1)"),
+    ("carry", _I1, "(n,) window-shift map of every track DOF, CARRY_* or an old index"),
+    ("bands", _F3, "(2, 2 bw + 1, n) track mass and damping by diagonals"),
+    ("fac", _F2, "(n, 2 bw + 1) scaled Cholesky factor of K + a0 M + a1 C"),
+    ("vmat", _F4, "(3, ncar, nq, nq) vehicle M, C and inverse effective stiffness, V_*"),
+    ("vload", _F1, "(nv,) vehicle gravity load [N]"),
+    ("eta", _F3, "(n_steps, B, nw) irregularity under each wheel of each case [m]"),
+    ("rail", _F3, "(3, B, n) track states, S_* rows, case by case"),
+    ("veh", _F3, "(3, B, nv) vehicle states, S_* rows"),
+    ("wheel", _F3, "(N_WHEEL_F_BATCH, B, nw) per-case wheel floats, W_* and W_FPREV"),
+    ("iwheel", _I2, "(N_WHEEL_I + S + 1, nw) shared per-wheel indices, IW_*"),
+    ("loss", _I2, "(B, nw) steps out of contact, accumulated"),
+    ("newton", _I1, "(B,) Newton iterations of each case, accumulated"),
+    ("cols", _F3, "(nw, 4 (S + 1), n) cached columns of the inverse effective track matrix"),
+    ("out", _F4, "(N_OUT, B, n_out, nw) recorded histories of each case, O_*"),
+    ("points", _F2, "(N_POINT_F, n_points) observation points fixed on the track, PT_*"),
+    ("obs", _F3, "(B, n_out, 3 n_points + 3 n_cars) observation histories of each case"),
+)
 
 REINJECT_PARAMS: tuple[tuple[str, str, str], ...] = (
     ("offsets", _F1, "(n_nodes,) rail node offsets [m]"),
