@@ -18,8 +18,8 @@ import argparse
 import time
 
 import numpy as np
-
 from _common import machine
+
 from hsrdyna import load_config
 from hsrdyna.backend import load_batch_kernels, load_kernels
 from hsrdyna.batch import integrate_batch

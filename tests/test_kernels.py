@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from scipy.linalg import cholesky_banded
 
-from hsrdyna import backend, kernel_abi, kernels
+from hsrdyna import backend, kernel_abi, kernels, kernels_batch
 from hsrdyna.integrator import _proportional, integrate
 from hsrdyna.model import build_model
 from hsrdyna.track import banded_to_dense
@@ -70,8 +70,9 @@ def test_status_codes_are_defined_once():
 
 @pytest.mark.parametrize(
     ("func", "table"),
-    [(kernels.advance, kernel_abi.ADVANCE_PARAMS), (kernels.reinject, kernel_abi.REINJECT_PARAMS)],
-)
+    [(kernels.advance, kernel_abi.ADVANCE_PARAMS), (kernels.reinject, kernel_abi.REINJECT_PARAMS),
+     (kernels_batch.advance_batch, kernel_abi.ADVANCE_BATCH_PARAMS)],
+)  # fmt: skip
 def test_aot_signature_table_matches_the_kernel_parameters(func, table):
     names = list(inspect.signature(func.py_func).parameters)
     assert names == [name for name, _, _ in table]
@@ -80,7 +81,9 @@ def test_aot_signature_table_matches_the_kernel_parameters(func, table):
 
 
 def test_packed_slots_are_distinct_and_in_range():
-    groups = {"I_": kernel_abi.N_ICTL, "P_": kernel_abi.N_PAR, "W_": kernel_abi.N_WHEEL_F,
+    # the batched kernel's slots extend the one-case arrays (I_FAIL_CASE, W_FPREV)
+    groups = {"I_": kernel_abi.N_ICTL_BATCH, "P_": kernel_abi.N_PAR,
+              "W_": kernel_abi.N_WHEEL_F_BATCH,
               "IW_": kernel_abi.N_WHEEL_I, "O_": kernel_abi.N_OUT}  # fmt: skip
     for prefix, size in groups.items():
         slots = [v for k, v in vars(kernel_abi).items() if k.startswith(prefix)]
