@@ -484,10 +484,18 @@ def test_batches_share_speed_and_non_excitation_axes():
         **{"vehicle.wheelset_mass": [1500, 2003], "irregularity.rough_length": [2.0, 4.0]}
     )
     grid = study.study_grid(cfg)
-    for batch in study.batches(grid, 16):
-        assert len({study.batch_key(c) for c in batch}) == 1
-    # 2 masses x 2 speeds batches, each with the 2 rough lengths
-    assert [len(b) for b in study.batches(grid, 16)] == [2, 2, 2, 2]
+    # 2 masses x 2 speeds kernel groups, each with the 2 rough lengths: a group is never
+    # split across jobs while it fits, and whole groups are packed into one job
+    for size in (2, 3, 4, 16):
+        where = {}
+        for k, batch in enumerate(study.batches(grid, size)):
+            assert len(batch) <= size
+            for c in batch:
+                where.setdefault(study.batch_key(c), set()).add(k)
+        assert all(len(jobs) == 1 for jobs in where.values()) and len(where) == 4
+    assert [len(b) for b in study.batches(grid, 16)] == [8]
+    assert [len(b) for b in study.batches(grid, 4)] == [4, 4]
+    assert [len(b) for b in study.batches(grid, 3)] == [2, 2, 2, 2]
     assert [len(b) for b in study.batches(grid, 1)] == [1] * 8
     # only missing cases are batched: a done neighbour never reruns
     assert study.batches(grid[1:2], 16) == [[grid[1]]]

@@ -768,10 +768,12 @@ properties:
           minimum: 0
         default: [0.25, 0.5, 0.75, 1.0]
       batch_size:
-        description: Cases solved by one Snakemake job (each case still writes its own file).
+        description: Cases solved by one Snakemake job (each case still writes its own file);
+          a job holds whole groups of cases that share everything but the irregularity (one
+          speed), which run together in the batched kernel.
         type: integer
         minimum: 1
-        default: 16
+        default: 64
       repro_sample:
         description: Number of cases the reproducibility check recomputes and compares bitwise.
         type: integer

@@ -60,6 +60,14 @@ def runtime_min(cases):
     return max(1, math.ceil(seconds / 60.0))
 
 
+def batch_priority(batch):
+    """Scheduling priority of a batch: its time steps in units of 10^5 (longest first)."""
+    steps = sum(
+        STEPS[case] if case in STEPS else hs.case_steps(CFG, case) for case in batch
+    )
+    return int(steps // 100000)
+
+
 def batch_label(batch):
     """Name of a batch's log and benchmark: its shared axis values and its first case."""
     first = batch[0]

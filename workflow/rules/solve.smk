@@ -1,6 +1,7 @@
 # Solver batches, one rule each (solve_0, solve_1, ...), generated in the loop below from the
-# cases whose files are missing (hsrdyna.study.batches: the same speed and every extra-axis
-# value outside irregularity, at most study.batch_size cases). A finished case is never part
+# cases whose files are missing (hsrdyna.study.batches: at most study.batch_size cases, the
+# cases of one speed and one set of extra-axis values outside irregularity kept together,
+# since they run in one batched kernel). A finished case is never part
 # of a batch again: adding an axis value, a deleted file or a failed neighbour runs only the
 # missing cases. Each case file is written atomically; with the workflow's default profile
 # (profiles/default: keep-incomplete) a failed batch keeps the cases it finished.
@@ -15,6 +16,8 @@ for _k, _batch in enumerate(BATCHES):
             f"{LOGS}/solve/{batch_label(_batch)}.log",
         benchmark:
             f"{LAYOUT.benchmarks}/solve/{batch_label(_batch)}.tsv"
+        # the longest batches first, so that no core waits for a long one at the end
+        priority: batch_priority(_batch)
         group:
             "solve"
         resources:

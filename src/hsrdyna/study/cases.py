@@ -14,10 +14,11 @@ resolved config holds it (:func:`format_value`), so the default study keeps its 
 
 Batching
 --------
-A solver job costs about 1 s of process start and imports, so the workflow solves several cases
-per job. A batch holds cases that share the speed and every extra-axis value outside the
-``irregularity`` section (:func:`batch_key`: same speed, mesh, time step and vehicle; only the
-excitation differs), at most ``study.batch_size`` of them. Batches are formed from the cases
+A solver job costs about 1.3 s of process start and imports, so the workflow solves several
+cases per job, at most ``study.batch_size`` of them. The cases that share the speed and every
+extra-axis value outside the ``irregularity`` section (:func:`batch_key`: same speed, mesh,
+time step and vehicle; only the excitation differs) stay together in one job, where they run
+in one batched kernel; a job holds several such groups. Batches are formed from the cases
 whose files are missing (:func:`batches`), so a finished case is never part of a batch again.
 
 What a case depends on
@@ -434,11 +435,13 @@ def batch_key(case: Case) -> tuple:
 
 
 def batches(cases: Iterable[Case], batch_size: int) -> list[list[Case]]:
-    """Cut ``cases`` into solver batches of at most ``batch_size`` cases of one
-    :func:`batch_key`, in grid order.
+    """Cut ``cases`` into solver batches of at most ``batch_size`` cases, in grid order.
 
-    The workflow passes only the cases whose files are missing, so a finished case is never
-    recomputed because a neighbour was added, failed or was deleted.
+    The cases of one :func:`batch_key` (one speed: they run together in the batched kernel)
+    stay together, cut into pieces of at most ``batch_size``; whole pieces are then packed
+    into a batch while they fit, so that one job solves several speeds and its process start
+    and imports are paid once. The workflow passes only the cases whose files are missing, so
+    a finished case is never recomputed because a neighbour was added, failed or was deleted.
     """
     size = int(batch_size)
     if size < 1:
@@ -446,15 +449,22 @@ def batches(cases: Iterable[Case], batch_size: int) -> list[list[Case]]:
     groups: dict[tuple, list[Case]] = {}
     for case in cases:
         groups.setdefault(batch_key(case), []).append(case)
-    out = []
+    out: list[list[Case]] = []
+    current: list[Case] = []
     for group in groups.values():
-        out.extend(group[i : i + size] for i in range(0, len(group), size))
+        for piece in (group[i : i + size] for i in range(0, len(group), size)):
+            if current and len(current) + len(piece) > size:
+                out.append(current)
+                current = []
+            current = current + piece
+    if current:
+        out.append(current)
     return out
 
 
 def pair_chunks(study: StudyParams) -> list[list[tuple[float, float]]]:
-    """The ``(wavelength_m, amplitude_mm)`` chunks that, with one speed each, form the batches
-    of the full paper grid (what :func:`batches` gives when no case is done yet).
+    """The ``(wavelength_m, amplitude_mm)`` chunks that, with one speed each, form the pieces
+    of the full paper grid that :func:`batches` packs into jobs (when no case is done yet).
     """
     size = int(study.batch_size)
     if size < 1:

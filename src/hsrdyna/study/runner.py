@@ -28,7 +28,12 @@ def run_cases(
     skip_existing: bool = False,
     keep_going: bool = False,
 ) -> list[Path]:
-    """Solve cases one after the other and write one NetCDF file per case.
+    """Solve cases and write one NetCDF file per case.
+
+    The cases that share everything but their irregularity (a study batch: one speed) run
+    together in the batched kernel (:func:`hsrdyna.batch.integrate_batch`), with results
+    bitwise those of :func:`hsrdyna.simulate` one case at a time; a group is capped so that
+    its histories stay within :data:`BATCH_MEMORY_BYTES`.
 
     Every output path is checked before the first case is solved
     (:func:`hsrdyna.fileio.check_output_path`). Each file is written atomically
@@ -71,8 +76,9 @@ def run_cases(
         any case for an existing file of other physics (a finished study is never
         overwritten by a different one), before anything runs.
     """
-    from ..results import write_netcdf
-    from ..simulation import simulate
+    from ..batch import batch_groups, integrate_batch
+    from ..model import build_model
+    from ..results import to_dataset, write_netcdf
 
     cases = list(cases)
     out_paths = [Path(p) for p in paths] if paths is not None else [c.path(results) for c in cases]
@@ -99,36 +105,55 @@ def run_cases(
         _remove_stale_temporaries_of(path)
     written: list[Path] = []
     failures: list[SolverError] = []
-    for i, (case, path) in enumerate(zip(cases, out_paths, strict=True), start=1):
+    todo = [(i, case, path) for i, (case, path) in enumerate(zip(cases, out_paths, strict=True),
+                                                            start=1)]  # fmt: skip
+    for i, case, path in todo:
         if path in done:
             log.info("[%d/%d] %s: %s exists, skipped", i, len(cases), case.label(), path)
-            continue
+    todo = [item for item in todo if item[2] not in done]
+    # every case is checked by the model before anything is solved (ConfigError)
+    models = [build_model(case.config(cfg), **case.kwargs) for _, case, _ in todo]
+    for group in batch_groups(models, max_size=_max_batch(models)):
         start = time.perf_counter()
-        try:
-            ds = simulate(case.config(cfg), **case.kwargs)
-        except SolverError as exc:
-            if not keep_going:
-                raise
-            log.error("[%d/%d] %s: FAILED: %s", i, len(cases), case.label(), exc)
-            failures.append(exc)
-            continue
-        write_netcdf(ds, path)
-        daf = ", ".join(f"{float(x):.4f}" for x in np.asarray(ds["daf"].values))
-        log.info(
-            "[%d/%d] %s: DAF %s, %.2f s -> %s",
-            i,
-            len(cases),
-            case.label(),
-            daf,
-            time.perf_counter() - start,
-            path,
-        )
-        written.append(path)
+        runs = integrate_batch([models[k] for k in group])
+        share = (time.perf_counter() - start) / len(group)
+        for k, run in zip(group, runs, strict=True):
+            i, case, path = todo[k]
+            if isinstance(run, SolverError):
+                if not keep_going:
+                    raise run
+                log.error("[%d/%d] %s: FAILED: %s", i, len(cases), case.label(), run)
+                failures.append(run)
+                continue
+            ds = to_dataset(models[k], run)
+            write_netcdf(ds, path)
+            daf = ", ".join(f"{float(x):.4f}" for x in np.asarray(ds["daf"].values))
+            log.info("[%d/%d] %s: DAF %s, %.2f s -> %s", i, len(cases), case.label(), daf,
+                     share, path)  # fmt: skip
+            written.append(path)
     if failures:
         log.error("%d of %d cases failed; the %d others are written", len(failures),
                   len(cases), len(written))  # fmt: skip
         raise failures[0]
     return written
+
+
+#: memory for the recorded histories of one batched kernel call (cases x samples x wheels)
+BATCH_MEMORY_BYTES = 64 * 2**20
+
+
+def _max_batch(models) -> int:
+    """The largest group whose histories fit in :data:`BATCH_MEMORY_BYTES`."""
+    if not models:
+        return 1
+    per_case = max(
+        (m.n_steps // max(1, round((m.config.output.sample_interval or m.time_step)
+                                   / m.time_step)) + 1)
+        * (4 if m.train is None else m.train.wheel_offsets.size) * 4 * 8
+        + 3 * 8 * m.track_layout.n_dof * 4
+        for m in models
+    )  # fmt: skip
+    return max(1, min(len(models), BATCH_MEMORY_BYTES // per_case))
 
 
 def _remove_stale_temporaries_of(path: Path) -> None:
