@@ -38,6 +38,8 @@ if PAPER_STUDY:
                 pdf=str(LAYOUT.figure(_n)[1]),
             log:
                 f"{LOGS}/figure_{_n}/figure_{_n}.log",
+            # the base-case figures as soon as their case exists: not in the serial tail
+            priority: 1000 if FIGURE_SOURCES[_n] == "case" else 0
             localrule: True
             resources:
                 mem_mb=1000,

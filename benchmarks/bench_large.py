@@ -1,0 +1,137 @@
+"""Large work: an 8-car ICE3 over 1 km of German-low random track at 300 km/h, continuous and
+discrete track, on one core; against the single-car base case and this core's measured peak.
+
+    OPENBLAS_NUM_THREADS=1 taskset -c 1 python benchmarks/bench_large.py
+
+Each run is a fresh subprocess (its peak resident memory is its own); the integration alone is
+timed after a short warm-up run. The floating-point operations and the bytes moved per step are
+counted from the kernel's loops (this machine has no hardware performance counters: it is a
+virtual machine), as a lower bound: every array pass counted once, the contact Newton with the
+iterations the run took, the inverse-column solves left out. The core's peak is measured here:
+``numpy.dot`` of 2000 x 2000 matrices (one BLAS thread) for the floating-point rate, a triad
+``a = b + s c`` on arrays that fit in the L2 cache and on arrays that do not for the memory
+bandwidth.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import time
+
+import numpy as np
+from _common import ROOT, machine
+
+ICE3 = ROOT / "config" / "examples" / "ice3_pass.yaml"
+
+
+def flops_and_bytes(n: int, bw: int, nw: int, ncar: int, newton_per_step: float,
+                    discrete: bool) -> tuple[float, float]:  # fmt: skip
+    """Floating-point operations and bytes moved per step, counted from the kernel's loops."""
+    nd = 2 * bw + 1
+    solve = 2 * nd * n  # forward + backward: one multiply and bw multiply-subtracts per row
+    if discrete:  # C not proportional to M: two predictors, two products
+        predictor = 10 * n + 4 * nd * n
+        bytes_pred = (6 + 2 * nd + 3) * n
+    else:
+        predictor = 5 * n + 2 * nd * n
+        bytes_pred = (4 + nd + 2) * n
+    corrector = solve + 12 * n if nw > 4 else 32 * n + 12 * n
+    vehicle = ncar * (14 * 100 + 300)
+    pairs = nw * (nw + 1) // 2 if nw > 4 else nw * nw
+    contact = pairs * 48 + newton_per_step * (2 * nw * nw + nw**3 / 3 + 4 * nw * nw)
+    flops = predictor + solve + corrector + vehicle + contact
+    bytes_solve = (nd + 4) * n
+    bytes_corr = (bytes_solve + 9 * n) if nw > 4 else (16 + 8) * n
+    return float(flops), float(8 * (bytes_pred + bytes_solve + bytes_corr))
+
+
+def one(kind: str) -> dict:
+    """Run one case in this process and report its cost."""
+    import resource
+
+    import hsrdyna
+    from hsrdyna.integrator import integrate
+    from hsrdyna.model import build_model
+
+    if kind == "base":
+        cfg = hsrdyna.load_config()
+        args = (200.0, 1.0, 0.5)
+    else:
+        over = {"irregularity.random.length": 1000.0, "output.observation_points": [500.0]}
+        if kind == "continuous":
+            over.update({"track.support": "continuous", "track.mesh.fine_element_size": 0.25,
+                         "solver.reinjection_interval": 1.0})  # fmt: skip
+        cfg = hsrdyna.load_config(ICE3, overrides=over)
+        args = (300.0,)
+    model = build_model(cfg, *args)
+    t0 = time.perf_counter()
+    run = integrate(model)
+    seconds = time.perf_counter() - t0
+    n = model.track_layout.n_dof
+    bw = 5 if cfg.track.support == "discrete" else 3
+    nw = run.contact_force.shape[1]
+    ncar = 1 if model.train is None else len(model.train.cars)
+    fl, by = flops_and_bytes(n, bw, nw, ncar, run.newton_iterations / run.n_steps,
+                             cfg.track.support == "discrete")  # fmt: skip
+    return {
+        "kind": kind, "seconds": seconds, "steps": run.n_steps, "dofs": n, "wheels": nw,
+        "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+        "us_per_step": seconds / run.n_steps * 1e6,
+        "ns_per_step_dof": seconds / run.n_steps / n * 1e9,
+        "flops_per_step": fl, "bytes_per_step": by,
+        "gflops": fl * run.n_steps / seconds / 1e9, "gbytes": by * run.n_steps / seconds / 1e9,
+    }  # fmt: skip
+
+
+def peaks() -> dict:
+    """This core's measured floating-point rate and memory bandwidths."""
+    a = np.random.default_rng(0).random((2000, 2000))
+    a @ a
+    t0 = time.perf_counter()
+    for _ in range(3):
+        a @ a
+    gflops = 3 * 2 * 2000**3 / (time.perf_counter() - t0) / 1e9
+    out = {"dgemm_gflops": gflops}
+    for label, size, reps in (("l2", 20_000, 4000), ("dram", 20_000_000, 5)):
+        b = np.random.default_rng(1).random(size)
+        c = np.random.default_rng(2).random(size)
+        x = np.empty(size)
+        np.multiply(c, 3.0, out=x)
+        t0 = time.perf_counter()
+        for _ in range(reps):
+            np.multiply(c, 3.0, out=x)
+            np.add(x, b, out=x)
+        dt = time.perf_counter() - t0
+        out[f"triad_{label}_gbytes"] = reps * 5 * 8 * size / dt / 1e9  # 2 passes, 5 streams
+    return out
+
+
+def main() -> None:
+    if len(sys.argv) > 2 and sys.argv[1] == "--one":
+        print(json.dumps(one(sys.argv[2])))
+        return
+    print(machine())
+    rows = {}
+    for kind in ("base", "continuous", "discrete"):
+        out = subprocess.run([sys.executable, __file__, "--one", kind], capture_output=True,
+                             text=True, check=True)  # fmt: skip
+        rows[kind] = json.loads(out.stdout.strip().splitlines()[-1])
+    pk = peaks()
+    print(f"core peak: dgemm {pk['dgemm_gflops']:.1f} GFLOP/s; triad {pk['triad_l2_gbytes']:.1f}"
+          f" GB/s in L2, {pk['triad_dram_gbytes']:.1f} GB/s from memory")  # fmt: skip
+    base = rows["base"]["ns_per_step_dof"]
+    for kind, r in rows.items():
+        print(
+            f"{kind:10s}: {r['seconds']:7.2f} s, peak {r['peak_mb']:5.0f} MB, {r['steps']} steps"
+            f" x {r['dofs']} DOFs, {r['wheels']} wheels: {r['us_per_step']:.1f} us/step, "
+            f"{r['ns_per_step_dof']:.2f} ns/step/DOF ({r['ns_per_step_dof'] / base:.2f}x base);"
+            f" {r['gflops']:.2f} GFLOP/s ({r['gflops'] / pk['dgemm_gflops']:.1%} of dgemm), "
+            f"{r['gbytes']:.1f} GB/s ({r['gbytes'] / pk['triad_l2_gbytes']:.1%} of L2 triad)"
+        )
+    print(json.dumps({"rows": rows, "peaks": pk}))
+
+
+if __name__ == "__main__":
+    main()
