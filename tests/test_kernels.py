@@ -181,7 +181,7 @@ def test_contact_residual_is_nan_when_a_force_is_not_finite():
 
 def test_ahead_of_time_kernels_equal_jit_bitwise(cfg, monkeypatch):
     k = backend.load_kernels()
-    if os.environ.get("CI") == "true":
+    if os.environ.get("CI") == "true" and os.environ.get("HSRDYNA_KERNEL", "auto") != "jit":
         assert k.kind == "aot"  # CI must exercise the default path
     if k.kind != "aot":
         pytest.skip("the ahead-of-time build is not available on this machine")

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import hashlib
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -169,6 +170,14 @@ def integrate_batch(
         return _one_at_a_time(models, statics, chunk_steps)
 
 
+@dataclass(frozen=True)
+class _Meta:
+    """What a finished case's RunResult needs of its packing."""
+
+    n_out: int
+    stride: int
+
+
 class _BatchFailed(Exception):
     """A case of the batch failed: run the group one case at a time."""
 
@@ -218,6 +227,8 @@ def _run_batch(models: list[Model], statics: list[StaticState], chunk_steps: int
     for b, pk in enumerate(packs):
         out[:, b, 0] = pk.out[:, 0]
         obs[b, 0] = pk.obs[0]
+    # the cases' own packed arrays are in the batch's now: keep only what _result reads
+    packs = [_Meta(pk.n_out, pk.stride) for pk in packs]
     active = list(range(B))  # batch lane -> case
     snapshots: list[list[Snapshot]] = [[] for _ in models]
     for b in active:

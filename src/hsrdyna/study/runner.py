@@ -115,7 +115,7 @@ def run_cases(
     models = [build_model(case.config(cfg), **case.kwargs) for _, case, _ in todo]
     for group in batch_groups(models, max_size=_max_batch(models)):
         start = time.perf_counter()
-        runs = integrate_batch([models[k] for k in group])
+        runs = integrate_batch([models[k] for k in group], chunk_steps=CHUNK_STEPS)
         share = (time.perf_counter() - start) / len(group)
         for k, run in zip(group, runs, strict=True):
             i, case, path = todo[k]
@@ -138,21 +138,27 @@ def run_cases(
     return written
 
 
-#: memory for the recorded histories of one batched kernel call (cases x samples x wheels)
-BATCH_MEMORY_BYTES = 64 * 2**20
+#: memory for the arrays of one batched kernel call that grow with its cases: the recorded
+#: histories and the irregularity under the wheels of a chunk of steps
+BATCH_MEMORY_BYTES = 48 * 2**20
+#: steps of the irregularity chunk (hsrdyna.integrator.integrate's default chunk_steps)
+CHUNK_STEPS = 20000
 
 
 def _max_batch(models) -> int:
-    """The largest group whose histories fit in :data:`BATCH_MEMORY_BYTES`."""
+    """The largest group whose growing arrays fit in :data:`BATCH_MEMORY_BYTES`: per case its
+    histories (samples x wheels x 4 rows), the irregularity of a chunk (held and stacked:
+    twice) and its track state."""
     if not models:
         return 1
-    per_case = max(
-        (m.n_steps // max(1, round((m.config.output.sample_interval or m.time_step)
-                                   / m.time_step)) + 1)
-        * (4 if m.train is None else m.train.wheel_offsets.size) * 4 * 8
-        + 3 * 8 * m.track_layout.n_dof * 4
-        for m in models
-    )  # fmt: skip
+    per_case = 1
+    for m in models:
+        nw = 4 if m.train is None else m.train.wheel_offsets.size
+        stride = max(1, round((m.config.output.sample_interval or m.time_step) / m.time_step))
+        samples = m.n_steps // stride + 1
+        chunk = min(CHUNK_STEPS, m.n_steps)
+        size = 8 * (samples * nw * 4 + 2 * chunk * nw + 3 * 4 * m.track_layout.n_dof)
+        per_case = max(per_case, size)
     return max(1, min(len(models), BATCH_MEMORY_BYTES // per_case))
 
 
