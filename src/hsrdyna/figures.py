@@ -19,7 +19,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from .fileio import atomic_write
 from .study.analysis import nearest
@@ -31,6 +30,7 @@ from .units import kmh_to_m_per_s
 if TYPE_CHECKING:
     import pandas as pd
     import xarray as xr
+    from matplotlib.figure import Figure
 
     from .config import Config
 
@@ -111,7 +111,7 @@ def figure3(ds: xr.Dataset, max_frequency_hz: float | None = None) -> Figure:
     f_exc = kmh_to_m_per_s(float(ds.attrs["speed_kmh"])) / float(ds.attrs["wavelength_m"])
     fmax = max_frequency_hz or max(200.0, 4.0 * f_exc)
 
-    fig = Figure(figsize=(7.0, 6.0), layout="constrained")
+    fig = _figure(figsize=(7.0, 6.0), layout="constrained")
     ax1, ax2 = fig.subplots(2, 1)
     ax1.plot(t, r * 1e3, lw=0.8, color="C0", label="wheel 1 contact point")
     ax1.set_xlabel("time t [s]")
@@ -153,7 +153,7 @@ def figure4(ds: xr.Dataset, snapshot_time: float = 0.55) -> Figure:
     f1 = np.asarray(ds["contact_force"].sel(wheel=1).values, dtype=float)
     p0 = float(ds["static_wheel_load"].sel(wheel=1))
 
-    fig = Figure(figsize=(7.0, 6.0), layout="constrained")
+    fig = _figure(figsize=(7.0, 6.0), layout="constrained")
     ax1, ax2 = fig.subplots(2, 1)
     ax1.plot(t, f1 * 1e-3, lw=0.8, color="C0", label="f_w1(t)")
     ax1.axhline(p0 * 1e-3, color="k", ls="--", lw=0.8, label=f"static load P0 = {p0 * 1e-3:.1f} kN")
@@ -222,7 +222,7 @@ def _daf_vs_speed(
 ) -> Figure:
     value = nearest(df[fixed], fixed_value)
     sub = df[df[fixed] == value]
-    fig = Figure(figsize=(10.0, 4.2), layout="constrained")
+    fig = _figure(figsize=(10.0, 4.2), layout="constrained")
     axes = fig.subplots(1, 2, sharey=True)
     for ax, (wheel, name) in zip(axes, _WHEEL_PANELS, strict=True):
         w = sub[sub["wheel"] == wheel]
@@ -263,6 +263,14 @@ def figure6(df: pd.DataFrame, wavelength_m: float = 1.0) -> Figure:
         lambda s: f"a = {s:g} mm",
         "λ = {value:g} m",
     )
+
+
+def _figure(**kwargs: Any) -> Figure:
+    """A new matplotlib Figure (matplotlib is imported here, not with the module: the
+    workflow imports this module to build its DAG, and matplotlib costs 0.7 s to import)."""
+    from matplotlib.figure import Figure
+
+    return Figure(**kwargs)
 
 
 def save_figure(fig: Figure, paths: Sequence[str | Path]) -> list[Path]:
