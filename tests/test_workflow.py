@@ -224,13 +224,14 @@ def test_adding_an_amplitude_runs_only_the_new_cases(study_dir, tmp_path):
     proc = snakemake(study_dir, "-n", "--printshellcmds", configfile=cfg)
     counts = job_counts(proc)
     assert counts == {
-        "solve_0": 1, "solve_1": 1, "daf_table": 1, "summary": 1, "figure_5": 1, "figure_6": 1,
-        "all": 1,
+        "solve_0": 1, "daf_table": 1, "summary": 1, "figure_5": 1, "figure_6": 1, "all": 1,
     }  # fmt: skip
-    # each solver job has the one new case of its speed as its only output
+    # one solver job (the two speeds' new cases fit in one batch) whose only outputs are the
+    # new case of each speed
     missing = re.findall(r"Missing output files: (.+)", proc.stdout + proc.stderr)
-    assert len(missing) == 2
-    assert all("," not in m and "amplitude_mm~0.75.nc" in m for m in missing), missing
+    assert len(missing) == 1
+    files = missing[0].split(", ")
+    assert len(files) == 2 and all("amplitude_mm~0.75.nc" in f for f in files), missing
 
 
 def test_new_amplitude_solved_by_cli_reruns_only_aggregation(study_dir, tmp_path):

@@ -38,7 +38,7 @@ default-resources:
 # cores above).  CHANGE the batch count so that one submission runs for about what your
 # queue likes (the runtime request is the sum).
 group-components:
-  - solve=8
+  - solve=2
 
 # No slurmdbd is needed: squeue sees jobs for MinJobAge seconds after they end (the test
 # cluster keeps them 30 min).  On a cluster with accounting you may set sacct instead.
