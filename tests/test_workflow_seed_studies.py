@@ -129,7 +129,7 @@ def test_adding_a_seed_runs_only_the_new_cases(random_study, tmp_path):
     cases = work / "results" / "tiny_random" / "cases"
     before = {p: p.stat().st_mtime_ns for p in cases.rglob("*.nc")}
     proc = snakemake(work, with_seeds(tmp_path, [0, 1, 2, 3]))
-    assert solver_jobs(proc) == 2  # one batch per speed, each the one case of seed 3
+    assert solver_jobs(proc) == 1  # one batch: the one case of seed 3 of each speed
     after = {p: p.stat().st_mtime_ns for p in cases.rglob("*.nc")}
     assert {p: after[p] for p in before} == before  # the old cases were not rerun
     assert sorted(set(after) - set(before)) == [

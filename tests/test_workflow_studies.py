@@ -144,9 +144,12 @@ def test_adding_an_axis_value_runs_only_the_new_cases(axes_study, tmp_path):
     assert solver_jobs(proc) == 1
     assert "vehicle.wheelset_mass~2003.0" in proc.stdout + proc.stderr
     assert "vehicle.wheelset_mass~1500.0/speed" not in re.sub(r"input: .*", "", proc.stdout)
-    # another amplitude: one batch per mass, each holding only the new case
+    # another amplitude: one batch holding only the new case of each mass
     amps = {"study": {**data["study"], "amplitudes_mm": [0.5, 1.0]}}
-    assert solver_jobs(snakemake(work, "-n", configs=(config(tmp_path, "amps", amps),))) == 2
+    proc = snakemake(work, "-n", configs=(config(tmp_path, "amps", amps),))
+    assert solver_jobs(proc) == 1
+    missing = re.findall(r"Missing output files: (.+)", proc.stdout + proc.stderr)
+    assert len(missing) == 1 and len(missing[0].split(", ")) == 2, missing
     # the same study written again: nothing to do
     same = config(tmp_path, "same", data)
     assert jobs(snakemake(work, "-n", configs=(same,))) == {}
