@@ -103,3 +103,16 @@ def test_jit_batch_kernel_equals_the_built_one(cfg, monkeypatch):
     monkeypatch.setattr(backend, "load_batch_kernels", lambda: jit)
     for a, b in zip(aot, integrate_batch(models), strict=True):
         assert_bitwise(a, b)
+
+
+def test_batch_across_track_sections_equals_one_at_a_time_bitwise(cfg):
+    # the window's track changes under the train: the driver swaps the matrices for all cases
+    sections = [{"start": 25.0, "end": 31.0, "sleepers": {"pad_stiffness": 1.3e8}},
+                {"start": 31.0, "end": 60.0, "sleepers": {"pad_stiffness": 2.6e8}}]  # fmt: skip
+    c = short(cfg, **{"track.support": "discrete", "track.mesh.fine_element_size": 0.3,
+                      "solver.reinjection_interval": 1.2, "track.sections": sections,
+                      "irregularity.rough_length": 5.0})  # fmt: skip
+    models = [build_model(c, 250, wl, 0.5) for wl in (1.0, 2.0)]
+    batch = integrate_batch(models)
+    for b, m in zip(batch, models, strict=True):
+        assert_bitwise(b, integrate(m))
