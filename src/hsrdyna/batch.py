@@ -1,8 +1,9 @@
 """Batched time integration: the cases that share everything but their irregularity advance
 together in one kernel (:func:`hsrdyna.kernels_batch.advance_batch`).
 
-A study batch holds cases of one speed and one set of physics (``study.batches``): the
-irregularity (its kind, wavelength, amplitude, seed, defects) is all that differs. Such
+A study batch holds groups of cases of one speed and one set of physics (``study.batches``,
+``study.batch_key``): within a group the irregularity (its kind, wavelength, amplitude, seed,
+defects) is all that differs. Such
 cases have the same mesh, time step, track and vehicle matrices and the same wheel positions
 at every step, so their windows shift at the same steps and one factorisation and one set of
 cached inverse columns serve them all; the batched kernel advances their states side by

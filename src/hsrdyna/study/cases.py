@@ -428,8 +428,9 @@ def study_grid(study: Config | StudyParams) -> list[Case]:
 
 
 def batch_key(case: Case) -> tuple:
-    """What the cases of one batch share: the speed and every extra-axis value outside the
-    ``irregularity`` section (so the same mesh, time step and vehicle)."""
+    """What the cases of one kernel group share (kept together in one batch, run in one
+    batched kernel call): the speed and every extra-axis value outside the ``irregularity``
+    section (so the same mesh, time step and vehicle)."""
     shared = tuple((k, v) for k, v in case.settings if k.split(".")[0] != EXCITATION_SECTION)
     return (shared, case.speed_kmh)
 
