@@ -629,12 +629,33 @@ def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, co
 
 
 @njit(cache=True, _nrt=False)
-def predict(
-    par, Md, Cd, cmask, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar, rv,
-    qstar,
-):  # fmt: skip
-    """Phase 3: the states at t + dt without contact, track ``u* = A⁻¹ (M p + C c)`` and
-    vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by car, with the Newmark predictors p, c."""
+def band_product7(Md, p_pad, y):
+    """``y = M p`` for bandwidth 3 in one pass: each ``y[i]`` summed from 0.0 over the
+    diagonals in ascending order, as :func:`hsrdyna.kernels.band_product` does in seven
+    passes (the same result, one load and store of ``y`` instead of seven)."""
+    m0 = Md[0]
+    m1 = Md[1]
+    m2 = Md[2]
+    m3 = Md[3]
+    m4 = Md[4]
+    m5 = Md[5]
+    m6 = Md[6]
+    for i in range(y.shape[0]):
+        r = 0.0
+        r += m0[i] * p_pad[i]
+        r += m1[i] * p_pad[i + 1]
+        r += m2[i] * p_pad[i + 2]
+        r += m3[i] * p_pad[i + 3]
+        r += m4[i] * p_pad[i + 4]
+        r += m5[i] * p_pad[i + 5]
+        r += m6[i] * p_pad[i + 6]
+        y[i] = r
+
+
+@njit(cache=True, _nrt=False)
+def predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs):
+    """Phase 3a (:func:`predict`): the track load ``M p + C c`` of the Newmark predictors
+    into ``rhs`` (with C = (c/m) M: ``M (p + (c/m) c)``)."""
     n = u.shape[0]
     bw = (Md.shape[0] - 1) // 2
     a0 = par[P_A0]
@@ -650,7 +671,10 @@ def predict(
         b2 = a3 + cm_ratio * a5
         for i in range(n):
             p_pad[i + bw] = b0 * u[i] + b1 * v[i] + b2 * a[i]
-        band_product(Md, p_pad, rhs)
+        if bw == 3:
+            band_product7(Md, p_pad, rhs)
+        else:
+            band_product(Md, p_pad, rhs)
     else:
         for i in range(n):
             p_pad[i + bw] = a0 * u[i] + a2 * v[i] + a3 * a[i]
@@ -659,7 +683,18 @@ def predict(
             band_predictor(Md, Cd, p_pad, c_pad, rhs)
         else:
             band_predictor_masked(Md, Cd, cmask, p_pad, c_pad, rhs)
-    band_solve(fac, rhs, ustar)
+
+
+@njit(cache=True, _nrt=False)
+def vehicle_predictor(par, vmat, vload, q, qd, qdd, rv, qstar):
+    """Phase 3c (:func:`predict`): the vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by
+    car."""
+    a0 = par[P_A0]
+    a1 = par[P_A0 + 1]
+    a2 = par[P_A0 + 2]
+    a3 = par[P_A0 + 3]
+    a4 = par[P_A0 + 4]
+    a5 = par[P_A0 + 5]
     nq = vmat.shape[2]
     for car in range(vmat.shape[1]):
         o = car * nq
@@ -681,20 +716,15 @@ def predict(
 
 
 @njit(cache=True, _nrt=False)
-def contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G):
-    """Phase 4a: trial penetrations ``dstar`` (no contact force) and the flexibility ``G`` of
-    track + vehicle between the contact points (wheels of different cars couple only through
-    the track)."""
+def flexibility(N, dofs, cols, vmat, iwheel, G):
+    """Phase 4a (:func:`contact_flexibility`; shared by the cases of a batch): the
+    flexibility ``G`` of track + vehicle between the contact points (wheels of different cars
+    couple only through the track)."""
     nw = iwheel.shape[1]
-    nq = vmat.shape[2]
     if nw > 4:  # a train: the track part is symmetric, computed once per pair
         for i in range(nw):
             ci = iwheel[IW_CAR, i]
             li = iwheel[IW_DOF, i]
-            r = 0.0
-            for c in range(4):
-                r += N[i, c] * ustar[dofs[i, c]]
-            dstar[i] = r + eta[s, i] - qstar[ci * nq + li]
             for j in range(i, nw):
                 o4 = 4 * iwheel[IW_SLOT, j]
                 g_ = 0.0
@@ -709,10 +739,6 @@ def contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar
     for i in range(nw):
         ci = iwheel[IW_CAR, i]
         li = iwheel[IW_DOF, i]
-        r = 0.0
-        for c in range(4):
-            r += N[i, c] * ustar[dofs[i, c]]
-        dstar[i] = r + eta[s, i] - qstar[ci * nq + li]
         for j in range(nw):
             g_ = 0.0
             for c in range(4):
@@ -722,6 +748,62 @@ def contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar
                 G[i, j] = g_ + vmat[V_INVERSE, ci, li, iwheel[IW_DOF, j]]
             else:
                 G[i, j] = g_
+
+
+@njit(cache=True, _nrt=False)
+def trial_penetration(eta_s, N, dofs, ustar, qstar, nq, iwheel, dstar):
+    """Phase 4a (:func:`contact_flexibility`) for one case: the penetrations without
+    contact force ``dstar`` (``eta_s``: this step's irregularity under each wheel)."""
+    for i in range(iwheel.shape[1]):
+        r = 0.0
+        for c in range(4):
+            r += N[i, c] * ustar[dofs[i, c]]
+        dstar[i] = r + eta_s[i] - qstar[iwheel[IW_CAR, i] * nq + iwheel[IW_DOF, i]]
+
+
+@njit(cache=True, _nrt=False)
+def record_case(k, o, stride, N, dofs, eta_s, u, q, nq, wheel, iwheel, loss, out):
+    """Phase 6 (:func:`record`) for one case: running extremes and contact-loss counts
+    (into ``loss``); every stride-th global step, row ``o`` of its output block."""
+    nw = iwheel.shape[1]
+    for j in range(nw):
+        fj = wheel[W_FORCE, j]
+        if fj > wheel[W_FMAX, j]:
+            wheel[W_FMAX, j] = fj
+        if fj < wheel[W_FMIN, j]:
+            wheel[W_FMIN, j] = fj
+        if fj <= 0.0:
+            loss[j] += 1
+    if k % stride == 0:
+        for j in range(nw):
+            r = 0.0
+            for c in range(4):
+                r += N[j, c] * u[dofs[j, c]]
+            out[O_FORCE, o, j] = wheel[W_FORCE, j]
+            out[O_WHEEL, o, j] = q[iwheel[IW_CAR, j] * nq + iwheel[IW_DOF, j]]
+            out[O_RAIL, o, j] = r
+            out[O_ETA, o, j] = eta_s[j]
+
+
+@njit(cache=True, _nrt=False)
+def predict(
+    par, Md, Cd, cmask, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar, rv,
+    qstar,
+):  # fmt: skip
+    """Phase 3: the states at t + dt without contact, track ``u* = A⁻¹ (M p + C c)`` and
+    vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by car, with the Newmark predictors p, c."""
+    predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs)
+    band_solve(fac, rhs, ustar)
+    vehicle_predictor(par, vmat, vload, q, qd, qdd, rv, qstar)
+
+
+@njit(cache=True, _nrt=False)
+def contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G):
+    """Phase 4a: trial penetrations ``dstar`` (no contact force, :func:`trial_penetration`)
+    and the flexibility ``G`` of track + vehicle between the contact points
+    (:func:`flexibility`)."""
+    trial_penetration(eta[s], N, dofs, ustar, qstar, vmat.shape[2], iwheel, dstar)
+    flexibility(N, dofs, cols, vmat, iwheel, G)
 
 
 @njit(cache=True, _nrt=False)
@@ -832,26 +914,11 @@ def wheels_finite(f, iwheel, q, nq):
 @njit(cache=True, _nrt=False)
 def record(k, s, ictl, N, dofs, eta, u, q, nq, wheel, iwheel, out):
     """Phase 6: running extremes and contact-loss count of every step; every stride-th global
-    step, a row of the output block."""
-    nw = wheel.shape[1]
-    for j in range(nw):
-        fj = wheel[W_FORCE, j]
-        if fj > wheel[W_FMAX, j]:
-            wheel[W_FMAX, j] = fj
-        if fj < wheel[W_FMIN, j]:
-            wheel[W_FMIN, j] = fj
-        if fj <= 0.0:
-            iwheel[IW_LOSS, j] += 1
-    if k % ictl[I_STRIDE] == 0:
-        o = ictl[I_OUT_N]
-        for j in range(nw):
-            r = 0.0
-            for c in range(4):
-                r += N[j, c] * u[dofs[j, c]]
-            out[O_FORCE, o, j] = wheel[W_FORCE, j]
-            out[O_WHEEL, o, j] = q[iwheel[IW_CAR, j] * nq + iwheel[IW_DOF, j]]
-            out[O_RAIL, o, j] = r
-            out[O_ETA, o, j] = eta[s, j]
+    step, a row of the output block (:func:`record_case`)."""
+    o = ictl[I_OUT_N]
+    stride = ictl[I_STRIDE]
+    record_case(k, o, stride, N, dofs, eta[s], u, q, nq, wheel, iwheel, iwheel[IW_LOSS], out)
+    if k % stride == 0:
         ictl[I_OUT_N] = o + 1
 
 
@@ -943,6 +1010,27 @@ def observe(o, par, points, nodes, rail_dof, u, a_, v, qdd, nq, ncar, pguess, N,
         obs[o, c0 + ncar + 2 * car + 1] = qdd[car * nq + 4]
 
 
+@njit(cache=True, _nrt=False)
+def note_failure(par, ictl, t, res, x, it):
+    """Say where a step failed: time, contact residual, car-centre position, Newton
+    iterations (``par[P_FAIL_*]``, ``ictl[I_FAIL_ITER]``)."""
+    par[P_FAIL_TIME] = t
+    par[P_FAIL_RESIDUAL] = res
+    par[P_FAIL_X] = x
+    ictl[I_FAIL_ITER] = it
+
+
+@njit(cache=True, _nrt=False)
+def nonzero_diagonals(Cd, cmask):
+    """``cmask[d] = 1`` where diagonal d of C holds a non-zero, else 0."""
+    for d in range(Cd.shape[0]):
+        cmask[d] = 0
+        for i in range(Cd.shape[1]):
+            if Cd[d, i] != 0.0:
+                cmask[d] = 1
+                break
+
+
 @njit(cache=True)
 def advance(
     ictl, par, offsets, rail_dof, carry, bands, fac, vmat, vload, eta, rail, veh, wheel,
@@ -1013,11 +1101,7 @@ def advance(
     Md = bands[0]
     Cd = bands[1]
     cmask = np.zeros(2 * bw + 1, dtype=np.int64)  # diagonals of C that hold a non-zero
-    for d in range(2 * bw + 1):
-        for i in range(n):
-            if Cd[d, i] != 0.0:
-                cmask[d] = 1
-                break
+    nonzero_diagonals(Cd, cmask)
     g = nwork[0]
     gt = nwork[1]
     dtrial = nwork[2]
@@ -1063,20 +1147,14 @@ def advance(
         )
         ictl[I_NEWTON] += it
         if res != res or it > maxit:
-            par[P_FAIL_TIME] = t
-            par[P_FAIL_RESIDUAL] = res
-            par[P_FAIL_X] = xc
-            ictl[I_FAIL_ITER] = it
+            note_failure(par, ictl, t, res, xc, it)
             return NON_FINITE if res != res else NOT_CONVERGED
         correct(
             par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr, fac, dofs,
             bload,
         )  # fmt: skip
         if not wheels_finite(f, iwheel, q, nq):
-            par[P_FAIL_TIME] = t
-            par[P_FAIL_RESIDUAL] = res
-            par[P_FAIL_X] = xc
-            ictl[I_FAIL_ITER] = it
+            note_failure(par, ictl, t, res, xc, it)
             return NON_FINITE
         if k % ictl[I_STRIDE] == 0:
             observe(ictl[I_OUT_N], par, points, nodes, rail_dof, u, a, v, qdd, nq, ncar, pguess,

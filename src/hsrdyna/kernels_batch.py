@@ -37,7 +37,6 @@ from numba import njit
 
 from hsrdyna.kernel_abi import (
     I_FAIL_CASE,
-    I_FAIL_ITER,
     I_MAXIT,
     I_N_STEPS,
     I_OUT_N,
@@ -46,26 +45,14 @@ from hsrdyna.kernel_abi import (
     I_STEP0,
     I_STRIDE,
     I_WINDOW,
-    IW_CAR,
     IW_COLS,
-    IW_DOF,
-    IW_SLOT,
     N_WHEEL_F,
     N_WHEEL_I,
     NON_FINITE,
     NOT_CONVERGED,
-    O_ETA,
-    O_FORCE,
-    O_RAIL,
-    O_WHEEL,
     OK,
     OUT_OF_MESH,
-    P_A0,
-    P_CM_RATIO,
     P_DT,
-    P_FAIL_RESIDUAL,
-    P_FAIL_TIME,
-    P_FAIL_X,
     P_HERTZ,
     P_ORIGIN,
     P_SHIFT,
@@ -74,24 +61,23 @@ from hsrdyna.kernel_abi import (
     S_ACC,
     S_DISP,
     S_VEL,
-    V_DAMPING,
-    V_INVERSE,
-    V_MASS,
-    W_FMAX,
-    W_FMIN,
     W_FORCE,
     W_FPREV,
 )
 from hsrdyna.kernels import (
-    band_predictor,
-    band_predictor_masked,
-    band_product,
     band_solve,
     correct,
+    flexibility,
     locate_contacts,
+    nonzero_diagonals,
+    note_failure,
     observe,
+    predictor_load,
+    record_case,
     reinject,
     solve_contact,
+    trial_penetration,
+    vehicle_predictor,
     wheels_finite,
 )
 
@@ -173,93 +159,6 @@ def cho_solve4(fac, b0, b1, b2, b3, x0, x1, x2, x3):
 
 
 @njit(cache=True, _nrt=False)
-def band_product7(Md, p_pad, y):
-    """``y = M p`` for bandwidth 3 in one pass: each ``y[i]`` summed from 0.0 over the
-    diagonals in ascending order, as :func:`hsrdyna.kernels.band_product` does in seven
-    passes (the same result, one load and store of ``y`` instead of seven)."""
-    m0 = Md[0]
-    m1 = Md[1]
-    m2 = Md[2]
-    m3 = Md[3]
-    m4 = Md[4]
-    m5 = Md[5]
-    m6 = Md[6]
-    for i in range(y.shape[0]):
-        r = 0.0
-        r += m0[i] * p_pad[i]
-        r += m1[i] * p_pad[i + 1]
-        r += m2[i] * p_pad[i + 2]
-        r += m3[i] * p_pad[i + 3]
-        r += m4[i] * p_pad[i + 4]
-        r += m5[i] * p_pad[i + 5]
-        r += m6[i] * p_pad[i + 6]
-        y[i] = r
-
-
-@njit(cache=True, _nrt=False)
-def predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs):
-    """The first half of :func:`hsrdyna.kernels.predict` for one case: the track load
-    ``M p + C c`` of the Newmark predictors into ``rhs``, the same operations."""
-    n = u.shape[0]
-    bw = (Md.shape[0] - 1) // 2
-    a0 = par[P_A0]
-    a1 = par[P_A0 + 1]
-    a2 = par[P_A0 + 2]
-    a3 = par[P_A0 + 3]
-    a4 = par[P_A0 + 4]
-    a5 = par[P_A0 + 5]
-    cm_ratio = par[P_CM_RATIO]
-    if cm_ratio >= 0.0:  # C = (c/m) M: R = M (p + (c/m) c)
-        b0 = a0 + cm_ratio * a1
-        b1 = a2 + cm_ratio * a4
-        b2 = a3 + cm_ratio * a5
-        for i in range(n):
-            p_pad[i + bw] = b0 * u[i] + b1 * v[i] + b2 * a[i]
-        if bw == 3:
-            band_product7(Md, p_pad, rhs)
-        else:
-            band_product(Md, p_pad, rhs)
-    else:
-        for i in range(n):
-            p_pad[i + bw] = a0 * u[i] + a2 * v[i] + a3 * a[i]
-            c_pad[i + bw] = a1 * u[i] + a4 * v[i] + a5 * a[i]
-        if bw == 3:
-            band_predictor(Md, Cd, p_pad, c_pad, rhs)
-        else:
-            band_predictor_masked(Md, Cd, cmask, p_pad, c_pad, rhs)
-
-
-@njit(cache=True, _nrt=False)
-def vehicle_predictor(par, vmat, vload, q, qd, qdd, rv, qstar):
-    """The second half of :func:`hsrdyna.kernels.predict` for one case: the vehicle
-    ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by car, the same operations."""
-    a0 = par[P_A0]
-    a1 = par[P_A0 + 1]
-    a2 = par[P_A0 + 2]
-    a3 = par[P_A0 + 3]
-    a4 = par[P_A0 + 4]
-    a5 = par[P_A0 + 5]
-    nq = vmat.shape[2]
-    for car in range(vmat.shape[1]):
-        o = car * nq
-        for i in range(nq):
-            s_ = vload[o + i]
-            for jj in range(nq):
-                s_ += vmat[V_MASS, car, i, jj] * (
-                    a0 * q[o + jj] + a2 * qd[o + jj] + a3 * qdd[o + jj]
-                )
-                s_ += vmat[V_DAMPING, car, i, jj] * (
-                    a1 * q[o + jj] + a4 * qd[o + jj] + a5 * qdd[o + jj]
-                )
-            rv[o + i] = s_
-        for i in range(nq):
-            s_ = 0.0
-            for jj in range(nq):
-                s_ += vmat[V_INVERSE, car, i, jj] * rv[o + jj]
-            qstar[o + i] = s_
-
-
-@njit(cache=True, _nrt=False)
 def predict_all(par, Md, Cd, cmask, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad,
                 rhs, ustar, rv, qstar):  # fmt: skip
     """Phase 3 for all cases (rows b of the (B, .) arrays): the track loads, the banded
@@ -278,76 +177,6 @@ def predict_all(par, Md, Cd, cmask, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad
         b += 1
     for b in range(B):
         vehicle_predictor(par, vmat, vload, q[b], qd[b], qdd[b], rv, qstar[b])
-
-
-@njit(cache=True, _nrt=False)
-def flexibility(N, dofs, cols, vmat, iwheel, G):
-    """Phase 4a, shared by the cases: the flexibility ``G`` of track + vehicle between the
-    contact points, as :func:`hsrdyna.kernels.contact_flexibility` builds it."""
-    nw = iwheel.shape[1]
-    if nw > 4:  # a train: the track part is symmetric, computed once per pair
-        for i in range(nw):
-            ci = iwheel[IW_CAR, i]
-            li = iwheel[IW_DOF, i]
-            for j in range(i, nw):
-                o4 = 4 * iwheel[IW_SLOT, j]
-                g_ = 0.0
-                for c in range(4):
-                    for cc in range(4):
-                        g_ += N[i, c] * cols[j, o4 + cc, dofs[i, c]] * N[j, cc]
-                if iwheel[IW_CAR, j] == ci:
-                    g_ += vmat[V_INVERSE, ci, li, iwheel[IW_DOF, j]]
-                G[i, j] = g_
-                G[j, i] = g_
-        return
-    for i in range(nw):
-        ci = iwheel[IW_CAR, i]
-        li = iwheel[IW_DOF, i]
-        for j in range(nw):
-            g_ = 0.0
-            for c in range(4):
-                for cc in range(4):
-                    g_ += N[i, c] * cols[j, cc, dofs[i, c]] * N[j, cc]
-            if iwheel[IW_CAR, j] == ci:
-                G[i, j] = g_ + vmat[V_INVERSE, ci, li, iwheel[IW_DOF, j]]
-            else:
-                G[i, j] = g_
-
-
-@njit(cache=True, _nrt=False)
-def trial_penetration(eta_s, N, dofs, ustar, qstar, nq, iwheel, dstar):
-    """Phase 4a for one case: the penetrations without contact force ``dstar`` (``eta_s``:
-    this step's irregularity under each wheel), as in
-    :func:`hsrdyna.kernels.contact_flexibility`."""
-    for i in range(iwheel.shape[1]):
-        r = 0.0
-        for c in range(4):
-            r += N[i, c] * ustar[dofs[i, c]]
-        dstar[i] = r + eta_s[i] - qstar[iwheel[IW_CAR, i] * nq + iwheel[IW_DOF, i]]
-
-
-@njit(cache=True, _nrt=False)
-def record_case(k, o, stride, N, dofs, eta_s, u, q, nq, wheel, iwheel, loss, out):
-    """Phase 6 for one case (:func:`hsrdyna.kernels.record`): running extremes and
-    contact-loss counts; every stride-th global step, row ``o`` of its output block."""
-    nw = iwheel.shape[1]
-    for j in range(nw):
-        fj = wheel[W_FORCE, j]
-        if fj > wheel[W_FMAX, j]:
-            wheel[W_FMAX, j] = fj
-        if fj < wheel[W_FMIN, j]:
-            wheel[W_FMIN, j] = fj
-        if fj <= 0.0:
-            loss[j] += 1
-    if k % stride == 0:
-        for j in range(nw):
-            r = 0.0
-            for c in range(4):
-                r += N[j, c] * u[dofs[j, c]]
-            out[O_FORCE, o, j] = wheel[W_FORCE, j]
-            out[O_WHEEL, o, j] = q[iwheel[IW_CAR, j] * nq + iwheel[IW_DOF, j]]
-            out[O_RAIL, o, j] = r
-            out[O_ETA, o, j] = eta_s[j]
 
 
 @njit(cache=True)
@@ -429,11 +258,7 @@ def advance_batch(
     Md = bands[0]
     Cd = bands[1]
     cmask = np.zeros(2 * bw + 1, dtype=np.int64)  # diagonals of C that hold a non-zero
-    for d in range(2 * bw + 1):
-        for i in range(n):
-            if Cd[d, i] != 0.0:
-                cmask[d] = 1
-                break
+    nonzero_diagonals(Cd, cmask)
     g = nwork[0]
     gt = nwork[1]
     dtrial = nwork[2]
@@ -478,10 +303,7 @@ def advance_batch(
             )  # fmt: skip
             newton[b] += it
             if res != res or it > maxit:
-                par[P_FAIL_TIME] = t
-                par[P_FAIL_RESIDUAL] = res
-                par[P_FAIL_X] = xc
-                ictl[I_FAIL_ITER] = it
+                note_failure(par, ictl, t, res, xc, it)
                 ictl[I_FAIL_CASE] = b
                 return NON_FINITE if res != res else NOT_CONVERGED
             ub = u[b]
@@ -491,10 +313,7 @@ def advance_batch(
             correct(par, N, cols, fb, ustar[b], qstar[b], vmat, iwheel, ub, vb, ab, qb, qd[b],
                     qdd[b], W, corr, fac, dofs, bload)  # fmt: skip
             if not wheels_finite(fb, iwheel, qb, nq):
-                par[P_FAIL_TIME] = t
-                par[P_FAIL_RESIDUAL] = res
-                par[P_FAIL_X] = xc
-                ictl[I_FAIL_ITER] = it
+                note_failure(par, ictl, t, res, xc, it)
                 ictl[I_FAIL_CASE] = b
                 return NON_FINITE
             if k % stride == 0:
