@@ -52,6 +52,7 @@ __all__ = [
     "pack_track",
     "rest_state",
     "snapshot_steps",
+    "sample_stride",
     "check_irregularity",
     "failure",
 ]
@@ -151,7 +152,8 @@ class RunResult:
     final: State | None = None
 
 
-def _stride(model: Model) -> int:
+def sample_stride(model: Model) -> int:
+    """Steps between two recorded samples (``output.sample_interval``; every step if null)."""
     si = model.config.output.sample_interval
     return 1 if si is None else max(1, round(si / model.time_step))
 
@@ -344,7 +346,7 @@ def pack_case(model: Model, initial: State, corrector: str = "auto") -> PackedCa
     nw = x0.size
     cars = (hv,) if train is None else train.cars
     wdofs = WHEEL_DOFS if train is None else train.global_wheel_dofs
-    stride = _stride(model)
+    stride = sample_stride(model)
     n_out = model.n_steps // stride + 1
     P0 = hv.static_wheel_load
     # --- packed kernel arguments (layout: hsrdyna.kernel_abi, docs/kernel.md)

@@ -149,13 +149,14 @@ def _max_batch(models) -> int:
     """The largest group whose growing arrays fit in :data:`BATCH_MEMORY_BYTES`: per case its
     histories (samples x wheels x 4 rows), the irregularity of a chunk (held and stacked:
     twice) and its track state."""
+    from ..integrator import sample_stride
+
     if not models:
         return 1
     per_case = 1
     for m in models:
         nw = 4 if m.train is None else m.train.wheel_offsets.size
-        stride = max(1, round((m.config.output.sample_interval or m.time_step) / m.time_step))
-        samples = m.n_steps // stride + 1
+        samples = m.n_steps // sample_stride(m) + 1
         chunk = min(CHUNK_STEPS, m.n_steps)
         size = 8 * (samples * nw * 4 + 2 * chunk * nw + 3 * 4 * m.track_layout.n_dof)
         per_case = max(per_case, size)
