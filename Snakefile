@@ -49,7 +49,7 @@ include: "workflow/rules/verification.smk"
 
 onstart:
     # compile the time-stepping kernel once, before parallel jobs would each do it
-    from hsrdyna.backend import prepare_kernels
+    from hsrdyna.kernels.loader import prepare_kernels
 
     prepare_kernels()
     if SKIPPED:

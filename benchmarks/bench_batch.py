@@ -5,8 +5,8 @@
 
 For every speed of the study grid (or the ones given) the 16 cases of that speed (4
 wavelengths x 4 amplitudes, the default config) are solved twice: one at a time with
-``hsrdyna.integrator.integrate`` (the reference kernel) and together with
-``hsrdyna.batch.integrate_batch`` (the batched kernel). Both get the same models and the same
+``hsrdyna.solver.newmark.integrate`` (the reference kernel) and together with
+``hsrdyna.solver.batch.integrate_batch`` (the batched kernel). Both get the same models and the same
 static equilibria, so the times are the time-stepping work alone. The script then checks
 that every output of every case is bitwise equal between the two, and prints both times and
 the throughput ratio. Pin it to one core (``taskset -c 1``) so that the ratio is per core.
@@ -21,11 +21,11 @@ import numpy as np
 from _common import machine
 
 from hsrdyna import load_config
-from hsrdyna.backend import load_batch_kernels, load_kernels
-from hsrdyna.batch import integrate_batch
-from hsrdyna.equilibrium import static_equilibrium
-from hsrdyna.integrator import integrate
-from hsrdyna.model import build_model
+from hsrdyna.kernels.loader import load_batch_kernels, load_kernels
+from hsrdyna.model.build import build_model
+from hsrdyna.solver.batch import integrate_batch
+from hsrdyna.solver.equilibrium import static_equilibrium
+from hsrdyna.solver.newmark import integrate
 
 FIELDS = ("contact_force", "wheel_displacement", "rail_displacement_at_wheel",
           "irregularity_at_wheel", "max_contact_force", "min_contact_force", "loss_fraction",

@@ -1,7 +1,7 @@
 """Speed and memory of the base case on discrete track against continuous track.
 
 Runs in one process pinned to one core (``sched_setaffinity``): the integrator alone
-(``hsrdyna.integrator.integrate`` on a built model and its static equilibrium), warm, in
+(``hsrdyna.solver.newmark.integrate`` on a built model and its static equilibrium), warm, in
 interleaved rounds continuous / discrete so that the machine's drift hits both alike; then
 the case's own allocations (``tracemalloc`` around a warm ``simulate``) for rough zones of 25,
 100 and 400 m, to show that memory does not grow with the run length beyond the recorded
@@ -35,10 +35,10 @@ def main() -> None:
     args = ap.parse_args()
     os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
     from hsrdyna.config import load_config
-    from hsrdyna.equilibrium import static_equilibrium
-    from hsrdyna.integrator import integrate
-    from hsrdyna.model import build_model
+    from hsrdyna.model.build import build_model
     from hsrdyna.simulation import simulate
+    from hsrdyna.solver.equilibrium import static_equilibrium
+    from hsrdyna.solver.newmark import integrate
 
     cfgs = {
         "continuous": load_config(None),

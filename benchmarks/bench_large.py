@@ -52,8 +52,8 @@ def one(kind: str) -> dict:
     import resource
 
     import hsrdyna
-    from hsrdyna.integrator import integrate
-    from hsrdyna.model import build_model
+    from hsrdyna.model.build import build_model
+    from hsrdyna.solver.newmark import integrate
 
     if kind == "base":
         cfg = hsrdyna.load_config()

@@ -27,8 +27,8 @@ CASE = (300.0, 2.0, 0.5)  # speed [km/h], wavelength [m], amplitude [mm]
 def one(cars: int, repeat: int, length: float, run_out: float, corrector: str) -> dict:
     """Time one train in this process."""
     import hsrdyna
-    from hsrdyna.integrator import integrate
-    from hsrdyna.model import build_model
+    from hsrdyna.model.build import build_model
+    from hsrdyna.solver.newmark import integrate
 
     over = {
         "train.cars": cars,
@@ -63,8 +63,8 @@ def interleaved(cars: list[int], rounds: int) -> list[dict]:
     """Time every train count in one process, alternating, ``rounds`` times; the minimum per
     count (the least disturbed figure on a shared machine)."""
     import hsrdyna
-    from hsrdyna.integrator import integrate
-    from hsrdyna.model import build_model
+    from hsrdyna.model.build import build_model
+    from hsrdyna.solver.newmark import integrate
 
     models = {c: build_model(hsrdyna.load_config(overrides={"train.cars": c}), *CASE) for c in cars}
     for m in models.values():

@@ -29,8 +29,8 @@ def receptance() -> Path:
     from matplotlib.figure import Figure
 
     from hsrdyna.config import load_config
-    from hsrdyna.figures import save_figure
-    from hsrdyna.receptance import pinned_pinned_frequency, track_receptance
+    from hsrdyna.physics.receptance import pinned_pinned_frequency, track_receptance
+    from hsrdyna.plot.paper import save_figure
 
     cfg = load_config(ROOT / "config" / "examples" / "discrete_track.yaml")
     sp, rail = cfg.track.sleepers, cfg.track.rail
@@ -71,7 +71,7 @@ def transition() -> Path:
     from matplotlib.figure import Figure
 
     from hsrdyna.config import load_config
-    from hsrdyna.figures import save_figure
+    from hsrdyna.plot.paper import save_figure
     from hsrdyna.simulation import simulate
 
     cfg = load_config(ROOT / "config" / "examples" / "transition.yaml")
@@ -109,7 +109,7 @@ def figure5() -> Path:
     from matplotlib.figure import Figure
 
     from hsrdyna.config import load_config
-    from hsrdyna.figures import save_figure
+    from hsrdyna.plot.paper import save_figure
     from hsrdyna.simulation import simulate
 
     cont = load_config(None)

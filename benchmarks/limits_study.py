@@ -27,7 +27,7 @@ import pandas as pd
 from _common import DATA, machine
 
 import hsrdyna
-from hsrdyna.limits import hertz_period, rail_wavelength
+from hsrdyna.model.limits import hertz_period, rail_wavelength
 
 #: a short rough zone keeps the study at a few minutes on a busy machine
 BASE = {"irregularity.rough_length": 10.0, "solver.allow_unresolved": True}

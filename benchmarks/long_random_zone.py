@@ -16,9 +16,9 @@ import time
 from pathlib import Path
 
 import hsrdyna
-from hsrdyna.integrator import integrate
-from hsrdyna.model import build_model
-from hsrdyna.results import to_dataset, write_netcdf
+from hsrdyna.model.build import build_model
+from hsrdyna.outputs.dataset import to_dataset, write_netcdf
+from hsrdyna.solver.newmark import integrate
 
 
 def main(length: float, sample_interval: str = "default") -> None:

@@ -1,1 +1,1 @@
-../src/hsrdyna/schema.yaml
+../src/hsrdyna/config/schema.yaml

@@ -7,11 +7,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hsrdyna import backend, kernels_batch
-from hsrdyna.batch import batch_groups, integrate_batch, integrate_many
 from hsrdyna.errors import NonFiniteError
-from hsrdyna.integrator import integrate
-from hsrdyna.model import build_model
+from hsrdyna.kernels import batch as kernels_batch
+from hsrdyna.kernels import loader as backend
+from hsrdyna.model.build import build_model
+from hsrdyna.solver.batch import batch_groups, integrate_batch, integrate_many
+from hsrdyna.solver.newmark import integrate
 
 FIELDS = ("contact_force", "wheel_displacement", "rail_displacement_at_wheel",
           "irregularity_at_wheel", "max_contact_force", "min_contact_force", "loss_fraction",

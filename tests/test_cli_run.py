@@ -8,7 +8,7 @@ import xarray as xr
 
 import hsrdyna
 from hsrdyna.cli import main
-from hsrdyna.results import write_netcdf
+from hsrdyna.outputs.dataset import write_netcdf
 
 SHORT = ["--set", "irregularity.rough_length=3", "--set", "irregularity.rough_start=12"]
 CASE = ["--speed-kmh", "300", "--wavelength-m", "1.5", "--amplitude-mm", "0.5"]
@@ -36,7 +36,9 @@ def test_run_writes_a_self_describing_netcdf(tmp_path, capsys):
     assert ds.time.attrs["units"] == "s" and ds.contact_force.attrs["units"] == "N"
     assert ds.attrs["speed_kmh"] == 300 and ds.attrs["wavelength_m"] == 1.5
     assert ds.attrs["amplitude_mm"] == 0.5 and ds.attrs["hsrdyna_version"] == hsrdyna.__version__
-    cfg = hsrdyna.config.config_from_dict(hsrdyna.config.read_yaml(ds.attrs["config"]))
+    cfg = hsrdyna.config.loader.config_from_dict(
+        hsrdyna.config.yamlio.read_yaml(ds.attrs["config"])
+    )
     assert cfg.irregularity.rough_length == 3.0  # the full resolved config travels along
     # the DAF table printed is the file's
     for d in ds.daf.values:

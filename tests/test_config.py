@@ -18,7 +18,9 @@ def test_shipped_config_equals_schema_defaults():
 
 
 def test_schema_link_is_the_package_schema():
-    assert (ROOT / "config" / "schema.yaml").resolve() == hsrdyna.config.SCHEMA_PATH.resolve()
+    assert (
+        ROOT / "config" / "schema.yaml"
+    ).resolve() == hsrdyna.config.loader.SCHEMA_PATH.resolve()
 
 
 def test_every_schema_key_has_description_and_default():
@@ -29,7 +31,7 @@ def test_every_schema_key_has_description_and_default():
         else:
             assert "description" in node and "default" in node, ".".join(path)
 
-    walk(hsrdyna.config.schema(), [])
+    walk(hsrdyna.config.loader.schema(), [])
 
 
 def test_model_md_defaults(cfg):
@@ -68,7 +70,7 @@ def test_dotted_overrides_parse_values_as_yaml():
 
 def test_config_round_trips_through_its_yaml():
     c = load_config(overrides={"contact.hertz_constant": 9e10})
-    assert hsrdyna.config.config_from_dict(read_yaml(c.to_yaml())) == c
+    assert hsrdyna.config.loader.config_from_dict(read_yaml(c.to_yaml())) == c
 
 
 @pytest.mark.parametrize(

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from hsrdyna import config_reference as ref
+from hsrdyna.config import reference as ref
 from hsrdyna.config import schema
 
 COMMITTED = Path(__file__).parents[1] / "config" / "README.md"

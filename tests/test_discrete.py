@@ -7,15 +7,15 @@ import warnings
 import numpy as np
 import pytest
 
-from hsrdyna import kernel_abi as abi
 from hsrdyna.cli import main
 from hsrdyna.config import ConfigError, load_config
-from hsrdyna.equilibrium import static_equilibrium
-from hsrdyna.integrator import integrate, track_segments
-from hsrdyna.model import build_model
-from hsrdyna.receptance import pinned_pinned_frequency, track_receptance
-from hsrdyna.steady import linear_steady_state, steady_state_grid
-from hsrdyna.supports import assemble_track, discrete_window_mesh, ground_support
+from hsrdyna.kernels import abi
+from hsrdyna.model.build import build_model
+from hsrdyna.physics.receptance import pinned_pinned_frequency, track_receptance
+from hsrdyna.physics.supports import assemble_track, discrete_window_mesh, ground_support
+from hsrdyna.solver.equilibrium import static_equilibrium
+from hsrdyna.solver.newmark import integrate, track_segments
+from hsrdyna.steady.analytic import linear_steady_state, steady_state_grid
 from hsrdyna.verification import discrete as D
 
 DISCRETE = dict(D.DISCRETE_OVERRIDES)
@@ -254,7 +254,7 @@ def test_continuous_track_sections_follow_the_window_and_match_the_fixed_mesh():
 
 
 def test_fast_integrator_matches_the_monolithic_reference_on_discrete_track():
-    from hsrdyna.integrator import integrate_reference
+    from hsrdyna.solver.newmark import integrate_reference
 
     cfg = _cfg(**{"solver.mode": "fixed"})
     m = build_model(cfg, 300.0, 1.0, 0.5)
@@ -268,7 +268,7 @@ def test_fast_integrator_matches_the_monolithic_reference_on_discrete_track():
 
 
 def test_a_hanging_sleeper_softens_the_rail_above_it():
-    from hsrdyna.supports import discrete_fixed_mesh
+    from hsrdyna.physics.supports import discrete_fixed_mesh
 
     cfg = _cfg()
     hang = _cfg(**{"track.sections": [{"start": 0.2, "end": 0.4,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hsrdyna import figures
+from hsrdyna.plot import paper as figures
 from test_study import fake_case
 
 

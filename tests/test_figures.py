@@ -1,11 +1,12 @@
-"""Unit tests of hsrdyna.figures on fake data (they need no solver)."""
+"""Unit tests of hsrdyna.plot.paper on fake data (they need no solver)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from hsrdyna import figures, study
+from hsrdyna import study
+from hsrdyna.plot import paper as figures
 from test_study import GRID, fake_case, write_fake
 
 

@@ -9,19 +9,19 @@ import numpy as np
 import pytest
 
 import hsrdyna
-from hsrdyna import kernel_abi as abi
-from hsrdyna.equilibrium import static_equilibrium
-from hsrdyna.integrator import integrate
-from hsrdyna.limits import UnresolvedInputWarning
-from hsrdyna.model import build_model
-from hsrdyna.observation import (
+from hsrdyna.kernels import abi
+from hsrdyna.model.build import build_model
+from hsrdyna.model.limits import UnresolvedInputWarning
+from hsrdyna.outputs.observation import (
     nearest_sleeper,
     pack_points,
     sleeper_ground_force,
     split_observation,
 )
-from hsrdyna.supports import ground_support
-from hsrdyna.track import Mesh
+from hsrdyna.physics.supports import ground_support
+from hsrdyna.physics.track import Mesh
+from hsrdyna.solver.equilibrium import static_equilibrium
+from hsrdyna.solver.newmark import integrate
 from hsrdyna.verification import discrete as D
 
 DISCRETE = dict(D.DISCRETE_OVERRIDES)

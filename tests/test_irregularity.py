@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from hsrdyna.config import ConfigError, load_config
-from hsrdyna.irregularity import SinusoidalRoughZone, from_params, rough_zone_length
-from hsrdyna.model import build_model
+from hsrdyna.model.build import build_model
+from hsrdyna.physics.irregularity import SinusoidalRoughZone, from_params, rough_zone_length
 
 
 def test_profile_is_the_sine_inside_and_zero_outside():

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from hsrdyna.config import ConfigError
-from hsrdyna.irregularity import (
+from hsrdyna.model.build import build_model
+from hsrdyna.physics.irregularity import (
     CompositeProfile,
     Dip,
     DippedJoint,
@@ -30,7 +31,6 @@ from hsrdyna.irregularity import (
     wheel_flats_from_list,
     write_profile_csv,
 )
-from hsrdyna.model import build_model
 
 OFFSETS = np.array([10.85, 7.85, -7.85, -10.85])  # default wheel offsets [m]
 

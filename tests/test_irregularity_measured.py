@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from hsrdyna.config import ConfigError
-from hsrdyna.irregularity import (
+from hsrdyna.physics.irregularity import (
     GermanSpectrum,
     MeasuredProfile,
     RandomProfile,

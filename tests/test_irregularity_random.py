@@ -7,7 +7,7 @@ import pytest
 from scipy.signal import welch
 
 from hsrdyna.config import ConfigError
-from hsrdyna.irregularity import (
+from hsrdyna.physics.irregularity import (
     FRASpectrum,
     GermanSpectrum,
     RandomProfile,

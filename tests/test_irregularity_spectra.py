@@ -7,7 +7,12 @@ import pytest
 from scipy.integrate import quad
 
 from hsrdyna.config import ConfigError
-from hsrdyna.irregularity import FRASpectrum, GermanSpectrum, RandomProfile, spectrum_from_key
+from hsrdyna.physics.irregularity import (
+    FRASpectrum,
+    GermanSpectrum,
+    RandomProfile,
+    spectrum_from_key,
+)
 
 BAND = (2 * np.pi / 50.0, 2 * np.pi / 1.0)  # lambda = 1-50 m [rad/m]
 

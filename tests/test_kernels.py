@@ -13,10 +13,13 @@ import numpy as np
 import pytest
 from scipy.linalg import cholesky_banded
 
-from hsrdyna import backend, kernel_abi, kernels, kernels_batch
-from hsrdyna.integrator import _proportional, integrate
-from hsrdyna.model import build_model
-from hsrdyna.track import banded_to_dense
+from hsrdyna.kernels import abi as kernel_abi
+from hsrdyna.kernels import batch as kernels_batch
+from hsrdyna.kernels import loader as backend
+from hsrdyna.kernels import step as kernels
+from hsrdyna.model.build import build_model
+from hsrdyna.physics.track import banded_to_dense
+from hsrdyna.solver.newmark import _proportional, integrate
 
 
 @pytest.fixture(scope="module")

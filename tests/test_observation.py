@@ -10,17 +10,17 @@ from scipy.linalg import eig
 from scipy.signal import periodogram
 
 import hsrdyna
-from hsrdyna.integrator import integrate
-from hsrdyna.model import build_model
-from hsrdyna.observation import split_observation
-from hsrdyna.octave import (
+from hsrdyna.model.build import build_model
+from hsrdyna.outputs.observation import split_observation
+from hsrdyna.outputs.octave import (
     ACCELERATION_REFERENCE,
     FORCE_REFERENCE,
     band_centres,
     spectra_dataset,
     third_octave_levels,
 )
-from hsrdyna.vehicle import half_vehicle
+from hsrdyna.physics.vehicle import half_vehicle
+from hsrdyna.solver.newmark import integrate
 
 
 def test_band_centres_are_iec_base_10():

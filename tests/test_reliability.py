@@ -15,10 +15,10 @@ import numpy as np
 import pytest
 
 import hsrdyna
-from hsrdyna import limits
 from hsrdyna.config import ConfigError, ConfigTypeError, dump_yaml, load_config, read_yaml
-from hsrdyna.model import build_model
-from hsrdyna.steady import linear_steady_state
+from hsrdyna.model import limits
+from hsrdyna.model.build import build_model
+from hsrdyna.steady.analytic import linear_steady_state
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 #: a short run: wheel 1 starts at 10.85 m, a 1.5 m rough zone just ahead of it
@@ -108,9 +108,9 @@ def test_set_values_follow_yaml_12():
 
 
 def test_dump_yaml_of_the_default_config_is_stable_and_reads_back():
-    d = hsrdyna.config.default_config_dict()
+    d = hsrdyna.config.loader.default_config_dict()
     text = dump_yaml(d)
-    assert text == dump_yaml(hsrdyna.config.default_config_dict())
+    assert text == dump_yaml(hsrdyna.config.loader.default_config_dict())
     assert "car_body_pitch_inertia: 1340000.0" in text and "tolerance: 1.0e-10" in text
     assert read_yaml(text) == d
 
@@ -371,7 +371,7 @@ def test_cli_refusal_exits_2_and_writes_no_file(tmp_path, args):
 
 # ------------------------------------------------------------------------------ check_model
 def test_check_model_refuses_what_build_model_refuses_without_building(cfg):
-    from hsrdyna.model import check_model
+    from hsrdyna.model.build import check_model
 
     bad = [
         (cfg.replace({"solver.time_step": 6e-4}), (330, 0.8, 0.5)),
@@ -407,7 +407,7 @@ def test_check_model_refuses_what_build_model_refuses_without_building(cfg):
     [{"speeds_kmh": ["150"]}, {"wavelengths_m": [1.0, True]}, {"amplitudes_mm": ["0.2"]}],
 )
 def test_steady_grid_refuses_strings_and_bools_as_numbers(cfg, grid):
-    from hsrdyna.steady import steady_state_grid
+    from hsrdyna.steady.analytic import steady_state_grid
 
     with pytest.raises(ConfigTypeError, match="must be a finite number"):
         steady_state_grid(cfg, **grid)

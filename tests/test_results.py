@@ -15,7 +15,7 @@ import pytest
 import xarray as xr
 
 import hsrdyna
-from hsrdyna.results import CONTACT_LOSS_FLAGS, write_netcdf
+from hsrdyna.outputs.dataset import CONTACT_LOSS_FLAGS, write_netcdf
 
 TINY = Path(__file__).parent / "data" / "tiny.yaml"
 

@@ -11,14 +11,14 @@ import pytest
 from scipy.linalg import eigh
 
 import hsrdyna
-from hsrdyna.contact import hertz_force
-from hsrdyna.equilibrium import static_equilibrium
 from hsrdyna.errors import ConvergenceError, MeshError, NonFiniteError, SolverError
-from hsrdyna.integrator import State, integrate, integrate_reference
-from hsrdyna.model import build_model
-from hsrdyna.steady import moving_load_deflection
-from hsrdyna.track import banded_to_dense
-from hsrdyna.vehicle import WHEEL_DOFS
+from hsrdyna.model.build import build_model
+from hsrdyna.physics.contact import hertz_force
+from hsrdyna.physics.track import banded_to_dense
+from hsrdyna.physics.vehicle import WHEEL_DOFS
+from hsrdyna.solver.equilibrium import static_equilibrium
+from hsrdyna.solver.newmark import State, integrate, integrate_reference
+from hsrdyna.steady.analytic import moving_load_deflection
 
 
 @pytest.mark.parametrize("mode", ["window", "fixed"])

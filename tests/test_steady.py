@@ -1,4 +1,4 @@
-"""Tests of the frequency-domain steady state (hsrdyna.steady) against independent references."""
+"""Tests of the frequency-domain steady state (hsrdyna.steady.analytic) against independent references."""
 
 from __future__ import annotations
 
@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 
 import hsrdyna
-from hsrdyna import cli, steady
-from hsrdyna.vehicle import half_vehicle
+from hsrdyna import cli
+from hsrdyna.physics.vehicle import half_vehicle
+from hsrdyna.steady import analytic as steady
 
 CFG = hsrdyna.load_config()
 EI = CFG.track.rail.bending_stiffness
@@ -213,7 +214,7 @@ def test_steady_state_is_consistent():
     phase = 2 * np.pi * (hv.wheel_offsets - CFG.irregularity.rough_start) / 1.0
     assert np.allclose(st.irregularity, 0.5e-3 * np.exp(1j * phase))
     # linearised Hertz spring 1.5 K_H^(2/3) P0^(1/3)
-    kH = hsrdyna.contact.zhai_hertz_constant(0.46)
+    kH = hsrdyna.physics.contact.zhai_hertz_constant(0.46)
     assert kh == pytest.approx(1.5 * kH ** (2 / 3) * st.static_wheel_load ** (1 / 3), rel=1e-14)
 
 

@@ -15,10 +15,10 @@ import xarray as xr
 import hsrdyna
 from hsrdyna import study
 from hsrdyna.config import StudyParams, config_from_dict
-from hsrdyna.results import case_config_yaml
+from hsrdyna.outputs.dataset import case_config_yaml
+from hsrdyna.physics.vehicle import wheel_offsets
 from hsrdyna.study import Case
 from hsrdyna.units import M_PER_MM, kmh_to_m_per_s
-from hsrdyna.vehicle import wheel_offsets
 
 FAKE_F_HZ = 60.0  # free-vibration frequency of the fake wheel force [Hz]
 
@@ -307,7 +307,7 @@ def test_rough_zone_step_and_summary_note(fake_results):
 @pytest.mark.parametrize("zero_crossing", [True, False])
 @pytest.mark.parametrize(("speed", "lam"), [(100.0, 1.5), (250.0, 0.7), (400.0, 3.0)])
 def test_case_steps_equal_the_models_run_length(zero_crossing, speed, lam):
-    from hsrdyna.model import build_model
+    from hsrdyna.model.build import build_model
 
     cfg = hsrdyna.load_config(
         overrides={

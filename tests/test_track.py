@@ -9,8 +9,7 @@ import pytest
 from scipy.integrate import quad
 from scipy.linalg import solveh_banded
 
-from hsrdyna.steady import winkler_deflection
-from hsrdyna.track import (
+from hsrdyna.physics.track import (
     assemble,
     banded_to_dense,
     element_matrices,
@@ -20,7 +19,8 @@ from hsrdyna.track import (
     uniform_mesh,
     window_mesh,
 )
-from hsrdyna.vehicle import wheel_offsets
+from hsrdyna.physics.vehicle import wheel_offsets
+from hsrdyna.steady.analytic import winkler_deflection
 
 
 @pytest.mark.parametrize("length", [0.25, 0.5, 1.3])

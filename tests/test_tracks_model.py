@@ -15,8 +15,9 @@ import xarray as xr
 import hsrdyna
 from hsrdyna.cli import main
 from hsrdyna.config import DippedJointParams, WheelFlatParams
-from hsrdyna.excitation import case_excitation, rail_profile
-from hsrdyna.irregularity import (
+from hsrdyna.model.build import build_model, check_model, run_length
+from hsrdyna.model.excitation import case_excitation, rail_profile
+from hsrdyna.physics.irregularity import (
     CompositeProfile,
     NoIrregularity,
     RandomProfile,
@@ -27,7 +28,6 @@ from hsrdyna.irregularity import (
     sample,
     write_profile_csv,
 )
-from hsrdyna.model import build_model, check_model, run_length
 
 JOINT = {"kind": "dipped_joint", "position": 30.0, "half_angle": 0.002, "half_length": 1.0}
 FLAT = {"wheel": 4, "length": 0.05, "first_contact": 0.0}
@@ -102,7 +102,7 @@ def test_random_case_file_names_its_track(cfg, tmp_path):
                      "irregularity.random.length": 30.0})  # fmt: skip
     ds = hsrdyna.simulate(c, speed_kmh=300, progress=False)
     path = tmp_path / "case.nc"
-    hsrdyna.results.write_netcdf(ds, path)
+    hsrdyna.outputs.dataset.write_netcdf(ds, path)
     with xr.open_dataset(path) as back:
         a = back.attrs
         assert a["irregularity_kind"] == "random"

@@ -1,4 +1,4 @@
-"""DAF statistics over seeds and Eisenmann's dynamic factor (hsrdyna.statistics)."""
+"""DAF statistics over seeds and Eisenmann's dynamic factor (hsrdyna.outputs.daf)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from hsrdyna.statistics import daf_statistics, eisenmann_factor
+from hsrdyna.outputs.daf import daf_statistics, eisenmann_factor
 
 SEED = "irregularity.random.seed"
 

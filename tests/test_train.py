@@ -15,10 +15,10 @@ import pytest
 
 import hsrdyna
 from hsrdyna.config import ConfigError
-from hsrdyna.equilibrium import static_equilibrium
-from hsrdyna.integrator import integrate
-from hsrdyna.model import build_model
-from hsrdyna.observation import GROUND_BAY, observation_row, split_observation
+from hsrdyna.model.build import build_model
+from hsrdyna.outputs.observation import GROUND_BAY, observation_row, split_observation
+from hsrdyna.solver.equilibrium import static_equilibrium
+from hsrdyna.solver.newmark import integrate
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -27,7 +27,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def _quiet_unresolved():
     import warnings
 
-    from hsrdyna.limits import UnresolvedInputWarning
+    from hsrdyna.model.limits import UnresolvedInputWarning
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UnresolvedInputWarning)

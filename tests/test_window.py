@@ -6,13 +6,13 @@ import numpy as np
 import pytest
 
 import hsrdyna
-from hsrdyna import kernel_abi
-from hsrdyna.kernels import reinject
-from hsrdyna.model import build_model
-from hsrdyna.progress import ProgressBar
-from hsrdyna.track import window_mesh
-from hsrdyna.vehicle import wheel_offsets
-from hsrdyna.window import reinject_reference
+from hsrdyna.kernels import abi as kernel_abi
+from hsrdyna.kernels.step import reinject
+from hsrdyna.model.build import build_model
+from hsrdyna.physics.track import window_mesh
+from hsrdyna.physics.vehicle import wheel_offsets
+from hsrdyna.solver.progress import ProgressBar
+from hsrdyna.solver.reference import reinject_reference
 
 
 def _mesh(cfg):

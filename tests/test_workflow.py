@@ -262,7 +262,7 @@ def test_repro_passes_then_names_a_difference(study_dir, tmp_path):
     f = ds["contact_force"].values.copy()
     f[5, 0] = np.nextafter(f[5, 0], np.inf)
     ds["contact_force"] = (ds["contact_force"].dims, f, ds["contact_force"].attrs)
-    from hsrdyna.results import write_netcdf
+    from hsrdyna.outputs.dataset import write_netcdf
 
     write_netcdf(ds, path)
     proc = snakemake(work, "repro", "--cores", "2", check=False)
@@ -277,7 +277,7 @@ def test_report(study_dir):
     snakemake(study_dir, "--report", "results/report.html")
     html = (study_dir / "results" / "report.html").read_text(errors="replace")
     assert "fig5_daf_wavelength.png" in html
-    # the captions render the figure rules' params (the options of hsrdyna.figures)
+    # the captions render the figure rules' params (the options of hsrdyna.plot.paper)
     assert "at amplitude a = 0.5 mm" in html and "t = 0.2 s" in html  # tiny.yaml
 
 

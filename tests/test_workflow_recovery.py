@@ -124,7 +124,7 @@ def test_case_of_other_physics_is_refused_by_name(copy, tmp_path):
     assert main(["study-solve", "--missing", "--config", str(other), "--results", results]) == 2
     # a file of the other physics put into the gap (e.g. copied from another study)
     import hsrdyna
-    from hsrdyna.results import write_netcdf
+    from hsrdyna.outputs.dataset import write_netcdf
 
     ds = hsrdyna.simulate(other, **study.parse_case_path(first).kwargs, progress=False)
     write_netcdf(ds, first)

@@ -17,7 +17,7 @@ import yaml
 
 from hsrdyna import study
 from hsrdyna.config import ConfigError, load_config
-from hsrdyna.statistics import eisenmann_factor
+from hsrdyna.outputs.daf import eisenmann_factor
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEFILE = ROOT / "Snakefile"

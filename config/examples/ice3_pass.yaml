@@ -7,7 +7,7 @@
 #
 # Made the figures in docs/figures/ with:
 #   hsrdyna run --config config/examples/ice3_pass.yaml --speed-kmh 300 --output ice3_pass.nc
-#   python -m hsrdyna.pass_figure ice3_pass.nc --point 150 --output docs/figures/ice3_pass
+#   python -m hsrdyna.plot.ground_pass ice3_pass.nc --point 150 --output docs/figures/ice3_pass
 vehicle:
   car_body_mass: 47800.0
   car_body_pitch_inertia: 1.957888e+6

@@ -88,7 +88,7 @@ fig.savefig(WORK / "contact_force.png", dpi=100)
 # - a physical value that holds for the whole study: a stiffer foundation;
 # - a small grid and the quick settings from above.
 #
-# The package's reader is used (`hsrdyna.config.read_yaml`): it reads YAML 1.2, as the
+# The package's reader is used (`hsrdyna.config.yamlio.read_yaml`): it reads YAML 1.2, as the
 # workflow does, so that `8e7` is a number everywhere.
 
 # %%

@@ -9,7 +9,7 @@ try:
 except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0+unknown"
 
-from .config import Config, ConfigError, load_config  # noqa: E402
+from hsrdyna.config import Config, ConfigError, load_config  # noqa: E402
 
 __all__ = ["Config", "ConfigError", "load_config", "simulate", "__version__"]
 
@@ -17,7 +17,7 @@ __all__ = ["Config", "ConfigError", "load_config", "simulate", "__version__"]
 def __getattr__(name: str):
     # simulate pulls in numba; import it lazily so that `hsrdyna --help` stays quick
     if name == "simulate":
-        from .simulation import simulate
+        from hsrdyna.simulation import simulate
 
         return simulate
     raise AttributeError(name)

@@ -2,7 +2,7 @@
 
 Two kinds, which every front end maps the same way (the command line: exit 2 and exit 3):
 
-* :class:`hsrdyna.config.ConfigError` (a ``ValueError``): input the user can fix — an unknown
+* :class:`ConfigError` (a ``ValueError``): input the user can fix — an unknown
   key, a wrong type or unit, a value out of range, a case the model cannot resolve;
 * :class:`SolverError` (a ``RuntimeError``): the run itself failed — a Newton step that does not
   converge, a wheel that leaves the mesh, a state that is no longer finite. The message says
@@ -11,7 +11,25 @@ Two kinds, which every front end maps the same way (the command line: exit 2 and
 
 from __future__ import annotations
 
-__all__ = ["SolverError", "ConvergenceError", "MeshError", "NonFiniteError"]
+__all__ = [
+    "ConfigError",
+    "ConfigTypeError",
+    "SolverError",
+    "ConvergenceError",
+    "MeshError",
+    "NonFiniteError",
+]
+
+
+class ConfigError(ValueError):
+    """A configuration value is unknown, of the wrong type, out of range or inconsistent."""
+
+
+class ConfigTypeError(ConfigError, TypeError):
+    """A Python argument of the wrong type (a list for a mapping, a bool or str for a number).
+
+    Both a :class:`ConfigError` (the command line exits 2) and a ``TypeError``.
+    """
 
 
 class SolverError(RuntimeError):

@@ -9,11 +9,11 @@ from typing import Any
 
 import xarray as xr
 
-from .config import Config, ConfigTypeError, config_from_dict, load_config
-from .integrator import integrate
-from .model import build_model
-from .progress import ProgressBar
-from .results import to_dataset
+from hsrdyna.config import Config, ConfigTypeError, config_from_dict, load_config
+from hsrdyna.model.build import build_model
+from hsrdyna.outputs.dataset import to_dataset
+from hsrdyna.solver.newmark import integrate
+from hsrdyna.solver.progress import ProgressBar
 
 __all__ = ["simulate"]
 
@@ -49,7 +49,7 @@ def simulate(
     -------
     xarray.Dataset
         Time histories, DAF per wheel and rail snapshots, with units and full metadata
-        (see :func:`hsrdyna.results.to_dataset`).
+        (see :func:`hsrdyna.outputs.dataset.to_dataset`).
 
     Raises
     ------
@@ -57,7 +57,7 @@ def simulate(
         Bad configuration or case parameters, or a case beyond the limits of docs/limits.md
         (unresolved, a rough zone the wheels do not all cross, too many steps or too much
         memory); nothing has been computed then.
-    hsrdyna.config.ConfigTypeError
+    hsrdyna.errors.ConfigTypeError
         (a ConfigError and a TypeError) An argument of the wrong type.
     hsrdyna.errors.ConvergenceError
         A Newton-Raphson step did not converge.

@@ -7,7 +7,7 @@ import sys
 
 from hsrdyna import study as hs
 from hsrdyna.config import config_from_dict
-from hsrdyna.figures import FIGURE_NAMES, FIGURE_SOURCES, figure_options
+from hsrdyna.plot.paper import FIGURE_NAMES, FIGURE_SOURCES, figure_options
 
 # The config as the package resolves it (defaults filled, numbers normalised), so a value
 # written as 24000 or 24000.0 or left at its default gives the same params and no rerun.
@@ -20,7 +20,7 @@ LAYOUT = hs.StudyLayout.of(CFG.study)
 RESULTS = str(LAYOUT.results)
 LOGS = str(LAYOUT.logs)
 # Every case (extra axes of study.axes validated and resolved), checked with the model's
-# own validation (hsrdyna.model.check_model): a case the model refuses stops the workflow
+# own validation (hsrdyna.model.build.check_model): a case the model refuses stops the workflow
 # here, naming the case and the key. STEPS: Newmark steps per case, for the job runtimes.
 GRID = hs.study_grid(CFG)
 STEPS = hs.check_cases(CFG, GRID)

@@ -1,7 +1,7 @@
 # Figures 3-6 as PNG (in the report) and PDF, one rule per figure generated in the loop below,
 # for the paper's study only (no study.axes: common.smk, PAPER_STUDY).
-# Figures 3 and 4 draw the base case, 5 and 6 the study table (hsrdyna.figures.FIGURE_SOURCES);
-# each is drawn by hsrdyna.figures.draw_figure with the options of figure_options.
+# Figures 3 and 4 draw the base case, 5 and 6 the study table (hsrdyna.plot.paper.FIGURE_SOURCES);
+# each is drawn by hsrdyna.plot.paper.draw_figure with the options of figure_options.
 FIGURE_MESSAGES = {
     3: f"Figure 3: rail displacement at wheel 1 and its spectrum, {BASE.label()}",
     4: f"Figure 4: contact force of wheel 1 and the deformed rail, {BASE.label()}",

@@ -2,7 +2,7 @@
 # profiles only: refused otherwise when the workflow plans, naming the key) adds the DAF
 # statistics over the seeds per combination of the other axes and wheel (daf_stats.parquet
 # and .csv: hsrdyna.study.make_stats), their figure against speed beside Eisenmann's factor
-# (hsrdyna.stats_figure) and the summary (hsrdyna.study.write_stats_summary). Every other
+# (hsrdyna.plot.daf_speed) and the summary (hsrdyna.study.write_stats_summary). Every other
 # numeric axis gets a figure of the DAF against it (figures/daf_vs_KEY.png).
 AXIS_FIGURE_KEYS = hs.axis_figure_keys(CFG)
 STATS_OUTPUTS = (

@@ -4,7 +4,7 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821, SIM115
 
-from hsrdyna import figures  # noqa: E402
+from hsrdyna.plot import paper as figures  # noqa: E402
 
 figures.draw_figure(
     snakemake.params["figure"],  # noqa: F821

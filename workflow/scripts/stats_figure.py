@@ -4,7 +4,7 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821, SIM115
 
-from hsrdyna.stats_figure import draw_stats_figure  # noqa: E402
+from hsrdyna.plot.daf_speed import draw_stats_figure  # noqa: E402
 
 draw_stats_figure(
     snakemake.input["stats"],  # noqa: F821

@@ -11,7 +11,7 @@ Shared options and number parsing live in :mod:`~hsrdyna.cli.common`.
 ====  ==========================================================================
 0     success
 1     a check failed (``repro-check`` found a difference)
-2     bad input: a usage error or a :class:`~hsrdyna.config.ConfigError`, one line
+2     bad input: a usage error or a :class:`~hsrdyna.errors.ConfigError`, one line
       ``hsrdyna: error: ...`` on stderr
 3     the solver failed (:class:`~hsrdyna.errors.SolverError`), one line
       ``hsrdyna: solver error: ...`` on stderr
@@ -27,8 +27,8 @@ import logging
 import sys
 from collections.abc import Sequence
 
-from . import common, profile, run, steady, study, verify
-from .common import Parser, UsageError
+from hsrdyna.cli import common, profile, run, steady, study, verify
+from hsrdyna.cli.common import Parser, UsageError
 
 __all__ = ["main", "build_parser"]
 
@@ -38,7 +38,7 @@ _GROUPS = (run, steady, study, verify, profile)
 
 def build_parser() -> Parser:
     """The ``hsrdyna`` argument parser with every subcommand."""
-    from .. import __version__
+    from hsrdyna import __version__
 
     parser = Parser(
         prog="hsrdyna",
@@ -69,8 +69,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv : sequence of str, optional
         The arguments (default ``sys.argv[1:]``).
     """
-    from ..config import ConfigError
-    from ..errors import SolverError
+    from hsrdyna.config import ConfigError
+    from hsrdyna.errors import SolverError
 
     handler: logging.Handler | None = None
     try:

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import argparse
 
-from .common import (
+from hsrdyna.cli.common import (
     add_config_arguments,
     add_sinusoid_arguments,
     check_sinusoid_arguments,
@@ -45,7 +45,7 @@ def _number(text: str) -> float:
 
 
 def _profile(args: argparse.Namespace) -> int:
-    from ..config import ConfigError
+    from hsrdyna.config import ConfigError
 
     csv_path = output_path(args.output, "--output")
     png_path = output_path(args.figure, "--figure")
@@ -56,8 +56,8 @@ def _profile(args: argparse.Namespace) -> int:
 
     import numpy as np
 
-    from ..excitation import rail_profile
-    from ..irregularity import (
+    from hsrdyna.model.excitation import rail_profile
+    from hsrdyna.physics.irregularity import (
         RandomProfile,
         estimate_psd,
         profile_attributes,
@@ -87,7 +87,7 @@ def _profile(args: argparse.Namespace) -> int:
     segment = args.segment_length or min(512.0, (end - start) / 4)
     omega, psd = estimate_psd(eta, spacing, segment)
     if png_path is not None:
-        from ..profile_figure import profile_figure, save_png
+        from hsrdyna.plot.profile import profile_figure, save_png
 
         target = band = None
         label = ""

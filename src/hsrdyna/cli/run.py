@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING, Any
 
-from .common import (
+from hsrdyna.cli.common import (
     UNITS,
     add_config_arguments,
     add_sinusoid_arguments,
@@ -92,7 +92,7 @@ def case_summary(ds: xr.Dataset) -> dict[str, Any]:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from ..simulation import simulate
+    from hsrdyna.simulation import simulate
 
     out = output_path(args.output, "--output")
     cfg = config_from_args(args)
@@ -104,7 +104,7 @@ def _run(args: argparse.Namespace) -> int:
         amplitude_mm=args.amplitude_mm,
     )
     if out is not None:
-        from ..results import write_netcdf
+        from hsrdyna.outputs.dataset import write_netcdf
 
         write_netcdf(ds, out)
         status(f"wrote {out}")

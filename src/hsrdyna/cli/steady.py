@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING
 
-from .common import (
+from hsrdyna.cli.common import (
     UNITS,
     add_config_arguments,
     config_from_args,
@@ -30,7 +30,7 @@ _CASE_OPTIONS = (
 
 
 def grid_table(ds: xr.Dataset) -> pd.DataFrame:
-    """One row per case and wheel of a :func:`hsrdyna.steady.steady_state_grid` result.
+    """One row per case and wheel of a :func:`hsrdyna.steady.analytic.steady_state_grid` result.
 
     Columns ``speed_kmh, wavelength_m, amplitude_mm, wheel, frequency_Hz,
     force_amplitude_N, static_wheel_load_N, daf_lin, contact_loss_predicted``.
@@ -61,9 +61,9 @@ def grid_table(ds: xr.Dataset) -> pd.DataFrame:
 
 
 def _cmd_grid(args: argparse.Namespace) -> int:
-    from ..config import ConfigError
-    from ..fileio import atomic_write
-    from ..steady import steady_state_grid
+    from hsrdyna.config import ConfigError
+    from hsrdyna.fileio import atomic_write
+    from hsrdyna.steady.analytic import steady_state_grid
 
     given = [option for option, attr in _CASE_OPTIONS if getattr(args, attr) is not None]
     if given:
@@ -84,8 +84,8 @@ def _cmd_grid(args: argparse.Namespace) -> int:
 def _cmd_steady(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from ..config import ConfigError
-    from ..steady import linear_steady_state
+    from hsrdyna.config import ConfigError
+    from hsrdyna.steady.analytic import linear_steady_state
 
     if args.grid:
         return _cmd_grid(args)

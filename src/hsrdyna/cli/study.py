@@ -12,7 +12,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .common import (
+from hsrdyna.cli.common import (
     UNITS,
     add_config_arguments,
     add_results_argument,
@@ -23,21 +23,21 @@ from .common import (
 )
 
 if TYPE_CHECKING:
-    from ..config import Config
-    from ..study import StudyLayout
+    from hsrdyna.config import Config
+    from hsrdyna.study import StudyLayout
 
 __all__ = ["register"]
 
 
 def _layout(args: argparse.Namespace, cfg: Config) -> StudyLayout:
-    from ..study import StudyLayout
+    from hsrdyna.study import StudyLayout
 
     return StudyLayout.of(cfg.study, None if args.results is None else Path(args.results))
 
 
 def _grid_paths(cfg: Config, layout: StudyLayout) -> list[Path]:
-    from ..config import ConfigError
-    from ..study import study_grid
+    from hsrdyna.config import ConfigError
+    from hsrdyna.study import study_grid
 
     paths = [layout.case(c) for c in study_grid(cfg)]
     missing = [p for p in paths if not p.exists()]
@@ -50,7 +50,7 @@ def _grid_paths(cfg: Config, layout: StudyLayout) -> list[Path]:
 
 
 def _cmd_grid(args: argparse.Namespace) -> int:
-    from ..study import batches, check_cases, study_grid
+    from hsrdyna.study import batches, check_cases, study_grid
 
     cfg = config_from_args(args)
     layout = _layout(args, cfg)
@@ -68,7 +68,7 @@ def _cmd_grid(args: argparse.Namespace) -> int:
 
 
 def _cmd_solve(args: argparse.Namespace) -> int:
-    from ..study import check_cases, run_cases, study_grid
+    from hsrdyna.study import check_cases, run_cases, study_grid
 
     cfg = config_from_args(args)
     layout = _layout(args, cfg)
@@ -83,7 +83,7 @@ def _cmd_solve(args: argparse.Namespace) -> int:
 
 
 def _cmd_table(args: argparse.Namespace) -> int:
-    from ..study import make_table
+    from hsrdyna.study import make_table
 
     cfg = config_from_args(args)
     layout = _layout(args, cfg)
@@ -95,7 +95,7 @@ def _cmd_table(args: argparse.Namespace) -> int:
 def _paper_study(cfg: Config, what: str) -> None:
     """Refuse ``what`` (the summary, the figures) for a study other than the paper's (extra
     axes, or an irregularity kind other than sinusoidal)."""
-    from ..config import ConfigError
+    from hsrdyna.config import ConfigError
 
     key = "study.axes" if cfg.study.axes else "irregularity.kind"
     if cfg.study.axes:
@@ -111,9 +111,9 @@ def _paper_study(cfg: Config, what: str) -> None:
 
 
 def _cmd_stats(args: argparse.Namespace) -> int:
-    from ..config import ConfigError
-    from ..stats_figure import draw_axis_figure, draw_stats_figure
-    from ..study import SEED_AXIS, axis_figure_keys, make_stats, write_stats_summary
+    from hsrdyna.config import ConfigError
+    from hsrdyna.plot.daf_speed import draw_axis_figure, draw_stats_figure
+    from hsrdyna.study import SEED_AXIS, axis_figure_keys, make_stats, write_stats_summary
 
     cfg = config_from_args(args)
     layout = _layout(args, cfg)
@@ -141,7 +141,7 @@ def _cmd_stats(args: argparse.Namespace) -> int:
 
 
 def _cmd_summary(args: argparse.Namespace) -> int:
-    from ..study import base_case, write_summary
+    from hsrdyna.study import base_case, write_summary
 
     cfg = config_from_args(args)
     _paper_study(cfg, "the summary")
@@ -153,8 +153,8 @@ def _cmd_summary(args: argparse.Namespace) -> int:
 
 
 def _cmd_figures(args: argparse.Namespace) -> int:
-    from ..figures import study_figures
-    from ..study import base_case
+    from hsrdyna.plot.paper import study_figures
+    from hsrdyna.study import base_case
 
     cfg = config_from_args(args)
     _paper_study(cfg, "Figures 3-6")
@@ -166,7 +166,7 @@ def _cmd_figures(args: argparse.Namespace) -> int:
 
 
 def _cmd_repro(args: argparse.Namespace) -> int:
-    from ..study import ReproError, repro_cases, repro_solve, write_repro_report
+    from hsrdyna.study import ReproError, repro_cases, repro_solve, write_repro_report
 
     cfg = config_from_args(args)
     layout = _layout(args, cfg)

@@ -5,13 +5,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from .common import add_config_arguments, config_from_args, output_path, status
+from hsrdyna.cli.common import add_config_arguments, config_from_args, output_path, status
 
 __all__ = ["register"]
 
 
 def _cmd_verify(args: argparse.Namespace) -> int:
-    from ..verification import write_report
+    from hsrdyna.verification import write_report
 
     output_path(Path(args.outdir) / "verification.md", "--outdir")
     cfg = config_from_args(args)

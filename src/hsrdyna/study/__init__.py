@@ -12,18 +12,18 @@ One module per job:
 - :mod:`~hsrdyna.study.table`: the DAF table, Parquet and CSV (:func:`make_table`);
 - :mod:`~hsrdyna.study.analysis`: resonant speeds, wheel-on-track frequency, base case;
 - :mod:`~hsrdyna.study.summary`: the Markdown summary (:func:`write_summary`);
-- :mod:`~hsrdyna.study.stats`: the DAF statistics over seeds and their summary beside
+- :mod:`~hsrdyna.study.seeds`: the DAF statistics over seeds and their summary beside
   Eisenmann's factor (:func:`make_stats`, :func:`write_stats_summary`);
 - :mod:`~hsrdyna.study.repro`: the reproducibility sample and the bitwise check.
 
 Each study step is one function here, called by both the Snakemake scripts and the
 ``hsrdyna`` subcommands: :func:`solve_case_files`, :func:`make_table`, :func:`write_summary`,
-:func:`hsrdyna.figures.draw_figure`, :func:`repro_solve`, :func:`write_repro_report`.
+:func:`hsrdyna.plot.paper.draw_figure`, :func:`repro_solve`, :func:`write_repro_report`.
 """
 
 from __future__ import annotations
 
-from .analysis import (
+from hsrdyna.study.analysis import (
     BASE_CASE,
     base_case,
     nearest,
@@ -31,7 +31,7 @@ from .analysis import (
     rough_zone_step_mm,
     wheel_track_frequency,
 )
-from .cases import (
+from hsrdyna.study.cases import (
     AXES,
     CASE_PATTERN,
     PHYSICS_SECTIONS,
@@ -57,16 +57,16 @@ from .cases import (
     study_axes,
     study_grid,
 )
-from .configfiles import merge_config_data, read_config_files, workflow_config_data
-from .layout import LOGS, RESULTS, StudyLayout
-from .membership import (
+from hsrdyna.study.configfiles import merge_config_data, read_config_files, workflow_config_data
+from hsrdyna.study.layout import LOGS, RESULTS, StudyLayout
+from hsrdyna.study.membership import (
     CaseFileError,
     ForeignCaseFileError,
     check_case_file,
     existing_case_files,
     read_case_config,
 )
-from .repro import (
+from hsrdyna.study.repro import (
     ReproError,
     compare_datasets,
     repro_cases,
@@ -74,8 +74,8 @@ from .repro import (
     repro_solve,
     write_repro_report,
 )
-from .runner import run_cases, solve_case_files
-from .stats import (
+from hsrdyna.study.runner import run_cases, solve_case_files
+from hsrdyna.study.seeds import (
     axis_figure_keys,
     eisenmann_quality,
     make_stats,
@@ -86,8 +86,8 @@ from .stats import (
     write_stats,
     write_stats_summary,
 )
-from .summary import summary_markdown, write_summary
-from .table import (
+from hsrdyna.study.summary import summary_markdown, write_summary
+from hsrdyna.study.table import (
     DAF_COLUMNS,
     axis_column,
     case_coordinates,

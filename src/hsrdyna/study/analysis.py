@@ -13,9 +13,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..config import StudyParams
-from ..units import kmh_to_m_per_s
-from .cases import Case
+from hsrdyna.config import StudyParams
+from hsrdyna.study.cases import Case
+from hsrdyna.units import kmh_to_m_per_s
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -84,9 +84,9 @@ def wheel_track_frequency(
     float or None
         The frequency [Hz], or None when the free-vibration record is too short.
     """
-    from ..config import read_yaml
+    from hsrdyna.config import read_yaml
 
-    if "rough_zone_end_m" in ds.attrs:  # the zone the case ran (hsrdyna.results)
+    if "rough_zone_end_m" in ds.attrs:  # the zone the case ran (hsrdyna.outputs.dataset)
         rough_end = float(ds.attrs["rough_zone_end_m"])
     else:
         cfg = read_yaml(ds.attrs["config"])

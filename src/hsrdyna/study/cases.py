@@ -41,8 +41,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..config import PHYSICS_SECTIONS as CONFIG_PHYSICS_SECTIONS
-from ..config import Config, ConfigError, StudyParams, config_from_dict
+from hsrdyna.config import PHYSICS_SECTIONS as CONFIG_PHYSICS_SECTIONS
+from hsrdyna.config import Config, ConfigError, StudyParams, config_from_dict
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -95,7 +95,7 @@ CASE_PATTERN = (
 SPEED_PATTERN = "cases/speed_kmh~{speed_kmh}.nc"
 
 #: The axis of a random profile's seed: its values are independent tracks, and the study
-#: tabulates the DAF statistics over them (:mod:`hsrdyna.study.stats`).
+#: tabulates the DAF statistics over them (:mod:`hsrdyna.study.seeds`).
 SEED_AXIS = "irregularity.random.seed"
 
 #: Section whose keys only change the excitation of a case; cases that differ only there
@@ -500,7 +500,7 @@ def case_physics(cfg: Config, case: Case) -> dict[str, Any]:
 
 
 def config_from_physics(physics: Mapping[str, Any]) -> Config:
-    """A validated :class:`~hsrdyna.config.Config` from :func:`physics_config` data.
+    """A validated :class:`~hsrdyna.config.loader.Config` from :func:`physics_config` data.
 
     The ``study`` section takes its defaults (a case does not depend on it).
 
@@ -520,11 +520,11 @@ def config_from_physics(physics: Mapping[str, Any]) -> Config:
 
 
 def case_steps(cfg: Config, case: Case) -> int:
-    """Newmark steps of one case, as the solver will run it (:func:`hsrdyna.model.run_length`).
+    """Newmark steps of one case, as the solver will run it (:func:`hsrdyna.model.build.run_length`).
 
     Cheap (no matrices are built), for planning job resources.
     """
-    from ..model import run_length
+    from hsrdyna.model.build import run_length
 
     return run_length(case.config(cfg), case.speed_kmh, case.wavelength_m, case.amplitude_mm)[1]
 
@@ -532,7 +532,7 @@ def case_steps(cfg: Config, case: Case) -> int:
 def check_cases(cfg: Config, cases: Iterable[Case]) -> dict[Case, int]:
     """Check every case with the model's own validation before anything runs.
 
-    Each case goes through :func:`hsrdyna.model.check_model` (what :func:`build_model` checks
+    Each case goes through :func:`hsrdyna.model.build.check_model` (what :func:`build_model` checks
     first, without building matrices), with its own config.
 
     Returns
@@ -545,7 +545,7 @@ def check_cases(cfg: Config, cases: Iterable[Case]) -> dict[Case, int]:
     hsrdyna.ConfigError
         Naming the case (its label) and the model's message, which names the key.
     """
-    from ..model import check_model
+    from hsrdyna.model.build import check_model
 
     configs: dict[tuple, Config] = {}
     steps = {}

@@ -3,7 +3,7 @@
 Snakemake reads ``configfile:`` and ``--configfile`` files with its own YAML 1.1 loader, where
 ``8e7`` is a string, ``010`` is 8 and a repeated key silently keeps the last value. The
 Snakefile therefore reads the same files again with the package's reader
-(:func:`hsrdyna.config.read_yaml`, the one ``hsrdyna --config`` uses) and merges them as
+(:func:`hsrdyna.config.yamlio.read_yaml`, the one ``hsrdyna --config`` uses) and merges them as
 Snakemake does (:func:`merge_config_data`): the Snakefile's ``configfile`` first, then each
 ``--configfile`` in order, then ``--config KEY=VALUE``; nested sections are merged key by key,
 every other value (lists included) is replaced. A file then means the same in both.
@@ -16,7 +16,7 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
-from ..config import ConfigError, read_yaml
+from hsrdyna.config import ConfigError, read_yaml
 
 __all__ = ["merge_config_data", "read_config_files", "workflow_config_data"]
 

@@ -14,10 +14,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .cases import Case
+from hsrdyna.study.cases import Case
 
 if TYPE_CHECKING:
-    from ..config import StudyParams
+    from hsrdyna.config import StudyParams
 
 __all__ = ["RESULTS", "LOGS", "StudyLayout", "FIGURE_NAMES", "FIGURE_FORMATS", "STATS_FIGURE"]
 

@@ -22,8 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from ..config import Config, ConfigError, read_yaml
-from .cases import Case, case_physics, parse_case_path
+from hsrdyna.config import Config, ConfigError, read_yaml
+from hsrdyna.study.cases import Case, case_physics, parse_case_path
 
 __all__ = [
     "CaseFileError",
@@ -83,7 +83,7 @@ def _config_attribute(path: str | Path) -> Any:
 
 def expected_config_text(cfg: Config, case: Case) -> str:
     """The ``config`` attribute a case file of ``case`` computed with ``cfg`` carries."""
-    from ..results import case_config_yaml
+    from hsrdyna.outputs.dataset import case_config_yaml
 
     return case_config_yaml(case.config(cfg))
 

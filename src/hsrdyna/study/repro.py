@@ -8,10 +8,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..config import Config, StudyParams
-from ..fileio import atomic_write
-from .cases import Case, open_case, study_grid
-from .runner import solve_case_files
+from hsrdyna.config import Config, StudyParams
+from hsrdyna.fileio import atomic_write
+from hsrdyna.study.cases import Case, open_case, study_grid
+from hsrdyna.study.runner import solve_case_files
 
 if TYPE_CHECKING:
     import xarray as xr

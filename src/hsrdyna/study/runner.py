@@ -9,11 +9,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import Config
-from ..errors import SolverError
-from ..fileio import TMP_SUFFIX, check_output_path
-from .cases import Case, parse_case_path
-from .membership import CaseFileError, ForeignCaseFileError, check_case_file
+from hsrdyna.config import Config
+from hsrdyna.errors import SolverError
+from hsrdyna.fileio import TMP_SUFFIX, check_output_path
+from hsrdyna.study.cases import Case, parse_case_path
+from hsrdyna.study.membership import CaseFileError, ForeignCaseFileError, check_case_file
 
 __all__ = ["run_cases", "solve_case_files"]
 
@@ -31,13 +31,13 @@ def run_cases(
     """Solve cases and write one NetCDF file per case.
 
     The cases that share everything but their irregularity (a study batch: one speed) run
-    together in the batched kernel (:func:`hsrdyna.batch.integrate_batch`), with results
+    together in the batched kernel (:func:`hsrdyna.solver.batch.integrate_batch`), with results
     bitwise those of :func:`hsrdyna.simulate` one case at a time; a group is capped so that
     its histories stay within :data:`BATCH_MEMORY_BYTES`.
 
     Every output path is checked before the first case is solved
     (:func:`hsrdyna.fileio.check_output_path`). Each file is written atomically
-    (:func:`hsrdyna.results.write_netcdf`), so an interrupted batch leaves only complete files;
+    (:func:`hsrdyna.outputs.dataset.write_netcdf`), so an interrupted batch leaves only complete files;
     the temporary files a killed earlier write of these same outputs left behind are removed
     first. Each case is solved with its own config (:meth:`Case.config`: the extra-axis
     values of ``study.axes`` applied).
@@ -76,9 +76,9 @@ def run_cases(
         any case for an existing file of other physics (a finished study is never
         overwritten by a different one), before anything runs.
     """
-    from ..batch import batch_groups, integrate_batch
-    from ..model import build_model
-    from ..results import to_dataset, write_netcdf
+    from hsrdyna.model.build import build_model
+    from hsrdyna.outputs.dataset import to_dataset, write_netcdf
+    from hsrdyna.solver.batch import batch_groups, integrate_batch
 
     cases = list(cases)
     out_paths = [Path(p) for p in paths] if paths is not None else [c.path(results) for c in cases]
@@ -141,7 +141,7 @@ def run_cases(
 #: memory for the arrays of one batched kernel call that grow with its cases: the recorded
 #: histories and the irregularity under the wheels of a chunk of steps
 BATCH_MEMORY_BYTES = 48 * 2**20
-#: steps of the irregularity chunk (hsrdyna.integrator.integrate's default chunk_steps)
+#: steps of the irregularity chunk (hsrdyna.solver.newmark.integrate's default chunk_steps)
 CHUNK_STEPS = 20000
 
 
@@ -149,7 +149,7 @@ def _max_batch(models) -> int:
     """The largest group whose growing arrays fit in :data:`BATCH_MEMORY_BYTES`: per case its
     histories (samples x wheels x 4 rows), the irregularity of a chunk (held and stacked:
     twice) and its track state."""
-    from ..integrator import sample_stride
+    from hsrdyna.solver.newmark import sample_stride
 
     if not models:
         return 1

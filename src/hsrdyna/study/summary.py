@@ -8,11 +8,16 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..fileio import atomic_write
-from ..units import kmh_to_m_per_s, m_per_s_to_kmh
-from .analysis import nearest, resonant_speeds, rough_zone_step_mm, wheel_track_frequency
-from .cases import open_case
-from .table import read_daf_table
+from hsrdyna.fileio import atomic_write
+from hsrdyna.study.analysis import (
+    nearest,
+    resonant_speeds,
+    rough_zone_step_mm,
+    wheel_track_frequency,
+)
+from hsrdyna.study.cases import open_case
+from hsrdyna.study.table import read_daf_table
+from hsrdyna.units import kmh_to_m_per_s, m_per_s_to_kmh
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -117,7 +122,7 @@ def summary_markdown(
 
 
 def _step_note(base_ds: xr.Dataset, lams: Sequence[float], amplitude_mm: float) -> list[str]:
-    from ..config import read_yaml
+    from hsrdyna.config import read_yaml
 
     irregularity = read_yaml(base_ds.attrs["config"])["irregularity"]
     if irregularity.get("end_at_zero_crossing", False):

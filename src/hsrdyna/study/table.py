@@ -24,15 +24,15 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..fileio import atomic_write, remove_stale_temporaries
-from .cases import AXES, Case, parse_case_path
-from .membership import CaseFileError, check_case_file
+from hsrdyna.fileio import atomic_write, remove_stale_temporaries
+from hsrdyna.study.cases import AXES, Case, parse_case_path
+from hsrdyna.study.membership import CaseFileError, check_case_file
 
 if TYPE_CHECKING:
     import pandas as pd
     import xarray as xr
 
-    from ..config import Config
+    from hsrdyna.config import Config
 
 __all__ = [
     "DAF_COLUMNS",
@@ -89,7 +89,7 @@ _UNIT_IN_BRACKETS = re.compile(r"\[([^\]]+)\]")
 
 
 def _key_description(key: str) -> str:
-    from ..config import schema
+    from hsrdyna.config import schema
 
     node: Mapping[str, Any] = schema()
     for part in key.split("."):
@@ -273,8 +273,7 @@ def daf_table(paths: Iterable[str | Path]) -> pd.DataFrame:
 def _provenance(df: pd.DataFrame, cfg: Config | None) -> dict[bytes, bytes]:
     """File metadata of the Parquet table: version, physics config and grid of the study."""
     import hsrdyna
-
-    from ..results import case_config_yaml
+    from hsrdyna.outputs.dataset import case_config_yaml
 
     meta = {
         b"hsrdyna": b"study table, one row per case and wheel",

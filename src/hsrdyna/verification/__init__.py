@@ -28,16 +28,13 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .checks import (
-    fe_static_deflection,
-    hand_eigenfrequencies,
-)
-from .settings import VerificationCase, VerificationSettings, read_settings
-from .tables import COMPARISON_COLUMNS
-from .time_domain import fit_harmonic, td_fd_comparison, time_domain_amplitudes
+from hsrdyna.verification.checks import fe_static_deflection, hand_eigenfrequencies
+from hsrdyna.verification.settings import VerificationCase, VerificationSettings, read_settings
+from hsrdyna.verification.tables import COMPARISON_COLUMNS
+from hsrdyna.verification.time_domain import fit_harmonic, td_fd_comparison, time_domain_amplitudes
 
 if TYPE_CHECKING:
-    from ..config import Config
+    from hsrdyna.config import Config
 
 __all__ = [
     "COMPARISON_COLUMNS",
@@ -76,6 +73,6 @@ def write_report(
     Path
         The report written.
     """
-    from . import report
+    from hsrdyna.verification import report
 
     return report.write_report(outdir, cfg, time_domain)

@@ -5,7 +5,7 @@ a small frozen dataclass: the numbers as tables (:class:`pandas.DataFrame`), the
 the pass flag, plus the curves a figure of that check draws. Nothing here draws or writes;
 :mod:`hsrdyna.verification.report` renders these results.
 
-* :func:`winkler_check`: static rail deflection, Hermite FE (:mod:`hsrdyna.track`) vs the
+* :func:`winkler_check`: static rail deflection, Hermite FE (:mod:`hsrdyna.physics.track`) vs the
   Winkler closed form;
 * :func:`moving_load_check`: constant moving load, residue solution vs Frýba's closed form
   and the Fourier integral; the critical-speed formula;
@@ -32,12 +32,12 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from .. import steady
-from ..config import Config, VehicleParams
-from ..units import kmh_to_m_per_s, m_per_s_to_kmh
-from ..vehicle import eigenfrequencies_rigid_rail
-from .settings import VerificationSettings
-from .tables import COMPARISON_COLUMNS
+from hsrdyna.config import Config, VehicleParams
+from hsrdyna.physics.vehicle import eigenfrequencies_rigid_rail
+from hsrdyna.steady import analytic as steady
+from hsrdyna.units import kmh_to_m_per_s, m_per_s_to_kmh
+from hsrdyna.verification.settings import VerificationSettings
+from hsrdyna.verification.tables import COMPARISON_COLUMNS
 
 __all__ = [
     "WinklerCheck",
@@ -80,9 +80,9 @@ def fe_static_deflection(
     """Static rail deflection [m] under a downward point load, by the project's Hermite FE.
 
     A uniform mesh on ``[-half_length, half_length]`` (free ends, far from the load) from
-    :func:`hsrdyna.track.uniform_mesh`; the banded K of :func:`hsrdyna.track.assemble`
+    :func:`hsrdyna.physics.track.uniform_mesh`; the banded K of :func:`hsrdyna.physics.track.assemble`
     (bending + consistent Winkler foundation) is solved with ``scipy.linalg.solveh_banded``;
-    the load and the evaluation use :func:`hsrdyna.track.interpolation_vector`.
+    the load and the evaluation use :func:`hsrdyna.physics.track.interpolation_vector`.
 
     Parameters
     ----------
@@ -101,7 +101,7 @@ def fe_static_deflection(
     """
     from scipy.linalg import solveh_banded
 
-    from ..track import assemble, interpolation_vector, uniform_mesh
+    from hsrdyna.physics.track import assemble, interpolation_vector, uniform_mesh
 
     mesh = uniform_mesh(-half_length, half_length, element_size)
     K = assemble(mesh, cfg.track.rail, cfg.track.foundation).K
@@ -476,7 +476,7 @@ def receptance_check(
     continuity_tolerance: float = 1e-7,
     omega_eps: float = 1e-6,
 ) -> ReceptanceCheck:
-    """The receptance W(xi; Omega) of :mod:`hsrdyna.steady`: residues vs Fourier integral.
+    """The receptance W(xi; Omega) of :mod:`hsrdyna.steady.analytic`: residues vs Fourier integral.
 
     Parameters
     ----------
@@ -606,7 +606,7 @@ class VehicleCheck:
 
 
 def vehicle_check(cfg: Config, tolerance: float = 1e-6) -> VehicleCheck:
-    """:func:`hsrdyna.vehicle.eigenfrequencies_rigid_rail` vs :func:`hand_eigenfrequencies`."""
+    """:func:`hsrdyna.physics.vehicle.eigenfrequencies_rigid_rail` vs :func:`hand_eigenfrequencies`."""
     code = eigenfrequencies_rigid_rail(cfg.vehicle)
     hand = hand_eigenfrequencies(cfg.vehicle)
     names = [

@@ -28,20 +28,20 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy.linalg import eigh, solveh_banded
 
-from ..config import Config
-from ..supports import (
+from hsrdyna.config import Config
+from hsrdyna.physics.supports import (
     assemble_track,
     discrete_fixed_mesh,
     discrete_window_mesh,
     lattice_origin,
 )
-from ..track import Mesh, banded_to_dense, interpolation_vector
-from .settings import VerificationCase
+from hsrdyna.physics.track import Mesh, banded_to_dense, interpolation_vector
+from hsrdyna.verification.settings import VerificationCase
 
 if TYPE_CHECKING:
     import pandas as pd
 
-    from .checks import ComparisonCheck
+    from hsrdyna.verification.checks import ComparisonCheck
 
 __all__ = [
     "DISCRETE_OVERRIDES",
@@ -97,7 +97,7 @@ def pinned_pinned_check(cfg: Config, n_bays: int = 20) -> pd.DataFrame:
     """
     import pandas as pd
 
-    from ..receptance import pinned_pinned_frequency
+    from hsrdyna.physics.receptance import pinned_pinned_frequency
 
     d = cfg if cfg.track.support == "discrete" else discrete_config(cfg)
     r, s = d.track.rail, d.track.sleepers.spacing
@@ -149,7 +149,7 @@ def continuous_limit_check(
     """
     import pandas as pd
 
-    from ..steady import winkler_deflection
+    from hsrdyna.steady.analytic import winkler_deflection
 
     base = cfg.track.sleepers
     k_series = 1.0 / (1.0 / base.pad_stiffness + 1.0 / base.ballast_stiffness
@@ -184,8 +184,8 @@ def continuous_limit_check(
 def _sleeper_harmonic(cfg: Config, speed_kmh: float) -> tuple[float, float, float]:
     """(amplitude [N] of the V/s harmonic of wheel 1's contact force, spectral peak [Hz], V/s)
     of a smooth-rail run, over whole sleeper periods of the second half of the run."""
-    from ..integrator import integrate
-    from ..model import build_model
+    from hsrdyna.model.build import build_model
+    from hsrdyna.solver.newmark import integrate
 
     m = build_model(cfg, speed_kmh, 1.0, 0.0)
     r = integrate(m)
@@ -272,7 +272,7 @@ def window_vs_fixed_discrete_case(cfg: Config, case: VerificationCase) -> pd.Dat
     """:func:`.studies.window_vs_fixed_case` on discrete track (``cfg`` made discrete with
     :data:`DISCRETE_OVERRIDES` if it is not): DAF within 0.5 %, force history within 1 % RMS
     of P0."""
-    from .studies import window_vs_fixed_case
+    from hsrdyna.verification.studies import window_vs_fixed_case
 
     d = cfg if cfg.track.support == "discrete" else discrete_config(cfg)
     return window_vs_fixed_case(d, case)
@@ -324,8 +324,8 @@ class DiscreteCheck:
 def discrete_check(cfg: Config, paths: Mapping[str, str | Path]) -> DiscreteCheck:
     """Run the cheap discrete-track checks on ``cfg`` made discrete and read the study tables
     named in ``paths`` (:data:`DISCRETE_FILES`; a missing file is None)."""
-    from .checks import comparison_check
-    from .tables import read_table
+    from hsrdyna.verification.checks import comparison_check
+    from hsrdyna.verification.tables import read_table
 
     d = cfg if cfg.track.support == "discrete" else discrete_config(cfg)
 

@@ -11,9 +11,9 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..fileio import atomic_write
-from ..units import m_per_s_to_kmh
-from .checks import MovingLoadCheck, TdFdCheck, TracksCheck, WinklerCheck
+from hsrdyna.fileio import atomic_write
+from hsrdyna.units import m_per_s_to_kmh
+from hsrdyna.verification.checks import MovingLoadCheck, TdFdCheck, TracksCheck, WinklerCheck
 
 __all__ = [
     "winkler_figure",

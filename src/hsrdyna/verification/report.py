@@ -19,12 +19,12 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from ..config import Config
-from ..fileio import atomic_write
-from ..units import m_per_s_to_kmh
-from ..vehicle import half_vehicle
-from . import tables
-from .checks import (
+from hsrdyna.config import Config
+from hsrdyna.fileio import atomic_write
+from hsrdyna.physics.vehicle import half_vehicle
+from hsrdyna.units import m_per_s_to_kmh
+from hsrdyna.verification import tables
+from hsrdyna.verification.checks import (
     BoundCheck,
     ComparisonCheck,
     MovingLoadCheck,
@@ -41,13 +41,9 @@ from .checks import (
     vehicle_check,
     winkler_check,
 )
-from .discrete import (
-    DISCRETE_FILES,
-    DiscreteCheck,
-    discrete_check,
-)
-from .discrete import DISCRETE_SLEEPER_PASSING as DISCRETE_SLEEPER_PASSING_NAME
-from .discrete import DISCRETE_WINDOW_VS_FIXED as DISCRETE_WINDOW_VS_FIXED_NAME
+from hsrdyna.verification.discrete import DISCRETE_FILES, DiscreteCheck, discrete_check
+from hsrdyna.verification.discrete import DISCRETE_SLEEPER_PASSING as DISCRETE_SLEEPER_PASSING_NAME
+from hsrdyna.verification.discrete import DISCRETE_WINDOW_VS_FIXED as DISCRETE_WINDOW_VS_FIXED_NAME
 
 __all__ = [
     "REPORT_NAME",
@@ -275,7 +271,7 @@ def winkler_section(check: WinklerCheck, figure: str) -> Section:
     body = (
         f"Static deflection of the rail FE model (60 m uniform mesh, free ends, Hermite cubics, "
         f"consistent Winkler foundation) under P = {check.load / 1e3:g} kN against the closed "
-        f"form of the beam on a Winkler foundation (`hsrdyna.steady.winkler_deflection`), "
+        f"form of the beam on a Winkler foundation (`hsrdyna.steady.analytic.winkler_deflection`), "
         f"β = {check.beta:.4f} 1/m. Error = max over |x − x_load| ≤ 8 m of |w_FE − w| / "
         f"|w(0)|, the FE deflection interpolated with the element shape functions. Tolerance: "
         f"{check.tolerance * 100:g} % at the default fine element size "
@@ -377,7 +373,7 @@ def receptance_section(check: ReceptanceCheck) -> Section:
     eps = number(check.omega_eps)
     body = (
         "The moving harmonic-load receptance W(ξ; Ω) used by the frequency-domain solution "
-        "(`hsrdyna.steady.moving_load_deflection`, residues of the Fourier integral) against "
+        "(`hsrdyna.steady.analytic.moving_load_deflection`, residues of the Fourier integral) against "
         "`moving_load_deflection_fourier`, a composite 8-point Gauss–Legendre integral over "
         "|κ| ≤ cutoff·β with panels of min(β, 2π/max|ξ|)/resolution. Each level doubles both "
         "parameters; *change* is max|W_level − W_previous| / max|W|, |ξ| ≤ 10 m. The error "
@@ -406,7 +402,7 @@ def vehicle_section(check: VehicleCheck) -> Section:
         for r in check.modes.itertuples()
     ]
     body = (
-        "`hsrdyna.vehicle.eigenfrequencies_rigid_rail` (generalised eigenproblem of the 6 sprung "
+        "`hsrdyna.physics.vehicle.eigenfrequencies_rigid_rail` (generalised eigenproblem of the 6 sprung "
         "DOFs of the assembled half vehicle) against a hand derivation "
         "(`hsrdyna.verification.hand_eigenfrequencies`): with the wheels fixed the symmetric "
         "car splits into bounce (car + both bogies in phase, 2×2), pitch (car pitch + bogies in "
@@ -466,7 +462,7 @@ def td_fd_section(check: TdFdCheck | None, figure: str, note: str = "") -> Secti
         f"a = {check.amplitude_mm:g} mm (linear regime: the dynamic penetration is a small "
         "fraction of the static (P₀/K_H)^⅔ ≈ 0.067 mm) from the time-domain solver "
         "`hsrdyna.simulate` (non-linear Hertz, Newmark, moving window) and from the "
-        "frequency-domain steady state `hsrdyna.steady.linear_steady_state` (infinite rail, "
+        "frequency-domain steady state `hsrdyna.steady.analytic.linear_steady_state` (infinite rail, "
         "linearised Hertz, infinitely long irregularity). Time-domain amplitude: least-squares "
         "fit of c₀ + A cos Ωt + B sin Ωt to the contact force while every wheel is at least "
         "20 m inside the rough zone and the leading wheel has not left it. Tolerance: "
@@ -902,8 +898,8 @@ def render_report(
 
     The time-domain figure is drawn only when ``data.td_fd`` is present. Returns the report.
     """
-    from .. import __version__
-    from .figures import (
+    from hsrdyna import __version__
+    from hsrdyna.verification.figures import (
         moving_load_figure,
         save_png,
         td_fd_figure,
@@ -946,8 +942,8 @@ def write_report(
     Path
         The report written.
     """
-    from ..config import load_config
-    from .time_domain import time_domain_check
+    from hsrdyna.config import load_config
+    from hsrdyna.verification.time_domain import time_domain_check
 
     if cfg is None:
         cfg = load_config()

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
-from ..config import ConfigError, read_yaml
+from hsrdyna.config import ConfigError, read_yaml
 
 __all__ = [
     "BASE_CASE",

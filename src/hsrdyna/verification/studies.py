@@ -21,9 +21,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..config import Config
-from .settings import VerificationCase
-from .tables import comparison_row
+from hsrdyna.config import Config
+from hsrdyna.verification.settings import VerificationCase
+from hsrdyna.verification.tables import comparison_row
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -51,7 +51,7 @@ WINDOW_PARAMETER_TOLERANCE = 0.002
 
 
 def _simulate(cfg: Config, case: VerificationCase) -> Any:
-    from ..simulation import simulate
+    from hsrdyna.simulation import simulate
 
     return simulate(cfg, progress=False, **case.kwargs)
 

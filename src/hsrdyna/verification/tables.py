@@ -14,7 +14,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..fileio import atomic_write
+from hsrdyna.fileio import atomic_write
 
 if TYPE_CHECKING:
     import pandas as pd

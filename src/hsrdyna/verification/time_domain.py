@@ -1,9 +1,9 @@
-"""Time domain (:func:`hsrdyna.simulate`) against frequency domain (:mod:`hsrdyna.steady`).
+"""Time domain (:func:`hsrdyna.simulate`) against frequency domain (:mod:`hsrdyna.steady.analytic`).
 
 At a small irregularity amplitude the non-linear time-domain solution must reproduce the
 linearised frequency-domain steady state. :func:`time_domain_amplitudes` fits the excitation
 harmonic to the contact force of a time-domain run; :func:`td_fd_comparison` compares it with
-:func:`hsrdyna.steady.linear_steady_state` over a grid of speeds and wavelengths, and
+:func:`hsrdyna.steady.analytic.linear_steady_state` over a grid of speeds and wavelengths, and
 :func:`td_fd_setting` does so at one discretisation setting of the sensitivity study;
 :func:`time_domain_check` runs every setting and checks the result.
 """
@@ -15,12 +15,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .. import steady
-from ..config import Config
-from ..units import kmh_to_m_per_s
-from ..vehicle import wheel_offsets
-from .checks import TdFdCheck, td_fd_check
-from .settings import VerificationSettings
+from hsrdyna.config import Config
+from hsrdyna.physics.vehicle import wheel_offsets
+from hsrdyna.steady import analytic as steady
+from hsrdyna.units import kmh_to_m_per_s
+from hsrdyna.verification.checks import TdFdCheck, td_fd_check
+from hsrdyna.verification.settings import VerificationSettings
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -76,7 +76,7 @@ def fit_harmonic(time: np.ndarray, signal: np.ndarray, omega: float) -> tuple[fl
         Mean level.
     amplitude : complex
         ``B + iA``: the complex amplitude X with ``A cos + B sin = Im[X exp(i Omega t)]``
-        (the convention of :mod:`hsrdyna.steady`).
+        (the convention of :mod:`hsrdyna.steady.analytic`).
     """
     basis = np.column_stack([np.ones_like(time), np.cos(omega * time), np.sin(omega * time)])
     (c0, a, b), *_ = np.linalg.lstsq(basis, signal, rcond=None)
@@ -108,7 +108,7 @@ def time_domain_amplitudes(
     Returns
     -------
     amplitudes : ndarray of complex, shape (4,)
-        [N], in the :mod:`hsrdyna.steady` phase convention.
+        [N], in the :mod:`hsrdyna.steady.analytic` phase convention.
     n_periods : int
         Excitation periods inside the fit window.
 
@@ -178,7 +178,7 @@ def td_fd_comparison(
     """
     import pandas as pd
 
-    from ..simulation import simulate
+    from hsrdyna.simulation import simulate
 
     run_cfg = cfg.replace(_DEFAULTS.td_fd_overrides if overrides is None else overrides)
     rows = []

@@ -22,10 +22,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..config import Config
-from ..units import kmh_to_m_per_s
-from .checks import p2_formula, track_point_model
-from .tables import comparison_row
+from hsrdyna.config import Config
+from hsrdyna.units import kmh_to_m_per_s
+from hsrdyna.verification.checks import p2_formula, track_point_model
+from hsrdyna.verification.tables import comparison_row
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -71,7 +71,7 @@ P2_LOWPASS_HZ = 150.0
 def _simulate(cfg: Config, speed_kmh: float):
     """One run; a configuration beyond the resolution limits (e.g. a workflow test's coarse
     time step) runs anyway, with a warning: with the defaults every case here is resolved."""
-    from ..simulation import simulate
+    from hsrdyna.simulation import simulate
 
     return simulate(cfg.replace({"solver.allow_unresolved": True}), speed_kmh=speed_kmh,
                     progress=False)  # fmt: skip

@@ -31,14 +31,14 @@ import pandas as pd
 from scipy.linalg import eig
 from scipy.signal import periodogram
 
-from ..config import Config, load_config
-from ..equilibrium import static_equilibrium
-from ..fileio import atomic_write
-from ..integrator import integrate
-from ..limits import UnresolvedInputWarning
-from ..model import build_model
-from ..observation import GROUND_BAY, observation_row, split_observation
-from ..vehicle import half_vehicle
+from hsrdyna.config import Config, load_config
+from hsrdyna.fileio import atomic_write
+from hsrdyna.model.build import build_model
+from hsrdyna.model.limits import UnresolvedInputWarning
+from hsrdyna.outputs.observation import GROUND_BAY, observation_row, split_observation
+from hsrdyna.physics.vehicle import half_vehicle
+from hsrdyna.solver.equilibrium import static_equilibrium
+from hsrdyna.solver.newmark import integrate
 
 __all__ = ["TRAINS_TABLE", "train_checks", "trains_section", "main"]
 

@@ -1,0 +1,160 @@
+"""Cross-key checks of a built configuration: what the schema cannot say about one key alone
+(the bogies must not overlap, the mesh must hold the train, the supports and sections must
+fit the mesh and the window, the cars of a train must agree). Each returns the problems it
+finds; :func:`hsrdyna.config.loader.config_from_dict` raises them as one ConfigError.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from hsrdyna.errors import ConfigError
+
+if TYPE_CHECKING:  # annotations only: the loader imports these checks
+    from hsrdyna.config.loader import Config
+
+__all__: list[str] = []
+
+
+def _check_train(cfg: Config) -> list[str]:
+    """The train's own consistency: per-car entries, car length, a hand-set window."""
+    t, m, s = cfg.train, cfg.track.mesh, cfg.solver
+    problems = []
+    cars = int(t.cars)
+    vehicles = t.vehicles or (cfg.vehicle,) * cars
+    if t.vehicles and len(t.vehicles) != cars:
+        problems.append(
+            f"config key 'train.vehicles' has {len(t.vehicles)} entries: must be empty or "
+            f"one per car (train.cars = {cars})"
+        )
+        return problems
+    for i, v in enumerate(vehicles):
+        span = 2 * (v.bogie_half_distance + v.wheelbase_half)
+        if t.vehicles and v.wheelbase_half >= v.bogie_half_distance:
+            problems.append(
+                f"config key 'train.vehicles.{i}.wheelbase_half' = {v.wheelbase_half}: must be "
+                f"smaller than bogie_half_distance = {v.bogie_half_distance}"
+            )
+        if cars > 1 and t.car_length < span:
+            problems.append(
+                f"config key 'train.car_length' = {t.car_length}: shorter than the wheelbase "
+                f"span 2 (Lc + Lt) = {span:g} m of car {i + 1} (the wheels of neighbouring cars "
+                f"would overlap); use train.car_length >= {span:g} m"
+            )
+            break
+    if t.window_length is not None and s.mode == "window" and not problems:
+        reach = max(v.bogie_half_distance + v.wheelbase_half for v in (vehicles[0], vehicles[-1]))
+        need = (cars - 1) * t.car_length + 2 * (reach + s.reinjection_interval + m.end_margin)
+        if t.window_length < need - 1e-9:
+            problems.append(
+                f"config key 'train.window_length' = {t.window_length}: too short for the "
+                f"train of {cars} cars (needs >= {need:.4g} m: the train's wheels plus "
+                f"solver.reinjection_interval = {s.reinjection_interval} m and "
+                f"track.mesh.end_margin = {m.end_margin} m at each end)"
+            )
+    return problems
+
+
+def _check_consistency(cfg: Config) -> None:
+    v, m, s = cfg.vehicle, cfg.track.mesh, cfg.solver
+    problems = []
+    if v.wheelbase_half >= v.bogie_half_distance:
+        problems.append(
+            f"config key 'vehicle.wheelbase_half' = {v.wheelbase_half}: must be smaller than "
+            f"vehicle.bogie_half_distance = {v.bogie_half_distance} (the bogies would overlap)"
+        )
+    ratio = m.coarse_element_size / m.fine_element_size
+    if cfg.track.support == "continuous" and (
+        ratio < 1 - 1e-12 or abs(ratio - round(ratio)) > 1e-9
+    ):
+        problems.append(
+            f"config key 'track.mesh.coarse_element_size' = {m.coarse_element_size}: must be a "
+            f"whole multiple (>= 1) of track.mesh.fine_element_size = {m.fine_element_size}"
+        )
+    ratio = s.reinjection_interval / m.fine_element_size
+    if ratio < 1 - 1e-12 or abs(ratio - round(ratio)) > 1e-9:
+        problems.append(
+            f"config key 'solver.reinjection_interval' = {s.reinjection_interval}: must be a "
+            f"whole multiple (>= 1) of track.mesh.fine_element_size = {m.fine_element_size} "
+            f"(the shifted window then keeps its element pattern and node lattice)"
+        )
+    half_vehicle = v.bogie_half_distance + v.wheelbase_half
+    clearance = m.window_length / 2 - half_vehicle - s.reinjection_interval
+    if s.mode == "window" and clearance < m.end_margin:
+        problems.append(
+            f"config key 'track.mesh.window_length' = {m.window_length}: too short; the outer "
+            f"wheels come within {clearance:.3g} m of a window end, less than "
+            f"track.mesh.end_margin = {m.end_margin} m (needs window_length >= "
+            f"{2 * (half_vehicle + s.reinjection_interval + m.end_margin):.4g} m)"
+        )
+    problems += _check_supports(cfg)
+    problems += _check_train(cfg)
+    if problems:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
+
+
+def _check_supports(cfg: Config) -> list[str]:
+    """Consistency of track.support, track.sleepers and track.sections with the mesh and the
+    window (the ranges and types are the schema's)."""
+    t, m, s = cfg.track, cfg.track.mesh, cfg.solver
+    problems: list[str] = []
+    for i, sec in enumerate(t.sections):
+        key = f"track.sections[{i}]"
+        if not sec.end > sec.start:
+            problems.append(
+                f"config key '{key}': start = {sec.start:g} m, end = {sec.end:g} m; a section "
+                f"must end after it starts ([start, end) with end > start)"
+            )
+        if i and sec.start < t.sections[i - 1].end - 1e-12:
+            problems.append(
+                f"config key '{key}': start = {sec.start:g} m overlaps the previous section "
+                f"[{t.sections[i - 1].start:g}, {t.sections[i - 1].end:g}) m; sections must "
+                f"not overlap and must be listed in order along the track"
+            )
+        other = "sleepers" if t.support == "continuous" else "foundation"
+        if other in sec.overrides:
+            problems.append(
+                f"config key '{key}.{other}' is given but track.support = {t.support!r} has "
+                f"no {other} (continuous track: foundation; discrete track: sleepers)"
+            )
+    if t.support != "discrete":
+        return problems
+    sleepers = [("track.sleepers", t.sleepers)] + [
+        (f"track.sections[{i}].sleepers", sec.sleepers) for i, sec in enumerate(t.sections)
+    ]
+    for key, sp in sleepers:
+        ballast = (sp.ballast_stiffness, sp.ballast_damping, sp.ballast_mass,
+                   sp.subgrade_stiffness, sp.subgrade_damping)  # fmt: skip
+        if sp.sleeper_mass == 0 and any(v != 0 for v in ballast):
+            problems.append(
+                f"config key '{key}.sleeper_mass' = 0 with a non-zero ballast or subgrade: a "
+                f"massless sleeper between pad and ballast is not allowed (give the sleeper a "
+                f"mass, or set every ballast and subgrade value to 0 for pads on rigid ground)"
+            )
+        if sp.spacing != t.sleepers.spacing or sp.first != t.sleepers.first:
+            problems.append(
+                f"config key '{key}': spacing and first must be those of track.sleepers "
+                f"({t.sleepers.spacing:g} m, {t.sleepers.first:g} m); a section changes the "
+                f"support values, not the sleeper positions"
+            )
+    sp = t.sleepers.spacing
+    hf = m.fine_element_size
+    ratio = sp / hf
+    if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
+        allowed = ", ".join(f"{sp / k:.6g}" for k in range(1, 7))
+        problems.append(
+            f"config key 'track.mesh.fine_element_size' = {hf:g} m: on discrete track "
+            f"(track.support = 'discrete') track.sleepers.spacing = {sp:g} m must be a whole "
+            f"multiple of it, so that a rail node sits at every sleeper; allowed fine element "
+            f"sizes: {allowed} m, ..."
+        )
+    ratio = s.reinjection_interval / sp
+    if s.mode == "window" and (abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio)
+                               or round(ratio) < 1):  # fmt: skip
+        problems.append(
+            f"config key 'solver.reinjection_interval' = {s.reinjection_interval:g} m: on "
+            f"discrete track the window shifts by whole sleeper bays; it must be a whole "
+            f"multiple (>= 1) of track.sleepers.spacing = {sp:g} m (e.g. "
+            f"{max(1, round(ratio)) * sp:.6g} m)"
+        )
+    return problems

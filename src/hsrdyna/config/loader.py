@@ -1,0 +1,431 @@
+"""Configuration: YAML file -> validated, frozen parameter dataclasses.
+
+The JSON schema ``schema.yaml`` shipped in this package (``config/schema.yaml`` is a link to
+it) is the one source of truth for key names, types, allowed ranges, units and defaults.
+``load_config(None)`` returns the schema defaults, which are the docs/model.md §8 values.
+
+Every value is SI unless its key name says otherwise (``speeds_kmh``, ``wavelengths_m``,
+``amplitudes_mm``). Vehicle values are the published full-vehicle values; the half model in
+:mod:`hsrdyna.physics.vehicle` halves them.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass, fields
+from functools import cache
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+
+from hsrdyna.config.consistency import _check_consistency
+from hsrdyna.config.params import (
+    DEFECT_PARAMS,
+    ContactParams,
+    FoundationParams,
+    IrregularityParams,
+    MeshParams,
+    OutputParams,
+    ProfileIrregularityParams,
+    RailParams,
+    RandomIrregularityParams,
+    ScenarioParams,
+    SectionParams,
+    SleeperParams,
+    SolverParams,
+    StudyParams,
+    TrackParams,
+    TrainParams,
+    VehicleParams,
+    WheelFlatParams,
+)
+from hsrdyna.config.yamlio import _plain, dump_yaml, read_yaml
+from hsrdyna.errors import ConfigError, ConfigTypeError
+
+__all__ = [
+    "Config",
+    "PHYSICS_SECTIONS",
+    "apply_overrides",
+    "config_from_dict",
+    "default_config_dict",
+    "load_config",
+    "plain_value",
+    "schema",
+    "SCHEMA_PATH",
+]
+
+SCHEMA_PATH = Path(str(resources.files("hsrdyna.config") / "schema.yaml"))
+
+
+@dataclass(frozen=True)
+class Config:
+    """A complete, validated hsrdyna configuration."""
+
+    vehicle: VehicleParams
+    track: TrackParams
+    contact: ContactParams
+    irregularity: IrregularityParams
+    scenario: ScenarioParams
+    solver: SolverParams
+    output: OutputParams
+    study: StudyParams
+    train: TrainParams = TrainParams()
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain nested dict (lists for tuples), suitable for YAML/JSON."""
+        out = _plain(dataclasses.asdict(self))
+        for sec in out["track"]["sections"]:  # a section keeps only the groups it overrides
+            given = sec.pop("overrides")
+            for group in ("foundation", "sleepers"):
+                if group not in given:
+                    del sec[group]
+        return out
+
+    def to_yaml(self) -> str:
+        """The full resolved configuration as YAML text (stored in every result file)."""
+        return _to_yaml(self)
+
+    def replace(self, overrides: Mapping[str, Any]) -> Config:
+        """A new validated Config with dotted-key ``overrides`` applied."""
+        return config_from_dict(self.to_dict(), overrides)
+
+
+@cache
+def _to_yaml(cfg: Config) -> str:
+    return dump_yaml(cfg.to_dict())
+
+
+_SECTION_TYPES: dict[str, type] = {
+    "vehicle": VehicleParams,
+    "track": TrackParams,
+    "contact": ContactParams,
+    "irregularity": IrregularityParams,
+    "scenario": ScenarioParams,
+    "solver": SolverParams,
+    "output": OutputParams,
+    "study": StudyParams,
+    "train": TrainParams,
+}
+#: The config sections one case depends on, in file order: every section but ``study`` (the
+#: grid does not change the physics of a case, so editing it reruns no existing case). What a
+#: case file records (``config`` attribute) and what the study compares files against.
+PHYSICS_SECTIONS: tuple[str, ...] = tuple(s for s in _SECTION_TYPES if s != "study")
+_NESTED_TYPES: dict[str, type] = {
+    "rail": RailParams,
+    "foundation": FoundationParams,
+    "mesh": MeshParams,
+    "random": RandomIrregularityParams,
+    "profile": ProfileIrregularityParams,
+    "sleepers": SleeperParams,
+}
+#: lists of mappings: field name -> the dataclass of one entry (from the entry)
+_LIST_ITEM_TYPES: dict[str, Any] = {
+    "defects": lambda entry: DEFECT_PARAMS[entry["kind"]],
+    "wheel_flats": lambda entry: WheelFlatParams,
+}
+
+
+# --------------------------------------------------------------------------------------------
+@cache
+def schema() -> dict[str, Any]:
+    """The configuration JSON schema (parsed ``schema.yaml``)."""
+    return read_yaml(SCHEMA_PATH)
+
+
+def _defaults(node: Mapping[str, Any]) -> Any:
+    if node.get("type") == "object" and "properties" in node:
+        return {k: _defaults(v) for k, v in node["properties"].items()}
+    return copy.deepcopy(node.get("default"))
+
+
+def default_config_dict() -> dict[str, Any]:
+    """The schema defaults as a nested dict (docs/model.md §8)."""
+    return _defaults(schema())
+
+
+def _merge(base: dict[str, Any], update: Mapping[str, Any], prefix: str = "") -> None:
+    for key, value in update.items():
+        dotted = f"{prefix}{key}"
+        if isinstance(value, Mapping) and isinstance(base.get(key), dict):
+            _merge(base[key], value, dotted + ".")
+        else:
+            base[key] = copy.deepcopy(value)
+
+
+def _parse_override_value(dotted: str, value: Any) -> Any:
+    if isinstance(value, str):
+        try:
+            return read_yaml(value, name=f"the value of config key '{dotted}'")
+        except ConfigError as exc:
+            if "duplicate key" in str(exc):
+                raise
+            return value  # not YAML: kept as a string, which validation then judges
+    return plain_value(value)
+
+
+def plain_value(value: Any) -> Any:
+    """``value`` as plain YAML/JSON data: numpy scalars and arrays become Python numbers and
+    lists, tuples become lists, mappings become dicts (keys kept as given)."""
+    if isinstance(value, Mapping):
+        return {k: plain_value(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [plain_value(v) for v in value]
+    if type(value).__module__ == "numpy":
+        if hasattr(value, "tolist"):
+            return plain_value(value.tolist())
+    return value
+
+
+def _check_overrides_type(overrides: Any) -> Mapping[str, Any]:
+    if overrides is None:
+        return {}
+    if not isinstance(overrides, Mapping):
+        raise ConfigTypeError(
+            "overrides must be a mapping of dotted config keys to values, e.g. "
+            "{'solver.mode': 'fixed', 'track.foundation.stiffness': 8e7}; got "
+            f"{type(overrides).__name__} {overrides!r:.80}"
+        )
+    return overrides
+
+
+def apply_overrides(data: dict[str, Any], overrides: Mapping[str, Any]) -> None:
+    """Apply dotted-key overrides (``{"track.foundation.stiffness": 8e7}``) in place.
+
+    String values are parsed as YAML 1.2 (:func:`read_yaml`), so ``"8e7"``, ``"null"`` or
+    ``"[100, 200]"`` work as they do on the command line. A mapping given for a section
+    (``{"solver": {"mode": "fixed"}}``) is merged into it, key by key.
+    """
+    for dotted, value in _check_overrides_type(overrides).items():
+        if not isinstance(dotted, str) or not dotted:
+            raise ConfigTypeError(f"override key {dotted!r}: must be a dotted config key (str)")
+        parts = str(dotted).split(".")
+        node = data
+        for i, part in enumerate(parts[:-1]):
+            if not isinstance(node, dict) or part not in node:
+                raise ConfigError(
+                    f"unknown config key '{'.'.join(parts[: i + 1])}' (in override '{dotted}')"
+                    f"; known keys here: {_known(node)}"
+                )
+            node = node[part]
+        if not isinstance(node, dict) or parts[-1] not in node:
+            raise ConfigError(f"unknown config key '{dotted}'; known keys here: {_known(node)}")
+        value = _parse_override_value(dotted, value)
+        if isinstance(value, dict) and isinstance(node[parts[-1]], dict):
+            _validate_partial(value, parts)
+            _merge(node[parts[-1]], value, dotted + ".")
+        else:
+            node[parts[-1]] = value
+
+
+def _known(node: Any) -> str:
+    return ", ".join(sorted(node)) if isinstance(node, dict) else "(none: not a section)"
+
+
+def _dotted(path: Any) -> str:
+    """``irregularity.defects[1].half_angle``: list indices in brackets."""
+    text = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in path).lstrip(".")
+    return text or "(top level)"
+
+
+def _schema_at(path: list[Any]) -> Mapping[str, Any]:
+    node: Mapping[str, Any] = schema()
+    for part in path:
+        if isinstance(part, int):
+            node = node.get("items", {})
+        else:
+            node = node.get("properties", {}).get(part, {})
+    return node
+
+
+def _validate(data: dict[str, Any]) -> None:
+    validator = jsonschema.Draft202012Validator(schema())
+    errors = sorted(validator.iter_errors(data), key=lambda e: list(e.absolute_path))
+    if errors:
+        messages = []
+        for err in errors:
+            path = list(err.absolute_path)
+            if err.validator == "additionalProperties":
+                unknown = sorted(set(err.instance) - set(err.schema.get("properties", {})))
+                for key in unknown:
+                    messages.append(
+                        f"unknown config key '{_dotted([*path, key])}'; known keys here: "
+                        f"{', '.join(sorted(err.schema.get('properties', {})))}"
+                    )
+                continue
+            desc = _schema_at(path).get("description", "")
+            messages.append(
+                f"config key '{_dotted(path)}' = {err.instance!r}: {err.message}"
+                + (f" ({desc.strip()})" if desc else "")
+            )
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(messages))
+    _check_finite(data, [])
+
+
+def _check_finite(node: Any, path: list[Any]) -> None:
+    if isinstance(node, dict):
+        for k, v in node.items():
+            _check_finite(v, [*path, k])
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            _check_finite(v, [*path, i])
+    elif isinstance(node, float) and not math.isfinite(node):
+        desc = _schema_at(path).get("description", "")
+        raise ConfigError(
+            f"invalid configuration:\n  config key '{_dotted(path)}' = {node!r}: must be a "
+            f"finite number" + (f" ({desc.strip()})" if desc else "")
+        )
+
+
+def _resolve_train_vehicles(merged: dict[str, Any]) -> None:
+    """Each entry of ``train.vehicles`` becomes the full vehicle section with the car's own
+    values on top (validated data; an entry already complete is left as it is)."""
+    train = merged.get("train")
+    if isinstance(train, dict) and train.get("vehicles"):
+        train["vehicles"] = [{**merged["vehicle"], **v} for v in train["vehicles"]]
+
+
+def _build_section(track: Mapping[str, Any], sec: Mapping[str, Any]) -> SectionParams:
+    """A track section with the track's foundation and sleeper values, overridden."""
+    found = {**track["foundation"], **sec.get("foundation", {})}
+    sleep = {**track["sleepers"], **sec.get("sleepers", {})}
+    return SectionParams(
+        start=float(sec["start"]),
+        end=float(sec["end"]),
+        foundation=_build(FoundationParams, found),
+        sleepers=_build(SleeperParams, sleep),
+        overrides=tuple(k for k in ("foundation", "sleepers") if k in sec),
+    )
+
+
+def _build(cls: type, data: Mapping[str, Any]) -> Any:
+    kwargs = {}
+    for f in fields(cls):
+        value = data[f.name]
+        if f.name in _NESTED_TYPES:
+            value = _build(_NESTED_TYPES[f.name], value)
+        elif f.name in _LIST_ITEM_TYPES:
+            value = tuple(_build(_LIST_ITEM_TYPES[f.name](e), e) for e in value)
+        elif isinstance(value, float) and value.is_integer() and str(f.type).startswith("int"):
+            value = int(value)  # JSON Schema's "integer" admits 3.0
+        elif cls is TrackParams and f.name == "sections":
+            value = tuple(_build_section(data, sec) for sec in value)
+        elif f.name == "vehicles":  # train.vehicles: one full vehicle section per car
+            value = tuple(_build(VehicleParams, v) for v in value)
+        elif isinstance(value, list):
+            value = tuple(float(x) for x in value)
+        elif isinstance(value, int) and not isinstance(value, bool) and "float" in str(f.type):
+            value = float(value)
+        kwargs[f.name] = value
+    return cls(**kwargs)
+
+
+def config_from_dict(
+    data: Mapping[str, Any] | None = None, overrides: Mapping[str, Any] | None = None
+) -> Config:
+    """Validate a (possibly partial) nested dict, fill defaults, apply overrides.
+
+    Parameters
+    ----------
+    data : mapping, optional
+        Nested configuration; missing keys take the schema defaults.
+    overrides : mapping, optional
+        Dotted keys to values, e.g. ``{"track.foundation.stiffness": 8e7}``.
+
+    Raises
+    ------
+    ConfigError
+        Naming the dotted key, the value and what is allowed.
+    """
+    merged = default_config_dict()
+    overrides = _check_overrides_type(overrides)
+    if data is not None:
+        if not isinstance(data, Mapping):
+            raise ConfigTypeError(
+                "a configuration must be a mapping of sections (vehicle, track, ...), got "
+                f"{type(data).__name__} {data!r:.80}"
+            )
+        data = plain_value(data)
+        # validate the user's own keys first so that an unknown key is reported as such
+        _validate_partial(data)
+        _merge(merged, data)
+    if overrides:
+        apply_overrides(merged, overrides)
+    _validate(merged)
+    _resolve_train_vehicles(merged)
+    cfg = Config(**{name: _build(cls, merged[name]) for name, cls in _SECTION_TYPES.items()})
+    _check_consistency(cfg)
+    return cfg
+
+
+def _validate_partial(data: dict[str, Any], prefix: list[str] | None = None) -> None:
+    """Report unknown keys in a partial config (or section ``prefix``) before defaults are
+    merged in."""
+
+    def walk(node: Any, sch: Mapping[str, Any], path: list[str]) -> None:
+        if not isinstance(node, Mapping) or "properties" not in sch:
+            return
+        props = sch["properties"]
+        for key, value in node.items():
+            if not isinstance(key, str) or key not in props:
+                raise ConfigError(
+                    f"invalid configuration:\n  unknown config key '{_dotted([*path, key])}'"
+                    f"; known keys here: {', '.join(sorted(props))}"
+                )
+            walk(value, props[key], [*path, key])
+
+    prefix = list(prefix or [])
+    walk(data, _schema_at(prefix), prefix)
+
+
+def load_config(
+    path: str | Path | None = None, overrides: Mapping[str, Any] | None = None
+) -> Config:
+    """Load, validate and freeze a configuration.
+
+    Parameters
+    ----------
+    path : str or Path, optional
+        YAML file; ``None`` gives the defaults (docs/model.md §8). Keys left out of the file
+        take their defaults.
+    overrides : mapping, optional
+        Dotted keys to values, applied after the file (``{"solver.mode": "fixed"}``).
+
+    Returns
+    -------
+    Config
+
+    Raises
+    ------
+    ConfigError
+        For an unknown key, a wrong type, a value out of range, NaN/inf or inconsistent values;
+        the message names the dotted key, the value and what is allowed.
+    """
+    data: Any = None
+    overrides = _check_overrides_type(overrides)
+    if path is not None:
+        if isinstance(path, Mapping):
+            raise ConfigTypeError(
+                "load_config(path) takes a YAML file; for a mapping use "
+                "hsrdyna.config.loader.config_from_dict(data, overrides)"
+            )
+        if not isinstance(path, str | os.PathLike) or isinstance(path, bool):
+            raise ConfigTypeError(
+                f"load_config(path): expected a file path (str or pathlib.Path) or None, got "
+                f"{type(path).__name__}"
+            )
+        if str(path).strip() == "":
+            raise ConfigError("config file: the file name is empty")
+        path = Path(path)
+        data = read_yaml(path, name=f"config file {path}")
+        if data is not None and not isinstance(data, Mapping):
+            raise ConfigError(
+                f"config file {path}: expected a mapping of sections (vehicle:, track:, ...) at "
+                f"the top level, got {type(data).__name__}"
+            )
+    return config_from_dict(data, overrides)

@@ -1,0 +1,1164 @@
+"""Compiled (numba) kernels of the fast time integrator.
+
+This file is the one source of the kernels. :mod:`hsrdyna.kernels.loader` runs it either compiled
+ahead of time from this very source (``numba.pycc``, the default: no JIT runtime in memory) or
+just in time by numba (the fallback). Apart from numba and numpy it imports only
+:mod:`hsrdyna.kernels.abi` (the packed-array layout and the status codes, pure constants), so
+that the ahead-of-time build can load it on its own.
+
+Readable reference versions of the same equations live in :mod:`hsrdyna.solver.newmark`
+(``integrate_reference``: monolithic Newton-Raphson with scipy) and :mod:`hsrdyna.solver.reference`
+(numpy re-injection); the tests run both and compare.
+
+Why numba: a converged case takes 10^4-10^5 time steps on ~200 rail DOFs. Each step is a few
+thousand floating-point operations, far less than the ~5-10 µs interpreter overhead of every
+numpy/scipy call, so a pure-Python loop is dominated by call overhead (≈ 30x slower).
+
+One step of :func:`advance` runs six phases, each a function of its own: :func:`shift_window`
+(window shift and re-injection), :func:`locate_contacts` (contact elements, Hermite weights,
+cached inverse columns), :func:`predict` (track and vehicle without contact),
+:func:`contact_flexibility` and :func:`solve_contact` (flexibility at the contact points and
+the Newton iteration on the contact forces), :func:`correct` (states at t + dt) and
+:func:`record` (extremes and sampled histories). The layout of the packed arguments is that of
+:mod:`hsrdyna.kernels.abi`; ``docs/kernel.md`` describes it.
+
+Functions that allocate nothing are compiled with ``_nrt=False`` (no numba reference counting):
+otherwise every array argument is reference-counted at every call, which cost about 15 % of a
+step once the body was split into phases. Only :func:`advance` (its scratch arrays),
+:func:`reinject` and :func:`shift_window` allocate.
+
+Storage conventions: symmetric banded matrices of half-bandwidth ``bw`` by diagonals
+(``backend.band_diagonals``), Cholesky factors from ``scipy.linalg.cholesky_banded`` (upper,
+``A = Uᵀ U``) packed by ``backend.scaled_factor``. Floating-point operations run in a fixed
+order (no fastmath), so a result is bitwise reproducible and equal between the ahead-of-time
+and the JIT build.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from hsrdyna.kernels.abi import (
+    CARRY_RAIL,
+    I_FAIL_ITER,
+    I_MAXIT,
+    I_N_STEPS,
+    I_NEWTON,
+    I_OUT_N,
+    I_REINJECTIONS,
+    I_STEP,
+    I_STEP0,
+    I_STRIDE,
+    I_WINDOW,
+    IW_CAR,
+    IW_COLS,
+    IW_DOF,
+    IW_ELEM,
+    IW_LOSS,
+    IW_SLOT,
+    N_WHEEL_I,
+    NON_FINITE,
+    NOT_CONVERGED,
+    O_ETA,
+    O_FORCE,
+    O_RAIL,
+    O_WHEEL,
+    OK,
+    OUT_OF_MESH,
+    P_A0,
+    P_BAY,
+    P_CM_RATIO,
+    P_CORRECTOR,
+    P_DISCRETE,
+    P_DT,
+    P_FAIL_RESIDUAL,
+    P_FAIL_TIME,
+    P_FAIL_X,
+    P_FOUND_C,
+    P_FOUND_K,
+    P_GAMMA,
+    P_HERTZ,
+    P_ORIGIN,
+    P_SHIFT,
+    P_SPEED,
+    P_TOL,
+    PT_CF,
+    PT_KF,
+    PT_SLEEPER,
+    PT_X,
+    S_ACC,
+    S_DISP,
+    S_VEL,
+    V_DAMPING,
+    V_INVERSE,
+    V_MASS,
+    W_FMAX,
+    W_FMIN,
+    W_FORCE,
+    W_OFFSET,
+)
+
+__all__ = ["advance", "reinject", "OK", "NOT_CONVERGED", "OUT_OF_MESH", "NON_FINITE"]
+
+
+@njit(cache=True, _nrt=False)
+def cho_solve(fac, b, x):
+    """Solve ``A x = b`` with a bandwidth-3 factor packed by :func:`hsrdyna.kernels.loader.scaled_factor`.
+
+    x may alias b.
+
+    The three previous unknowns stay in registers and the newest is subtracted last, so each
+    row's dependency chain is one multiply and one subtraction: this solve is the sequential
+    part of a step.
+    """
+    n = fac.shape[0]
+    y1 = 0.0
+    y2 = 0.0
+    y3 = 0.0
+    for j in range(n):  # forward: Uᵀ y = b
+        y = b[j] * fac[j, 0] - fac[j, 3] * y3 - fac[j, 2] * y2
+        y -= fac[j, 1] * y1
+        x[j] = y
+        y3 = y2
+        y2 = y1
+        y1 = y
+    x1 = 0.0
+    x2 = 0.0
+    x3 = 0.0
+    for i in range(n - 1, -1, -1):  # backward: U x = y
+        xi = x[i] * fac[i, 0] - fac[i, 6] * x3 - fac[i, 5] * x2
+        xi -= fac[i, 4] * x1
+        x[i] = xi
+        x3 = x2
+        x2 = x1
+        x1 = xi
+
+
+@njit(cache=True, _nrt=False)
+def cho_solve5(fac, b, x):
+    """Solve ``A x = b`` with a bandwidth-5 factor (the rail on discrete supports, sleeper and
+    ballast DOFs interleaved): :func:`cho_solve`'s register form, the same operation order as
+    :func:`cho_solve_band`. x may alias b."""
+    n = fac.shape[0]
+    y1 = 0.0
+    y2 = 0.0
+    y3 = 0.0
+    y4 = 0.0
+    y5 = 0.0
+    for j in range(n):  # forward: Uᵀ y = b
+        y = b[j] * fac[j, 0] - fac[j, 5] * y5 - fac[j, 4] * y4 - fac[j, 3] * y3
+        y -= fac[j, 2] * y2
+        y -= fac[j, 1] * y1
+        x[j] = y
+        y5 = y4
+        y4 = y3
+        y3 = y2
+        y2 = y1
+        y1 = y
+    x1 = 0.0
+    x2 = 0.0
+    x3 = 0.0
+    x4 = 0.0
+    x5 = 0.0
+    for i in range(n - 1, -1, -1):  # backward: U x = y
+        xi = x[i] * fac[i, 0] - fac[i, 10] * x5 - fac[i, 9] * x4 - fac[i, 8] * x3
+        xi -= fac[i, 7] * x2
+        xi -= fac[i, 6] * x1
+        x[i] = xi
+        x5 = x4
+        x4 = x3
+        x3 = x2
+        x2 = x1
+        x1 = xi
+
+
+@njit(cache=True, _nrt=False)
+def cho_solve_band(fac, b, x):
+    """Solve ``A x = b`` for any half-bandwidth ``bw = (fac.shape[1] - 1) // 2`` (same packed
+    factor layout as :func:`cho_solve`); x may alias b. The general path for track matrices
+    wider than the rail's (discrete supports)."""
+    n = fac.shape[0]
+    bw = (fac.shape[1] - 1) // 2
+    for j in range(n):  # forward: Uᵀ y = b
+        y = b[j] * fac[j, 0]
+        for k in range(min(bw, j), 0, -1):
+            y -= fac[j, k] * x[j - k]
+        x[j] = y
+    for i in range(n - 1, -1, -1):  # backward: U x = y
+        xi = x[i] * fac[i, 0]
+        for k in range(min(bw, n - 1 - i), 0, -1):
+            xi -= fac[i, bw + k] * x[i + k]
+        x[i] = xi
+
+
+@njit(cache=True, _nrt=False)
+def band_solve(fac, b, x):
+    """``x = A⁻¹ b``: the specialised bandwidth-3 solve for the rail, bandwidth 5 for the
+    rail on discrete supports, else the general one."""
+    if fac.shape[1] == 7:
+        cho_solve(fac, b, x)
+    elif fac.shape[1] == 11:
+        cho_solve5(fac, b, x)
+    else:
+        cho_solve_band(fac, b, x)
+
+
+@njit(cache=True, _nrt=False)
+def band_predictor(Md, Cd, p_pad, c_pad, y):
+    """``y = M p + C c`` for M, C given by their ``2 bw + 1`` diagonals
+    (``backend.band_diagonals``); ``p_pad`` and ``c_pad`` hold p and c at offset bw with bw
+    zeros at each end. Diagonal by diagonal, each inner loop is a contiguous multiply-add that
+    vectorises."""
+    n = y.shape[0]
+    for i in range(n):
+        y[i] = 0.0
+    for d in range(Md.shape[0]):
+        for i in range(n):
+            y[i] += Md[d, i] * p_pad[i + d] + Cd[d, i] * c_pad[i + d]
+
+
+@njit(cache=True, _nrt=False)
+def band_predictor_masked(Md, Cd, cmask, p_pad, c_pad, y):
+    """:func:`band_predictor` that skips the diagonals of C flagged zero in ``cmask`` (discrete
+    supports: the damping sits at the pads, sleepers and ballast only, on few diagonals); the
+    same sums in the same order where C is not skipped."""
+    n = y.shape[0]
+    for i in range(n):
+        y[i] = 0.0
+    for d in range(Md.shape[0]):
+        if cmask[d]:
+            for i in range(n):
+                y[i] += Md[d, i] * p_pad[i + d] + Cd[d, i] * c_pad[i + d]
+        else:
+            for i in range(n):
+                y[i] += Md[d, i] * p_pad[i + d]
+
+
+@njit(cache=True, _nrt=False)
+def band_product(Md, p_pad, y):
+    """``y = M p`` for M given by its diagonals, p padded as in :func:`band_predictor`."""
+    n = y.shape[0]
+    for i in range(n):
+        y[i] = 0.0
+    if Md.shape[0] == 7:  # the rail's bandwidth 3: a constant trip count
+        for d in range(7):
+            for i in range(n):
+                y[i] += Md[d, i] * p_pad[i + d]
+        return
+    for d in range(Md.shape[0]):
+        for i in range(n):
+            y[i] += Md[d, i] * p_pad[i + d]
+
+
+@njit(cache=True, _nrt=False)
+def hermite_weights(xi, length, N, j):
+    """Hermite cubic shape functions at local coordinate xi in [0, 1] into row j of N (., 4)."""
+    x2 = xi * xi
+    x3 = x2 * xi
+    N[j, 0] = 1.0 - 3.0 * x2 + 2.0 * x3
+    N[j, 1] = length * (xi - 2.0 * x2 + x3)
+    N[j, 2] = 3.0 * x2 - 2.0 * x3
+    N[j, 3] = length * (x3 - x2)
+
+
+@njit(cache=True, _nrt=False)
+def hermite_weights_dx(xi, length, dN):
+    """x-derivatives of the Hermite shape functions into dN (4,)."""
+    x2 = xi * xi
+    dN[0] = (-6.0 * xi + 6.0 * x2) / length
+    dN[1] = 1.0 - 4.0 * xi + 3.0 * x2
+    dN[2] = (6.0 * xi - 6.0 * x2) / length
+    dN[3] = 3.0 * x2 - 2.0 * xi
+
+
+@njit(cache=True, _nrt=False)
+def locate(nodes, x, guess):
+    """Index e of the element with nodes[e] <= x <= nodes[e+1], searching from ``guess``;
+    -1 if x is outside the mesh."""
+    n = nodes.shape[0]
+    if x < nodes[0] or x > nodes[n - 1]:
+        return -1
+    e = min(max(guess, 0), n - 2)
+    while e < n - 2 and nodes[e + 1] < x:
+        e += 1
+    while e > 0 and nodes[e] > x:
+        e -= 1
+    return e
+
+
+@njit(cache=True, _nrt=False)
+def element_dofs(rail_dof, e, out, j):
+    """The four track DOFs (w, θ of node e, w, θ of node e + 1) of rail element e into row j
+    of out (., 4)."""
+    out[j, 0] = rail_dof[e]
+    out[j, 1] = rail_dof[e] + 1
+    out[j, 2] = rail_dof[e + 1]
+    out[j, 3] = rail_dof[e + 1] + 1
+
+
+@njit(cache=True)
+def reinject(offsets, rail_dof, carry, old_origin, new_origin, fields, work):
+    """Map track fields from the mesh at ``old_origin`` to the same pattern at ``new_origin``.
+
+    ``fields`` (k, n) holds k fields (displacement, velocity, acceleration) of every track DOF.
+    Rail DOFs (``carry[i] == CARRY_RAIL``; node p's deflection at ``rail_dof[p]``, its slope
+    next to it) take the Hermite interpolant of the old element that contains the node (value
+    and x-derivative); a node that coincides with an old node copies it; nodes beyond the old
+    mesh (entering at the front) start at rest. Every other DOF i takes old DOF ``carry[i]``
+    (it travels with its support), or starts at rest where ``carry[i]`` is -1.
+    """
+    n_nodes = offsets.shape[0]
+    k = fields.shape[0]
+    N = np.empty((1, 4))
+    dN = np.empty(4)
+    ix = np.empty((1, 4), dtype=np.int64)
+    e = 0
+    old0 = old_origin + offsets[0]
+    old_end = old_origin + offsets[n_nodes - 1]
+    for p in range(n_nodes):
+        x = new_origin + offsets[p]
+        dp = rail_dof[p]
+        if x > old_end + 1e-9:
+            for f in range(k):
+                work[f, dp] = 0.0
+                work[f, dp + 1] = 0.0
+            continue
+        if x < old0 - 1e-9:
+            for f in range(k):
+                work[f, dp] = 0.0
+                work[f, dp + 1] = 0.0
+            continue
+        while e < n_nodes - 2 and old_origin + offsets[e + 1] < x - 1e-9:
+            e += 1
+        xl = old_origin + offsets[e]
+        xr = old_origin + offsets[e + 1]
+        L = xr - xl
+        xi = (x - xl) / L
+        element_dofs(rail_dof, e, ix, 0)
+        if abs(xi) < 1e-9:
+            for f in range(k):
+                work[f, dp] = fields[f, ix[0, 0]]
+                work[f, dp + 1] = fields[f, ix[0, 1]]
+            continue
+        if abs(xi - 1.0) < 1e-9:
+            for f in range(k):
+                work[f, dp] = fields[f, ix[0, 2]]
+                work[f, dp + 1] = fields[f, ix[0, 3]]
+            continue
+        hermite_weights(xi, L, N, 0)
+        hermite_weights_dx(xi, L, dN)
+        for f in range(k):
+            w = 0.0
+            t = 0.0
+            for a in range(4):
+                w += N[0, a] * fields[f, ix[0, a]]
+                t += dN[a] * fields[f, ix[0, a]]
+            work[f, dp] = w
+            work[f, dp + 1] = t
+    n = fields.shape[1]
+    for i in range(n):
+        c = carry[i]
+        if c == CARRY_RAIL:
+            continue
+        for f in range(k):
+            work[f, i] = fields[f, c] if c >= 0 else 0.0
+    for f in range(k):
+        for i in range(n):
+            fields[f, i] = work[f, i]
+
+
+@njit(cache=True, _nrt=False)
+def _solve_dense(J, g, dx, A, b):
+    """dx = -J⁻¹ g, Gaussian elimination with partial pivoting (A, b are work arrays)."""
+    n = g.shape[0]
+    for r in range(n):
+        b[r] = -g[r]
+        for k in range(n):
+            A[r, k] = J[r, k]
+    for c in range(n):
+        p = c
+        for r in range(c + 1, n):
+            if abs(A[r, c]) > abs(A[p, c]):
+                p = r
+        if p != c:
+            for k in range(n):
+                A[c, k], A[p, k] = A[p, k], A[c, k]
+            b[c], b[p] = b[p], b[c]
+        for r in range(c + 1, n):
+            m = A[r, c] / A[c, c]
+            for k in range(c, n):
+                A[r, k] -= m * A[c, k]
+            b[r] -= m * b[c]
+    for r in range(n - 1, -1, -1):
+        s = b[r]
+        for k in range(r + 1, n):
+            s -= A[r, k] * dx[k]
+        dx[r] = s / A[r, r]
+
+
+@njit(cache=True, _nrt=False)
+def _solve_spd(kt, G, g, dx, S, r):
+    """dx = -J⁻¹ g for J = I + diag(kt) G with G symmetric positive definite (the trains'
+    Newton step): wheels out of contact (kt = 0) take dx = -g; the others solve the SPD
+    system ``(diag(1/kt) + G) dx = -g/kt - G dx_out`` by Cholesky on the in-contact set, half
+    the work of an LU with pivoting (G is symmetric: :func:`contact_flexibility` builds it
+    so for trains). False if a pivot is not positive (the caller then falls back to
+    :func:`_solve_dense`); S (nw, nw) and r (nw,) are scratch."""
+    n = g.shape[0]
+    m = 0
+    for i in range(n):
+        if kt[i] > 0.0:
+            m += 1
+        else:
+            dx[i] = -g[i]
+    # the in-contact wheels in order form the compact system (ia-th of them: wheel i)
+    ia = 0
+    for i in range(n):
+        if kt[i] <= 0.0:
+            continue
+        s_ = -g[i] / kt[i]
+        for j in range(n):
+            if kt[j] <= 0.0:
+                s_ -= G[i, j] * dx[j]
+        r[ia] = s_
+        ja = 0
+        for j in range(n):
+            if kt[j] <= 0.0:
+                continue
+            if ja <= ia:  # lower triangle, row ia
+                S[ia, ja] = G[i, j]
+                if ja == ia:
+                    S[ia, ja] += 1.0 / kt[i]
+            ja += 1
+        ia += 1
+    for i in range(m):  # Cholesky S = L Lᵀ row by row (contiguous inner loops)
+        for j in range(i + 1):
+            # four partial sums: the dot product is latency-bound with one accumulator
+            p0 = 0.0
+            p1 = 0.0
+            p2 = 0.0
+            p3 = 0.0
+            k4 = j - j % 4
+            for k in range(0, k4, 4):
+                p0 += S[i, k] * S[j, k]
+                p1 += S[i, k + 1] * S[j, k + 1]
+                p2 += S[i, k + 2] * S[j, k + 2]
+                p3 += S[i, k + 3] * S[j, k + 3]
+            for k in range(k4, j):
+                p0 += S[i, k] * S[j, k]
+            v = S[i, j] - ((p0 + p1) + (p2 + p3))
+            if j < i:
+                S[i, j] = v / S[j, j]
+            elif v > 0.0:
+                S[i, i] = math.sqrt(v)
+            else:
+                return False
+    for i in range(m):  # forward: L y = r
+        v = r[i]
+        for k in range(i):
+            v -= S[i, k] * r[k]
+        r[i] = v / S[i, i]
+    for i in range(m - 1, -1, -1):  # backward: Lᵀ x = y
+        v = r[i]
+        for k in range(i + 1, m):
+            v -= S[k, i] * r[k]
+        r[i] = v / S[i, i]
+    ia = 0
+    for i in range(n):
+        if kt[i] > 0.0:
+            dx[i] = r[ia]
+            ia += 1
+    return True
+
+
+@njit(cache=True, _nrt=False)
+def _residual(f, dstar, G, k_h, delta, g):
+    """g = f - K_H max(delta,0)^1.5 with delta = dstar - G f; returns max |g|, or NaN when
+    a component of g or delta is NaN or infinite (so that no comparison can take it for
+    converged: NaN > tol is False)."""
+    n = f.shape[0]
+    res = 0.0
+    finite = True
+    for i in range(n):
+        s = dstar[i]
+        for j in range(n):
+            s -= G[i, j] * f[j]
+        delta[i] = s
+        if not math.isfinite(s):  # a NaN penetration would otherwise read as no contact
+            finite = False
+        h = k_h * s * math.sqrt(s) if s > 0.0 else 0.0
+        g[i] = f[i] - h
+        if abs(g[i]) > res:
+            res = abs(g[i])
+        elif not abs(g[i]) <= res:
+            finite = False
+    if not finite or res == math.inf:
+        return math.nan
+    return res
+
+
+@njit(cache=True, _nrt=False)
+def solve_contact(f, dstar, G, k_h, tol, maxit, delta, g, gt, dt_, ft, dx, bw, J, A):
+    """Newton-Raphson (with backtracking) for the nw contact forces of one step.
+
+    Solves ``f_i = K_H max(delta_i, 0)^1.5`` with ``delta = dstar - G f``, where ``G`` is the
+    flexibility of track + vehicle at the contact points for this step. ``f`` holds the
+    starting guess and receives the solution. ``g, gt, dt_, ft, dx, bw`` (nw,), ``J`` and
+    ``A`` (nw, nw) are scratch arrays (no allocation per step). Returns (iterations, final
+    residual); the iteration count exceeds ``maxit`` if it did not converge, and the
+    residual is NaN if it became non-finite (the iteration stops there).
+    """
+    n = f.shape[0]
+    res = _residual(f, dstar, G, k_h, delta, g)
+    it = 0
+    if res != res:
+        return it, res
+    while res > tol:
+        it += 1
+        if it > maxit:
+            return it, res
+        if n > 4:  # a train: the symmetric positive definite form, half the work
+            for i in range(n):
+                gt[i] = 1.5 * k_h * math.sqrt(delta[i]) if delta[i] > 0.0 else 0.0
+            if not _solve_spd(gt, G, g, dx, A, bw):
+                for i in range(n):
+                    for j in range(n):
+                        J[i, j] = gt[i] * G[i, j]
+                    J[i, i] += 1.0
+                _solve_dense(J, g, dx, A, bw)
+        else:
+            for i in range(n):
+                kt = 1.5 * k_h * math.sqrt(delta[i]) if delta[i] > 0.0 else 0.0
+                for j in range(n):
+                    J[i, j] = kt * G[i, j]
+                J[i, i] += 1.0
+            _solve_dense(J, g, dx, A, bw)
+        lam = 1.0
+        while True:
+            for i in range(n):
+                ft[i] = f[i] + lam * dx[i]
+            rt = _residual(ft, dstar, G, k_h, dt_, gt)
+            if rt < res or lam < 1e-6:
+                break
+            lam *= 0.5
+        for i in range(n):
+            f[i] = ft[i]
+            g[i] = gt[i]
+            delta[i] = dt_[i]
+        res = rt
+        if res != res:
+            return it, res
+    # a wheel out of contact carries exactly no force (not a round-off remainder)
+    for i in range(n):
+        if delta[i] <= 0.0:
+            f[i] = 0.0
+    return it, res
+
+
+@njit(cache=True)
+def shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel):
+    """Phase 1: move the mesh pattern by one shift and re-inject the track state onto it."""
+    new_origin = par[P_ORIGIN] + par[P_SHIFT]
+    reinject(offsets, rail_dof, carry, par[P_ORIGIN], new_origin, rail, work)
+    par[P_ORIGIN] = new_origin
+    for p in range(offsets.shape[0]):
+        nodes[p] = new_origin + offsets[p]
+    if iwheel.shape[0] == N_WHEEL_I + 1:  # no column store: drop the cache (single car)
+        for j in range(iwheel.shape[1]):
+            iwheel[IW_COLS, j] = -1
+    # with a store (trains) the columns stay valid: the shifted pattern has the same matrix
+    ictl[I_REINJECTIONS] += 1
+
+
+@njit(cache=True, _nrt=False)
+def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
+    """Phase 2: element, Hermite weights and DOFs under every wheel, and the cached columns
+    ``cols[j, c] = A⁻¹ e_{dofs[j, c]}`` of the inverse effective track matrix (recomputed when
+    the wheel enters another element or the window moved). False if a wheel left the mesh.
+
+    Trains keep ``S + 1 = iwheel.shape[0] - N_WHEEL_I`` column sets per wheel
+    (``cols[j, 4 s .. 4 s + 3]`` of element ``iwheel[N_WHEEL_I + s, j]``, the current one in
+    set ``iwheel[IW_SLOT, j]``): a wheel cycles through the same few elements of the pattern
+    between window shifts, so after the first cycle its columns are looked up, not solved
+    for."""
+    nstore = iwheel.shape[0] - N_WHEEL_I - 1
+    for j in range(wheel.shape[1]):
+        x = xc + wheel[W_OFFSET, j]
+        e = locate(nodes, x, iwheel[IW_ELEM, j])
+        if e < 0:
+            par[P_FAIL_TIME] = t
+            par[P_FAIL_X] = x
+            return False
+        iwheel[IW_ELEM, j] = e
+        L = nodes[e + 1] - nodes[e]
+        hermite_weights((x - nodes[e]) / L, L, N, j)
+        element_dofs(rail_dof, e, dofs, j)
+        if iwheel[IW_COLS, j] != e and nstore > 0:
+            slot = -1
+            for s_ in range(nstore + 1):
+                if iwheel[N_WHEEL_I + s_, j] == e:
+                    slot = s_
+            if slot < 0:  # solve into an empty slot, else the one farthest from e
+                far = -1
+                for s_ in range(nstore + 1):
+                    tag = iwheel[N_WHEEL_I + s_, j]
+                    dist = 1 << 40 if tag < 0 else abs(tag - e)
+                    if dist > far:
+                        far = dist
+                        slot = s_
+                iwheel[N_WHEEL_I + slot, j] = e
+                for c in range(4):
+                    col = cols[j, 4 * slot + c]
+                    col[:] = 0.0
+                    col[dofs[j, c]] = 1.0
+                    band_solve(fac, col, col)
+            iwheel[IW_COLS, j] = e
+            iwheel[IW_SLOT, j] = slot
+            continue
+        if iwheel[IW_COLS, j] != e:
+            iwheel[IW_COLS, j] = e
+            for c in range(4):
+                col = cols[j, c]
+                col[:] = 0.0
+                col[dofs[j, c]] = 1.0
+                band_solve(fac, col, col)
+    return True
+
+
+@njit(cache=True, _nrt=False)
+def band_product7(Md, p_pad, y):
+    """``y = M p`` for bandwidth 3 in one pass: each ``y[i]`` summed from 0.0 over the
+    diagonals in ascending order, as :func:`hsrdyna.kernels.step.band_product` does in seven
+    passes (the same result, one load and store of ``y`` instead of seven)."""
+    m0 = Md[0]
+    m1 = Md[1]
+    m2 = Md[2]
+    m3 = Md[3]
+    m4 = Md[4]
+    m5 = Md[5]
+    m6 = Md[6]
+    for i in range(y.shape[0]):
+        r = 0.0
+        r += m0[i] * p_pad[i]
+        r += m1[i] * p_pad[i + 1]
+        r += m2[i] * p_pad[i + 2]
+        r += m3[i] * p_pad[i + 3]
+        r += m4[i] * p_pad[i + 4]
+        r += m5[i] * p_pad[i + 5]
+        r += m6[i] * p_pad[i + 6]
+        y[i] = r
+
+
+@njit(cache=True, _nrt=False)
+def predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs):
+    """Phase 3a (:func:`predict`): the track load ``M p + C c`` of the Newmark predictors
+    into ``rhs`` (with C = (c/m) M: ``M (p + (c/m) c)``)."""
+    n = u.shape[0]
+    bw = (Md.shape[0] - 1) // 2
+    a0 = par[P_A0]
+    a1 = par[P_A0 + 1]
+    a2 = par[P_A0 + 2]
+    a3 = par[P_A0 + 3]
+    a4 = par[P_A0 + 4]
+    a5 = par[P_A0 + 5]
+    cm_ratio = par[P_CM_RATIO]
+    if cm_ratio >= 0.0:  # C = (c/m) M: R = M (p + (c/m) c)
+        b0 = a0 + cm_ratio * a1
+        b1 = a2 + cm_ratio * a4
+        b2 = a3 + cm_ratio * a5
+        for i in range(n):
+            p_pad[i + bw] = b0 * u[i] + b1 * v[i] + b2 * a[i]
+        if bw == 3:
+            band_product7(Md, p_pad, rhs)
+        else:
+            band_product(Md, p_pad, rhs)
+    else:
+        for i in range(n):
+            p_pad[i + bw] = a0 * u[i] + a2 * v[i] + a3 * a[i]
+            c_pad[i + bw] = a1 * u[i] + a4 * v[i] + a5 * a[i]
+        if bw == 3:
+            band_predictor(Md, Cd, p_pad, c_pad, rhs)
+        else:
+            band_predictor_masked(Md, Cd, cmask, p_pad, c_pad, rhs)
+
+
+@njit(cache=True, _nrt=False)
+def vehicle_predictor(par, vmat, vload, q, qd, qdd, rv, qstar):
+    """Phase 3c (:func:`predict`): the vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by
+    car."""
+    a0 = par[P_A0]
+    a1 = par[P_A0 + 1]
+    a2 = par[P_A0 + 2]
+    a3 = par[P_A0 + 3]
+    a4 = par[P_A0 + 4]
+    a5 = par[P_A0 + 5]
+    nq = vmat.shape[2]
+    for car in range(vmat.shape[1]):
+        o = car * nq
+        for i in range(nq):
+            s_ = vload[o + i]
+            for jj in range(nq):
+                s_ += vmat[V_MASS, car, i, jj] * (
+                    a0 * q[o + jj] + a2 * qd[o + jj] + a3 * qdd[o + jj]
+                )
+                s_ += vmat[V_DAMPING, car, i, jj] * (
+                    a1 * q[o + jj] + a4 * qd[o + jj] + a5 * qdd[o + jj]
+                )
+            rv[o + i] = s_
+        for i in range(nq):
+            s_ = 0.0
+            for jj in range(nq):
+                s_ += vmat[V_INVERSE, car, i, jj] * rv[o + jj]
+            qstar[o + i] = s_
+
+
+@njit(cache=True, _nrt=False)
+def flexibility(N, dofs, cols, vmat, iwheel, G):
+    """Phase 4a (:func:`contact_flexibility`; shared by the cases of a batch): the
+    flexibility ``G`` of track + vehicle between the contact points (wheels of different cars
+    couple only through the track)."""
+    nw = iwheel.shape[1]
+    if nw > 4:  # a train: the track part is symmetric, computed once per pair
+        for i in range(nw):
+            ci = iwheel[IW_CAR, i]
+            li = iwheel[IW_DOF, i]
+            for j in range(i, nw):
+                o4 = 4 * iwheel[IW_SLOT, j]
+                g_ = 0.0
+                for c in range(4):
+                    for cc in range(4):
+                        g_ += N[i, c] * cols[j, o4 + cc, dofs[i, c]] * N[j, cc]
+                if iwheel[IW_CAR, j] == ci:
+                    g_ += vmat[V_INVERSE, ci, li, iwheel[IW_DOF, j]]
+                G[i, j] = g_
+                G[j, i] = g_
+        return
+    for i in range(nw):
+        ci = iwheel[IW_CAR, i]
+        li = iwheel[IW_DOF, i]
+        for j in range(nw):
+            g_ = 0.0
+            for c in range(4):
+                for cc in range(4):
+                    g_ += N[i, c] * cols[j, cc, dofs[i, c]] * N[j, cc]
+            if iwheel[IW_CAR, j] == ci:
+                G[i, j] = g_ + vmat[V_INVERSE, ci, li, iwheel[IW_DOF, j]]
+            else:
+                G[i, j] = g_
+
+
+@njit(cache=True, _nrt=False)
+def trial_penetration(eta_s, N, dofs, ustar, qstar, nq, iwheel, dstar):
+    """Phase 4a (:func:`contact_flexibility`) for one case: the penetrations without
+    contact force ``dstar`` (``eta_s``: this step's irregularity under each wheel)."""
+    for i in range(iwheel.shape[1]):
+        r = 0.0
+        for c in range(4):
+            r += N[i, c] * ustar[dofs[i, c]]
+        dstar[i] = r + eta_s[i] - qstar[iwheel[IW_CAR, i] * nq + iwheel[IW_DOF, i]]
+
+
+@njit(cache=True, _nrt=False)
+def record_case(k, o, stride, N, dofs, eta_s, u, q, nq, wheel, iwheel, loss, out):
+    """Phase 6 (:func:`record`) for one case: running extremes and contact-loss counts
+    (into ``loss``); every stride-th global step, row ``o`` of its output block."""
+    nw = iwheel.shape[1]
+    for j in range(nw):
+        fj = wheel[W_FORCE, j]
+        if fj > wheel[W_FMAX, j]:
+            wheel[W_FMAX, j] = fj
+        if fj < wheel[W_FMIN, j]:
+            wheel[W_FMIN, j] = fj
+        if fj <= 0.0:
+            loss[j] += 1
+    if k % stride == 0:
+        for j in range(nw):
+            r = 0.0
+            for c in range(4):
+                r += N[j, c] * u[dofs[j, c]]
+            out[O_FORCE, o, j] = wheel[W_FORCE, j]
+            out[O_WHEEL, o, j] = q[iwheel[IW_CAR, j] * nq + iwheel[IW_DOF, j]]
+            out[O_RAIL, o, j] = r
+            out[O_ETA, o, j] = eta_s[j]
+
+
+@njit(cache=True, _nrt=False)
+def predict(
+    par, Md, Cd, cmask, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar, rv,
+    qstar,
+):  # fmt: skip
+    """Phase 3: the states at t + dt without contact, track ``u* = A⁻¹ (M p + C c)`` and
+    vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by car, with the Newmark predictors p, c."""
+    predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs)
+    band_solve(fac, rhs, ustar)
+    vehicle_predictor(par, vmat, vload, q, qd, qdd, rv, qstar)
+
+
+@njit(cache=True, _nrt=False)
+def contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G):
+    """Phase 4a: trial penetrations ``dstar`` (no contact force, :func:`trial_penetration`)
+    and the flexibility ``G`` of track + vehicle between the contact points
+    (:func:`flexibility`)."""
+    trial_penetration(eta[s], N, dofs, ustar, qstar, vmat.shape[2], iwheel, dstar)
+    flexibility(N, dofs, cols, vmat, iwheel, G)
+
+
+@njit(cache=True, _nrt=False)
+def correct(
+    par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr, fac, dofs, b
+):  # fmt: skip
+    """Phase 5: the states at t + dt with the contact forces ``f``, then the Newmark
+    velocities and accelerations.
+
+    The rail correction ``A⁻¹ Σ_j f_j b_j`` comes from the cached columns (``P_CORRECTOR``
+    0: 16 n multiply-adds per wheel, the single car's order) or from one banded solve of the
+    assembled contact load (``P_CORRECTOR`` 1: O(n) whatever the number of wheels, the
+    train's form; the same value to round-off)."""
+    n = u.shape[0]
+    nw = iwheel.shape[1]
+    dt = par[P_DT]
+    gamma = par[P_GAMMA]
+    a0 = par[P_A0]
+    a2 = par[P_A0 + 2]
+    a3 = par[P_A0 + 3]
+    for j in range(nw):
+        for c in range(4):
+            W[j, c] = f[j] * N[j, c]
+    if par[P_CORRECTOR] != 0.0:  # one banded solve of the assembled contact load
+        for i in range(n):
+            b[i] = 0.0
+        for j in range(nw):
+            for c in range(4):
+                b[dofs[j, c]] += W[j, c]
+        band_solve(fac, b, corr)
+        for i in range(n):
+            unew = ustar[i] - corr[i]
+            anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
+            v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
+            a[i] = anew
+            u[i] = unew
+    elif nw == 4:  # one car: the wheel loops have constant bounds, fully unrolled
+        for i in range(n):
+            cr = 0.0
+            for j in range(4):
+                for c in range(4):
+                    cr += W[j, c] * cols[j, c, i]
+            unew = ustar[i] - cr
+            anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
+            v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
+            a[i] = anew
+            u[i] = unew
+    else:
+        # corr = Σ_j Σ_c W[j, c] cols[j, c], each corr[i] summed from 0 in the order j, c (the
+        # same order as above), four wheels per pass, i innermost so that it vectorises
+        for i in range(n):
+            corr[i] = 0.0
+        n4 = nw - nw % 4
+        for j0 in range(0, n4, 4):
+            o0 = 4 * iwheel[IW_SLOT, j0]
+            o1 = 4 * iwheel[IW_SLOT, j0 + 1]
+            o2 = 4 * iwheel[IW_SLOT, j0 + 2]
+            o3 = 4 * iwheel[IW_SLOT, j0 + 3]
+            for i in range(n):
+                r = corr[i]
+                for c in range(4):
+                    r += W[j0, c] * cols[j0, o0 + c, i]
+                for c in range(4):
+                    r += W[j0 + 1, c] * cols[j0 + 1, o1 + c, i]
+                for c in range(4):
+                    r += W[j0 + 2, c] * cols[j0 + 2, o2 + c, i]
+                for c in range(4):
+                    r += W[j0 + 3, c] * cols[j0 + 3, o3 + c, i]
+                corr[i] = r
+        for j in range(n4, nw):
+            o4 = 4 * iwheel[IW_SLOT, j]
+            for i in range(n):
+                r = corr[i]
+                for c in range(4):
+                    r += W[j, c] * cols[j, o4 + c, i]
+                corr[i] = r
+        for i in range(n):
+            unew = ustar[i] - corr[i]
+            anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
+            v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
+            a[i] = anew
+            u[i] = unew
+    nq = vmat.shape[2]
+    for car in range(vmat.shape[1]):
+        o = car * nq
+        for i in range(nq):
+            qnew = qstar[o + i]
+            for j in range(nw):
+                if iwheel[IW_CAR, j] == car:
+                    qnew += vmat[V_INVERSE, car, i, iwheel[IW_DOF, j]] * f[j]
+            anew = a0 * (qnew - q[o + i]) - a2 * qd[o + i] - a3 * qdd[o + i]
+            qd[o + i] = qd[o + i] + dt * ((1.0 - gamma) * qdd[o + i] + gamma * anew)
+            qdd[o + i] = anew
+            q[o + i] = qnew
+
+
+@njit(cache=True, _nrt=False)
+def wheels_finite(f, iwheel, q, nq):
+    """False if a contact force or a wheel displacement is NaN or infinite."""
+    for j in range(f.shape[0]):
+        if not math.isfinite(f[j]):
+            return False
+        if not math.isfinite(q[iwheel[IW_CAR, j] * nq + iwheel[IW_DOF, j]]):
+            return False
+    return True
+
+
+@njit(cache=True, _nrt=False)
+def record(k, s, ictl, N, dofs, eta, u, q, nq, wheel, iwheel, out):
+    """Phase 6: running extremes and contact-loss count of every step; every stride-th global
+    step, a row of the output block (:func:`record_case`)."""
+    o = ictl[I_OUT_N]
+    stride = ictl[I_STRIDE]
+    record_case(k, o, stride, N, dofs, eta[s], u, q, nq, wheel, iwheel, iwheel[IW_LOSS], out)
+    if k % stride == 0:
+        ictl[I_OUT_N] = o + 1
+
+
+@njit(cache=True, _nrt=False)
+def sleeper_force(points, p, nodes, rail_dof, n, u, v, guess):
+    """The subgrade force ``-(k_f z_b + c_f ż_b)`` [N] (downward) of point p's nearest sleeper
+    (at ``points[PT_SLEEPER, p]``) in the current mesh, searching from element ``guess``; 0 if
+    no sleeper node of the mesh is there."""
+    xs = points[PT_SLEEPER, p]
+    n_nodes = nodes.shape[0]
+    e = locate(nodes, xs, guess)
+    if e < 0:
+        return 0.0
+    for q in range(e, min(e + 2, n_nodes)):
+        if abs(nodes[q] - xs) < 1e-6:
+            nxt = rail_dof[q + 1] if q + 1 < n_nodes else n
+            if nxt - rail_dof[q] != 4:  # not a sleeper node
+                return 0.0
+            zb = rail_dof[q] + 3
+            return -(points[PT_KF, p] * u[zb] + points[PT_CF, p] * v[zb])
+    return 0.0
+
+
+@njit(cache=True, _nrt=False)
+def observe(o, par, points, nodes, rail_dof, u, a_, v, qdd, nq, ncar, pguess, N, obs):
+    """Phase 6b: row ``o`` of the observation block at a stored sample: rail displacement and
+    acceleration at each point and the ground force (positive downward): on continuous track
+    ``-∫ (k w + c ẇ) dx`` over the bay centred on the point (2-point Gauss per element piece:
+    exact for the cubic interpolant), on discrete track (``par[P_DISCRETE]``) the subgrade
+    force ``-(k_f z_b + c_f ż_b)`` of the point's nearest sleeper (``points[PT_SLEEPER]``, found
+    among the current window's sleeper nodes: a node with four DOFs, its ballast mass z_b at
+    ``rail_dof + 3``); all zero when the bay is not inside the mesh; then the car-body and
+    bogie bounce accelerations."""
+    npt = points.shape[1]
+    n_nodes = nodes.shape[0]
+    n = u.shape[0]
+    half = 0.5 * par[P_BAY]
+    kf = par[P_FOUND_K]
+    cf = par[P_FOUND_C]
+    discrete = par[P_DISCRETE] != 0.0
+    g1 = 0.5 - 0.5 / math.sqrt(3.0)
+    g2 = 0.5 + 0.5 / math.sqrt(3.0)
+    for p in range(npt):
+        x = points[PT_X, p]
+        x0 = x - half
+        x1 = x + half
+        if x0 < nodes[0] or x1 > nodes[n_nodes - 1]:
+            obs[o, p] = 0.0
+            obs[o, npt + p] = 0.0
+            obs[o, 2 * npt + p] = 0.0
+            continue
+        e = locate(nodes, x, pguess[p])
+        pguess[p] = e
+        L = nodes[e + 1] - nodes[e]
+        hermite_weights((x - nodes[e]) / L, L, N, 0)
+        d0 = rail_dof[e]
+        d1 = rail_dof[e + 1]
+        obs[o, p] = N[0, 0] * u[d0] + N[0, 1] * u[d0 + 1] + N[0, 2] * u[d1] + N[0, 3] * u[d1 + 1]
+        obs[o, npt + p] = (
+            N[0, 0] * a_[d0] + N[0, 1] * a_[d0 + 1] + N[0, 2] * a_[d1] + N[0, 3] * a_[d1 + 1]
+        )
+        if discrete:
+            obs[o, 2 * npt + p] = sleeper_force(points, p, nodes, rail_dof, n, u, v, e)
+            continue
+        e = locate(nodes, x0, e)
+        force = 0.0
+        while e < n_nodes - 1 and nodes[e] < x1:
+            xl = nodes[e]
+            L = nodes[e + 1] - xl
+            s0 = max(x0, xl)
+            s1 = min(x1, nodes[e + 1])
+            if s1 > s0:
+                d0 = rail_dof[e]
+                d1 = rail_dof[e + 1]
+                for gp in range(2):
+                    xg = s0 + (g1 if gp == 0 else g2) * (s1 - s0)
+                    hermite_weights((xg - xl) / L, L, N, 0)
+                    w = N[0, 0] * u[d0] + N[0, 1] * u[d0 + 1] + N[0, 2] * u[d1]
+                    w += N[0, 3] * u[d1 + 1]
+                    wd = N[0, 0] * v[d0] + N[0, 1] * v[d0 + 1] + N[0, 2] * v[d1]
+                    wd += N[0, 3] * v[d1 + 1]
+                    force -= 0.5 * (s1 - s0) * (kf * w + cf * wd)
+            e += 1
+        obs[o, 2 * npt + p] = force
+    c0 = 3 * npt
+    for car in range(ncar):
+        obs[o, c0 + car] = qdd[car * nq]
+        obs[o, c0 + ncar + 2 * car] = qdd[car * nq + 2]
+        obs[o, c0 + ncar + 2 * car + 1] = qdd[car * nq + 4]
+
+
+@njit(cache=True, _nrt=False)
+def note_failure(par, ictl, t, res, x, it):
+    """Say where a step failed: time, contact residual, car-centre position, Newton
+    iterations (``par[P_FAIL_*]``, ``ictl[I_FAIL_ITER]``)."""
+    par[P_FAIL_TIME] = t
+    par[P_FAIL_RESIDUAL] = res
+    par[P_FAIL_X] = x
+    ictl[I_FAIL_ITER] = it
+
+
+@njit(cache=True, _nrt=False)
+def nonzero_diagonals(Cd, cmask):
+    """``cmask[d] = 1`` where diagonal d of C holds a non-zero, else 0."""
+    for d in range(Cd.shape[0]):
+        cmask[d] = 0
+        for i in range(Cd.shape[1]):
+            if Cd[d, i] != 0.0:
+                cmask[d] = 1
+                break
+
+
+@njit(cache=True)
+def advance(
+    ictl, par, offsets, rail_dof, carry, bands, fac, vmat, vload, eta, rail, veh, wheel,
+    iwheel, cols, out, points, obs,
+):  # fmt: skip
+    """Advance the coupled system ``ictl[I_N_STEPS]`` Newmark steps from global step
+    ``ictl[I_STEP0]``.
+
+    The arguments are the packed arrays of :data:`hsrdyna.kernels.abi.ADVANCE_PARAMS` (layout,
+    shapes and slots there and in ``docs/kernel.md``); the state arrays, counters, the mesh
+    origin and the output block are updated in place. ``ictl[I_STEP]`` receives the global
+    step reached (the failing one on an error); on an error ``par[P_FAIL_*]`` and
+    ``ictl[I_FAIL_ITER]`` say where.
+
+    Returns
+    -------
+    status : int
+        OK, NOT_CONVERGED, OUT_OF_MESH or NON_FINITE (:mod:`hsrdyna.kernels.abi`).
+    """
+    n = rail.shape[1]
+    nw = wheel.shape[1]
+    nv = veh.shape[1]
+    nq = vmat.shape[2]
+    bw = (bands.shape[1] - 1) // 2
+    n_steps = ictl[I_N_STEPS]
+    step0 = ictl[I_STEP0]
+    maxit = ictl[I_MAXIT]
+    window = ictl[I_WINDOW] != 0
+    dt = par[P_DT]
+    speed = par[P_SPEED]
+    shift = par[P_SHIFT]
+    n_nodes = offsets.shape[0]
+    nodes = np.empty(n_nodes)
+    for p in range(n_nodes):
+        nodes[p] = par[P_ORIGIN] + offsets[p]
+    p_pad = np.zeros(n + 2 * bw)
+    c_pad = np.zeros(n + 2 * bw)
+    rhs = np.empty(n)
+    ustar = np.empty(n)
+    corr = np.empty(n)
+    work = np.empty((rail.shape[0], n))
+    rv = np.empty(nv)
+    qstar = np.empty(nv)
+    N = np.empty((nw, 4))
+    dofs = np.empty((nw, 4), dtype=np.int64)
+    G = np.empty((nw, nw))
+    W = np.empty((nw, 4))
+    dstar = np.empty(nw)
+    delta = np.empty(nw)
+    nwork = np.empty((6, nw))
+    nJ = np.empty((nw, nw))
+    nA = np.empty((nw, nw))
+    bload = np.empty(n)
+    fprev = np.empty(nw)  # trains: the previous step's forces, for the Newton's first guess
+    for j in range(nw):
+        fprev[j] = wheel[W_FORCE, j]
+    pguess = np.zeros(points.shape[1], dtype=np.int64)
+    N1 = np.empty((1, 4))
+    ncar = vmat.shape[1]
+    # row views made once per call (a view made inside the step loop costs reference counting)
+    f = wheel[W_FORCE]
+    u = rail[S_DISP]
+    v = rail[S_VEL]
+    a = rail[S_ACC]
+    q = veh[S_DISP]
+    qd = veh[S_VEL]
+    qdd = veh[S_ACC]
+    Md = bands[0]
+    Cd = bands[1]
+    cmask = np.zeros(2 * bw + 1, dtype=np.int64)  # diagonals of C that hold a non-zero
+    nonzero_diagonals(Cd, cmask)
+    g = nwork[0]
+    gt = nwork[1]
+    dtrial = nwork[2]
+    ftrial = nwork[3]
+    dx = nwork[4]
+    bwork = nwork[5]
+    for s in range(n_steps):
+        k = step0 + s + 1
+        t = k * dt
+        xc = speed * t
+        ictl[I_STEP] = k
+        if window and xc > par[P_ORIGIN] + shift + 1e-12:
+            shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel)
+        if not locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
+            return OUT_OF_MESH
+        predict(
+            par, Md, Cd, cmask, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar,
+            rv, qstar,
+        )  # fmt: skip
+        contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G)
+        if nw > 4:  # start the Newton from the forces extrapolated linearly in time
+            for j in range(nw):
+                fj = f[j]
+                if fj > 0.0 and fprev[j] > 0.0:
+                    f[j] = max(2.0 * fj - fprev[j], 0.0)
+                fprev[j] = fj
+        it, res = solve_contact(
+            f,
+            dstar,
+            G,
+            par[P_HERTZ],
+            par[P_TOL],
+            maxit,
+            delta,
+            g,
+            gt,
+            dtrial,
+            ftrial,
+            dx,
+            bwork,
+            nJ,
+            nA,
+        )
+        ictl[I_NEWTON] += it
+        if res != res or it > maxit:
+            note_failure(par, ictl, t, res, xc, it)
+            return NON_FINITE if res != res else NOT_CONVERGED
+        correct(
+            par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr, fac, dofs,
+            bload,
+        )  # fmt: skip
+        if not wheels_finite(f, iwheel, q, nq):
+            note_failure(par, ictl, t, res, xc, it)
+            return NON_FINITE
+        if k % ictl[I_STRIDE] == 0:
+            observe(ictl[I_OUT_N], par, points, nodes, rail_dof, u, a, v, qdd, nq, ncar, pguess,
+                    N1, obs)  # fmt: skip
+        record(k, s, ictl, N, dofs, eta, u, q, nq, wheel, iwheel, out)
+    ictl[I_STEP] = step0 + n_steps
+    return OK
