@@ -28,6 +28,12 @@ SUBCOMMANDS: dict[str, list[str]] = {
     "verify": ["--no-time-domain"],
     "profile": ["--set", "irregularity.kind=random", "--output", "p.csv"],
 }
+#: The subcommands that regenerate documentation and take no configuration (hsrdyna.cli.docs).
+DOC_SUBCOMMANDS: dict[str, list[str]] = {
+    "config-reference": [],
+    "pass-figure": ["case.nc", "--point", "150", "--output", "pass"],
+    "verify-trains": [],
+}
 
 #: A one-case study on a short rough zone whose Newton iteration cannot converge.
 FAILING = (
@@ -49,7 +55,7 @@ def _one_line_error(err: str, prefix: str = "hsrdyna: error: ") -> str:
 def test_every_subcommand_is_registered():
     parser = build_parser()
     sub = next(a for a in parser._actions if a.dest == "command")
-    assert set(sub.choices) == set(SUBCOMMANDS)
+    assert set(sub.choices) == set(SUBCOMMANDS) | set(DOC_SUBCOMMANDS)
 
 
 @pytest.mark.parametrize("command", sorted(SUBCOMMANDS))
@@ -62,10 +68,11 @@ def test_bad_config_key_exits_2_with_one_line_and_no_file(command, tmp_path, mon
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.parametrize("command", sorted(SUBCOMMANDS))
+@pytest.mark.parametrize("command", sorted(SUBCOMMANDS | DOC_SUBCOMMANDS))
 def test_unknown_option_exits_2_with_one_line(command, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    assert main([command, *SUBCOMMANDS[command], "--no-such-option"]) == 2
+    args = (SUBCOMMANDS | DOC_SUBCOMMANDS)[command]
+    assert main([command, *args, "--no-such-option"]) == 2
     assert "--no-such-option" in _one_line_error(capsys.readouterr().err)
     assert list(tmp_path.iterdir()) == []
 

@@ -8,7 +8,9 @@ from pathlib import Path
 import pytest
 
 import hsrdyna
-from hsrdyna.config import ConfigError, default_config_dict, load_config, read_yaml
+from hsrdyna.config.loader import default_config_dict, load_config
+from hsrdyna.config.yamlio import read_yaml
+from hsrdyna.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from hsrdyna.config import reference as ref
-from hsrdyna.config import schema
+from hsrdyna.config.loader import schema
 
 COMMITTED = Path(__file__).parents[1] / "config" / "README.md"
 
@@ -74,6 +74,8 @@ def test_format_value_keeps_every_digit():
 
 def test_main_writes_the_reference_atomically(tmp_path):
     out = tmp_path / "README.md"
-    assert ref.main(["--output", str(out)]) == 0
+    from hsrdyna.cli import main
+
+    assert main(["config-reference", "--output", str(out)]) == 0
     assert out.read_text(encoding="utf-8") == ref.config_reference(schema())
     assert list(tmp_path.iterdir()) == [out]

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from hsrdyna.cli import main
-from hsrdyna.config import ConfigError, load_config
+from hsrdyna.config.loader import load_config
+from hsrdyna.errors import ConfigError
 from hsrdyna.kernels import abi
 from hsrdyna.model.build import build_model
 from hsrdyna.physics.receptance import pinned_pinned_frequency, track_receptance

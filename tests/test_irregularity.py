@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hsrdyna.config import ConfigError, load_config
+from hsrdyna.config.loader import load_config
+from hsrdyna.errors import ConfigError
 from hsrdyna.model.build import build_model
 from hsrdyna.physics.irregularity import SinusoidalRoughZone, from_params, rough_zone_length
 

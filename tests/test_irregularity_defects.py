@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from hsrdyna.config import ConfigError
+from hsrdyna.errors import ConfigError
 from hsrdyna.model.build import build_model
 from hsrdyna.physics.irregularity import (
     CompositeProfile,

@@ -7,7 +7,7 @@ import hashlib
 import numpy as np
 import pytest
 
-from hsrdyna.config import ConfigError
+from hsrdyna.errors import ConfigError
 from hsrdyna.physics.irregularity import (
     GermanSpectrum,
     MeasuredProfile,

@@ -15,7 +15,9 @@ import numpy as np
 import pytest
 
 import hsrdyna
-from hsrdyna.config import ConfigError, ConfigTypeError, dump_yaml, load_config, read_yaml
+from hsrdyna.config.loader import load_config
+from hsrdyna.config.yamlio import dump_yaml, read_yaml
+from hsrdyna.errors import ConfigError, ConfigTypeError
 from hsrdyna.model import limits
 from hsrdyna.model.build import build_model
 from hsrdyna.steady.analytic import linear_steady_state

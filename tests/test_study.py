@@ -14,7 +14,8 @@ import xarray as xr
 
 import hsrdyna
 from hsrdyna import study
-from hsrdyna.config import StudyParams, config_from_dict
+from hsrdyna.config.loader import config_from_dict
+from hsrdyna.config.params import StudyParams
 from hsrdyna.outputs.dataset import case_config_yaml
 from hsrdyna.physics.vehicle import wheel_offsets
 from hsrdyna.study import Case
@@ -585,7 +586,7 @@ def test_case_coordinates_make_open_mfdataset_work(tmp_path):
 
 
 def test_workflow_config_files_merge_as_snakemake_with_the_package_reader(tmp_path):
-    from hsrdyna.config import read_yaml
+    from hsrdyna.config.yamlio import read_yaml
 
     base = tmp_path / "base.yaml"
     base.write_text("track:\n  foundation: {stiffness: 6.0e+7, damping: 6.0e+4}\nstudy:\n"

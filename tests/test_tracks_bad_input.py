@@ -10,7 +10,7 @@ import pytest
 
 import hsrdyna
 from hsrdyna.cli import main
-from hsrdyna.config import ConfigError
+from hsrdyna.errors import ConfigError
 
 RANDOM = {"irregularity.kind": "random"}
 NONE = {"irregularity.kind": "none"}

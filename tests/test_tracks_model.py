@@ -14,7 +14,7 @@ import xarray as xr
 
 import hsrdyna
 from hsrdyna.cli import main
-from hsrdyna.config import DippedJointParams, WheelFlatParams
+from hsrdyna.config.params import DippedJointParams, WheelFlatParams
 from hsrdyna.model.build import build_model, check_model, run_length
 from hsrdyna.model.excitation import case_excitation, rail_profile
 from hsrdyna.physics.irregularity import (

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import hsrdyna
-from hsrdyna.config import ConfigError
+from hsrdyna.errors import ConfigError
 from hsrdyna.model.build import build_model
 from hsrdyna.outputs.observation import GROUND_BAY, observation_row, split_observation
 from hsrdyna.solver.equilibrium import static_equilibrium

@@ -14,7 +14,7 @@ import pytest
 
 import hsrdyna
 from hsrdyna import verification
-from hsrdyna.config import ConfigError
+from hsrdyna.errors import ConfigError
 from hsrdyna.physics.vehicle import eigenfrequencies_rigid_rail
 from hsrdyna.steady import analytic as steady
 from hsrdyna.verification import checks, report, settings, tables

@@ -43,7 +43,8 @@ def _merge(base: dict, update: dict) -> dict:
 
 def workflow_config():
     """The Config the workflow runs with: config/config.yaml with tiny.yaml merged over it."""
-    from hsrdyna.config import config_from_dict, read_yaml
+    from hsrdyna.config.loader import config_from_dict
+    from hsrdyna.config.yamlio import read_yaml
 
     shipped = read_yaml((ROOT / "config" / "config.yaml").read_text())
     return config_from_dict(_merge(shipped, read_yaml(TINY.read_text())))

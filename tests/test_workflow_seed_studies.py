@@ -16,7 +16,8 @@ import pytest
 import yaml
 
 from hsrdyna import study
-from hsrdyna.config import ConfigError, load_config
+from hsrdyna.config.loader import load_config
+from hsrdyna.errors import ConfigError
 from hsrdyna.outputs.daf import eisenmann_factor
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -27,7 +27,7 @@ import xarray as xr
 
 import hsrdyna
 from hsrdyna import study
-from hsrdyna.config import dump_yaml, read_yaml
+from hsrdyna.config.yamlio import dump_yaml, read_yaml
 
 REPO = Path(__file__).resolve().parents[2]  # the repository: Snakefile, config/
 WORK = Path.cwd() / "tutorial_run"

@@ -2,14 +2,9 @@
 
 from __future__ import annotations
 
-from importlib.metadata import PackageNotFoundError, version
-
-try:
-    __version__ = version("hsrdyna")
-except PackageNotFoundError:  # pragma: no cover - running from a source tree
-    __version__ = "0+unknown"
-
-from hsrdyna.config import Config, ConfigError, load_config  # noqa: E402
+from hsrdyna._version import __version__
+from hsrdyna.config.loader import Config, load_config
+from hsrdyna.errors import ConfigError
 
 __all__ = ["Config", "ConfigError", "load_config", "simulate", "__version__"]
 

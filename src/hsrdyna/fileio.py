@@ -48,7 +48,7 @@ def check_output_path(path: str | os.PathLike, what: str = "output file") -> Pat
     hsrdyna.ConfigError
         Naming the path and what is wrong with it.
     """
-    from hsrdyna.config import ConfigError
+    from hsrdyna.errors import ConfigError
 
     if path is None or str(path).strip() == "":
         raise ConfigError(f"{what}: the file name is empty")

@@ -9,7 +9,8 @@ from typing import Any
 
 import xarray as xr
 
-from hsrdyna.config import Config, ConfigTypeError, config_from_dict, load_config
+from hsrdyna.config.loader import Config, config_from_dict, load_config
+from hsrdyna.errors import ConfigTypeError
 from hsrdyna.model.build import build_model
 from hsrdyna.outputs.dataset import to_dataset
 from hsrdyna.solver.newmark import integrate

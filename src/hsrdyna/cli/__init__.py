@@ -1,9 +1,12 @@
 """The ``hsrdyna`` command line.
 
 One module per group of subcommands (:mod:`~hsrdyna.cli.run`, :mod:`~hsrdyna.cli.steady`,
-:mod:`~hsrdyna.cli.study`, :mod:`~hsrdyna.cli.verify`, :mod:`~hsrdyna.cli.profile`), each
-with ``register(subparsers)`` adding its parsers with ``set_defaults(func=...)``;
-``func(args)`` returns the exit code.
+:mod:`~hsrdyna.cli.study`, :mod:`~hsrdyna.cli.verify`, :mod:`~hsrdyna.cli.profile`,
+:mod:`~hsrdyna.cli.docs`), each with ``register(subparsers)`` adding its parsers with
+``set_defaults(func=...)``; ``func(args)`` returns the exit code. To add a subcommand, write
+its ``register`` in one of these modules (or a new one, listed in :data:`_GROUPS`).
+Every entry point of the package is here: the only other ``__main__`` is the kernel build
+(:mod:`hsrdyna.kernels.build`), which the kernel loader runs in a subprocess.
 Shared options and number parsing live in :mod:`~hsrdyna.cli.common`.
 
 :func:`main` applies one error policy to every subcommand:
@@ -27,13 +30,13 @@ import logging
 import sys
 from collections.abc import Sequence
 
-from hsrdyna.cli import common, profile, run, steady, study, verify
+from hsrdyna.cli import common, docs, profile, run, steady, study, verify
 from hsrdyna.cli.common import Parser, UsageError
 
 __all__ = ["main", "build_parser"]
 
 #: The subcommand modules, in the order of ``hsrdyna --help``.
-_GROUPS = (run, steady, study, verify, profile)
+_GROUPS = (run, steady, study, verify, profile, docs)
 
 
 def build_parser() -> Parser:
@@ -69,8 +72,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv : sequence of str, optional
         The arguments (default ``sys.argv[1:]``).
     """
-    from hsrdyna.config import ConfigError
-    from hsrdyna.errors import SolverError
+    from hsrdyna.errors import ConfigError, SolverError
 
     handler: logging.Handler | None = None
     try:

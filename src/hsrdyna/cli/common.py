@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
 
 if TYPE_CHECKING:
-    from hsrdyna.config import Config
+    from hsrdyna.config.loader import Config
 
 __all__ = [
     "UsageError",
@@ -105,7 +105,7 @@ def parse_set(items: Sequence[str] | None) -> dict[str, str]:
     hsrdyna.ConfigError
         For an item without ``=`` or without a key.
     """
-    from hsrdyna.config import ConfigError
+    from hsrdyna.errors import ConfigError
 
     out: dict[str, str] = {}
     for item in items or ():
@@ -156,7 +156,7 @@ def check_sinusoid_arguments(cfg: Config, args: argparse.Namespace) -> None:
     hsrdyna.ConfigError
         Naming the options missing or given in vain.
     """
-    from hsrdyna.config import ConfigError
+    from hsrdyna.errors import ConfigError
 
     kind = cfg.irregularity.kind
     given = [o for o, v in (("--wavelength-m", args.wavelength_m),
@@ -177,7 +177,7 @@ def check_sinusoid_arguments(cfg: Config, args: argparse.Namespace) -> None:
 
 def config_from_args(args: argparse.Namespace) -> Config:
     """The validated Config named by ``--config``/``--set``."""
-    from hsrdyna.config import load_config
+    from hsrdyna.config.loader import load_config
 
     return load_config(args.config, parse_set(args.set))
 

@@ -45,7 +45,7 @@ def _number(text: str) -> float:
 
 
 def _profile(args: argparse.Namespace) -> int:
-    from hsrdyna.config import ConfigError
+    from hsrdyna.errors import ConfigError
 
     csv_path = output_path(args.output, "--output")
     png_path = output_path(args.figure, "--figure")

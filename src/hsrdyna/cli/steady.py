@@ -61,7 +61,7 @@ def grid_table(ds: xr.Dataset) -> pd.DataFrame:
 
 
 def _cmd_grid(args: argparse.Namespace) -> int:
-    from hsrdyna.config import ConfigError
+    from hsrdyna.errors import ConfigError
     from hsrdyna.fileio import atomic_write
     from hsrdyna.steady.analytic import steady_state_grid
 
@@ -84,7 +84,7 @@ def _cmd_grid(args: argparse.Namespace) -> int:
 def _cmd_steady(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from hsrdyna.config import ConfigError
+    from hsrdyna.errors import ConfigError
     from hsrdyna.steady.analytic import linear_steady_state
 
     if args.grid:

@@ -23,7 +23,7 @@ from hsrdyna.cli.common import (
 )
 
 if TYPE_CHECKING:
-    from hsrdyna.config import Config
+    from hsrdyna.config.loader import Config
     from hsrdyna.study import StudyLayout
 
 __all__ = ["register"]
@@ -36,7 +36,7 @@ def _layout(args: argparse.Namespace, cfg: Config) -> StudyLayout:
 
 
 def _grid_paths(cfg: Config, layout: StudyLayout) -> list[Path]:
-    from hsrdyna.config import ConfigError
+    from hsrdyna.errors import ConfigError
     from hsrdyna.study import study_grid
 
     paths = [layout.case(c) for c in study_grid(cfg)]
@@ -95,7 +95,7 @@ def _cmd_table(args: argparse.Namespace) -> int:
 def _paper_study(cfg: Config, what: str) -> None:
     """Refuse ``what`` (the summary, the figures) for a study other than the paper's (extra
     axes, or an irregularity kind other than sinusoidal)."""
-    from hsrdyna.config import ConfigError
+    from hsrdyna.errors import ConfigError
 
     key = "study.axes" if cfg.study.axes else "irregularity.kind"
     if cfg.study.axes:
@@ -111,7 +111,7 @@ def _paper_study(cfg: Config, what: str) -> None:
 
 
 def _cmd_stats(args: argparse.Namespace) -> int:
-    from hsrdyna.config import ConfigError
+    from hsrdyna.errors import ConfigError
     from hsrdyna.plot.daf_speed import draw_axis_figure, draw_stats_figure
     from hsrdyna.study import SEED_AXIS, axis_figure_keys, make_stats, write_stats_summary
 

@@ -7,21 +7,19 @@ allowed values come from the schema's ``type``, ``enum``, ``minimum``, ``exclusi
 ``maximum``, ``exclusiveMaximum``, ``minItems`` and ``items``. The committed file is tested to
 equal the generated text, so it cannot drift from the schema. Regenerate it with::
 
-    python3 -m hsrdyna.config.reference --output config/README.md
+    hsrdyna config-reference --output config/README.md
 """
 
 from __future__ import annotations
 
-import argparse
 import re
 from collections.abc import Iterator, Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
-__all__ = ["REGENERATE", "allowed_values", "config_reference", "format_value", "main", "unit_of"]
+__all__ = ["REGENERATE", "allowed_values", "config_reference", "format_value", "unit_of"]
 
 #: The one command that regenerates the committed reference.
-REGENERATE = "python3 -m hsrdyna.config.reference --output config/README.md"
+REGENERATE = "hsrdyna config-reference --output config/README.md"
 
 _UNIT = re.compile(r"\[([^\[\]]+)\]")
 #: Lists longer than this are shown as first, second, ..., last (n values).
@@ -147,7 +145,7 @@ def config_reference(schema: Mapping[str, Any]) -> str:
     lines = [
         "# Configuration reference",
         "",
-        f"Generated from the configuration schema (`src/hsrdyna/schema.yaml`) by `{REGENERATE}`;",
+        f"Generated from the configuration schema (`src/hsrdyna/config/schema.yaml`) by `{REGENERATE}`;",
         "do not edit by hand (a test checks that this file equals the generated text).",
         "",
         _cell(schema.get("description", "")),
@@ -177,25 +175,3 @@ def config_reference(schema: Mapping[str, Any]) -> str:
             lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
         lines.append("")
     return "\n".join(lines)
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """Print the reference of the package's schema, or write it atomically to ``--output``."""
-    from hsrdyna.config import schema
-    from hsrdyna.fileio import atomic_write
-
-    parser = argparse.ArgumentParser(
-        prog="python3 -m hsrdyna.config.reference", description=__doc__.splitlines()[0]
-    )
-    parser.add_argument("--output", type=Path, help="write to this file instead of stdout")
-    args = parser.parse_args(argv)
-    text = config_reference(schema())
-    if args.output is None:
-        print(text, end="")
-    else:
-        atomic_write(args.output, lambda tmp: tmp.write_text(text, encoding="utf-8"))
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -11,7 +11,8 @@ import math
 import warnings
 from dataclasses import dataclass
 
-from hsrdyna.config import Config, ConfigError
+from hsrdyna.config.loader import Config
+from hsrdyna.errors import ConfigError
 from hsrdyna.model.excitation import case_excitation
 from hsrdyna.model.limits import (
     UnresolvedInputWarning,
@@ -231,7 +232,7 @@ def check_model(
         Naming the key, the value and the limit (a ``ConfigTypeError`` for wrong types).
     """
     if not isinstance(cfg, Config):
-        from hsrdyna.config import ConfigTypeError
+        from hsrdyna.errors import ConfigTypeError
 
         raise ConfigTypeError(f"expected a hsrdyna.Config, got {type(cfg).__name__}")
     speed_kmh, wavelength_m, amplitude_mm = case_parameters(

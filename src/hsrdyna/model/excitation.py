@@ -35,7 +35,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hsrdyna.config import Config, ConfigError
+from hsrdyna.config.loader import Config
+from hsrdyna.errors import ConfigError
 from hsrdyna.model.limits import check_excitation_crossed
 from hsrdyna.physics.irregularity import (
     Irregularity,

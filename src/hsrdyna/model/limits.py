@@ -25,7 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hsrdyna.config import Config, ConfigError, ConfigTypeError
+from hsrdyna.config.loader import Config
+from hsrdyna.errors import ConfigError, ConfigTypeError
 from hsrdyna.physics.contact import hertz_constant, linearised_stiffness
 from hsrdyna.physics.vehicle import WHEEL_DOFS, half_vehicle
 from hsrdyna.units import KMH_PER_M_PER_S

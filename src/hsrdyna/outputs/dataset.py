@@ -22,8 +22,10 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from hsrdyna import __version__
-from hsrdyna.config import PHYSICS_SECTIONS, TrackParams, dump_yaml
+from hsrdyna._version import __version__
+from hsrdyna.config.loader import PHYSICS_SECTIONS
+from hsrdyna.config.params import TrackParams
+from hsrdyna.config.yamlio import dump_yaml
 from hsrdyna.fileio import atomic_write
 from hsrdyna.model.build import Model
 from hsrdyna.outputs.observation import GROUND_BAY, ground_bay, split_observation

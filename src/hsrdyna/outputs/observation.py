@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hsrdyna.config import FoundationParams, TrackParams
+from hsrdyna.config.params import FoundationParams, TrackParams
 from hsrdyna.kernels import abi
 from hsrdyna.physics.supports import TrackLayout, sleeper_values
 from hsrdyna.physics.track import hermite_shape

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import solve_banded
 
-from hsrdyna.config import Config
+from hsrdyna.config.loader import Config
 from hsrdyna.physics.supports import TrackLayout, assemble_track, discrete_fixed_mesh
 from hsrdyna.physics.track import Mesh, TrackMatrices, interpolation_vector, uniform_mesh
 

@@ -33,7 +33,13 @@ from functools import lru_cache
 
 import numpy as np
 
-from hsrdyna.config import FoundationParams, MeshParams, RailParams, SleeperParams, TrackParams
+from hsrdyna.config.params import (
+    FoundationParams,
+    MeshParams,
+    RailParams,
+    SleeperParams,
+    TrackParams,
+)
 from hsrdyna.kernels import abi
 from hsrdyna.physics.track import Mesh, TrackMatrices, assemble, element_matrices, window_mesh
 

@@ -18,7 +18,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from hsrdyna.config import FoundationParams, MeshParams, RailParams, TrackParams
+from hsrdyna.config.params import FoundationParams, MeshParams, RailParams
 
 __all__ = [
     "BANDWIDTH",
@@ -32,7 +32,6 @@ __all__ = [
     "banded_to_dense",
     "interpolation_vector",
     "rail_deflection_at",
-    "ground_support",
 ]
 
 BANDWIDTH = 3
@@ -293,16 +292,3 @@ def rail_deflection_at(nodes: np.ndarray, rail: np.ndarray, x: np.ndarray) -> np
     dofs = 2 * e[:, None] + np.arange(4)
     w = np.einsum("pk,pk->p", N, rail[dofs])
     return np.where((x >= nodes[0]) & (x <= nodes[-1]), w, np.nan)
-
-
-def ground_support(
-    track: TrackParams, mesh: Mesh, layout: object, x: float
-) -> tuple[int, float, float]:
-    """On discrete track: the DOF of the ballast mass of the sleeper nearest to x [m] and that
-    rail seat's subgrade stiffness k_f [N/m] and damping c_f [N s/m]; the force into the ground
-    is ``k_f z_b + c_f dz_b/dt``. ``layout`` is the model's :class:`~hsrdyna.physics.supports.TrackLayout`
-    (``Model.layout``). See :func:`hsrdyna.physics.supports.ground_support` (implemented there).
-    """
-    from hsrdyna.physics.supports import ground_support as _ground_support
-
-    return _ground_support(track, mesh, layout, x)  # type: ignore[arg-type]

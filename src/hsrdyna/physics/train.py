@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hsrdyna.config import Config
+from hsrdyna.config.loader import Config
 from hsrdyna.physics.vehicle import N_DOF, WHEEL_DOFS, HalfVehicle, half_vehicle
 
 __all__ = ["Train", "train_layout", "BODY_DOF", "BOGIE_DOFS"]

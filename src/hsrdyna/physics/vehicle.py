@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hsrdyna.config import VehicleParams
+from hsrdyna.config.params import VehicleParams
 
 __all__ = [
     "N_DOF",

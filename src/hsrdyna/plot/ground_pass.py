@@ -3,14 +3,13 @@ one-third-octave band levels (re 1 N), from a case file.
 
 Command line::
 
-    python -m hsrdyna.plot.ground_pass CASE.nc --point 150 --output docs/figures/ice3_pass
+    hsrdyna pass-figure CASE.nc --point 150 --output docs/figures/ice3_pass
 
 writes ``ice3_pass.png`` and ``.pdf`` and the band levels as ``ice3_pass_bands.csv``.
 """
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +19,7 @@ from matplotlib.figure import Figure
 from hsrdyna.outputs.octave import spectra_dataset
 from hsrdyna.plot.paper import save_figure
 
-__all__ = ["pass_figure", "main"]
+__all__ = ["pass_figure", "write_pass_figure"]
 
 
 def pass_figure(ds: xr.Dataset, point: float, bands: xr.Dataset | None = None) -> Figure:
@@ -55,26 +54,18 @@ def pass_figure(ds: xr.Dataset, point: float, bands: xr.Dataset | None = None) -
     return fig
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Command line: draw the pass-by figure of a case file."""
-    p = argparse.ArgumentParser(prog="python -m hsrdyna.plot.ground_pass", description=__doc__)
-    p.add_argument("case", type=Path, help="case file (NetCDF) with observation points")
-    p.add_argument("--point", type=float, required=True, help="observation point x [m]")
-    p.add_argument("--output", type=Path, required=True, help="output stem (no suffix)")
-    a = p.parse_args(argv)
-    with xr.open_dataset(a.case) as ds:
+def write_pass_figure(case: Path, point: float, output: Path) -> list[Path]:
+    """Draw the pass-by figure of case file ``case`` at observation point ``point`` [m] into
+    ``output`` ``.png`` and ``.pdf``, and write its band levels to ``<output>_bands.csv``
+    (band centre [Hz], ground force level [dB re 1 N]). Returns the files written."""
+    with xr.open_dataset(case) as ds:
         ds = ds.load()
     bands = spectra_dataset(ds)
-    save_figure(
-        pass_figure(ds, a.point, bands), [a.output.with_suffix(s) for s in (".png", ".pdf")]
-    )
-    k = int(np.argmin(np.abs(ds.point.values - a.point)))
+    figures = [output.with_suffix(s) for s in (".png", ".pdf")]
+    save_figure(pass_figure(ds, point, bands), figures)
+    k = int(np.argmin(np.abs(ds.point.values - point)))
     table = np.column_stack([bands.band.values, bands.ground_force_level.isel(point=k).values])
-    csv = a.output.parent / f"{a.output.name}_bands.csv"
-    np.savetxt(csv, table, delimiter=",", header="band_centre_Hz,ground_force_level_dB_re_1N",
-               comments="", fmt="%.6g")  # fmt: skip
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
+    csv = output.parent / f"{output.name}_bands.csv"
+    header = "band_centre_Hz,ground_force_level_dB_re_1N"
+    np.savetxt(csv, table, delimiter=",", header=header, comments="", fmt="%.6g")
+    return [*figures, csv]

@@ -32,7 +32,7 @@ if TYPE_CHECKING:
     import xarray as xr
     from matplotlib.figure import Figure
 
-    from hsrdyna.config import Config
+    from hsrdyna.config.loader import Config
 
 __all__ = [
     "FIGURE_NAMES",

@@ -26,7 +26,9 @@ from typing import Any
 
 import numpy as np
 
-from hsrdyna.config import Config, ConfigError, FoundationParams, RailParams
+from hsrdyna.config.loader import Config
+from hsrdyna.config.params import FoundationParams, RailParams
+from hsrdyna.errors import ConfigError
 from hsrdyna.model.build import check_case
 from hsrdyna.model.limits import case_values, check_physical_case
 from hsrdyna.physics.contact import hertz_constant, linearised_stiffness

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hsrdyna.config import StudyParams
+from hsrdyna.config.params import StudyParams
 from hsrdyna.study.cases import Case
 from hsrdyna.units import kmh_to_m_per_s
 
@@ -84,7 +84,7 @@ def wheel_track_frequency(
     float or None
         The frequency [Hz], or None when the free-vibration record is too short.
     """
-    from hsrdyna.config import read_yaml
+    from hsrdyna.config.yamlio import read_yaml
 
     if "rough_zone_end_m" in ds.attrs:  # the zone the case ran (hsrdyna.outputs.dataset)
         rough_end = float(ds.attrs["rough_zone_end_m"])

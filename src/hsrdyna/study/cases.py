@@ -41,8 +41,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from hsrdyna.config import PHYSICS_SECTIONS as CONFIG_PHYSICS_SECTIONS
-from hsrdyna.config import Config, ConfigError, StudyParams, config_from_dict
+from hsrdyna.config.loader import PHYSICS_SECTIONS as CONFIG_PHYSICS_SECTIONS
+from hsrdyna.config.loader import Config, config_from_dict
+from hsrdyna.config.params import StudyParams
+from hsrdyna.errors import ConfigError
 
 if TYPE_CHECKING:
     import xarray as xr

@@ -16,7 +16,8 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
-from hsrdyna.config import ConfigError, read_yaml
+from hsrdyna.config.yamlio import read_yaml
+from hsrdyna.errors import ConfigError
 
 __all__ = ["merge_config_data", "read_config_files", "workflow_config_data"]
 

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 from hsrdyna.study.cases import Case
 
 if TYPE_CHECKING:
-    from hsrdyna.config import StudyParams
+    from hsrdyna.config.params import StudyParams
 
 __all__ = ["RESULTS", "LOGS", "StudyLayout", "FIGURE_NAMES", "FIGURE_FORMATS", "STATS_FIGURE"]
 

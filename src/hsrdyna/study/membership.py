@@ -22,7 +22,9 @@ from typing import Any
 
 import numpy as np
 
-from hsrdyna.config import Config, ConfigError, read_yaml
+from hsrdyna.config.loader import Config
+from hsrdyna.config.yamlio import read_yaml
+from hsrdyna.errors import ConfigError
 from hsrdyna.study.cases import Case, case_physics, parse_case_path
 
 __all__ = [

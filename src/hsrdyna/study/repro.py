@@ -8,7 +8,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hsrdyna.config import Config, StudyParams
+from hsrdyna.config.loader import Config
+from hsrdyna.config.params import StudyParams
 from hsrdyna.fileio import atomic_write
 from hsrdyna.study.cases import Case, open_case, study_grid
 from hsrdyna.study.runner import solve_case_files

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hsrdyna.config import Config
+from hsrdyna.config.loader import Config
 from hsrdyna.errors import SolverError
 from hsrdyna.fileio import TMP_SUFFIX, check_output_path
 from hsrdyna.study.cases import Case, parse_case_path

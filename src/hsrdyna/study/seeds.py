@@ -32,7 +32,7 @@ from hsrdyna.study.table import axis_column, read_daf_table, write_frame
 if TYPE_CHECKING:
     import pandas as pd
 
-    from hsrdyna.config import Config
+    from hsrdyna.config.loader import Config
 
 __all__ = [
     "STATS_UNITS",

@@ -122,7 +122,7 @@ def summary_markdown(
 
 
 def _step_note(base_ds: xr.Dataset, lams: Sequence[float], amplitude_mm: float) -> list[str]:
-    from hsrdyna.config import read_yaml
+    from hsrdyna.config.yamlio import read_yaml
 
     irregularity = read_yaml(base_ds.attrs["config"])["irregularity"]
     if irregularity.get("end_at_zero_crossing", False):

@@ -32,7 +32,7 @@ if TYPE_CHECKING:
     import pandas as pd
     import xarray as xr
 
-    from hsrdyna.config import Config
+    from hsrdyna.config.loader import Config
 
 __all__ = [
     "DAF_COLUMNS",
@@ -89,7 +89,7 @@ _UNIT_IN_BRACKETS = re.compile(r"\[([^\]]+)\]")
 
 
 def _key_description(key: str) -> str:
-    from hsrdyna.config import schema
+    from hsrdyna.config.loader import schema
 
     node: Mapping[str, Any] = schema()
     for part in key.split("."):

@@ -34,7 +34,7 @@ from hsrdyna.verification.tables import COMPARISON_COLUMNS
 from hsrdyna.verification.time_domain import fit_harmonic, td_fd_comparison, time_domain_amplitudes
 
 if TYPE_CHECKING:
-    from hsrdyna.config import Config
+    from hsrdyna.config.loader import Config
 
 __all__ = [
     "COMPARISON_COLUMNS",

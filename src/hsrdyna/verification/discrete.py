@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy.linalg import eigh, solveh_banded
 
-from hsrdyna.config import Config
+from hsrdyna.config.loader import Config
 from hsrdyna.physics.supports import (
     assemble_track,
     discrete_fixed_mesh,

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from hsrdyna.config import Config
+from hsrdyna.config.loader import Config
 from hsrdyna.fileio import atomic_write
 from hsrdyna.physics.vehicle import half_vehicle
 from hsrdyna.units import m_per_s_to_kmh
@@ -942,7 +942,7 @@ def write_report(
     Path
         The report written.
     """
-    from hsrdyna.config import load_config
+    from hsrdyna.config.loader import load_config
     from hsrdyna.verification.time_domain import time_domain_check
 
     if cfg is None:

@@ -13,7 +13,8 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
-from hsrdyna.config import ConfigError, read_yaml
+from hsrdyna.config.yamlio import read_yaml
+from hsrdyna.errors import ConfigError
 
 __all__ = [
     "BASE_CASE",

@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hsrdyna.config import Config
+from hsrdyna.config.loader import Config
 from hsrdyna.verification.settings import VerificationCase
 from hsrdyna.verification.tables import comparison_row
 

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hsrdyna.config import Config
+from hsrdyna.config.loader import Config
 from hsrdyna.physics.vehicle import wheel_offsets
 from hsrdyna.steady import analytic as steady
 from hsrdyna.units import kmh_to_m_per_s

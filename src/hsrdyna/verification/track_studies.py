@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hsrdyna.config import Config
+from hsrdyna.config.loader import Config
 from hsrdyna.units import kmh_to_m_per_s
 from hsrdyna.verification.checks import p2_formula, track_point_model
 from hsrdyna.verification.tables import comparison_row

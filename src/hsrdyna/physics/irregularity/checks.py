@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import numbers
 
-from hsrdyna.config import ConfigError
+from hsrdyna.errors import ConfigError
 
 __all__ = ["finite_number", "positive_number", "non_negative_number", "integer_at_least"]
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from hsrdyna.config import ConfigError
+from hsrdyna.errors import ConfigError
 from hsrdyna.physics.irregularity.base import Irregularity
 from hsrdyna.physics.irregularity.checks import finite_number, positive_number
 

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hsrdyna.config import ConfigError
+from hsrdyna.errors import ConfigError
 from hsrdyna.fileio import atomic_write
 from hsrdyna.physics.irregularity.base import Irregularity
 

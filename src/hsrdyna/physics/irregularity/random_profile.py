@@ -37,7 +37,7 @@ from functools import cached_property
 
 import numpy as np
 
-from hsrdyna.config import ConfigError
+from hsrdyna.errors import ConfigError
 from hsrdyna.physics.irregularity.checks import finite_number, integer_at_least, positive_number
 from hsrdyna.physics.irregularity.spectra import Spectrum, spectrum_from_key
 

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from hsrdyna.config import ConfigError
+from hsrdyna.errors import ConfigError
 from hsrdyna.physics.irregularity.wheel_flat import RUN_END_TURNS, WheelFlat, flat_run_end_position
 
 __all__ = ["check_within_run", "run_end_position"]

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hsrdyna.config import IrregularityParams
+from hsrdyna.config.params import IrregularityParams
 from hsrdyna.physics.irregularity.base import Irregularity
 
 __all__ = ["Irregularity", "SinusoidalRoughZone", "from_params", "rough_zone_length"]

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hsrdyna.config import ConfigError
+from hsrdyna.errors import ConfigError
 
 __all__ = [
     "FRA_K",
