@@ -14,6 +14,7 @@ import pytest
 from scipy.linalg import cholesky_banded
 
 from hsrdyna.kernels import abi as kernel_abi
+from hsrdyna.kernels import banded, contact
 from hsrdyna.kernels import batch as kernels_batch
 from hsrdyna.kernels import loader as backend
 from hsrdyna.kernels import step as kernels
@@ -33,10 +34,10 @@ def test_scaled_cholesky_solve_equals_dense_solve(track):
     rng = np.random.default_rng(1)
     b = rng.standard_normal(A.shape[1])
     x = np.empty_like(b)
-    kernels.cho_solve(fac, b, x)
+    banded.cho_solve(fac, b, x)
     ref = np.linalg.solve(banded_to_dense(A), b)
     assert np.allclose(x, ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
-    kernels.cho_solve(fac, b, b)  # in place
+    banded.cho_solve(fac, b, b)  # in place
     assert np.array_equal(b, x)
 
 
@@ -48,10 +49,10 @@ def test_banded_products_equal_dense_products(track):
     pad[0, 3:-3], pad[1, 3:-3] = p, c
     Md, Cd = backend.band_diagonals(track.M), backend.band_diagonals(track.C)
     y = np.empty(n)
-    kernels.band_predictor(Md, Cd, pad[0], pad[1], y)
+    banded.band_predictor(Md, Cd, pad[0], pad[1], y)
     ref = banded_to_dense(track.M) @ p + banded_to_dense(track.C) @ c
     assert np.allclose(y, ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
-    kernels.band_product(Md, pad[0], y)
+    banded.band_product(Md, pad[0], y)
     assert np.allclose(y, banded_to_dense(track.M) @ p, rtol=1e-12, atol=1e-9)
 
 
@@ -109,14 +110,14 @@ def test_general_bandwidth_solve_equals_dense_solve(bw):
     assert fac.shape == (60, 2 * bw + 1)
     b = np.random.default_rng(0).standard_normal(60)
     x = np.empty_like(b)
-    kernels.cho_solve_band(fac, b, x)
+    banded.cho_solve_band(fac, b, x)
     ref = np.linalg.solve(banded_to_dense(ab), b)
     assert np.allclose(x, ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
     y = np.empty_like(b)
-    kernels.band_solve(fac, b, y)
+    banded.band_solve(fac, b, y)
     if bw == 3:  # the specialised solve runs the same operations in the same order
         z = np.empty_like(b)
-        kernels.cho_solve(fac, b, z)
+        banded.cho_solve(fac, b, z)
         assert np.array_equal(y, z) and np.array_equal(z, x)
     else:
         assert np.array_equal(y, x)
@@ -130,9 +131,9 @@ def test_general_bandwidth_products_equal_dense_products(bw):
     pad = np.zeros(40 + 2 * bw)
     pad[bw:-bw] = p
     y = np.empty(40)
-    kernels.band_product(D, pad, y)
+    banded.band_product(D, pad, y)
     assert np.allclose(y, banded_to_dense(ab) @ p, rtol=1e-12, atol=1e-12)
-    kernels.band_predictor(D, D, pad, pad, y)
+    banded.band_predictor(D, D, pad, pad, y)
     assert np.allclose(y, 2 * banded_to_dense(ab) @ p, rtol=1e-12, atol=1e-12)
 
 
@@ -173,11 +174,11 @@ def test_contact_residual_is_nan_when_a_force_is_not_finite():
     dstar = np.full(4, 1e-4)
     for bad in (np.nan, np.inf):
         f = np.array([1e4, bad, 1e4, 1e4])
-        assert np.isnan(kernels._residual(f, dstar, G, 1e11, np.empty(4), g))
+        assert np.isnan(contact._residual(f, dstar, G, 1e11, np.empty(4), g))
     # a NaN penetration must not pass for converged (NaN > tol is False)
     f = np.full(4, 1e4)
     scratch = [np.empty(4) for _ in range(7)]
-    it, res = kernels.solve_contact(f, np.full(4, np.nan), G, 1e11, 1e-3, 50, *scratch,
+    it, res = contact.solve_contact(f, np.full(4, np.nan), G, 1e11, 1e-3, 50, *scratch,
                                     np.empty((4, 4)), np.empty((4, 4)))  # fmt: skip
     assert np.isnan(res)
 
@@ -225,11 +226,11 @@ def test_cache_folder_is_the_user_cache_unless_overridden(monkeypatch, tmp_path)
 
 
 def test_failed_build_says_why_in_one_line(monkeypatch, tmp_path):
-    monkeypatch.setattr(backend, "KERNEL_SOURCE", tmp_path / "missing_kernels.py")
+    # the build subprocess fails (a kind of kernel that does not exist) and says why
     with pytest.raises(backend.KernelBuildError) as err:
-        backend.build_aot(tmp_path / "cache" / "k.so")
+        backend.build_aot(tmp_path / "cache" / "k.so", "no_such_kernel")
     msg = str(err.value)
-    assert "\n" not in msg and "missing_kernels.py" in msg
+    assert "\n" not in msg and "no_such_kernel" in msg
     assert "JIT" in backend._fallback_message(err.value)
 
 

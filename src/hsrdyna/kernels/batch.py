@@ -18,7 +18,7 @@ for all ``B`` cases at once:
   (the states are stored case by case, ``(B, n)``): these loops are already vectorised along
   the track DOFs;
 * each case keeps its own contact state: its own Newton-Raphson iteration on its contact
-  forces (:func:`hsrdyna.kernels.step.solve_contact`, called case by case), its own running
+  forces (:func:`hsrdyna.kernels.contact.solve_contact`, called case by case), its own running
   extremes, contact-loss counts and Newton count.
 
 Every case sees exactly the floating-point operations of the one-at-a-time kernel
@@ -64,19 +64,15 @@ from hsrdyna.kernels.abi import (
     W_FORCE,
     W_FPREV,
 )
+from hsrdyna.kernels.banded import band_solve, nonzero_diagonals
+from hsrdyna.kernels.contact import flexibility, locate_contacts, solve_contact, trial_penetration
 from hsrdyna.kernels.step import (
-    band_solve,
     correct,
-    flexibility,
-    locate_contacts,
-    nonzero_diagonals,
     note_failure,
     observe,
     predictor_load,
     record_case,
     reinject,
-    solve_contact,
-    trial_penetration,
     vehicle_predictor,
     wheels_finite,
 )
@@ -87,7 +83,7 @@ __all__ = ["advance_batch"]
 @njit(cache=True, _nrt=False)
 def cho_solve4(fac, b0, b1, b2, b3, x0, x1, x2, x3):
     """Four bandwidth-3 solves ``A x_k = b_k`` in one loop: each chain is
-    :func:`hsrdyna.kernels.step.cho_solve`'s, operation for operation (x_k may alias b_k); the
+    :func:`hsrdyna.kernels.banded.cho_solve`'s, operation for operation (x_k may alias b_k); the
     four are independent, so the core overlaps their latency."""
     n = fac.shape[0]
     p1 = p2 = p3 = 0.0

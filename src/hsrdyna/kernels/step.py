@@ -1,10 +1,12 @@
-"""Compiled (numba) kernels of the fast time integrator.
+"""Compiled (numba) kernels of the fast time integrator: the time step and its driver.
 
-This file is the one source of the kernels. :mod:`hsrdyna.kernels.loader` runs it either compiled
-ahead of time from this very source (``numba.pycc``, the default: no JIT runtime in memory) or
-just in time by numba (the fallback). Apart from numba and numpy it imports only
-:mod:`hsrdyna.kernels.abi` (the packed-array layout and the status codes, pure constants), so
-that the ahead-of-time build can load it on its own.
+The kernel sources are this module, :mod:`hsrdyna.kernels.banded` (banded solves and
+products), :mod:`hsrdyna.kernels.contact` (element search, flexibility, contact Newton) and
+:mod:`hsrdyna.kernels.batch` (the batched driver). :mod:`hsrdyna.kernels.loader` runs them
+either compiled ahead of time from these very sources (``numba.pycc``, the default: no JIT
+runtime in memory) or just in time by numba (the fallback). Apart from numba and numpy they
+import only each other and :mod:`hsrdyna.kernels.abi` (the packed-array layout and the status
+codes, pure constants), so that the ahead-of-time build can load them on their own.
 
 Readable reference versions of the same equations live in :mod:`hsrdyna.solver.newmark`
 (``integrate_reference``: monolithic Newton-Raphson with scipy) and :mod:`hsrdyna.solver.reference`
@@ -28,8 +30,8 @@ step once the body was split into phases. Only :func:`advance` (its scratch arra
 :func:`reinject` and :func:`shift_window` allocate.
 
 Storage conventions: symmetric banded matrices of half-bandwidth ``bw`` by diagonals
-(``backend.band_diagonals``), Cholesky factors from ``scipy.linalg.cholesky_banded`` (upper,
-``A = Uᵀ U``) packed by ``backend.scaled_factor``. Floating-point operations run in a fixed
+(``hsrdyna.solver.packing.band_diagonals``), Cholesky factors from ``scipy.linalg.cholesky_banded`` (upper,
+``A = Uᵀ U``) packed by ``hsrdyna.solver.packing.scaled_factor``. Floating-point operations run in a fixed
 order (no fastmath), so a result is bitwise reproducible and equal between the ahead-of-time
 and the JIT build.
 """
@@ -56,7 +58,6 @@ from hsrdyna.kernels.abi import (
     IW_CAR,
     IW_COLS,
     IW_DOF,
-    IW_ELEM,
     IW_LOSS,
     IW_SLOT,
     N_WHEEL_I,
@@ -98,205 +99,26 @@ from hsrdyna.kernels.abi import (
     W_FMAX,
     W_FMIN,
     W_FORCE,
-    W_OFFSET,
+)
+from hsrdyna.kernels.banded import (
+    band_predictor,
+    band_predictor_masked,
+    band_product,
+    band_product7,
+    band_solve,
+    nonzero_diagonals,
+)
+from hsrdyna.kernels.contact import (
+    contact_flexibility,
+    element_dofs,
+    hermite_weights,
+    hermite_weights_dx,
+    locate,
+    locate_contacts,
+    solve_contact,
 )
 
-__all__ = ["advance", "reinject", "OK", "NOT_CONVERGED", "OUT_OF_MESH", "NON_FINITE"]
-
-
-@njit(cache=True, _nrt=False)
-def cho_solve(fac, b, x):
-    """Solve ``A x = b`` with a bandwidth-3 factor packed by :func:`hsrdyna.kernels.loader.scaled_factor`.
-
-    x may alias b.
-
-    The three previous unknowns stay in registers and the newest is subtracted last, so each
-    row's dependency chain is one multiply and one subtraction: this solve is the sequential
-    part of a step.
-    """
-    n = fac.shape[0]
-    y1 = 0.0
-    y2 = 0.0
-    y3 = 0.0
-    for j in range(n):  # forward: Uᵀ y = b
-        y = b[j] * fac[j, 0] - fac[j, 3] * y3 - fac[j, 2] * y2
-        y -= fac[j, 1] * y1
-        x[j] = y
-        y3 = y2
-        y2 = y1
-        y1 = y
-    x1 = 0.0
-    x2 = 0.0
-    x3 = 0.0
-    for i in range(n - 1, -1, -1):  # backward: U x = y
-        xi = x[i] * fac[i, 0] - fac[i, 6] * x3 - fac[i, 5] * x2
-        xi -= fac[i, 4] * x1
-        x[i] = xi
-        x3 = x2
-        x2 = x1
-        x1 = xi
-
-
-@njit(cache=True, _nrt=False)
-def cho_solve5(fac, b, x):
-    """Solve ``A x = b`` with a bandwidth-5 factor (the rail on discrete supports, sleeper and
-    ballast DOFs interleaved): :func:`cho_solve`'s register form, the same operation order as
-    :func:`cho_solve_band`. x may alias b."""
-    n = fac.shape[0]
-    y1 = 0.0
-    y2 = 0.0
-    y3 = 0.0
-    y4 = 0.0
-    y5 = 0.0
-    for j in range(n):  # forward: Uᵀ y = b
-        y = b[j] * fac[j, 0] - fac[j, 5] * y5 - fac[j, 4] * y4 - fac[j, 3] * y3
-        y -= fac[j, 2] * y2
-        y -= fac[j, 1] * y1
-        x[j] = y
-        y5 = y4
-        y4 = y3
-        y3 = y2
-        y2 = y1
-        y1 = y
-    x1 = 0.0
-    x2 = 0.0
-    x3 = 0.0
-    x4 = 0.0
-    x5 = 0.0
-    for i in range(n - 1, -1, -1):  # backward: U x = y
-        xi = x[i] * fac[i, 0] - fac[i, 10] * x5 - fac[i, 9] * x4 - fac[i, 8] * x3
-        xi -= fac[i, 7] * x2
-        xi -= fac[i, 6] * x1
-        x[i] = xi
-        x5 = x4
-        x4 = x3
-        x3 = x2
-        x2 = x1
-        x1 = xi
-
-
-@njit(cache=True, _nrt=False)
-def cho_solve_band(fac, b, x):
-    """Solve ``A x = b`` for any half-bandwidth ``bw = (fac.shape[1] - 1) // 2`` (same packed
-    factor layout as :func:`cho_solve`); x may alias b. The general path for track matrices
-    wider than the rail's (discrete supports)."""
-    n = fac.shape[0]
-    bw = (fac.shape[1] - 1) // 2
-    for j in range(n):  # forward: Uᵀ y = b
-        y = b[j] * fac[j, 0]
-        for k in range(min(bw, j), 0, -1):
-            y -= fac[j, k] * x[j - k]
-        x[j] = y
-    for i in range(n - 1, -1, -1):  # backward: U x = y
-        xi = x[i] * fac[i, 0]
-        for k in range(min(bw, n - 1 - i), 0, -1):
-            xi -= fac[i, bw + k] * x[i + k]
-        x[i] = xi
-
-
-@njit(cache=True, _nrt=False)
-def band_solve(fac, b, x):
-    """``x = A⁻¹ b``: the specialised bandwidth-3 solve for the rail, bandwidth 5 for the
-    rail on discrete supports, else the general one."""
-    if fac.shape[1] == 7:
-        cho_solve(fac, b, x)
-    elif fac.shape[1] == 11:
-        cho_solve5(fac, b, x)
-    else:
-        cho_solve_band(fac, b, x)
-
-
-@njit(cache=True, _nrt=False)
-def band_predictor(Md, Cd, p_pad, c_pad, y):
-    """``y = M p + C c`` for M, C given by their ``2 bw + 1`` diagonals
-    (``backend.band_diagonals``); ``p_pad`` and ``c_pad`` hold p and c at offset bw with bw
-    zeros at each end. Diagonal by diagonal, each inner loop is a contiguous multiply-add that
-    vectorises."""
-    n = y.shape[0]
-    for i in range(n):
-        y[i] = 0.0
-    for d in range(Md.shape[0]):
-        for i in range(n):
-            y[i] += Md[d, i] * p_pad[i + d] + Cd[d, i] * c_pad[i + d]
-
-
-@njit(cache=True, _nrt=False)
-def band_predictor_masked(Md, Cd, cmask, p_pad, c_pad, y):
-    """:func:`band_predictor` that skips the diagonals of C flagged zero in ``cmask`` (discrete
-    supports: the damping sits at the pads, sleepers and ballast only, on few diagonals); the
-    same sums in the same order where C is not skipped."""
-    n = y.shape[0]
-    for i in range(n):
-        y[i] = 0.0
-    for d in range(Md.shape[0]):
-        if cmask[d]:
-            for i in range(n):
-                y[i] += Md[d, i] * p_pad[i + d] + Cd[d, i] * c_pad[i + d]
-        else:
-            for i in range(n):
-                y[i] += Md[d, i] * p_pad[i + d]
-
-
-@njit(cache=True, _nrt=False)
-def band_product(Md, p_pad, y):
-    """``y = M p`` for M given by its diagonals, p padded as in :func:`band_predictor`."""
-    n = y.shape[0]
-    for i in range(n):
-        y[i] = 0.0
-    if Md.shape[0] == 7:  # the rail's bandwidth 3: a constant trip count
-        for d in range(7):
-            for i in range(n):
-                y[i] += Md[d, i] * p_pad[i + d]
-        return
-    for d in range(Md.shape[0]):
-        for i in range(n):
-            y[i] += Md[d, i] * p_pad[i + d]
-
-
-@njit(cache=True, _nrt=False)
-def hermite_weights(xi, length, N, j):
-    """Hermite cubic shape functions at local coordinate xi in [0, 1] into row j of N (., 4)."""
-    x2 = xi * xi
-    x3 = x2 * xi
-    N[j, 0] = 1.0 - 3.0 * x2 + 2.0 * x3
-    N[j, 1] = length * (xi - 2.0 * x2 + x3)
-    N[j, 2] = 3.0 * x2 - 2.0 * x3
-    N[j, 3] = length * (x3 - x2)
-
-
-@njit(cache=True, _nrt=False)
-def hermite_weights_dx(xi, length, dN):
-    """x-derivatives of the Hermite shape functions into dN (4,)."""
-    x2 = xi * xi
-    dN[0] = (-6.0 * xi + 6.0 * x2) / length
-    dN[1] = 1.0 - 4.0 * xi + 3.0 * x2
-    dN[2] = (6.0 * xi - 6.0 * x2) / length
-    dN[3] = 3.0 * x2 - 2.0 * xi
-
-
-@njit(cache=True, _nrt=False)
-def locate(nodes, x, guess):
-    """Index e of the element with nodes[e] <= x <= nodes[e+1], searching from ``guess``;
-    -1 if x is outside the mesh."""
-    n = nodes.shape[0]
-    if x < nodes[0] or x > nodes[n - 1]:
-        return -1
-    e = min(max(guess, 0), n - 2)
-    while e < n - 2 and nodes[e + 1] < x:
-        e += 1
-    while e > 0 and nodes[e] > x:
-        e -= 1
-    return e
-
-
-@njit(cache=True, _nrt=False)
-def element_dofs(rail_dof, e, out, j):
-    """The four track DOFs (w, θ of node e, w, θ of node e + 1) of rail element e into row j
-    of out (., 4)."""
-    out[j, 0] = rail_dof[e]
-    out[j, 1] = rail_dof[e] + 1
-    out[j, 2] = rail_dof[e + 1]
-    out[j, 3] = rail_dof[e + 1] + 1
+__all__ = ["advance", "reinject"]
 
 
 @njit(cache=True)
@@ -370,194 +192,6 @@ def reinject(offsets, rail_dof, carry, old_origin, new_origin, fields, work):
             fields[f, i] = work[f, i]
 
 
-@njit(cache=True, _nrt=False)
-def _solve_dense(J, g, dx, A, b):
-    """dx = -J⁻¹ g, Gaussian elimination with partial pivoting (A, b are work arrays)."""
-    n = g.shape[0]
-    for r in range(n):
-        b[r] = -g[r]
-        for k in range(n):
-            A[r, k] = J[r, k]
-    for c in range(n):
-        p = c
-        for r in range(c + 1, n):
-            if abs(A[r, c]) > abs(A[p, c]):
-                p = r
-        if p != c:
-            for k in range(n):
-                A[c, k], A[p, k] = A[p, k], A[c, k]
-            b[c], b[p] = b[p], b[c]
-        for r in range(c + 1, n):
-            m = A[r, c] / A[c, c]
-            for k in range(c, n):
-                A[r, k] -= m * A[c, k]
-            b[r] -= m * b[c]
-    for r in range(n - 1, -1, -1):
-        s = b[r]
-        for k in range(r + 1, n):
-            s -= A[r, k] * dx[k]
-        dx[r] = s / A[r, r]
-
-
-@njit(cache=True, _nrt=False)
-def _solve_spd(kt, G, g, dx, S, r):
-    """dx = -J⁻¹ g for J = I + diag(kt) G with G symmetric positive definite (the trains'
-    Newton step): wheels out of contact (kt = 0) take dx = -g; the others solve the SPD
-    system ``(diag(1/kt) + G) dx = -g/kt - G dx_out`` by Cholesky on the in-contact set, half
-    the work of an LU with pivoting (G is symmetric: :func:`contact_flexibility` builds it
-    so for trains). False if a pivot is not positive (the caller then falls back to
-    :func:`_solve_dense`); S (nw, nw) and r (nw,) are scratch."""
-    n = g.shape[0]
-    m = 0
-    for i in range(n):
-        if kt[i] > 0.0:
-            m += 1
-        else:
-            dx[i] = -g[i]
-    # the in-contact wheels in order form the compact system (ia-th of them: wheel i)
-    ia = 0
-    for i in range(n):
-        if kt[i] <= 0.0:
-            continue
-        s_ = -g[i] / kt[i]
-        for j in range(n):
-            if kt[j] <= 0.0:
-                s_ -= G[i, j] * dx[j]
-        r[ia] = s_
-        ja = 0
-        for j in range(n):
-            if kt[j] <= 0.0:
-                continue
-            if ja <= ia:  # lower triangle, row ia
-                S[ia, ja] = G[i, j]
-                if ja == ia:
-                    S[ia, ja] += 1.0 / kt[i]
-            ja += 1
-        ia += 1
-    for i in range(m):  # Cholesky S = L Lᵀ row by row (contiguous inner loops)
-        for j in range(i + 1):
-            # four partial sums: the dot product is latency-bound with one accumulator
-            p0 = 0.0
-            p1 = 0.0
-            p2 = 0.0
-            p3 = 0.0
-            k4 = j - j % 4
-            for k in range(0, k4, 4):
-                p0 += S[i, k] * S[j, k]
-                p1 += S[i, k + 1] * S[j, k + 1]
-                p2 += S[i, k + 2] * S[j, k + 2]
-                p3 += S[i, k + 3] * S[j, k + 3]
-            for k in range(k4, j):
-                p0 += S[i, k] * S[j, k]
-            v = S[i, j] - ((p0 + p1) + (p2 + p3))
-            if j < i:
-                S[i, j] = v / S[j, j]
-            elif v > 0.0:
-                S[i, i] = math.sqrt(v)
-            else:
-                return False
-    for i in range(m):  # forward: L y = r
-        v = r[i]
-        for k in range(i):
-            v -= S[i, k] * r[k]
-        r[i] = v / S[i, i]
-    for i in range(m - 1, -1, -1):  # backward: Lᵀ x = y
-        v = r[i]
-        for k in range(i + 1, m):
-            v -= S[k, i] * r[k]
-        r[i] = v / S[i, i]
-    ia = 0
-    for i in range(n):
-        if kt[i] > 0.0:
-            dx[i] = r[ia]
-            ia += 1
-    return True
-
-
-@njit(cache=True, _nrt=False)
-def _residual(f, dstar, G, k_h, delta, g):
-    """g = f - K_H max(delta,0)^1.5 with delta = dstar - G f; returns max |g|, or NaN when
-    a component of g or delta is NaN or infinite (so that no comparison can take it for
-    converged: NaN > tol is False)."""
-    n = f.shape[0]
-    res = 0.0
-    finite = True
-    for i in range(n):
-        s = dstar[i]
-        for j in range(n):
-            s -= G[i, j] * f[j]
-        delta[i] = s
-        if not math.isfinite(s):  # a NaN penetration would otherwise read as no contact
-            finite = False
-        h = k_h * s * math.sqrt(s) if s > 0.0 else 0.0
-        g[i] = f[i] - h
-        if abs(g[i]) > res:
-            res = abs(g[i])
-        elif not abs(g[i]) <= res:
-            finite = False
-    if not finite or res == math.inf:
-        return math.nan
-    return res
-
-
-@njit(cache=True, _nrt=False)
-def solve_contact(f, dstar, G, k_h, tol, maxit, delta, g, gt, dt_, ft, dx, bw, J, A):
-    """Newton-Raphson (with backtracking) for the nw contact forces of one step.
-
-    Solves ``f_i = K_H max(delta_i, 0)^1.5`` with ``delta = dstar - G f``, where ``G`` is the
-    flexibility of track + vehicle at the contact points for this step. ``f`` holds the
-    starting guess and receives the solution. ``g, gt, dt_, ft, dx, bw`` (nw,), ``J`` and
-    ``A`` (nw, nw) are scratch arrays (no allocation per step). Returns (iterations, final
-    residual); the iteration count exceeds ``maxit`` if it did not converge, and the
-    residual is NaN if it became non-finite (the iteration stops there).
-    """
-    n = f.shape[0]
-    res = _residual(f, dstar, G, k_h, delta, g)
-    it = 0
-    if res != res:
-        return it, res
-    while res > tol:
-        it += 1
-        if it > maxit:
-            return it, res
-        if n > 4:  # a train: the symmetric positive definite form, half the work
-            for i in range(n):
-                gt[i] = 1.5 * k_h * math.sqrt(delta[i]) if delta[i] > 0.0 else 0.0
-            if not _solve_spd(gt, G, g, dx, A, bw):
-                for i in range(n):
-                    for j in range(n):
-                        J[i, j] = gt[i] * G[i, j]
-                    J[i, i] += 1.0
-                _solve_dense(J, g, dx, A, bw)
-        else:
-            for i in range(n):
-                kt = 1.5 * k_h * math.sqrt(delta[i]) if delta[i] > 0.0 else 0.0
-                for j in range(n):
-                    J[i, j] = kt * G[i, j]
-                J[i, i] += 1.0
-            _solve_dense(J, g, dx, A, bw)
-        lam = 1.0
-        while True:
-            for i in range(n):
-                ft[i] = f[i] + lam * dx[i]
-            rt = _residual(ft, dstar, G, k_h, dt_, gt)
-            if rt < res or lam < 1e-6:
-                break
-            lam *= 0.5
-        for i in range(n):
-            f[i] = ft[i]
-            g[i] = gt[i]
-            delta[i] = dt_[i]
-        res = rt
-        if res != res:
-            return it, res
-    # a wheel out of contact carries exactly no force (not a round-off remainder)
-    for i in range(n):
-        if delta[i] <= 0.0:
-            f[i] = 0.0
-    return it, res
-
-
 @njit(cache=True)
 def shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel):
     """Phase 1: move the mesh pattern by one shift and re-inject the track state onto it."""
@@ -571,85 +205,6 @@ def shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel)
             iwheel[IW_COLS, j] = -1
     # with a store (trains) the columns stay valid: the shifted pattern has the same matrix
     ictl[I_REINJECTIONS] += 1
-
-
-@njit(cache=True, _nrt=False)
-def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
-    """Phase 2: element, Hermite weights and DOFs under every wheel, and the cached columns
-    ``cols[j, c] = A⁻¹ e_{dofs[j, c]}`` of the inverse effective track matrix (recomputed when
-    the wheel enters another element or the window moved). False if a wheel left the mesh.
-
-    Trains keep ``S + 1 = iwheel.shape[0] - N_WHEEL_I`` column sets per wheel
-    (``cols[j, 4 s .. 4 s + 3]`` of element ``iwheel[N_WHEEL_I + s, j]``, the current one in
-    set ``iwheel[IW_SLOT, j]``): a wheel cycles through the same few elements of the pattern
-    between window shifts, so after the first cycle its columns are looked up, not solved
-    for."""
-    nstore = iwheel.shape[0] - N_WHEEL_I - 1
-    for j in range(wheel.shape[1]):
-        x = xc + wheel[W_OFFSET, j]
-        e = locate(nodes, x, iwheel[IW_ELEM, j])
-        if e < 0:
-            par[P_FAIL_TIME] = t
-            par[P_FAIL_X] = x
-            return False
-        iwheel[IW_ELEM, j] = e
-        L = nodes[e + 1] - nodes[e]
-        hermite_weights((x - nodes[e]) / L, L, N, j)
-        element_dofs(rail_dof, e, dofs, j)
-        if iwheel[IW_COLS, j] != e and nstore > 0:
-            slot = -1
-            for s_ in range(nstore + 1):
-                if iwheel[N_WHEEL_I + s_, j] == e:
-                    slot = s_
-            if slot < 0:  # solve into an empty slot, else the one farthest from e
-                far = -1
-                for s_ in range(nstore + 1):
-                    tag = iwheel[N_WHEEL_I + s_, j]
-                    dist = 1 << 40 if tag < 0 else abs(tag - e)
-                    if dist > far:
-                        far = dist
-                        slot = s_
-                iwheel[N_WHEEL_I + slot, j] = e
-                for c in range(4):
-                    col = cols[j, 4 * slot + c]
-                    col[:] = 0.0
-                    col[dofs[j, c]] = 1.0
-                    band_solve(fac, col, col)
-            iwheel[IW_COLS, j] = e
-            iwheel[IW_SLOT, j] = slot
-            continue
-        if iwheel[IW_COLS, j] != e:
-            iwheel[IW_COLS, j] = e
-            for c in range(4):
-                col = cols[j, c]
-                col[:] = 0.0
-                col[dofs[j, c]] = 1.0
-                band_solve(fac, col, col)
-    return True
-
-
-@njit(cache=True, _nrt=False)
-def band_product7(Md, p_pad, y):
-    """``y = M p`` for bandwidth 3 in one pass: each ``y[i]`` summed from 0.0 over the
-    diagonals in ascending order, as :func:`hsrdyna.kernels.step.band_product` does in seven
-    passes (the same result, one load and store of ``y`` instead of seven)."""
-    m0 = Md[0]
-    m1 = Md[1]
-    m2 = Md[2]
-    m3 = Md[3]
-    m4 = Md[4]
-    m5 = Md[5]
-    m6 = Md[6]
-    for i in range(y.shape[0]):
-        r = 0.0
-        r += m0[i] * p_pad[i]
-        r += m1[i] * p_pad[i + 1]
-        r += m2[i] * p_pad[i + 2]
-        r += m3[i] * p_pad[i + 3]
-        r += m4[i] * p_pad[i + 4]
-        r += m5[i] * p_pad[i + 5]
-        r += m6[i] * p_pad[i + 6]
-        y[i] = r
 
 
 @njit(cache=True, _nrt=False)
@@ -716,52 +271,6 @@ def vehicle_predictor(par, vmat, vload, q, qd, qdd, rv, qstar):
 
 
 @njit(cache=True, _nrt=False)
-def flexibility(N, dofs, cols, vmat, iwheel, G):
-    """Phase 4a (:func:`contact_flexibility`; shared by the cases of a batch): the
-    flexibility ``G`` of track + vehicle between the contact points (wheels of different cars
-    couple only through the track)."""
-    nw = iwheel.shape[1]
-    if nw > 4:  # a train: the track part is symmetric, computed once per pair
-        for i in range(nw):
-            ci = iwheel[IW_CAR, i]
-            li = iwheel[IW_DOF, i]
-            for j in range(i, nw):
-                o4 = 4 * iwheel[IW_SLOT, j]
-                g_ = 0.0
-                for c in range(4):
-                    for cc in range(4):
-                        g_ += N[i, c] * cols[j, o4 + cc, dofs[i, c]] * N[j, cc]
-                if iwheel[IW_CAR, j] == ci:
-                    g_ += vmat[V_INVERSE, ci, li, iwheel[IW_DOF, j]]
-                G[i, j] = g_
-                G[j, i] = g_
-        return
-    for i in range(nw):
-        ci = iwheel[IW_CAR, i]
-        li = iwheel[IW_DOF, i]
-        for j in range(nw):
-            g_ = 0.0
-            for c in range(4):
-                for cc in range(4):
-                    g_ += N[i, c] * cols[j, cc, dofs[i, c]] * N[j, cc]
-            if iwheel[IW_CAR, j] == ci:
-                G[i, j] = g_ + vmat[V_INVERSE, ci, li, iwheel[IW_DOF, j]]
-            else:
-                G[i, j] = g_
-
-
-@njit(cache=True, _nrt=False)
-def trial_penetration(eta_s, N, dofs, ustar, qstar, nq, iwheel, dstar):
-    """Phase 4a (:func:`contact_flexibility`) for one case: the penetrations without
-    contact force ``dstar`` (``eta_s``: this step's irregularity under each wheel)."""
-    for i in range(iwheel.shape[1]):
-        r = 0.0
-        for c in range(4):
-            r += N[i, c] * ustar[dofs[i, c]]
-        dstar[i] = r + eta_s[i] - qstar[iwheel[IW_CAR, i] * nq + iwheel[IW_DOF, i]]
-
-
-@njit(cache=True, _nrt=False)
 def record_case(k, o, stride, N, dofs, eta_s, u, q, nq, wheel, iwheel, loss, out):
     """Phase 6 (:func:`record`) for one case: running extremes and contact-loss counts
     (into ``loss``); every stride-th global step, row ``o`` of its output block."""
@@ -795,15 +304,6 @@ def predict(
     predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs)
     band_solve(fac, rhs, ustar)
     vehicle_predictor(par, vmat, vload, q, qd, qdd, rv, qstar)
-
-
-@njit(cache=True, _nrt=False)
-def contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G):
-    """Phase 4a: trial penetrations ``dstar`` (no contact force, :func:`trial_penetration`)
-    and the flexibility ``G`` of track + vehicle between the contact points
-    (:func:`flexibility`)."""
-    trial_penetration(eta[s], N, dofs, ustar, qstar, vmat.shape[2], iwheel, dstar)
-    flexibility(N, dofs, cols, vmat, iwheel, G)
 
 
 @njit(cache=True, _nrt=False)
@@ -1018,17 +518,6 @@ def note_failure(par, ictl, t, res, x, it):
     par[P_FAIL_RESIDUAL] = res
     par[P_FAIL_X] = x
     ictl[I_FAIL_ITER] = it
-
-
-@njit(cache=True, _nrt=False)
-def nonzero_diagonals(Cd, cmask):
-    """``cmask[d] = 1`` where diagonal d of C holds a non-zero, else 0."""
-    for d in range(Cd.shape[0]):
-        cmask[d] = 0
-        for i in range(Cd.shape[1]):
-            if Cd[d, i] != 0.0:
-                cmask[d] = 1
-                break
 
 
 @njit(cache=True)

@@ -1,0 +1,206 @@
+"""Banded linear algebra of the kernels (numba): the Cholesky solves with a factor packed by
+:func:`hsrdyna.solver.packing.scaled_factor`, the predictor's products with a matrix stored
+by diagonals (:func:`hsrdyna.solver.packing.band_diagonals`) and the list of its non-zero
+diagonals. Floating-point operations run in a fixed order (no fastmath): bitwise
+reproducible, equal between the ahead-of-time and the JIT build.
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+__all__ = [
+    "cho_solve",
+    "cho_solve5",
+    "cho_solve_band",
+    "band_solve",
+    "band_predictor",
+    "band_predictor_masked",
+    "band_product",
+    "band_product7",
+    "nonzero_diagonals",
+]
+
+
+@njit(cache=True, _nrt=False)
+def cho_solve(fac, b, x):
+    """Solve ``A x = b`` with a bandwidth-3 factor packed by :func:`hsrdyna.kernels.loader.scaled_factor`.
+
+    x may alias b.
+
+    The three previous unknowns stay in registers and the newest is subtracted last, so each
+    row's dependency chain is one multiply and one subtraction: this solve is the sequential
+    part of a step.
+    """
+    n = fac.shape[0]
+    y1 = 0.0
+    y2 = 0.0
+    y3 = 0.0
+    for j in range(n):  # forward: Uᵀ y = b
+        y = b[j] * fac[j, 0] - fac[j, 3] * y3 - fac[j, 2] * y2
+        y -= fac[j, 1] * y1
+        x[j] = y
+        y3 = y2
+        y2 = y1
+        y1 = y
+    x1 = 0.0
+    x2 = 0.0
+    x3 = 0.0
+    for i in range(n - 1, -1, -1):  # backward: U x = y
+        xi = x[i] * fac[i, 0] - fac[i, 6] * x3 - fac[i, 5] * x2
+        xi -= fac[i, 4] * x1
+        x[i] = xi
+        x3 = x2
+        x2 = x1
+        x1 = xi
+
+
+@njit(cache=True, _nrt=False)
+def cho_solve5(fac, b, x):
+    """Solve ``A x = b`` with a bandwidth-5 factor (the rail on discrete supports, sleeper and
+    ballast DOFs interleaved): :func:`cho_solve`'s register form, the same operation order as
+    :func:`cho_solve_band`. x may alias b."""
+    n = fac.shape[0]
+    y1 = 0.0
+    y2 = 0.0
+    y3 = 0.0
+    y4 = 0.0
+    y5 = 0.0
+    for j in range(n):  # forward: Uᵀ y = b
+        y = b[j] * fac[j, 0] - fac[j, 5] * y5 - fac[j, 4] * y4 - fac[j, 3] * y3
+        y -= fac[j, 2] * y2
+        y -= fac[j, 1] * y1
+        x[j] = y
+        y5 = y4
+        y4 = y3
+        y3 = y2
+        y2 = y1
+        y1 = y
+    x1 = 0.0
+    x2 = 0.0
+    x3 = 0.0
+    x4 = 0.0
+    x5 = 0.0
+    for i in range(n - 1, -1, -1):  # backward: U x = y
+        xi = x[i] * fac[i, 0] - fac[i, 10] * x5 - fac[i, 9] * x4 - fac[i, 8] * x3
+        xi -= fac[i, 7] * x2
+        xi -= fac[i, 6] * x1
+        x[i] = xi
+        x5 = x4
+        x4 = x3
+        x3 = x2
+        x2 = x1
+        x1 = xi
+
+
+@njit(cache=True, _nrt=False)
+def cho_solve_band(fac, b, x):
+    """Solve ``A x = b`` for any half-bandwidth ``bw = (fac.shape[1] - 1) // 2`` (same packed
+    factor layout as :func:`cho_solve`); x may alias b. The general path for track matrices
+    wider than the rail's (discrete supports)."""
+    n = fac.shape[0]
+    bw = (fac.shape[1] - 1) // 2
+    for j in range(n):  # forward: Uᵀ y = b
+        y = b[j] * fac[j, 0]
+        for k in range(min(bw, j), 0, -1):
+            y -= fac[j, k] * x[j - k]
+        x[j] = y
+    for i in range(n - 1, -1, -1):  # backward: U x = y
+        xi = x[i] * fac[i, 0]
+        for k in range(min(bw, n - 1 - i), 0, -1):
+            xi -= fac[i, bw + k] * x[i + k]
+        x[i] = xi
+
+
+@njit(cache=True, _nrt=False)
+def band_solve(fac, b, x):
+    """``x = A⁻¹ b``: the specialised bandwidth-3 solve for the rail, bandwidth 5 for the
+    rail on discrete supports, else the general one."""
+    if fac.shape[1] == 7:
+        cho_solve(fac, b, x)
+    elif fac.shape[1] == 11:
+        cho_solve5(fac, b, x)
+    else:
+        cho_solve_band(fac, b, x)
+
+
+@njit(cache=True, _nrt=False)
+def band_predictor(Md, Cd, p_pad, c_pad, y):
+    """``y = M p + C c`` for M, C given by their ``2 bw + 1`` diagonals
+    (``backend.band_diagonals``); ``p_pad`` and ``c_pad`` hold p and c at offset bw with bw
+    zeros at each end. Diagonal by diagonal, each inner loop is a contiguous multiply-add that
+    vectorises."""
+    n = y.shape[0]
+    for i in range(n):
+        y[i] = 0.0
+    for d in range(Md.shape[0]):
+        for i in range(n):
+            y[i] += Md[d, i] * p_pad[i + d] + Cd[d, i] * c_pad[i + d]
+
+
+@njit(cache=True, _nrt=False)
+def band_predictor_masked(Md, Cd, cmask, p_pad, c_pad, y):
+    """:func:`band_predictor` that skips the diagonals of C flagged zero in ``cmask`` (discrete
+    supports: the damping sits at the pads, sleepers and ballast only, on few diagonals); the
+    same sums in the same order where C is not skipped."""
+    n = y.shape[0]
+    for i in range(n):
+        y[i] = 0.0
+    for d in range(Md.shape[0]):
+        if cmask[d]:
+            for i in range(n):
+                y[i] += Md[d, i] * p_pad[i + d] + Cd[d, i] * c_pad[i + d]
+        else:
+            for i in range(n):
+                y[i] += Md[d, i] * p_pad[i + d]
+
+
+@njit(cache=True, _nrt=False)
+def band_product(Md, p_pad, y):
+    """``y = M p`` for M given by its diagonals, p padded as in :func:`band_predictor`."""
+    n = y.shape[0]
+    for i in range(n):
+        y[i] = 0.0
+    if Md.shape[0] == 7:  # the rail's bandwidth 3: a constant trip count
+        for d in range(7):
+            for i in range(n):
+                y[i] += Md[d, i] * p_pad[i + d]
+        return
+    for d in range(Md.shape[0]):
+        for i in range(n):
+            y[i] += Md[d, i] * p_pad[i + d]
+
+
+@njit(cache=True, _nrt=False)
+def band_product7(Md, p_pad, y):
+    """``y = M p`` for bandwidth 3 in one pass: each ``y[i]`` summed from 0.0 over the
+    diagonals in ascending order, as :func:`hsrdyna.kernels.step.band_product` does in seven
+    passes (the same result, one load and store of ``y`` instead of seven)."""
+    m0 = Md[0]
+    m1 = Md[1]
+    m2 = Md[2]
+    m3 = Md[3]
+    m4 = Md[4]
+    m5 = Md[5]
+    m6 = Md[6]
+    for i in range(y.shape[0]):
+        r = 0.0
+        r += m0[i] * p_pad[i]
+        r += m1[i] * p_pad[i + 1]
+        r += m2[i] * p_pad[i + 2]
+        r += m3[i] * p_pad[i + 3]
+        r += m4[i] * p_pad[i + 4]
+        r += m5[i] * p_pad[i + 5]
+        r += m6[i] * p_pad[i + 6]
+        y[i] = r
+
+
+@njit(cache=True, _nrt=False)
+def nonzero_diagonals(Cd, cmask):
+    """``cmask[d] = 1`` where diagonal d of C holds a non-zero, else 0."""
+    for d in range(Cd.shape[0]):
+        cmask[d] = 0
+        for i in range(Cd.shape[1]):
+            if Cd[d, i] != 0.0:
+                cmask[d] = 1
+                break

@@ -1,0 +1,380 @@
+"""The contact phases of the kernels (numba): Hermite shape functions and the element search
+of the wheels, the contact flexibility (cached inverse columns), the trial penetration and
+the Newton iteration on the contact forces (:func:`solve_contact`).
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from hsrdyna.kernels.abi import (
+    IW_CAR,
+    IW_COLS,
+    IW_DOF,
+    IW_ELEM,
+    IW_SLOT,
+    N_WHEEL_I,
+    P_FAIL_TIME,
+    P_FAIL_X,
+    V_INVERSE,
+    W_OFFSET,
+)
+from hsrdyna.kernels.banded import band_solve
+
+__all__ = [
+    "hermite_weights",
+    "hermite_weights_dx",
+    "locate",
+    "element_dofs",
+    "solve_contact",
+    "locate_contacts",
+    "flexibility",
+    "trial_penetration",
+    "contact_flexibility",
+]
+
+
+@njit(cache=True, _nrt=False)
+def hermite_weights(xi, length, N, j):
+    """Hermite cubic shape functions at local coordinate xi in [0, 1] into row j of N (., 4)."""
+    x2 = xi * xi
+    x3 = x2 * xi
+    N[j, 0] = 1.0 - 3.0 * x2 + 2.0 * x3
+    N[j, 1] = length * (xi - 2.0 * x2 + x3)
+    N[j, 2] = 3.0 * x2 - 2.0 * x3
+    N[j, 3] = length * (x3 - x2)
+
+
+@njit(cache=True, _nrt=False)
+def hermite_weights_dx(xi, length, dN):
+    """x-derivatives of the Hermite shape functions into dN (4,)."""
+    x2 = xi * xi
+    dN[0] = (-6.0 * xi + 6.0 * x2) / length
+    dN[1] = 1.0 - 4.0 * xi + 3.0 * x2
+    dN[2] = (6.0 * xi - 6.0 * x2) / length
+    dN[3] = 3.0 * x2 - 2.0 * xi
+
+
+@njit(cache=True, _nrt=False)
+def locate(nodes, x, guess):
+    """Index e of the element with nodes[e] <= x <= nodes[e+1], searching from ``guess``;
+    -1 if x is outside the mesh."""
+    n = nodes.shape[0]
+    if x < nodes[0] or x > nodes[n - 1]:
+        return -1
+    e = min(max(guess, 0), n - 2)
+    while e < n - 2 and nodes[e + 1] < x:
+        e += 1
+    while e > 0 and nodes[e] > x:
+        e -= 1
+    return e
+
+
+@njit(cache=True, _nrt=False)
+def element_dofs(rail_dof, e, out, j):
+    """The four track DOFs (w, θ of node e, w, θ of node e + 1) of rail element e into row j
+    of out (., 4)."""
+    out[j, 0] = rail_dof[e]
+    out[j, 1] = rail_dof[e] + 1
+    out[j, 2] = rail_dof[e + 1]
+    out[j, 3] = rail_dof[e + 1] + 1
+
+
+@njit(cache=True, _nrt=False)
+def _solve_dense(J, g, dx, A, b):
+    """dx = -J⁻¹ g, Gaussian elimination with partial pivoting (A, b are work arrays)."""
+    n = g.shape[0]
+    for r in range(n):
+        b[r] = -g[r]
+        for k in range(n):
+            A[r, k] = J[r, k]
+    for c in range(n):
+        p = c
+        for r in range(c + 1, n):
+            if abs(A[r, c]) > abs(A[p, c]):
+                p = r
+        if p != c:
+            for k in range(n):
+                A[c, k], A[p, k] = A[p, k], A[c, k]
+            b[c], b[p] = b[p], b[c]
+        for r in range(c + 1, n):
+            m = A[r, c] / A[c, c]
+            for k in range(c, n):
+                A[r, k] -= m * A[c, k]
+            b[r] -= m * b[c]
+    for r in range(n - 1, -1, -1):
+        s = b[r]
+        for k in range(r + 1, n):
+            s -= A[r, k] * dx[k]
+        dx[r] = s / A[r, r]
+
+
+@njit(cache=True, _nrt=False)
+def _solve_spd(kt, G, g, dx, S, r):
+    """dx = -J⁻¹ g for J = I + diag(kt) G with G symmetric positive definite (the trains'
+    Newton step): wheels out of contact (kt = 0) take dx = -g; the others solve the SPD
+    system ``(diag(1/kt) + G) dx = -g/kt - G dx_out`` by Cholesky on the in-contact set, half
+    the work of an LU with pivoting (G is symmetric: :func:`contact_flexibility` builds it
+    so for trains). False if a pivot is not positive (the caller then falls back to
+    :func:`_solve_dense`); S (nw, nw) and r (nw,) are scratch."""
+    n = g.shape[0]
+    m = 0
+    for i in range(n):
+        if kt[i] > 0.0:
+            m += 1
+        else:
+            dx[i] = -g[i]
+    # the in-contact wheels in order form the compact system (ia-th of them: wheel i)
+    ia = 0
+    for i in range(n):
+        if kt[i] <= 0.0:
+            continue
+        s_ = -g[i] / kt[i]
+        for j in range(n):
+            if kt[j] <= 0.0:
+                s_ -= G[i, j] * dx[j]
+        r[ia] = s_
+        ja = 0
+        for j in range(n):
+            if kt[j] <= 0.0:
+                continue
+            if ja <= ia:  # lower triangle, row ia
+                S[ia, ja] = G[i, j]
+                if ja == ia:
+                    S[ia, ja] += 1.0 / kt[i]
+            ja += 1
+        ia += 1
+    for i in range(m):  # Cholesky S = L Lᵀ row by row (contiguous inner loops)
+        for j in range(i + 1):
+            # four partial sums: the dot product is latency-bound with one accumulator
+            p0 = 0.0
+            p1 = 0.0
+            p2 = 0.0
+            p3 = 0.0
+            k4 = j - j % 4
+            for k in range(0, k4, 4):
+                p0 += S[i, k] * S[j, k]
+                p1 += S[i, k + 1] * S[j, k + 1]
+                p2 += S[i, k + 2] * S[j, k + 2]
+                p3 += S[i, k + 3] * S[j, k + 3]
+            for k in range(k4, j):
+                p0 += S[i, k] * S[j, k]
+            v = S[i, j] - ((p0 + p1) + (p2 + p3))
+            if j < i:
+                S[i, j] = v / S[j, j]
+            elif v > 0.0:
+                S[i, i] = math.sqrt(v)
+            else:
+                return False
+    for i in range(m):  # forward: L y = r
+        v = r[i]
+        for k in range(i):
+            v -= S[i, k] * r[k]
+        r[i] = v / S[i, i]
+    for i in range(m - 1, -1, -1):  # backward: Lᵀ x = y
+        v = r[i]
+        for k in range(i + 1, m):
+            v -= S[k, i] * r[k]
+        r[i] = v / S[i, i]
+    ia = 0
+    for i in range(n):
+        if kt[i] > 0.0:
+            dx[i] = r[ia]
+            ia += 1
+    return True
+
+
+@njit(cache=True, _nrt=False)
+def _residual(f, dstar, G, k_h, delta, g):
+    """g = f - K_H max(delta,0)^1.5 with delta = dstar - G f; returns max |g|, or NaN when
+    a component of g or delta is NaN or infinite (so that no comparison can take it for
+    converged: NaN > tol is False)."""
+    n = f.shape[0]
+    res = 0.0
+    finite = True
+    for i in range(n):
+        s = dstar[i]
+        for j in range(n):
+            s -= G[i, j] * f[j]
+        delta[i] = s
+        if not math.isfinite(s):  # a NaN penetration would otherwise read as no contact
+            finite = False
+        h = k_h * s * math.sqrt(s) if s > 0.0 else 0.0
+        g[i] = f[i] - h
+        if abs(g[i]) > res:
+            res = abs(g[i])
+        elif not abs(g[i]) <= res:
+            finite = False
+    if not finite or res == math.inf:
+        return math.nan
+    return res
+
+
+@njit(cache=True, _nrt=False)
+def solve_contact(f, dstar, G, k_h, tol, maxit, delta, g, gt, dt_, ft, dx, bw, J, A):
+    """Newton-Raphson (with backtracking) for the nw contact forces of one step.
+
+    Solves ``f_i = K_H max(delta_i, 0)^1.5`` with ``delta = dstar - G f``, where ``G`` is the
+    flexibility of track + vehicle at the contact points for this step. ``f`` holds the
+    starting guess and receives the solution. ``g, gt, dt_, ft, dx, bw`` (nw,), ``J`` and
+    ``A`` (nw, nw) are scratch arrays (no allocation per step). Returns (iterations, final
+    residual); the iteration count exceeds ``maxit`` if it did not converge, and the
+    residual is NaN if it became non-finite (the iteration stops there).
+    """
+    n = f.shape[0]
+    res = _residual(f, dstar, G, k_h, delta, g)
+    it = 0
+    if res != res:
+        return it, res
+    while res > tol:
+        it += 1
+        if it > maxit:
+            return it, res
+        if n > 4:  # a train: the symmetric positive definite form, half the work
+            for i in range(n):
+                gt[i] = 1.5 * k_h * math.sqrt(delta[i]) if delta[i] > 0.0 else 0.0
+            if not _solve_spd(gt, G, g, dx, A, bw):
+                for i in range(n):
+                    for j in range(n):
+                        J[i, j] = gt[i] * G[i, j]
+                    J[i, i] += 1.0
+                _solve_dense(J, g, dx, A, bw)
+        else:
+            for i in range(n):
+                kt = 1.5 * k_h * math.sqrt(delta[i]) if delta[i] > 0.0 else 0.0
+                for j in range(n):
+                    J[i, j] = kt * G[i, j]
+                J[i, i] += 1.0
+            _solve_dense(J, g, dx, A, bw)
+        lam = 1.0
+        while True:
+            for i in range(n):
+                ft[i] = f[i] + lam * dx[i]
+            rt = _residual(ft, dstar, G, k_h, dt_, gt)
+            if rt < res or lam < 1e-6:
+                break
+            lam *= 0.5
+        for i in range(n):
+            f[i] = ft[i]
+            g[i] = gt[i]
+            delta[i] = dt_[i]
+        res = rt
+        if res != res:
+            return it, res
+    # a wheel out of contact carries exactly no force (not a round-off remainder)
+    for i in range(n):
+        if delta[i] <= 0.0:
+            f[i] = 0.0
+    return it, res
+
+
+@njit(cache=True, _nrt=False)
+def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
+    """Phase 2: element, Hermite weights and DOFs under every wheel, and the cached columns
+    ``cols[j, c] = A⁻¹ e_{dofs[j, c]}`` of the inverse effective track matrix (recomputed when
+    the wheel enters another element or the window moved). False if a wheel left the mesh.
+
+    Trains keep ``S + 1 = iwheel.shape[0] - N_WHEEL_I`` column sets per wheel
+    (``cols[j, 4 s .. 4 s + 3]`` of element ``iwheel[N_WHEEL_I + s, j]``, the current one in
+    set ``iwheel[IW_SLOT, j]``): a wheel cycles through the same few elements of the pattern
+    between window shifts, so after the first cycle its columns are looked up, not solved
+    for."""
+    nstore = iwheel.shape[0] - N_WHEEL_I - 1
+    for j in range(wheel.shape[1]):
+        x = xc + wheel[W_OFFSET, j]
+        e = locate(nodes, x, iwheel[IW_ELEM, j])
+        if e < 0:
+            par[P_FAIL_TIME] = t
+            par[P_FAIL_X] = x
+            return False
+        iwheel[IW_ELEM, j] = e
+        L = nodes[e + 1] - nodes[e]
+        hermite_weights((x - nodes[e]) / L, L, N, j)
+        element_dofs(rail_dof, e, dofs, j)
+        if iwheel[IW_COLS, j] != e and nstore > 0:
+            slot = -1
+            for s_ in range(nstore + 1):
+                if iwheel[N_WHEEL_I + s_, j] == e:
+                    slot = s_
+            if slot < 0:  # solve into an empty slot, else the one farthest from e
+                far = -1
+                for s_ in range(nstore + 1):
+                    tag = iwheel[N_WHEEL_I + s_, j]
+                    dist = 1 << 40 if tag < 0 else abs(tag - e)
+                    if dist > far:
+                        far = dist
+                        slot = s_
+                iwheel[N_WHEEL_I + slot, j] = e
+                for c in range(4):
+                    col = cols[j, 4 * slot + c]
+                    col[:] = 0.0
+                    col[dofs[j, c]] = 1.0
+                    band_solve(fac, col, col)
+            iwheel[IW_COLS, j] = e
+            iwheel[IW_SLOT, j] = slot
+            continue
+        if iwheel[IW_COLS, j] != e:
+            iwheel[IW_COLS, j] = e
+            for c in range(4):
+                col = cols[j, c]
+                col[:] = 0.0
+                col[dofs[j, c]] = 1.0
+                band_solve(fac, col, col)
+    return True
+
+
+@njit(cache=True, _nrt=False)
+def flexibility(N, dofs, cols, vmat, iwheel, G):
+    """Phase 4a (:func:`contact_flexibility`; shared by the cases of a batch): the
+    flexibility ``G`` of track + vehicle between the contact points (wheels of different cars
+    couple only through the track)."""
+    nw = iwheel.shape[1]
+    if nw > 4:  # a train: the track part is symmetric, computed once per pair
+        for i in range(nw):
+            ci = iwheel[IW_CAR, i]
+            li = iwheel[IW_DOF, i]
+            for j in range(i, nw):
+                o4 = 4 * iwheel[IW_SLOT, j]
+                g_ = 0.0
+                for c in range(4):
+                    for cc in range(4):
+                        g_ += N[i, c] * cols[j, o4 + cc, dofs[i, c]] * N[j, cc]
+                if iwheel[IW_CAR, j] == ci:
+                    g_ += vmat[V_INVERSE, ci, li, iwheel[IW_DOF, j]]
+                G[i, j] = g_
+                G[j, i] = g_
+        return
+    for i in range(nw):
+        ci = iwheel[IW_CAR, i]
+        li = iwheel[IW_DOF, i]
+        for j in range(nw):
+            g_ = 0.0
+            for c in range(4):
+                for cc in range(4):
+                    g_ += N[i, c] * cols[j, cc, dofs[i, c]] * N[j, cc]
+            if iwheel[IW_CAR, j] == ci:
+                G[i, j] = g_ + vmat[V_INVERSE, ci, li, iwheel[IW_DOF, j]]
+            else:
+                G[i, j] = g_
+
+
+@njit(cache=True, _nrt=False)
+def trial_penetration(eta_s, N, dofs, ustar, qstar, nq, iwheel, dstar):
+    """Phase 4a (:func:`contact_flexibility`) for one case: the penetrations without
+    contact force ``dstar`` (``eta_s``: this step's irregularity under each wheel)."""
+    for i in range(iwheel.shape[1]):
+        r = 0.0
+        for c in range(4):
+            r += N[i, c] * ustar[dofs[i, c]]
+        dstar[i] = r + eta_s[i] - qstar[iwheel[IW_CAR, i] * nq + iwheel[IW_DOF, i]]
+
+
+@njit(cache=True, _nrt=False)
+def contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G):
+    """Phase 4a: trial penetrations ``dstar`` (no contact force, :func:`trial_penetration`)
+    and the flexibility ``G`` of track + vehicle between the contact points
+    (:func:`flexibility`)."""
+    trial_penetration(eta[s], N, dofs, ustar, qstar, vmat.shape[2], iwheel, dstar)
+    flexibility(N, dofs, cols, vmat, iwheel, G)
