@@ -15,7 +15,8 @@ from hsrdyna.model.build import build_model
 from hsrdyna.physics.receptance import pinned_pinned_frequency, track_receptance
 from hsrdyna.physics.supports import assemble_track, discrete_window_mesh, ground_support
 from hsrdyna.solver.equilibrium import static_equilibrium
-from hsrdyna.solver.newmark import integrate, track_segments
+from hsrdyna.solver.newmark import integrate
+from hsrdyna.solver.packing import track_segments
 from hsrdyna.steady.analytic import linear_steady_state, steady_state_grid
 from hsrdyna.verification import discrete as D
 
@@ -255,7 +256,7 @@ def test_continuous_track_sections_follow_the_window_and_match_the_fixed_mesh():
 
 
 def test_fast_integrator_matches_the_monolithic_reference_on_discrete_track():
-    from hsrdyna.solver.newmark import integrate_reference
+    from hsrdyna.solver.reference import integrate_reference
 
     cfg = _cfg(**{"solver.mode": "fixed"})
     m = build_model(cfg, 300.0, 1.0, 0.5)

@@ -20,7 +20,9 @@ from hsrdyna.kernels import loader as backend
 from hsrdyna.kernels import step as kernels
 from hsrdyna.model.build import build_model
 from hsrdyna.physics.track import banded_to_dense
-from hsrdyna.solver.newmark import _proportional, integrate
+from hsrdyna.solver import packing
+from hsrdyna.solver.newmark import integrate
+from hsrdyna.solver.packing import _proportional
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +32,7 @@ def track(cfg):
 
 def test_scaled_cholesky_solve_equals_dense_solve(track):
     A = track.K + 1.6e9 * track.M + 2e4 * track.C
-    fac = backend.scaled_factor(cholesky_banded(A, lower=False))
+    fac = packing.scaled_factor(cholesky_banded(A, lower=False))
     rng = np.random.default_rng(1)
     b = rng.standard_normal(A.shape[1])
     x = np.empty_like(b)
@@ -47,7 +49,7 @@ def test_banded_products_equal_dense_products(track):
     p, c = rng.standard_normal(n), rng.standard_normal(n)
     pad = np.zeros((2, n + 6))
     pad[0, 3:-3], pad[1, 3:-3] = p, c
-    Md, Cd = backend.band_diagonals(track.M), backend.band_diagonals(track.C)
+    Md, Cd = packing.band_diagonals(track.M), packing.band_diagonals(track.C)
     y = np.empty(n)
     banded.band_predictor(Md, Cd, pad[0], pad[1], y)
     ref = banded_to_dense(track.M) @ p + banded_to_dense(track.C) @ c
@@ -106,7 +108,7 @@ def _banded_spd(n, bw, seed):
 @pytest.mark.parametrize("bw", [1, 3, 5, 8])
 def test_general_bandwidth_solve_equals_dense_solve(bw):
     ab = _banded_spd(60, bw, bw)
-    fac = backend.scaled_factor(cholesky_banded(ab, lower=False))
+    fac = packing.scaled_factor(cholesky_banded(ab, lower=False))
     assert fac.shape == (60, 2 * bw + 1)
     b = np.random.default_rng(0).standard_normal(60)
     x = np.empty_like(b)
@@ -126,7 +128,7 @@ def test_general_bandwidth_solve_equals_dense_solve(bw):
 @pytest.mark.parametrize("bw", [2, 5])
 def test_general_bandwidth_products_equal_dense_products(bw):
     ab = _banded_spd(40, bw, 10 + bw)
-    D = backend.band_diagonals(ab)
+    D = packing.band_diagonals(ab)
     p = np.random.default_rng(1).standard_normal(40)
     pad = np.zeros(40 + 2 * bw)
     pad[bw:-bw] = p

@@ -17,7 +17,9 @@ from hsrdyna.physics.contact import hertz_force
 from hsrdyna.physics.track import banded_to_dense
 from hsrdyna.physics.vehicle import WHEEL_DOFS
 from hsrdyna.solver.equilibrium import static_equilibrium
-from hsrdyna.solver.newmark import State, integrate, integrate_reference
+from hsrdyna.solver.newmark import integrate
+from hsrdyna.solver.reference import integrate_reference
+from hsrdyna.solver.state import State
 from hsrdyna.steady.analytic import moving_load_deflection
 
 

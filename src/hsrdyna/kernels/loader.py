@@ -47,8 +47,6 @@ __all__ = [
     "load_batch_kernels",
     "build_all",
     "prepare_kernels",
-    "scaled_factor",
-    "band_diagonals",
     "aot_path",
     "cache_dir",
     "build_aot",
@@ -79,38 +77,6 @@ class BatchKernels:
 
     advance_batch: object
     kind: str
-
-
-def scaled_factor(cb: np.ndarray) -> np.ndarray:
-    """Pack an upper banded Cholesky factor (half-bandwidth ``bw``, ``A = Uᵀ U``) for the
-    kernel's solve.
-
-    ``cb`` is the (bw + 1, n) upper form of :func:`scipy.linalg.cholesky_banded`. Row ``j`` of
-    the result (n, 2 bw + 1) holds ``1 / U[j, j]``, the forward coefficients
-    ``U[j-k, j] / U[j, j]`` (k = 1..bw) and the backward ones ``U[j, j+k] / U[j, j]``. Dividing
-    by the diagonal once here leaves one multiply-add on the critical path of each row, and one
-    cache line holds all a row needs (bw = 3).
-    """
-    bw, n = cb.shape[0] - 1, cb.shape[1]
-    inv = 1.0 / cb[bw]
-    fac = np.zeros((n, 2 * bw + 1))
-    fac[:, 0] = inv
-    for k in range(1, bw + 1):
-        fac[k:, k] = cb[bw - k, k:] * inv[k:]
-        fac[: n - k, bw + k] = cb[bw - k, k:] * inv[: n - k]
-    return fac
-
-
-def band_diagonals(ab: np.ndarray) -> np.ndarray:
-    """Symmetric upper-banded storage (bw + 1, n) -> the 2 bw + 1 diagonals (2 bw + 1, n) with
-    ``D[bw + d, i] = A[i, i + d]`` (zero outside the matrix), the kernel's predictor layout."""
-    bw, n = ab.shape[0] - 1, ab.shape[1]
-    D = np.zeros((2 * bw + 1, n))
-    D[bw] = ab[bw]
-    for d in range(1, bw + 1):
-        D[bw + d, : n - d] = ab[bw - d, d:]
-        D[bw - d, d:] = ab[bw - d, d:]
-    return D
 
 
 def _cpu_signature() -> str:

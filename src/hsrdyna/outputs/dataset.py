@@ -31,7 +31,7 @@ from hsrdyna.model.build import Model
 from hsrdyna.outputs.observation import GROUND_BAY, ground_bay, split_observation
 from hsrdyna.physics.irregularity import profile_attributes
 from hsrdyna.physics.track import rail_deflection_at
-from hsrdyna.solver.newmark import RunResult
+from hsrdyna.solver.state import RunResult
 
 __all__ = [
     "CONTACT_LOSS_FLAGS",

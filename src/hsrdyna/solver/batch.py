@@ -8,7 +8,7 @@ cases have the same mesh, time step, track and vehicle matrices and the same whe
 at every step, so their windows shift at the same steps and one factorisation and one set of
 cached inverse columns serve them all; the batched kernel advances their states side by
 side, each with its own contact Newton iteration. :func:`batch_groups` decides which cases
-can share a kernel: those whose packed operators (:func:`hsrdyna.solver.newmark.pack_case`) are
+can share a kernel: those whose packed operators (:func:`hsrdyna.solver.packing.pack_case`) are
 identical. The run lengths may differ (the rough zone of a sinusoid ends at a whole number
 of half wavelengths): a case leaves the batch at its last step.
 
@@ -33,21 +33,11 @@ from hsrdyna.errors import SolverError
 from hsrdyna.kernels import abi
 from hsrdyna.kernels import loader as backend
 from hsrdyna.model.build import Model
-from hsrdyna.physics.supports import assemble_track
-from hsrdyna.physics.track import Mesh
+from hsrdyna.solver.chunks import call_starts, irregularity_chunk, snapshot, swap_track
 from hsrdyna.solver.equilibrium import StaticState, static_equilibrium
-from hsrdyna.solver.newmark import (
-    PackedCase,
-    RunResult,
-    Snapshot,
-    State,
-    check_irregularity,
-    integrate,
-    pack_case,
-    pack_track,
-    rest_state,
-    snapshot_steps,
-)
+from hsrdyna.solver.newmark import integrate
+from hsrdyna.solver.packing import PackedCase, pack_case, snapshot_steps
+from hsrdyna.solver.state import RunResult, Snapshot, State, rest_state
 
 __all__ = ["batch_groups", "integrate_batch", "integrate_many"]
 
@@ -97,22 +87,6 @@ def _zero_state(model: Model) -> State:
     z = np.zeros(n)
     zv = np.zeros(nv)
     return State(z, z, z, zv, zv, zv, np.zeros(nw), model.mesh.origin)
-
-
-def _call_starts(model: Model, repack: dict[int, float], chunk_steps: int) -> dict[int, int]:
-    """The steps at which :func:`hsrdyna.solver.newmark.integrate` starts a kernel call, and
-    each call's length."""
-    snaps = snapshot_steps(model)
-    bounds = sorted({*(k for k in snaps if k > 0), *(k for k in repack if k < model.n_steps),
-                     model.n_steps})  # fmt: skip
-    starts: dict[int, int] = {}
-    step = 0
-    for target in bounds:
-        while step < target:
-            m = min(chunk_steps, target - step)
-            starts[step] = m
-            step += m
-    return starts
 
 
 def integrate_many(
@@ -202,11 +176,10 @@ def _run_batch(models: list[Model], statics: list[StaticState], chunk_steps: int
             raise ValueError("integrate_batch: the cases do not share their operators; group "
                              "them with hsrdyna.solver.batch.batch_groups")  # fmt: skip
     kern = backend.load_batch_kernels()
-    cfg = model0.config
     B = len(models)
     nw = ref.x0.size
     n_out_max = max(pk.n_out for pk in packs)
-    starts = [_call_starts(m, pk.repack, chunk_steps) for m, pk in zip(models, packs, strict=True)]
+    starts = [call_starts(m, pk.repack, chunk_steps) for m, pk in zip(models, packs, strict=True)]
     snaps = [set(snapshot_steps(m)) for m in models]
     ends = [m.n_steps for m in models]
     events = sorted({*(k for s in starts for k in s), *ends})
@@ -234,8 +207,9 @@ def _run_batch(models: list[Model], statics: list[StaticState], chunk_steps: int
     snapshots: list[list[Snapshot]] = [[] for _ in models]
     for b in active:
         if snaps[b] and min(snaps[b]) == 0:
-            snapshots[b].append(Snapshot(0.0, par[abi.P_ORIGIN] + ref.offsets,
-                                         rail[abi.S_DISP, b][ref.ridx].copy()))  # fmt: skip
+            snapshots[b].append(
+                snapshot(model0, 0, par[abi.P_ORIGIN], ref.offsets, rail[abi.S_DISP, b], ref.ridx)
+            )
     chunk_eta: list[tuple[int, np.ndarray] | None] = [None] * B
     results: list[RunResult | None] = [None] * B
     step = 0
@@ -248,10 +222,7 @@ def _run_batch(models: list[Model], statics: list[StaticState], chunk_steps: int
         etas = []
         for lane, c in enumerate(active):
             if step in starts[c]:  # the one-at-a-time driver starts a call here
-                mc = starts[c][step]
-                t_new = (step + 1 + np.arange(mc)) * models[c].time_step
-                eta_c = models[c].irregularity(models[c].speed * t_new[:, None] + ref.x0)
-                check_irregularity(eta_c, models[c], t_new)
+                eta_c = irregularity_chunk(models[c], step, starts[c][step], ref.x0)
                 chunk_eta[c] = (step, eta_c)
                 wheel[abi.W_FPREV, lane] = wheel[abi.W_FORCE, lane]
             c0, eta_c = chunk_eta[c]
@@ -268,14 +239,11 @@ def _run_batch(models: list[Model], statics: list[StaticState], chunk_steps: int
         step = int(ictl[abi.I_STEP])
         for lane, c in enumerate(active):
             if step in snaps[c]:
-                snapshots[c].append(Snapshot(step * model0.time_step,
-                                             par[abi.P_ORIGIN] + ref.offsets,
-                                             rail[abi.S_DISP, lane][ref.ridx].copy()))  # fmt: skip
+                origin = par[abi.P_ORIGIN]
+                disp = rail[abi.S_DISP, lane]
+                snapshots[c].append(snapshot(model0, step, origin, ref.offsets, disp, ref.ridx))
         if step in ref.repack:  # the window's track changes at the next step's shift
-            mesh = Mesh(model0.mesh.offsets, ref.repack[step])
-            bands, fac = pack_track(assemble_track(mesh, cfg.track)[0], ref.a)
-            iwheel[abi.IW_COLS] = -1
-            iwheel[abi.N_WHEEL_I :] = -1
+            bands, fac = swap_track(model0, ref.repack[step], ref.a, iwheel)
         done = [lane for lane, c in enumerate(active) if ends[c] == step]
         if done:
             for lane in done:

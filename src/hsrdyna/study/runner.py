@@ -149,7 +149,7 @@ def _max_batch(models) -> int:
     """The largest group whose growing arrays fit in :data:`BATCH_MEMORY_BYTES`: per case its
     histories (samples x wheels x 4 rows), the irregularity of a chunk (held and stacked:
     twice) and its track state."""
-    from hsrdyna.solver.newmark import sample_stride
+    from hsrdyna.solver.packing import sample_stride
 
     if not models:
         return 1

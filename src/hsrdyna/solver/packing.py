@@ -1,0 +1,261 @@
+"""A case packed into the compiled kernel's arrays (layout: :mod:`hsrdyna.kernels.abi`,
+docs/kernel.md): the control and parameter vectors, the banded track operators by diagonals
+and their packed Cholesky factor, the vehicle blocks, the wheels, the observation points, the
+output arrays, the output stride and the steps at which the window's track changes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import cholesky_banded
+
+from hsrdyna.kernels import abi
+from hsrdyna.model.build import Model
+from hsrdyna.outputs.observation import (
+    ground_bay,
+    observation_row,
+    pack_points,
+    sleeper_ground_force,
+)
+from hsrdyna.physics.supports import is_uniform, track_content
+from hsrdyna.physics.track import Mesh, TrackMatrices, rail_deflection_at
+from hsrdyna.physics.vehicle import WHEEL_DOFS
+from hsrdyna.solver.state import NewmarkConstants, State
+
+__all__ = [
+    "PackedCase",
+    "band_diagonals",
+    "pack_case",
+    "pack_track",
+    "sample_stride",
+    "scaled_factor",
+    "snapshot_steps",
+    "track_segments",
+]
+
+
+def scaled_factor(cb: np.ndarray) -> np.ndarray:
+    """Pack an upper banded Cholesky factor (half-bandwidth ``bw``, ``A = Uᵀ U``) for the
+    kernel's solve.
+
+    ``cb`` is the (bw + 1, n) upper form of :func:`scipy.linalg.cholesky_banded`. Row ``j`` of
+    the result (n, 2 bw + 1) holds ``1 / U[j, j]``, the forward coefficients
+    ``U[j-k, j] / U[j, j]`` (k = 1..bw) and the backward ones ``U[j, j+k] / U[j, j]``. Dividing
+    by the diagonal once here leaves one multiply-add on the critical path of each row, and one
+    cache line holds all a row needs (bw = 3).
+    """
+    bw, n = cb.shape[0] - 1, cb.shape[1]
+    inv = 1.0 / cb[bw]
+    fac = np.zeros((n, 2 * bw + 1))
+    fac[:, 0] = inv
+    for k in range(1, bw + 1):
+        fac[k:, k] = cb[bw - k, k:] * inv[k:]
+        fac[: n - k, bw + k] = cb[bw - k, k:] * inv[: n - k]
+    return fac
+
+
+def band_diagonals(ab: np.ndarray) -> np.ndarray:
+    """Symmetric upper-banded storage (bw + 1, n) -> the 2 bw + 1 diagonals (2 bw + 1, n) with
+    ``D[bw + d, i] = A[i, i + d]`` (zero outside the matrix), the kernel's predictor layout."""
+    bw, n = ab.shape[0] - 1, ab.shape[1]
+    D = np.zeros((2 * bw + 1, n))
+    D[bw] = ab[bw]
+    for d in range(1, bw + 1):
+        D[bw + d, : n - d] = ab[bw - d, d:]
+        D[bw - d, d:] = ab[bw - d, d:]
+    return D
+
+
+def sample_stride(model: Model) -> int:
+    """Steps between two recorded samples (``output.sample_interval``; every step if null)."""
+    si = model.config.output.sample_interval
+    return 1 if si is None else max(1, round(si / model.time_step))
+
+
+def snapshot_steps(model: Model) -> list[int]:
+    """The steps at which ``output.snapshot_times`` are recorded (those inside the run)."""
+    steps = {round(t / model.time_step) for t in model.config.output.snapshot_times}
+    return sorted(k for k in steps if 0 <= k <= model.n_steps)
+
+
+def _factor(ab: np.ndarray) -> np.ndarray:
+    """Cholesky factor of a banded SPD matrix (any half-bandwidth), packed for the kernel's
+    solve."""
+    return scaled_factor(cholesky_banded(ab, lower=False))
+
+
+def _proportional(C: np.ndarray, M: np.ndarray) -> float:
+    """r with C = r M to round-off (the consistent Kelvin foundation's damping), else -1."""
+    r = float(C[-1, 0] / M[-1, 0])
+    return r if np.allclose(C, r * M, rtol=1e-13, atol=0.0) else -1.0
+
+
+@dataclass
+class PackedCase:
+    """One case packed for the kernel (:mod:`hsrdyna.kernels.abi`): the arguments of
+    :func:`hsrdyna.kernels.step.advance` but ``eta``, and what the driver needs around them."""
+
+    ictl: np.ndarray
+    par: np.ndarray
+    offsets: np.ndarray
+    rail_dof: np.ndarray
+    carry: np.ndarray
+    bands: np.ndarray
+    fac: np.ndarray
+    vmat: np.ndarray
+    vload: np.ndarray
+    rail: np.ndarray
+    veh: np.ndarray
+    wheel: np.ndarray
+    iwheel: np.ndarray
+    cols: np.ndarray
+    out: np.ndarray
+    points: np.ndarray
+    obs: np.ndarray
+    x0: np.ndarray
+    ridx: np.ndarray
+    stride: int
+    n_out: int
+    repack: dict[int, float]
+    a: np.ndarray
+
+
+def pack_case(model: Model, initial: State, corrector: str = "auto") -> PackedCase:
+    """Pack a case and its initial state into the kernel's arrays (docs/kernel.md)."""
+    train = model.train
+    cfg = model.config
+    sv = cfg.solver
+    nm = NewmarkConstants(model.time_step, sv.newmark_alpha, sv.newmark_delta)
+    a = nm.array
+    tr, hv = model.track, model.vehicle
+    layout = model.track_layout
+    n = layout.n_dof
+    ridx = layout.rail_dofs  # the rail DOFs among the track's (all of them on continuous track)
+    x0 = hv.wheel_offsets if train is None else train.wheel_offsets
+    nw = x0.size
+    cars = (hv,) if train is None else train.cars
+    wdofs = WHEEL_DOFS if train is None else train.global_wheel_dofs
+    stride = sample_stride(model)
+    n_out = model.n_steps // stride + 1
+    P0 = hv.static_wheel_load
+    # --- packed kernel arguments (layout: hsrdyna.kernels.abi, docs/kernel.md)
+    ictl = np.zeros(abi.N_ICTL, dtype=np.int64)
+    ictl[abi.I_MAXIT] = sv.max_iterations
+    ictl[abi.I_STRIDE] = stride
+    ictl[abi.I_WINDOW] = int(model.window)
+    ictl[abi.I_OUT_N] = 1
+    par = np.zeros(abi.N_PAR)
+    par[abi.P_DT] = model.time_step
+    par[abi.P_SPEED] = model.speed
+    par[abi.P_A0 : abi.P_A0 + 6] = a
+    par[abi.P_GAMMA] = sv.newmark_delta
+    par[abi.P_CM_RATIO] = _proportional(tr.C, tr.M)
+    par[abi.P_HERTZ] = model.hertz_constant
+    par[abi.P_TOL] = sv.tolerance * P0
+    par[abi.P_SHIFT] = sv.reinjection_interval
+    par[abi.P_ORIGIN] = initial.origin
+    use_solve = corrector == "solve" or (corrector == "auto" and nw > 4)
+    par[abi.P_CORRECTOR] = 1.0 if use_solve else 0.0
+    par[abi.P_FOUND_K] = cfg.track.foundation.stiffness
+    par[abi.P_FOUND_C] = cfg.track.foundation.damping
+    bay = ground_bay(cfg.track)
+    discrete = cfg.track.support == "discrete"
+    par[abi.P_BAY] = bay
+    par[abi.P_DISCRETE] = 1.0 if discrete else 0.0
+    offsets = model.mesh.offsets
+    rail_dof = layout.rail_dof
+    carry = layout.carry(offsets, sv.reinjection_interval)
+    bands, fac = pack_track(tr, a)
+    repack = track_segments(model, initial.origin) if model.layout is not None else {}
+    vmat = np.ascontiguousarray(
+        np.stack(
+            [np.stack([c.M, c.C, np.linalg.inv(c.K + a[0] * c.M + a[1] * c.C)]) for c in cars],
+            axis=1,
+        )
+    )
+    vload = np.ascontiguousarray(
+        hv.gravity_load if train is None else train.gravity_load, dtype=float
+    )
+    rail = np.stack([initial.u, initial.v, initial.a]).astype(float)
+    veh = np.stack([initial.q, initial.qd, initial.qdd]).astype(float)
+    wheel = np.zeros((abi.N_WHEEL_F, nw))
+    wheel[abi.W_OFFSET] = x0
+    wheel[abi.W_FORCE] = initial.f
+    wheel[abi.W_FMAX] = initial.f
+    wheel[abi.W_FMIN] = initial.f
+    # trains: a store of column sets per wheel, one per element a wheel crosses between
+    # window shifts (+ 2), so that they are solved for once (kernels.locate_contacts)
+    nstore = 0
+    if nw > 4 and model.window:
+        nstore = round(sv.reinjection_interval / cfg.track.mesh.fine_element_size) + 2
+    iwheel = np.full((abi.N_WHEEL_I + nstore + 1, nw), -1, dtype=np.int64)
+    iwheel[: abi.N_WHEEL_I] = 0
+    iwheel[abi.IW_CAR] = 0 if train is None else train.wheel_car
+    iwheel[abi.IW_DOF] = WHEEL_DOFS if train is None else train.wheel_dof
+    iwheel[abi.IW_COLS] = -1
+    cols = np.zeros((nw, 4 * (1 + nstore), n))
+    out = np.empty((abi.N_OUT, n_out, nw))
+    out[abi.O_FORCE, 0] = initial.f
+    out[abi.O_WHEEL, 0] = initial.q[wdofs]
+    out[abi.O_ETA, 0] = model.irregularity(x0)
+    out[abi.O_RAIL, 0] = rail_deflection_at(initial.origin + offsets, initial.u[ridx], x0)
+    points = pack_points(cfg.track, np.asarray(cfg.output.observation_points, dtype=float))
+    npt = points.shape[1]
+    obs = np.zeros((n_out, abi.N_OBS_POINT * npt + 3 * len(cars)))
+    ground = None
+    if discrete and npt:
+        ground = sleeper_ground_force(points, initial.origin + offsets, layout, initial.u,
+                                      initial.v)  # fmt: skip
+    obs[0] = observation_row(
+        points[abi.PT_X], initial.origin + offsets, initial.u[ridx], initial.v[ridx],
+        initial.a[ridx], initial.qdd, len(cars), cfg.track.foundation, bay, ground,
+    )  # fmt: skip
+    return PackedCase(
+        ictl, par, offsets, rail_dof, carry, bands, fac, vmat, vload, rail, veh, wheel, iwheel,
+        cols, out, points, obs, x0, ridx, stride, n_out, repack, a,
+    )  # fmt: skip
+
+
+def pack_track(tr: TrackMatrices, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The kernel's ``bands`` (M, C by diagonals) and ``fac`` of one set of track matrices."""
+    bands = np.stack([band_diagonals(tr.M), band_diagonals(tr.C)])
+    return bands, _factor(tr.K + a[0] * tr.M + a[1] * tr.C)
+
+
+def track_segments(model: Model, origin: float) -> dict[int, float]:
+    """Where the moving window's track changes (track sections): step -> new mesh origin.
+
+    On uniform track (or a fixed mesh) the matrices never change: empty. Otherwise the window
+    content is followed shift by shift (the origins as the kernel computes them: ``origin +
+    shift`` added up; a shift happens at the first step k with ``V k dt > origin + shift +
+    1e-12``); where the content after a shift differs from before, the integrator
+    re-assembles the track for the shifted window (its origin is given here) and swaps the
+    matrices in after step k - 1, so that the kernel's shift at step k is followed by the new
+    matrices. Only the origins are kept (memory does not grow with the run); the assembly is
+    cached per distinct content.
+    """
+    tr = model.config.track
+    if not model.window or is_uniform(tr):
+        return {}
+    shift = model.config.solver.reinjection_interval
+    vdt = model.speed * model.time_step
+    end = model.speed * model.n_steps * model.time_step
+    out: dict[int, float] = {}
+    key = track_content(tr, model.mesh.shifted(origin - model.mesh.origin))
+    k = 0
+    while True:
+        threshold = origin + shift + 1e-12
+        if threshold >= end:
+            break
+        k = max(k + 1, int(np.floor(threshold / vdt)) - 1)
+        while model.speed * (k * model.time_step) <= threshold:
+            k += 1
+        origin = origin + shift
+        mesh = Mesh(model.mesh.offsets, origin)
+        new = track_content(tr, mesh)
+        if new != key:
+            out[k - 1] = origin
+            key = new
+    return out
