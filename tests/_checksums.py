@@ -41,7 +41,7 @@ def case_digests(ds) -> dict[str, str]:
 
 def compute() -> dict:
     import hsrdyna
-    from hsrdyna.steady.analytic import linear_steady_state
+    from hsrdyna.steady.coupled import linear_steady_state
 
     cases = {}
     for v, lam, a, mode in SAMPLE:

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 import hsrdyna.simulation
-import hsrdyna.steady.analytic
+import hsrdyna.steady.coupled
 from hsrdyna.cli import main
 
 SHORT = ["--set", "irregularity.rough_length=3", "--set", "irregularity.rough_start=12"]
@@ -70,7 +70,7 @@ def test_json_writer_turns_non_finite_numbers_into_null():
 
 
 def test_steady_json_never_contains_nan_or_infinity(monkeypatch, capsys):
-    real = hsrdyna.steady.analytic.linear_steady_state
+    real = hsrdyna.steady.coupled.linear_steady_state
 
     class Broken:
         def __init__(self, st):
@@ -82,7 +82,7 @@ def test_steady_json_never_contains_nan_or_infinity(monkeypatch, capsys):
             return data
 
     monkeypatch.setattr(
-        hsrdyna.steady.analytic, "linear_steady_state", lambda *a, **k: Broken(real(*a, **k))
+        hsrdyna.steady.coupled, "linear_steady_state", lambda *a, **k: Broken(real(*a, **k))
     )
     assert main(["steady", *CASE, "--json"]) == 0
     data = _strict_json(capsys.readouterr().out)
@@ -103,7 +103,7 @@ def no_simulation(monkeypatch):
         raise AssertionError("the simulation ran before the output path was checked")
 
     monkeypatch.setattr(hsrdyna.simulation, "simulate", refuse)
-    monkeypatch.setattr(hsrdyna.steady.analytic, "steady_state_grid", refuse)
+    monkeypatch.setattr(hsrdyna.steady.coupled, "steady_state_grid", refuse)
 
 
 @pytest.fixture

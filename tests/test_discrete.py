@@ -17,7 +17,7 @@ from hsrdyna.physics.supports import assemble_track, discrete_window_mesh, groun
 from hsrdyna.solver.equilibrium import static_equilibrium
 from hsrdyna.solver.newmark import integrate
 from hsrdyna.solver.packing import track_segments
-from hsrdyna.steady.analytic import linear_steady_state, steady_state_grid
+from hsrdyna.steady.coupled import linear_steady_state, steady_state_grid
 from hsrdyna.verification import discrete as D
 
 DISCRETE = dict(D.DISCRETE_OVERRIDES)

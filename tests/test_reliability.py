@@ -20,7 +20,7 @@ from hsrdyna.config.yamlio import dump_yaml, read_yaml
 from hsrdyna.errors import ConfigError, ConfigTypeError
 from hsrdyna.model import limits
 from hsrdyna.model.build import build_model
-from hsrdyna.steady.analytic import linear_steady_state
+from hsrdyna.steady.coupled import linear_steady_state
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 #: a short run: wheel 1 starts at 10.85 m, a 1.5 m rough zone just ahead of it
@@ -409,7 +409,7 @@ def test_check_model_refuses_what_build_model_refuses_without_building(cfg):
     [{"speeds_kmh": ["150"]}, {"wavelengths_m": [1.0, True]}, {"amplitudes_mm": ["0.2"]}],
 )
 def test_steady_grid_refuses_strings_and_bools_as_numbers(cfg, grid):
-    from hsrdyna.steady.analytic import steady_state_grid
+    from hsrdyna.steady.coupled import steady_state_grid
 
     with pytest.raises(ConfigTypeError, match="must be a finite number"):
         steady_state_grid(cfg, **grid)

@@ -1,4 +1,4 @@
-"""Tests of the frequency-domain steady state (hsrdyna.steady.analytic) against independent references."""
+"""Tests of the frequency-domain steady state (hsrdyna.steady) against independent references."""
 
 from __future__ import annotations
 
@@ -9,9 +9,8 @@ import numpy as np
 import pytest
 
 import hsrdyna
-from hsrdyna import cli
+from hsrdyna import cli, steady
 from hsrdyna.physics.vehicle import half_vehicle
-from hsrdyna.steady import analytic as steady
 
 CFG = hsrdyna.load_config()
 EI = CFG.track.rail.bending_stiffness

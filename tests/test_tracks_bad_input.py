@@ -204,7 +204,7 @@ def test_profile_command_refuses_bad_input_and_writes_nothing(tmp_path, monkeypa
 
 
 def test_steady_state_refuses_a_profile_that_is_not_a_sinusoid(capsys):
-    from hsrdyna.steady.analytic import linear_steady_state
+    from hsrdyna.steady.coupled import linear_steady_state
 
     cfg = hsrdyna.load_config(overrides=RANDOM)
     with pytest.raises(ConfigError, match="irregularity.kind = 'random'"):

@@ -13,10 +13,9 @@ import pandas as pd
 import pytest
 
 import hsrdyna
-from hsrdyna import verification
+from hsrdyna import steady, verification
 from hsrdyna.errors import ConfigError
 from hsrdyna.physics.vehicle import eigenfrequencies_rigid_rail
-from hsrdyna.steady import analytic as steady
 from hsrdyna.verification import checks, report, settings, tables
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -30,7 +30,7 @@ _CASE_OPTIONS = (
 
 
 def grid_table(ds: xr.Dataset) -> pd.DataFrame:
-    """One row per case and wheel of a :func:`hsrdyna.steady.analytic.steady_state_grid` result.
+    """One row per case and wheel of a :func:`hsrdyna.steady.coupled.steady_state_grid` result.
 
     Columns ``speed_kmh, wavelength_m, amplitude_mm, wheel, frequency_Hz,
     force_amplitude_N, static_wheel_load_N, daf_lin, contact_loss_predicted``.
@@ -63,7 +63,7 @@ def grid_table(ds: xr.Dataset) -> pd.DataFrame:
 def _cmd_grid(args: argparse.Namespace) -> int:
     from hsrdyna.errors import ConfigError
     from hsrdyna.fileio import atomic_write
-    from hsrdyna.steady.analytic import steady_state_grid
+    from hsrdyna.steady.coupled import steady_state_grid
 
     given = [option for option, attr in _CASE_OPTIONS if getattr(args, attr) is not None]
     if given:
@@ -85,7 +85,7 @@ def _cmd_steady(args: argparse.Namespace) -> int:
     import numpy as np
 
     from hsrdyna.errors import ConfigError
-    from hsrdyna.steady.analytic import linear_steady_state
+    from hsrdyna.steady.coupled import linear_steady_state
 
     if args.grid:
         return _cmd_grid(args)

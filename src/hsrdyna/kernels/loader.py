@@ -32,8 +32,6 @@ from functools import cache
 from pathlib import Path
 from types import ModuleType
 
-import numpy as np
-
 from hsrdyna.kernels.abi import NON_FINITE, NOT_CONVERGED, OK, OUT_OF_MESH
 
 __all__ = [

@@ -5,7 +5,7 @@ dotted key, its value and the limit:
 
 * **physical** (:func:`check_physical_case`, shared by the time integrator's
   :func:`hsrdyna.model.build.build_model` and the steady state's
-  :func:`hsrdyna.steady.analytic.linear_steady_state`): finite case values in range, a speed below the
+  :func:`hsrdyna.steady.coupled.linear_steady_state`): finite case values in range, a speed below the
   track's critical speed;
 * **excitation** (:func:`check_excitation_crossed`): every wheel crosses the whole rough zone;
 * **resolution** (:func:`resolution_problems`): enough time steps per period, fine elements

@@ -32,10 +32,10 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from hsrdyna import steady
 from hsrdyna.config.loader import Config
 from hsrdyna.config.params import VehicleParams
 from hsrdyna.physics.vehicle import eigenfrequencies_rigid_rail
-from hsrdyna.steady import analytic as steady
 from hsrdyna.units import kmh_to_m_per_s, m_per_s_to_kmh
 from hsrdyna.verification.settings import VerificationSettings
 from hsrdyna.verification.tables import COMPARISON_COLUMNS

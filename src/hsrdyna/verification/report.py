@@ -462,7 +462,7 @@ def td_fd_section(check: TdFdCheck | None, figure: str, note: str = "") -> Secti
         f"a = {check.amplitude_mm:g} mm (linear regime: the dynamic penetration is a small "
         "fraction of the static (P₀/K_H)^⅔ ≈ 0.067 mm) from the time-domain solver "
         "`hsrdyna.simulate` (non-linear Hertz, Newmark, moving window) and from the "
-        "frequency-domain steady state `hsrdyna.steady.analytic.linear_steady_state` (infinite rail, "
+        "frequency-domain steady state `hsrdyna.steady.coupled.linear_steady_state` (infinite rail, "
         "linearised Hertz, infinitely long irregularity). Time-domain amplitude: least-squares "
         "fit of c₀ + A cos Ωt + B sin Ωt to the contact force while every wheel is at least "
         "20 m inside the rough zone and the leading wheel has not left it. Tolerance: "

@@ -3,7 +3,7 @@
 At a small irregularity amplitude the non-linear time-domain solution must reproduce the
 linearised frequency-domain steady state. :func:`time_domain_amplitudes` fits the excitation
 harmonic to the contact force of a time-domain run; :func:`td_fd_comparison` compares it with
-:func:`hsrdyna.steady.analytic.linear_steady_state` over a grid of speeds and wavelengths, and
+:func:`hsrdyna.steady.coupled.linear_steady_state` over a grid of speeds and wavelengths, and
 :func:`td_fd_setting` does so at one discretisation setting of the sensitivity study;
 :func:`time_domain_check` runs every setting and checks the result.
 """
@@ -15,9 +15,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from hsrdyna import steady
 from hsrdyna.config.loader import Config
 from hsrdyna.physics.vehicle import wheel_offsets
-from hsrdyna.steady import analytic as steady
 from hsrdyna.units import kmh_to_m_per_s
 from hsrdyna.verification.checks import TdFdCheck, td_fd_check
 from hsrdyna.verification.settings import VerificationSettings
