@@ -14,11 +14,11 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from hsrdyna.config import load_config
+from hsrdyna.config.loader import load_config
 from hsrdyna.verification import tables
-from hsrdyna.verification.checks import td_fd_check
 from hsrdyna.verification.report import gather, render_report
 from hsrdyna.verification.settings import read_settings
+from hsrdyna.verification.solver_checks import td_fd_check
 
 ROOT = Path(__file__).resolve().parent.parent
 

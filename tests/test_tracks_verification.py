@@ -10,13 +10,9 @@ import pytest
 
 import hsrdyna
 from hsrdyna.verification import tables
-from hsrdyna.verification.checks import (
-    fe_static_deflection,
-    p2_formula,
-    track_point_model,
-    tracks_check,
-)
+from hsrdyna.verification.beam_checks import fe_static_deflection
 from hsrdyna.verification.report import tracks_section
+from hsrdyna.verification.track_checks import p2_formula, track_point_model, tracks_check
 from hsrdyna.verification.track_studies import (
     LONG_DIPPED_JOINT,
     TRACKS_CONVERGENCE_TOLERANCE,

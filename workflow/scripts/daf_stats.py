@@ -5,7 +5,7 @@ import sys
 sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821, SIM115
 
 from hsrdyna import study  # noqa: E402
-from hsrdyna.config import config_from_dict  # noqa: E402
+from hsrdyna.config.loader import config_from_dict  # noqa: E402
 
 stats = study.make_stats(
     snakemake.input["table"],  # noqa: F821

@@ -4,7 +4,7 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821, SIM115
 
-from hsrdyna.config import config_from_dict  # noqa: E402
+from hsrdyna.config.loader import config_from_dict  # noqa: E402
 from hsrdyna.verification.discrete import sleeper_passing_check  # noqa: E402
 from hsrdyna.verification.tables import concat_tables, write_table  # noqa: E402
 

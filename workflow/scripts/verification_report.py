@@ -5,15 +5,15 @@ from pathlib import Path
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821, SIM115
 
-from hsrdyna.config import config_from_dict  # noqa: E402
+from hsrdyna.config.loader import config_from_dict  # noqa: E402
 from hsrdyna.verification import tables  # noqa: E402
-from hsrdyna.verification.checks import td_fd_check  # noqa: E402
 from hsrdyna.verification.discrete import (  # noqa: E402
     DISCRETE_SLEEPER_PASSING,
     DISCRETE_WINDOW_VS_FIXED,
 )
 from hsrdyna.verification.report import gather, render_report  # noqa: E402
 from hsrdyna.verification.settings import settings_from_dict  # noqa: E402
+from hsrdyna.verification.solver_checks import td_fd_check  # noqa: E402
 
 cfg = config_from_dict(snakemake.params["config"])  # noqa: F821
 settings = settings_from_dict(snakemake.params["settings"])  # noqa: F821

@@ -4,7 +4,7 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821, SIM115
 
-from hsrdyna.config import config_from_dict  # noqa: E402
+from hsrdyna.config.loader import config_from_dict  # noqa: E402
 from hsrdyna.verification.settings import VerificationCase  # noqa: E402
 from hsrdyna.verification.studies import window_parameters_case  # noqa: E402
 from hsrdyna.verification.tables import write_table  # noqa: E402

@@ -28,10 +28,11 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from hsrdyna.verification.checks import fe_static_deflection, hand_eigenfrequencies
+from hsrdyna.verification.beam_checks import fe_static_deflection
 from hsrdyna.verification.settings import VerificationCase, VerificationSettings, read_settings
 from hsrdyna.verification.tables import COMPARISON_COLUMNS
 from hsrdyna.verification.time_domain import fit_harmonic, td_fd_comparison, time_domain_amplitudes
+from hsrdyna.verification.vehicle_checks import hand_eigenfrequencies
 
 if TYPE_CHECKING:
     from hsrdyna.config.loader import Config

@@ -41,7 +41,7 @@ from hsrdyna.verification.settings import VerificationCase
 if TYPE_CHECKING:
     import pandas as pd
 
-    from hsrdyna.verification.checks import ComparisonCheck
+    from hsrdyna.verification.solver_checks import ComparisonCheck
 
 __all__ = [
     "DISCRETE_OVERRIDES",
@@ -324,7 +324,7 @@ class DiscreteCheck:
 def discrete_check(cfg: Config, paths: Mapping[str, str | Path]) -> DiscreteCheck:
     """Run the cheap discrete-track checks on ``cfg`` made discrete and read the study tables
     named in ``paths`` (:data:`DISCRETE_FILES`; a missing file is None)."""
-    from hsrdyna.verification.checks import comparison_check
+    from hsrdyna.verification.solver_checks import comparison_check
     from hsrdyna.verification.tables import read_table
 
     d = cfg if cfg.track.support == "discrete" else discrete_config(cfg)

@@ -13,7 +13,9 @@ from matplotlib.figure import Figure
 
 from hsrdyna.fileio import atomic_write
 from hsrdyna.units import m_per_s_to_kmh
-from hsrdyna.verification.checks import MovingLoadCheck, TdFdCheck, TracksCheck, WinklerCheck
+from hsrdyna.verification.beam_checks import MovingLoadCheck, WinklerCheck
+from hsrdyna.verification.solver_checks import TdFdCheck
+from hsrdyna.verification.track_checks import TracksCheck
 
 __all__ = [
     "winkler_figure",

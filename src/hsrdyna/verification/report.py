@@ -24,26 +24,26 @@ from hsrdyna.fileio import atomic_write
 from hsrdyna.physics.vehicle import half_vehicle
 from hsrdyna.units import m_per_s_to_kmh
 from hsrdyna.verification import tables
-from hsrdyna.verification.checks import (
-    BoundCheck,
-    ComparisonCheck,
+from hsrdyna.verification.beam_checks import (
     MovingLoadCheck,
     ReceptanceCheck,
-    TdFdCheck,
-    TracksCheck,
-    VehicleCheck,
     WinklerCheck,
-    bound_check,
-    comparison_check,
     moving_load_check,
     receptance_check,
-    tracks_check,
-    vehicle_check,
     winkler_check,
 )
 from hsrdyna.verification.discrete import DISCRETE_FILES, DiscreteCheck, discrete_check
 from hsrdyna.verification.discrete import DISCRETE_SLEEPER_PASSING as DISCRETE_SLEEPER_PASSING_NAME
 from hsrdyna.verification.discrete import DISCRETE_WINDOW_VS_FIXED as DISCRETE_WINDOW_VS_FIXED_NAME
+from hsrdyna.verification.solver_checks import (
+    BoundCheck,
+    ComparisonCheck,
+    TdFdCheck,
+    bound_check,
+    comparison_check,
+)
+from hsrdyna.verification.track_checks import TracksCheck, tracks_check
+from hsrdyna.verification.vehicle_checks import VehicleCheck, vehicle_check
 
 __all__ = [
     "REPORT_NAME",

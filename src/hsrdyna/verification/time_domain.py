@@ -19,8 +19,8 @@ from hsrdyna import steady
 from hsrdyna.config.loader import Config
 from hsrdyna.physics.vehicle import wheel_offsets
 from hsrdyna.units import kmh_to_m_per_s
-from hsrdyna.verification.checks import TdFdCheck, td_fd_check
 from hsrdyna.verification.settings import VerificationSettings
+from hsrdyna.verification.solver_checks import TdFdCheck, td_fd_check
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -278,7 +278,7 @@ def time_domain_check(cfg: Config, settings: VerificationSettings | None = None)
     """Run every setting of :func:`td_fd_discretisations` and check them (minutes on a core).
 
     The workflow runs the settings as separate jobs instead and calls
-    :func:`~hsrdyna.verification.checks.td_fd_check` on the joined table.
+    :func:`~hsrdyna.verification.solver_checks.td_fd_check` on the joined table.
     """
     import pandas as pd
 

@@ -3,12 +3,12 @@ and the convergence of each new kind in time step and mesh.
 
 Each function runs its cases and returns a table (:class:`pandas.DataFrame`); the workflow
 writes them to ``docs/data/`` (:mod:`.tables` names the files) and
-:func:`hsrdyna.verification.checks.tracks_check` judges them.
+:func:`hsrdyna.verification.track_checks.tracks_check` judges them.
 
 * :func:`dipped_joint_study`: a dipped joint (``irregularity.kind: none`` plus one
   ``dipped_joint``) at each speed; the peak contact force of wheel 1 against the British Rail
   P2 formula (Jenkins et al., 1974) with the track mapped to an effective mass, stiffness and
-  damping (:func:`hsrdyna.verification.checks.track_point_model`).
+  damping (:func:`hsrdyna.verification.track_checks.track_point_model`).
 * :func:`wheel_flat_study`: a rounded wheel flat on wheel 1 at each speed, 20-300 km/h.
 * :func:`tracks_convergence`: a short random zone, a dipped joint and a wheel flat, each at
   the default time step and mesh against dt/4 and h/2 (comparison rows, tolerance 1 %).
@@ -24,8 +24,8 @@ import numpy as np
 
 from hsrdyna.config.loader import Config
 from hsrdyna.units import kmh_to_m_per_s
-from hsrdyna.verification.checks import p2_formula, track_point_model
 from hsrdyna.verification.tables import comparison_row
+from hsrdyna.verification.track_checks import p2_formula, track_point_model
 
 if TYPE_CHECKING:
     import pandas as pd
