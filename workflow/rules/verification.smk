@@ -18,7 +18,7 @@ VERIFICATION = vs.read_settings(Path(workflow.basedir) / "config" / "verificatio
 VER_RESULTS = f"{RESULTS}/verification"
 VER_LOGS = "logs/verification"
 DOCS = "docs"
-VER_CASES = [c.label for c in VERIFICATION.cases]
+VER_CASES = [c.file_label for c in VERIFICATION.cases]
 VER_TD = {
     td_fd_label(h, f): (h, f) for h, f in td_fd_discretisations(CFG, VERIFICATION)
 }

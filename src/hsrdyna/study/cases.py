@@ -176,6 +176,12 @@ class Case:
         pattern = (CASE_PATTERN if self.sinusoidal else SPEED_PATTERN).format(**self.wildcards)
         return Path(results).joinpath("cases", *folders, pattern.removeprefix("cases/"))
 
+    @property
+    def file_label(self) -> str:
+        """File-name label of a sinusoidal case, e.g. ``V200_L1_A0.5`` (the verification
+        studies' tables and rules)."""
+        return f"V{self.speed_kmh:g}_L{self.wavelength_m:g}_A{self.amplitude_mm:g}"
+
     def label(self) -> str:
         """Human-readable label, e.g. ``V = 200 km/h, λ = 1.0 m, a = 0.5 mm``."""
         w = self.wildcards

@@ -15,6 +15,7 @@ from typing import Any
 
 from hsrdyna.config.yamlio import read_yaml
 from hsrdyna.errors import ConfigError
+from hsrdyna.study.cases import Case
 
 __all__ = [
     "BASE_CASE",
@@ -26,37 +27,10 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True, order=True)
-class VerificationCase:
-    """One (V, lambda, a) case of the convergence and window studies.
-
-    Attributes
-    ----------
-    speed_kmh : float
-        Train speed [km/h].
-    wavelength_m : float
-        Irregularity wavelength [m].
-    amplitude_mm : float
-        Irregularity amplitude [mm].
-    """
-
-    speed_kmh: float
-    wavelength_m: float
-    amplitude_mm: float
-
-    @property
-    def label(self) -> str:
-        """File-name label, e.g. ``V200_L1_A0.5``."""
-        return f"V{self.speed_kmh:g}_L{self.wavelength_m:g}_A{self.amplitude_mm:g}"
-
-    @property
-    def kwargs(self) -> dict[str, float]:
-        """Keyword arguments of :func:`hsrdyna.simulate`."""
-        return {
-            "speed_kmh": self.speed_kmh,
-            "wavelength_m": self.wavelength_m,
-            "amplitude_mm": self.amplitude_mm,
-        }
+#: One (V, lambda, a) case of the convergence and window studies: the study's case triple
+#: (:class:`hsrdyna.study.cases.Case`, sinusoidal, no extra axes); ``file_label`` names its
+#: files, ``kwargs`` are the arguments of :func:`hsrdyna.simulate`.
+VerificationCase = Case
 
 
 #: the paper's base case
@@ -119,12 +93,12 @@ class VerificationSettings:
         }
 
     def case(self, label: str) -> VerificationCase:
-        """The case of a file-name label (:attr:`VerificationCase.label`)."""
+        """The case of a file-name label (:attr:`VerificationCase.file_label`)."""
         for c in self.cases:
-            if c.label == label:
+            if c.file_label == label:
                 return c
         raise ConfigError(
-            f"verification case {label!r}: not one of {[c.label for c in self.cases]}"
+            f"verification case {label!r}: not one of {[c.file_label for c in self.cases]}"
         )
 
 

@@ -38,6 +38,7 @@ __all__ = [
     "window_variants",
     "window_vs_fixed_case",
     "window_parameters_case",
+    "run_case",
 ]
 
 #: DAF at the default dt and mesh vs dt/4 and h/2 [1]
@@ -50,10 +51,16 @@ WINDOW_RMS_TOLERANCE = 0.01
 WINDOW_PARAMETER_TOLERANCE = 0.002
 
 
-def _simulate(cfg: Config, case: VerificationCase) -> Any:
+def run_case(cfg: Config, allow_unresolved: bool = False, **case: float) -> Any:
+    """One run of :func:`hsrdyna.simulate` for a verification study (no progress bar):
+    ``case`` its keyword arguments (``speed_kmh``, and ``wavelength_m``, ``amplitude_mm`` for a
+    sinusoid). ``allow_unresolved``: a configuration beyond the resolution limits (e.g. a
+    workflow test's coarse time step) runs anyway, with a warning."""
     from hsrdyna.simulation import simulate
 
-    return simulate(cfg, progress=False, **case.kwargs)
+    if allow_unresolved:
+        cfg = cfg.replace({"solver.allow_unresolved": True})
+    return simulate(cfg, progress=False, **case)
 
 
 def convergence_ladder(cfg: Config) -> tuple[tuple[float, float], ...]:
@@ -105,7 +112,7 @@ def convergence_case(
             }
         )
         t = time.perf_counter()
-        ds = _simulate(c, case)
+        ds = run_case(c, **case.kwargs)
         results[(dt, h)] = ds
         rows.append(
             {
@@ -144,8 +151,8 @@ def window_vs_fixed_case(cfg: Config, case: VerificationCase) -> pd.DataFrame:
     """
     import pandas as pd
 
-    win = _simulate(cfg, case)
-    fix = _simulate(cfg.replace({"solver.mode": "fixed"}), case)
+    win = run_case(cfg, **case.kwargs)
+    fix = run_case(cfg.replace({"solver.mode": "fixed"}), **case.kwargs)
     p0 = float(win.static_wheel_load[0])
     rms = np.sqrt(((win.contact_force - fix.contact_force) ** 2).mean("time")) / p0
     rows = [
@@ -195,10 +202,10 @@ def window_parameters_case(cfg: Config, case: VerificationCase) -> pd.DataFrame:
     """
     import pandas as pd
 
-    ref = _simulate(cfg, case)
+    ref = run_case(cfg, **case.kwargs)
     rows = []
     for name, overrides in window_variants(cfg).items():
-        ds = _simulate(cfg.replace(overrides), case)
+        ds = run_case(cfg.replace(overrides), **case.kwargs)
         rows.append(
             {
                 **case.kwargs,

@@ -24,6 +24,7 @@ import numpy as np
 
 from hsrdyna.config.loader import Config
 from hsrdyna.units import kmh_to_m_per_s
+from hsrdyna.verification.studies import run_case
 from hsrdyna.verification.tables import comparison_row
 from hsrdyna.verification.track_checks import p2_formula, track_point_model
 
@@ -68,15 +69,6 @@ TRACKS_CONVERGENCE_TOLERANCE = 0.01
 P2_LOWPASS_HZ = 150.0
 
 
-def _simulate(cfg: Config, speed_kmh: float):
-    """One run; a configuration beyond the resolution limits (e.g. a workflow test's coarse
-    time step) runs anyway, with a warning: with the defaults every case here is resolved."""
-    from hsrdyna.simulation import simulate
-
-    return simulate(cfg.replace({"solver.allow_unresolved": True}), speed_kmh=speed_kmh,
-                    progress=False)  # fmt: skip
-
-
 def dipped_joint_overrides(joint: Mapping[str, float] = DIPPED_JOINT) -> dict[str, Any]:
     """Overrides of a perfect rail with one dipped joint (every step stored)."""
     return {
@@ -113,7 +105,9 @@ def dipped_joint_study(
     tm = track_point_model(cfg)
     rows = []
     for joint, v in ((j, v) for j in joints for v in speeds_kmh):
-        ds = _simulate(cfg.replace(dipped_joint_overrides(joint)), v)
+        ds = run_case(
+            cfg.replace(dipped_joint_overrides(joint)), allow_unresolved=True, speed_kmh=v
+        )
         f = ds.contact_force.sel(wheel=1).values
         fs = 1.0 / float(ds.attrs["time_step_s"]) / int(ds.attrs["sample_stride"])
         low = sosfiltfilt(butter(4, P2_LOWPASS_HZ, fs=fs, output="sos"), f)
@@ -164,7 +158,7 @@ def wheel_flat_study(
     rows = []
     for v in speeds_kmh:
         t = time.perf_counter()
-        ds = _simulate(c, v)
+        ds = run_case(c, allow_unresolved=True, speed_kmh=v)
         rows.append(
             {
                 "speed_kmh": float(v),
@@ -228,9 +222,9 @@ def tracks_convergence(
             }
         )
         t0 = time.perf_counter()
-        a = _simulate(base, v)
+        a = run_case(base, allow_unresolved=True, speed_kmh=v)
         t1 = time.perf_counter()
-        b = _simulate(fine, v)
+        b = run_case(fine, allow_unresolved=True, speed_kmh=v)
         t2 = time.perf_counter()
         for w in a.wheel.values:
             rows.append(
