@@ -34,7 +34,7 @@ def main() -> None:
     ap.add_argument("--memory", action="store_true")
     args = ap.parse_args()
     os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
-    from hsrdyna.config import load_config
+    from hsrdyna.config.loader import load_config
     from hsrdyna.model.build import build_model
     from hsrdyna.simulation import simulate
     from hsrdyna.solver.equilibrium import static_equilibrium

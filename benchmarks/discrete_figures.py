@@ -28,9 +28,9 @@ DATA = ROOT / "docs" / "data"
 def receptance() -> Path:
     from matplotlib.figure import Figure
 
-    from hsrdyna.config import load_config
+    from hsrdyna.config.loader import load_config
     from hsrdyna.physics.receptance import pinned_pinned_frequency, track_receptance
-    from hsrdyna.plot.paper import save_figure
+    from hsrdyna.plot.save import save_figure
 
     cfg = load_config(ROOT / "config" / "examples" / "discrete_track.yaml")
     sp, rail = cfg.track.sleepers, cfg.track.rail
@@ -70,8 +70,8 @@ def receptance() -> Path:
 def transition() -> Path:
     from matplotlib.figure import Figure
 
-    from hsrdyna.config import load_config
-    from hsrdyna.plot.paper import save_figure
+    from hsrdyna.config.loader import load_config
+    from hsrdyna.plot.save import save_figure
     from hsrdyna.simulation import simulate
 
     cfg = load_config(ROOT / "config" / "examples" / "transition.yaml")
@@ -108,8 +108,8 @@ def figure5() -> Path:
     import pandas as pd
     from matplotlib.figure import Figure
 
-    from hsrdyna.config import load_config
-    from hsrdyna.plot.paper import save_figure
+    from hsrdyna.config.loader import load_config
+    from hsrdyna.plot.save import save_figure
     from hsrdyna.simulation import simulate
 
     cont = load_config(None)
@@ -163,7 +163,7 @@ def convergence() -> Path:
     config/examples/discrete_track.yaml against the refinement ladder (dt/4 and h/2 last)."""
     import pandas as pd
 
-    from hsrdyna.config import load_config
+    from hsrdyna.config.loader import load_config
     from hsrdyna.verification import tables as vt
     from hsrdyna.verification.discrete import discrete_config
     from hsrdyna.verification.settings import read_settings

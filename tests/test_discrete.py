@@ -16,7 +16,7 @@ from hsrdyna.physics.receptance import pinned_pinned_frequency, track_receptance
 from hsrdyna.physics.supports import assemble_track, discrete_window_mesh, ground_support
 from hsrdyna.solver.equilibrium import static_equilibrium
 from hsrdyna.solver.newmark import integrate
-from hsrdyna.solver.packing import track_segments
+from hsrdyna.solver.packing import carry_map, track_segments
 from hsrdyna.steady.coupled import linear_steady_state, steady_state_grid
 from hsrdyna.verification import discrete as D
 
@@ -124,7 +124,7 @@ def test_carry_map_moves_sleeper_states_with_their_sleeper():
     cfg = _cfg()
     m = build_model(cfg, 200.0, 1.0, 0.5)
     lay, off = m.layout, m.mesh.offsets
-    carry = lay.carry(off, 1.2)
+    carry = carry_map(lay, off, 1.2)
     for j, p in enumerate(lay.sleeper_node):
         c = carry[lay.sleeper_dof[j]]
         if c == abi.CARRY_REST:

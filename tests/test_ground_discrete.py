@@ -12,16 +12,12 @@ import hsrdyna
 from hsrdyna.kernels import abi
 from hsrdyna.model.build import build_model
 from hsrdyna.model.limits import UnresolvedInputWarning
-from hsrdyna.outputs.observation import (
-    nearest_sleeper,
-    pack_points,
-    sleeper_ground_force,
-    split_observation,
-)
+from hsrdyna.outputs.observation import nearest_sleeper, split_observation
 from hsrdyna.physics.supports import ground_support
 from hsrdyna.physics.track import Mesh
 from hsrdyna.solver.equilibrium import static_equilibrium
 from hsrdyna.solver.newmark import integrate
+from hsrdyna.solver.packing import pack_points, sleeper_ground_force
 from hsrdyna.verification import discrete as D
 
 DISCRETE = dict(D.DISCRETE_OVERRIDES)

@@ -87,7 +87,8 @@ def _profile(args: argparse.Namespace) -> int:
     segment = args.segment_length or min(512.0, (end - start) / 4)
     omega, psd = estimate_psd(eta, spacing, segment)
     if png_path is not None:
-        from hsrdyna.plot.profile import profile_figure, save_png
+        from hsrdyna.plot.profile import profile_figure
+        from hsrdyna.plot.save import save_figure
 
         target = band = None
         label = ""
@@ -102,10 +103,8 @@ def _profile(args: argparse.Namespace) -> int:
             + f"\nσ = {np.std(eta) * 1e3:.3g} mm over the samples; Welch segments "
             f"{min(segment, end - start):.4g} m"
         )
-        save_png(
-            profile_figure(x, eta, omega, psd, target, band, title, label or "target G(Ω)"),
-            png_path,
-        )
+        fig = profile_figure(x, eta, omega, psd, target, band, title, label or "target G(Ω)")
+        save_figure(fig, [png_path], dpi=120)
         status(f"wrote {png_path}")
     summary = {
         "points": int(x.size),

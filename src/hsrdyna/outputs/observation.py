@@ -14,9 +14,10 @@ recorded while the whole bay lies inside the computational window; before the wi
 and after it has left, the three values are zero. Then, per car, the car body's bounce
 acceleration at its centre and each bogie frame's bounce acceleration at its centre.
 
-This module packs the points for the kernel (:func:`pack_points`), gives the same quantities
-in numpy for the t = 0 row and for tests (:func:`observation_row`) and splits the kernel's
-packed block into named arrays (:func:`split_observation`).
+This module gives the same quantities in numpy for the t = 0 row and for tests
+(:func:`observation_row`) and splits the kernel's packed block into named arrays
+(:func:`split_observation`); the points are packed for the kernel by
+:func:`hsrdyna.solver.packing.pack_points`.
 """
 
 from __future__ import annotations
@@ -26,8 +27,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from hsrdyna.config.params import FoundationParams, TrackParams
-from hsrdyna.kernels import abi
-from hsrdyna.physics.supports import TrackLayout, sleeper_values
 from hsrdyna.physics.track import hermite_shape
 
 __all__ = [
@@ -36,8 +35,6 @@ __all__ = [
     "ground_bay",
     "nearest_sleeper",
     "observation_row",
-    "pack_points",
-    "sleeper_ground_force",
     "split_observation",
 ]
 
@@ -57,54 +54,6 @@ def nearest_sleeper(track: TrackParams, x: np.ndarray) -> np.ndarray:
     sl = track.sleepers
     j = np.ceil((np.asarray(x, dtype=float) - sl.first) / sl.spacing - 0.5)
     return sl.first + j * sl.spacing
-
-
-def pack_points(track: TrackParams, points: np.ndarray) -> np.ndarray:
-    """The kernel's ``points`` array (N_POINT_F, n_points), rows ``PT_*`` of
-    :mod:`hsrdyna.kernels.abi`: each point's x [m] and, on discrete track, its nearest
-    sleeper's position [m], subgrade stiffness [N/m] and damping [N s/m] (zero otherwise)."""
-    x = np.asarray(points, dtype=float)
-    out = np.zeros((abi.N_POINT_F, x.size))
-    out[abi.PT_X] = x
-    if track.support == "discrete" and x.size:
-        xs = nearest_sleeper(track, x)
-        vals = sleeper_values(track, xs)
-        out[abi.PT_SLEEPER] = xs
-        out[abi.PT_KF] = vals["subgrade_stiffness"]
-        out[abi.PT_CF] = vals["subgrade_damping"]
-    return out
-
-
-def sleeper_ground_force(
-    packed: np.ndarray, nodes: np.ndarray, layout: TrackLayout, u: np.ndarray, v: np.ndarray
-) -> np.ndarray:
-    """Each point's nearest-sleeper subgrade force ``-(k_f z_b + c_f ż_b)`` [N] (downward), as
-    the kernel computes it, for one track state (numpy).
-
-    Parameters
-    ----------
-    packed : ndarray (N_POINT_F, n_points)
-        The points as :func:`pack_points` packs them (discrete track).
-    nodes : ndarray (n_nodes,)
-        Absolute node positions of the mesh the state belongs to [m].
-    layout : TrackLayout
-        DOF layout of that mesh.
-    u, v : ndarray (n_dof,)
-        Track displacement [m] and velocity [m/s] (all DOFs).
-
-    Returns
-    -------
-    ndarray (n_points,)
-        0 where the point's sleeper is not a node of the mesh.
-    """
-    xs = nodes[layout.sleeper_node]
-    out = np.zeros(packed.shape[1])
-    for p in range(packed.shape[1]):
-        j = np.flatnonzero(np.abs(xs - packed[abi.PT_SLEEPER, p]) < 1e-6)
-        if j.size:
-            d = int(layout.ballast_dof[j[0]])
-            out[p] = -(packed[abi.PT_KF, p] * u[d] + packed[abi.PT_CF, p] * v[d])
-    return out
 
 
 _G = (0.5 - 0.5 / np.sqrt(3.0), 0.5 + 0.5 / np.sqrt(3.0))

@@ -40,7 +40,6 @@ from hsrdyna.config.params import (
     SleeperParams,
     TrackParams,
 )
-from hsrdyna.kernels import abi
 from hsrdyna.physics.track import Mesh, TrackMatrices, assemble, element_matrices, window_mesh
 
 __all__ = [
@@ -98,24 +97,6 @@ class TrackLayout:
     def ballast_dof(self) -> np.ndarray:
         """Index of each sleeper's ballast mass displacement z_b."""
         return self.sleeper_dof + 1
-
-    def carry(self, offsets: np.ndarray, shift: float) -> np.ndarray:
-        """The kernel's ``carry`` map for a window shift of ``shift`` [m] (whole bays).
-
-        Rail DOFs are re-injected (``CARRY_RAIL``); the sleeper and ballast DOFs of the sleeper
-        at node p take those of the old sleeper at the same place (old offset = offset +
-        shift); sleepers entering at the front start at rest (``CARRY_REST``).
-        """
-        carry = np.full(self.n_dof, abi.CARRY_RAIL, dtype=np.int64)
-        if self.sleeper_node.size == 0:
-            return carry
-        off = offsets[self.sleeper_node]
-        target = off + shift
-        k = np.clip(np.searchsorted(off, target - 1e-9), 0, off.size - 1)
-        found = np.abs(off[k] - target) < 1e-9
-        for d in range(SUPPORT_DOFS):
-            carry[self.sleeper_dof + d] = np.where(found, self.sleeper_dof[k] + d, abi.CARRY_REST)
-        return carry
 
 
 def rail_layout(n_nodes: int) -> TrackLayout:

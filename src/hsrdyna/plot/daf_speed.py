@@ -11,7 +11,7 @@
 - :func:`axis_figure`: DAF against one extra axis (e.g. ``vehicle.wheelset_mass`` [kg]) for
   a few speeds, wheel 1 and the worst wheel.
 
-Both return a :class:`matplotlib.figure.Figure`; :func:`hsrdyna.plot.paper.save_figure` writes it.
+Both return a :class:`matplotlib.figure.Figure`; :func:`hsrdyna.plot.save.save_figure` writes it.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from hsrdyna.outputs.daf import EISENMANN_V_MAX_KMH, TRACK_QUALITY, eisenmann_factor
-from hsrdyna.plot.paper import save_figure
+from hsrdyna.plot.save import save_figure
 from hsrdyna.study.analysis import nearest
 from hsrdyna.study.seeds import read_stats, stats_groups
 from hsrdyna.study.table import axis_column, read_daf_table

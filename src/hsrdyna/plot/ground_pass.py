@@ -17,7 +17,7 @@ import xarray as xr
 from matplotlib.figure import Figure
 
 from hsrdyna.outputs.octave import spectra_dataset
-from hsrdyna.plot.paper import save_figure
+from hsrdyna.plot.save import save_figure
 
 __all__ = ["pass_figure", "write_pass_figure"]
 

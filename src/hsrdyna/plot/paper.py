@@ -8,7 +8,7 @@
 - Figure 6: DAF vs speed for each amplitude a at λ = 1 m, front and rear panels.
 
 Every function returns a :class:`matplotlib.figure.Figure` (no pyplot state, no display
-needed); :func:`save_figure` writes PNG and PDF without timestamps in their metadata.
+needed); :func:`hsrdyna.plot.save.save_figure` writes PNG and PDF without timestamps in their metadata.
 Plots show displacements in mm and forces in kN; the data stay SI.
 """
 
@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hsrdyna.fileio import atomic_write
+from hsrdyna.plot.save import save_figure
 from hsrdyna.study.analysis import nearest
 from hsrdyna.study.cases import open_case
 from hsrdyna.study.layout import FIGURE_FORMATS, FIGURE_NAMES
@@ -271,24 +271,6 @@ def _figure(**kwargs: Any) -> Figure:
     from matplotlib.figure import Figure
 
     return Figure(**kwargs)
-
-
-def save_figure(fig: Figure, paths: Sequence[str | Path]) -> list[Path]:
-    """Write ``fig`` to each path (format from the suffix, e.g. ``.png``, ``.pdf``).
-
-    PNG at 150 dpi. No creation dates or software versions in the metadata, so the same data
-    give the same files. Each file is written atomically (:func:`hsrdyna.fileio.atomic_write`).
-    """
-    meta = {"pdf": {"CreationDate": None, "Producer": None}, "png": {"Software": None}}
-    written = []
-    for path in map(Path, paths):
-        fmt = path.suffix.lstrip(".").lower()
-
-        def write(tmp: Path, fmt: str = fmt) -> None:
-            fig.savefig(tmp, format=fmt, dpi=150, metadata=meta.get(fmt))
-
-        written.append(atomic_write(path, write))
-    return written
 
 
 _FIGURES: dict[int, Callable[..., Figure]] = {3: figure3, 4: figure4, 5: figure5, 6: figure6}

@@ -3,19 +3,15 @@
 A front end (matplotlib): :func:`profile_figure` draws a sampled rail profile eta(x) [mm] and,
 on log-log axes, its Welch estimate ``G(Omega)`` [m^2/(rad/m)] (one-sided, of the spatial
 angular frequency ``Omega = 2 pi / lambda`` [rad/m]; :func:`hsrdyna.physics.irregularity.estimate_psd`)
-beside the target spectrum of a random profile. :func:`save_png` writes it atomically.
+beside the target spectrum of a random profile. :func:`hsrdyna.plot.save.save_figure` writes it.
 """
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 from matplotlib.figure import Figure
 
-from hsrdyna.fileio import atomic_write
-
-__all__ = ["profile_figure", "save_png"]
+__all__ = ["profile_figure"]
 
 
 def profile_figure(
@@ -77,10 +73,3 @@ def profile_figure(
     if title:
         fig.suptitle(title, fontsize=10)
     return fig
-
-
-def save_png(fig: Figure, path: str | Path, dpi: int = 120) -> Path:
-    """Write ``fig`` as PNG (atomically; no software version in the metadata)."""
-    return atomic_write(
-        path, lambda tmp: fig.savefig(tmp, format="png", dpi=dpi, metadata={"Software": None})
-    )

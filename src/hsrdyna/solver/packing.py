@@ -11,15 +11,21 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import cholesky_banded
 
+from hsrdyna.config.params import TrackParams
 from hsrdyna.kernels import abi
 from hsrdyna.model.build import Model
 from hsrdyna.outputs.observation import (
     ground_bay,
+    nearest_sleeper,
     observation_row,
-    pack_points,
-    sleeper_ground_force,
 )
-from hsrdyna.physics.supports import is_uniform, track_content
+from hsrdyna.physics.supports import (
+    SUPPORT_DOFS,
+    TrackLayout,
+    is_uniform,
+    sleeper_values,
+    track_content,
+)
 from hsrdyna.physics.track import Mesh, TrackMatrices, rail_deflection_at
 from hsrdyna.physics.vehicle import WHEEL_DOFS
 from hsrdyna.solver.state import NewmarkConstants, State
@@ -34,6 +40,74 @@ __all__ = [
     "snapshot_steps",
     "track_segments",
 ]
+
+
+def carry_map(layout: TrackLayout, offsets: np.ndarray, shift: float) -> np.ndarray:
+    """The kernel's ``carry`` map of a track layout for a window shift of ``shift`` [m] (whole
+    bays).
+
+    Rail DOFs are re-injected (``CARRY_RAIL``); the sleeper and ballast DOFs of the sleeper
+    at node p take those of the old sleeper at the same place (old offset = offset +
+    shift); sleepers entering at the front start at rest (``CARRY_REST``).
+    """
+    carry = np.full(layout.n_dof, abi.CARRY_RAIL, dtype=np.int64)
+    if layout.sleeper_node.size == 0:
+        return carry
+    off = offsets[layout.sleeper_node]
+    target = off + shift
+    k = np.clip(np.searchsorted(off, target - 1e-9), 0, off.size - 1)
+    found = np.abs(off[k] - target) < 1e-9
+    for d in range(SUPPORT_DOFS):
+        carry[layout.sleeper_dof + d] = np.where(found, layout.sleeper_dof[k] + d, abi.CARRY_REST)
+    return carry
+
+
+def pack_points(track: TrackParams, points: np.ndarray) -> np.ndarray:
+    """The kernel's ``points`` array (N_POINT_F, n_points), rows ``PT_*`` of
+    :mod:`hsrdyna.kernels.abi`: each point's x [m] and, on discrete track, its nearest
+    sleeper's position [m], subgrade stiffness [N/m] and damping [N s/m] (zero otherwise)."""
+    x = np.asarray(points, dtype=float)
+    out = np.zeros((abi.N_POINT_F, x.size))
+    out[abi.PT_X] = x
+    if track.support == "discrete" and x.size:
+        xs = nearest_sleeper(track, x)
+        vals = sleeper_values(track, xs)
+        out[abi.PT_SLEEPER] = xs
+        out[abi.PT_KF] = vals["subgrade_stiffness"]
+        out[abi.PT_CF] = vals["subgrade_damping"]
+    return out
+
+
+def sleeper_ground_force(
+    packed: np.ndarray, nodes: np.ndarray, layout: TrackLayout, u: np.ndarray, v: np.ndarray
+) -> np.ndarray:
+    """Each point's nearest-sleeper subgrade force ``-(k_f z_b + c_f ż_b)`` [N] (downward), as
+    the kernel computes it, for one track state (numpy).
+
+    Parameters
+    ----------
+    packed : ndarray (N_POINT_F, n_points)
+        The points as :func:`pack_points` packs them (discrete track).
+    nodes : ndarray (n_nodes,)
+        Absolute node positions of the mesh the state belongs to [m].
+    layout : TrackLayout
+        DOF layout of that mesh.
+    u, v : ndarray (n_dof,)
+        Track displacement [m] and velocity [m/s] (all DOFs).
+
+    Returns
+    -------
+    ndarray (n_points,)
+        0 where the point's sleeper is not a node of the mesh.
+    """
+    xs = nodes[layout.sleeper_node]
+    out = np.zeros(packed.shape[1])
+    for p in range(packed.shape[1]):
+        j = np.flatnonzero(np.abs(xs - packed[abi.PT_SLEEPER, p]) < 1e-6)
+        if j.size:
+            d = int(layout.ballast_dof[j[0]])
+            out[p] = -(packed[abi.PT_KF, p] * u[d] + packed[abi.PT_CF, p] * v[d])
+    return out
 
 
 def scaled_factor(cb: np.ndarray) -> np.ndarray:
@@ -166,7 +240,7 @@ def pack_case(model: Model, initial: State, corrector: str = "auto") -> PackedCa
     par[abi.P_DISCRETE] = 1.0 if discrete else 0.0
     offsets = model.mesh.offsets
     rail_dof = layout.rail_dof
-    carry = layout.carry(offsets, sv.reinjection_interval)
+    carry = carry_map(layout, offsets, sv.reinjection_interval)
     bands, fac = pack_track(tr, a)
     repack = track_segments(model, initial.origin) if model.layout is not None else {}
     vmat = np.ascontiguousarray(

@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from hsrdyna.fileio import atomic_write
+from hsrdyna.markdown import markdown_table
 from hsrdyna.outputs.daf import EISENMANN_V_MAX_KMH, TRACK_QUALITY, daf_statistics, eisenmann_factor
 from hsrdyna.study.cases import SEED_AXIS
 from hsrdyna.study.table import axis_column, read_daf_table, write_frame
@@ -306,17 +307,24 @@ def stats_summary_markdown(
         "FRA 1-5 -> poor (the FRA classes 1-5 describe conventional-speed track, far rougher "
         "than a high-speed line).",
         "",
-        "| case | V [km/h] | mean DAF | 99.7 % DAF | Eisenmann (phi) | ratio |",
-        "|---|---:|---:|---:|---:|---:|",
     ]
+    rows = []
     for _, row in worst[worst["speed_kmh"].isin(speeds)].iterrows():
         quality = eisenmann_quality(_spectrum_of(cfg, row))
         phi = TRACK_QUALITY[quality]
         e = eisenmann_factor(float(row["speed_kmh"]), quality)
-        lines.append(
-            f"| {_combo_label(row, combos)} | {row['speed_kmh']:g} | {row['daf_mean']:.3f} | "
-            f"{row['daf_q99_7']:.3f} | {e:.3f} ({phi:g}) | {row['daf_q99_7'] / e:.2f} |"
+        rows.append(
+            [
+                _combo_label(row, combos),
+                f"{row['speed_kmh']:g}",
+                f"{row['daf_mean']:.3f}",
+                f"{row['daf_q99_7']:.3f}",
+                f"{e:.3f} ({phi:g})",
+                f"{row['daf_q99_7'] / e:.2f}",
+            ]
         )
+    header = ["case", "V [km/h]", "mean DAF", "99.7 % DAF", "Eisenmann (phi)", "ratio"]
+    lines += markdown_table(header, rows, align="lrrrrr").split("\n")
     high = worst[worst["speed_kmh"] > EISENMANN_V_MAX_KMH]
     lines += ["", "## Where and why they part", ""]
     for _, group in worst.groupby(combos, sort=True, dropna=False) if combos else [(0, worst)]:

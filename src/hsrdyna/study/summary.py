@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from hsrdyna.fileio import atomic_write
+from hsrdyna.markdown import markdown_table
 from hsrdyna.study.analysis import (
     nearest,
     resonant_speeds,
@@ -71,16 +72,15 @@ def summary_markdown(
             "",
         ]
     lines += note
-    lines += [
-        f"| wheel | DAF, a = {a_lo:g} mm | DAF, a = {a_hi:g} mm | relative increase |",
-        "|---|---|---|---|",
-    ]
     sel = df[(df["speed_kmh"] == v0) & (df["wavelength_m"] == lam0)]
+    rows = []
     for wheel in sorted(sel["wheel"].unique()):
         w = sel[sel["wheel"] == wheel]
         d_lo = float(w.loc[w["amplitude_mm"] == a_lo, "daf"].iloc[0])
         d_hi = float(w.loc[w["amplitude_mm"] == a_hi, "daf"].iloc[0])
-        lines.append(f"| {wheel} | {d_lo:.3f} | {d_hi:.3f} | {_pct(d_hi, d_lo)} |")
+        rows.append([wheel, f"{d_lo:.3f}", f"{d_hi:.3f}", _pct(d_hi, d_lo)])
+    header = ["wheel", f"DAF, a = {a_lo:g} mm", f"DAF, a = {a_hi:g} mm", "relative increase"]
+    lines += markdown_table(header, rows).split("\n")
     lines += ["", "The paper reports +43 % for the front wheel (a = 0.5 mm -> 1.0 mm).", ""]
 
     source = "stated"
@@ -103,16 +103,19 @@ def summary_markdown(
         "",
         f"Wheel-on-track resonance f = {frequency_hz:.1f} Hz ({source}).",
         "",
-        "| λ [m] | speed of max DAF [km/h] | max DAF | f·λ [km/h] | V/λ at max DAF [Hz] |",
-        "|---|---|---|---|---|",
     ]
-    for row in res.itertuples():
-        edge = " (range edge)" if row.at_range_edge else ""
-        lines.append(
-            f"| {row.wavelength_m:g} | {row.resonant_speed_kmh:g}{edge} | {row.max_daf:.3f} | "
-            f"{m_per_s_to_kmh(frequency_hz * row.wavelength_m):.0f} | "
-            f"{kmh_to_m_per_s(row.resonant_speed_kmh) / row.wavelength_m:.1f} |"
-        )
+    rows = [
+        [
+            f"{row.wavelength_m:g}",
+            f"{row.resonant_speed_kmh:g}" + (" (range edge)" if row.at_range_edge else ""),
+            f"{row.max_daf:.3f}",
+            f"{m_per_s_to_kmh(frequency_hz * row.wavelength_m):.0f}",
+            f"{kmh_to_m_per_s(row.resonant_speed_kmh) / row.wavelength_m:.1f}",
+        ]
+        for row in res.itertuples()
+    ]
+    header = ["λ [m]", "speed of max DAF [km/h]", "max DAF", "f·λ [km/h]"]
+    lines += markdown_table([*header, "V/λ at max DAF [Hz]"], rows).split("\n")
     spacing = np.diff(speeds)
     if spacing.size:
         lines += ["", f"Speeds are grid points (spacing {spacing.min():g} km/h), not interpolated."]

@@ -1,17 +1,14 @@
 """Figures of the verification report, drawn from the check results of :mod:`.checks`.
 
 Each function returns a :class:`matplotlib.figure.Figure` (no pyplot state);
-:func:`save_png` writes it atomically without a software version in the metadata.
+:func:`hsrdyna.plot.save.save_figure` writes it.
 """
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 from matplotlib.figure import Figure
 
-from hsrdyna.fileio import atomic_write
 from hsrdyna.units import m_per_s_to_kmh
 from hsrdyna.verification.beam_checks import MovingLoadCheck, WinklerCheck
 from hsrdyna.verification.solver_checks import TdFdCheck
@@ -23,15 +20,7 @@ __all__ = [
     "td_fd_figure",
     "tracks_p2_figure",
     "tracks_flat_figure",
-    "save_png",
 ]
-
-
-def save_png(fig: Figure, path: str | Path, dpi: int = 120) -> Path:
-    """Write ``fig`` as PNG to ``path`` (atomically; no software version in the metadata)."""
-    return atomic_write(
-        path, lambda tmp: fig.savefig(tmp, format="png", dpi=dpi, metadata={"Software": None})
-    )
 
 
 def winkler_figure(check: WinklerCheck) -> Figure:

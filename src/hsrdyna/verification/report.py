@@ -251,9 +251,9 @@ def render_report(
     The time-domain figure is drawn only when ``data.td_fd`` is present. Returns the report.
     """
     from hsrdyna import __version__
+    from hsrdyna.plot.save import save_figure
     from hsrdyna.verification.figures import (
         moving_load_figure,
-        save_png,
         td_fd_figure,
         tracks_flat_figure,
         tracks_p2_figure,
@@ -262,14 +262,16 @@ def render_report(
 
     outdir = Path(outdir)
     figdir = outdir / "figures"
-    save_png(winkler_figure(data.winkler), figdir / FIGURE_FILES["winkler"])
-    save_png(moving_load_figure(data.moving_load), figdir / FIGURE_FILES["moving_load"])
+    figures = {"winkler": winkler_figure(data.winkler)}
+    figures["moving_load"] = moving_load_figure(data.moving_load)
     if data.td_fd is not None:
-        save_png(td_fd_figure(data.td_fd), figdir / FIGURE_FILES["td_fd"])
+        figures["td_fd"] = td_fd_figure(data.td_fd)
     if data.tracks is not None and data.tracks.dipped_joint is not None:
-        save_png(tracks_p2_figure(data.tracks), figdir / FIGURE_FILES["tracks_p2"])
+        figures["tracks_p2"] = tracks_p2_figure(data.tracks)
     if data.tracks is not None and data.tracks.wheel_flat is not None:
-        save_png(tracks_flat_figure(data.tracks), figdir / FIGURE_FILES["tracks_flat"])
+        figures["tracks_flat"] = tracks_flat_figure(data.tracks)
+    for name, fig in figures.items():
+        save_figure(fig, [figdir / FIGURE_FILES[name]], dpi=120)
     text = build_report(data, generator, __version__, config_note)
     return atomic_write(outdir / REPORT_NAME, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
