@@ -27,16 +27,25 @@ from hsrdyna.solver.batch import integrate_batch
 from hsrdyna.solver.equilibrium import static_equilibrium
 from hsrdyna.solver.newmark import integrate
 
-FIELDS = ("contact_force", "wheel_displacement", "rail_displacement_at_wheel",
-          "irregularity_at_wheel", "max_contact_force", "min_contact_force", "loss_fraction",
-          "observation")  # fmt: skip
+FIELDS = (
+    "contact_force",
+    "wheel_displacement",
+    "rail_displacement_at_wheel",
+    "irregularity_at_wheel",
+    "max_contact_force",
+    "min_contact_force",
+    "loss_fraction",
+    "observation",
+)
 
 
 def differences(a, b) -> int:
     """Number of outputs of two RunResults that are not bitwise equal."""
     bad = sum(not np.array_equal(getattr(a, k), getattr(b, k)) for k in FIELDS)
-    bad += sum(not np.array_equal(getattr(a.final, k), getattr(b.final, k))
-               for k in ("u", "v", "a", "q", "qd", "qdd", "f"))  # fmt: skip
+    bad += sum(
+        not np.array_equal(getattr(a.final, k), getattr(b.final, k))
+        for k in ("u", "v", "a", "q", "qd", "qdd", "f")
+    )
     bad += a.newton_iterations != b.newton_iterations
     return bad
 
@@ -65,8 +74,10 @@ def main() -> None:
         n_cases += len(models)
         n_steps += sum(m.n_steps for m in models)
         bad += sum(differences(a, b) for a, b in zip(one, batch, strict=True))
-        print(f"  {v:5.0f} km/h: {len(models)} cases, one at a time {t1 - t0:6.3f} s, "
-              f"batched {t2 - t1:6.3f} s, ratio {(t1 - t0) / (t2 - t1):4.2f}")  # fmt: skip
+        print(
+            f"  {v:5.0f} km/h: {len(models)} cases, one at a time {t1 - t0:6.3f} s, "
+            f"batched {t2 - t1:6.3f} s, ratio {(t1 - t0) / (t2 - t1):4.2f}"
+        )
     print(f"{n_cases} cases, {n_steps} case-steps")
     print(f"one at a time: {t_one:7.2f} s ({t_one / n_steps * 1e6:.2f} us per case-step)")
     print(f"batched:       {t_batch:7.2f} s ({t_batch / n_steps * 1e6:.2f} us per case-step)")

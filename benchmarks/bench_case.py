@@ -44,17 +44,30 @@ def _one(speed: float, lam: float, amp: float, mode: str, overrides: str) -> Non
         ds = hsrdyna.simulate(cfg, **kw)
         best = min(best, time.perf_counter() - t)
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(json.dumps({"import_s": t_import, "first_s": first, "best_s": best, "rss_mb": rss,
-                      "daf": ds.daf.values.tolist(), "steps": int(ds.attrs["n_steps"]),
-                      "dofs": int(ds.attrs["rail_dofs"])}))  # fmt: skip
+    print(
+        json.dumps(
+            {
+                "import_s": t_import,
+                "first_s": first,
+                "best_s": best,
+                "rss_mb": rss,
+                "daf": ds.daf.values.tolist(),
+                "steps": int(ds.attrs["n_steps"]),
+                "dofs": int(ds.attrs["rail_dofs"]),
+            }
+        )
+    )
 
 
 def _measure(case, mode, overrides="{}"):
     env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
     out = subprocess.run(
         [sys.executable, __file__, "--one", *map(str, case), mode, overrides],
-        check=True, capture_output=True, text=True, env=env,
-    ).stdout  # fmt: skip
+        check=True,
+        capture_output=True,
+        text=True,
+        env=env,
+    ).stdout
     return json.loads(out.strip().splitlines()[-1])
 
 
@@ -64,8 +77,9 @@ def _grid() -> None:
 
     cfg = hsrdyna.load_config()
     st = cfg.study
-    cases = [(v, lam, a) for v in st.speeds_kmh for lam in st.wavelengths_m
-             for a in st.amplitudes_mm]  # fmt: skip
+    cases = [
+        (v, lam, a) for v in st.speeds_kmh for lam in st.wavelengths_m for a in st.amplitudes_mm
+    ]
     hsrdyna.simulate(cfg, speed_kmh=200, wavelength_m=1, amplitude_mm=0.5, progress=False)
     t = time.perf_counter()
     for v, lam, a in cases:

@@ -58,9 +58,11 @@ def main() -> None:
     for k, m in models.items():
         n, bw = m.track.K.shape[1], m.track.K.shape[0] - 1
         t = np.array(times[k])
-        print(f"  {k:10s} track DOFs {n:4d} (rail {m.mesh.n_dof}), half-bandwidth {bw}, "
-              f"steps {m.n_steps}: min {t.min():.3f} s, median {np.median(t):.3f} s, "
-              f"{t.min() / m.n_steps * 1e6:.2f} us/step")  # fmt: skip
+        print(
+            f"  {k:10s} track DOFs {n:4d} (rail {m.mesh.n_dof}), half-bandwidth {bw}, "
+            f"steps {m.n_steps}: min {t.min():.3f} s, median {np.median(t):.3f} s, "
+            f"{t.min() / m.n_steps * 1e6:.2f} us/step"
+        )
     r_min = min(times["discrete"]) / min(times["continuous"])
     r_med = np.median(times["discrete"]) / np.median(times["continuous"])
     print(f"  discrete / continuous: {r_min:.2f} (min), {r_med:.2f} (median); target <= 2")
@@ -72,17 +74,21 @@ def main() -> None:
             c = cfg.replace({"irregularity.rough_length": length})
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                simulate(c, speed_kmh=CASE[0], wavelength_m=CASE[1], amplitude_mm=CASE[2],
-                         progress=False)  # fmt: skip
+                simulate(
+                    c, speed_kmh=CASE[0], wavelength_m=CASE[1], amplitude_mm=CASE[2], progress=False
+                )
                 tracemalloc.start()
-                ds = simulate(c, speed_kmh=CASE[0], wavelength_m=CASE[1],
-                              amplitude_mm=CASE[2], progress=False)  # fmt: skip
+                ds = simulate(
+                    c, speed_kmh=CASE[0], wavelength_m=CASE[1], amplitude_mm=CASE[2], progress=False
+                )
                 _, peak = tracemalloc.get_traced_memory()
                 tracemalloc.stop()
             hist = sum(v.nbytes for v in ds.data_vars.values() if "time" in v.dims)
-            print(f"  {k:10s} rough zone {length:5.0f} m: {int(ds.attrs['n_steps']):7d} steps, "
-                  f"peak {peak / 2**20:6.1f} MB, of which histories {hist / 2**20:6.1f} MB, "
-                  f"rest {(peak - hist) / 2**20:5.1f} MB")  # fmt: skip
+            print(
+                f"  {k:10s} rough zone {length:5.0f} m: {int(ds.attrs['n_steps']):7d} steps, "
+                f"peak {peak / 2**20:6.1f} MB, of which histories {hist / 2**20:6.1f} MB, "
+                f"rest {(peak - hist) / 2**20:5.1f} MB"
+            )
 
 
 if __name__ == "__main__":

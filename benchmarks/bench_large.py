@@ -26,8 +26,9 @@ from _common import ROOT, machine
 ICE3 = ROOT / "config" / "examples" / "ice3_pass.yaml"
 
 
-def flops_and_bytes(n: int, bw: int, nw: int, ncar: int, newton_per_step: float,
-                    discrete: bool) -> tuple[float, float]:  # fmt: skip
+def flops_and_bytes(
+    n: int, bw: int, nw: int, ncar: int, newton_per_step: float, discrete: bool
+) -> tuple[float, float]:
     """Floating-point operations and bytes moved per step, counted from the kernel's loops."""
     nd = 2 * bw + 1
     solve = 2 * nd * n  # forward + backward: one multiply and bw multiply-subtracts per row
@@ -61,8 +62,13 @@ def one(kind: str) -> dict:
     else:
         over = {"irregularity.random.length": 1000.0, "output.observation_points": [500.0]}
         if kind == "continuous":
-            over.update({"track.support": "continuous", "track.mesh.fine_element_size": 0.25,
-                         "solver.reinjection_interval": 1.0})  # fmt: skip
+            over.update(
+                {
+                    "track.support": "continuous",
+                    "track.mesh.fine_element_size": 0.25,
+                    "solver.reinjection_interval": 1.0,
+                }
+            )
         cfg = hsrdyna.load_config(ICE3, overrides=over)
         args = (300.0,)
     model = build_model(cfg, *args)
@@ -73,16 +79,23 @@ def one(kind: str) -> dict:
     bw = 5 if cfg.track.support == "discrete" else 3
     nw = run.contact_force.shape[1]
     ncar = 1 if model.train is None else len(model.train.cars)
-    fl, by = flops_and_bytes(n, bw, nw, ncar, run.newton_iterations / run.n_steps,
-                             cfg.track.support == "discrete")  # fmt: skip
+    fl, by = flops_and_bytes(
+        n, bw, nw, ncar, run.newton_iterations / run.n_steps, cfg.track.support == "discrete"
+    )
     return {
-        "kind": kind, "seconds": seconds, "steps": run.n_steps, "dofs": n, "wheels": nw,
+        "kind": kind,
+        "seconds": seconds,
+        "steps": run.n_steps,
+        "dofs": n,
+        "wheels": nw,
         "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
         "us_per_step": seconds / run.n_steps * 1e6,
         "ns_per_step_dof": seconds / run.n_steps / n * 1e9,
-        "flops_per_step": fl, "bytes_per_step": by,
-        "gflops": fl * run.n_steps / seconds / 1e9, "gbytes": by * run.n_steps / seconds / 1e9,
-    }  # fmt: skip
+        "flops_per_step": fl,
+        "bytes_per_step": by,
+        "gflops": fl * run.n_steps / seconds / 1e9,
+        "gbytes": by * run.n_steps / seconds / 1e9,
+    }
 
 
 def peaks() -> dict:
@@ -115,12 +128,15 @@ def main() -> None:
     print(machine())
     rows = {}
     for kind in ("base", "continuous", "discrete"):
-        out = subprocess.run([sys.executable, __file__, "--one", kind], capture_output=True,
-                             text=True, check=True)  # fmt: skip
+        out = subprocess.run(
+            [sys.executable, __file__, "--one", kind], capture_output=True, text=True, check=True
+        )
         rows[kind] = json.loads(out.stdout.strip().splitlines()[-1])
     pk = peaks()
-    print(f"core peak: dgemm {pk['dgemm_gflops']:.1f} GFLOP/s; triad {pk['triad_l2_gbytes']:.1f}"
-          f" GB/s in L2, {pk['triad_dram_gbytes']:.1f} GB/s from memory")  # fmt: skip
+    print(
+        f"core peak: dgemm {pk['dgemm_gflops']:.1f} GFLOP/s; triad {pk['triad_l2_gbytes']:.1f}"
+        f" GB/s in L2, {pk['triad_dram_gbytes']:.1f} GB/s from memory"
+    )
     base = rows["base"]["ns_per_step_dof"]
     for kind, r in rows.items():
         print(

@@ -76,12 +76,17 @@ def interleaved(cars: list[int], rounds: int) -> list[dict]:
             integrate(m)
             best[c] = min(best[c], time.perf_counter() - t0)
     return [
-        {"cars": c, "wheels": 4 * c, "rail_dofs": models[c].mesh.n_dof,
-         "steps": models[c].n_steps, "seconds": best[c],
-         "us_per_step": best[c] / models[c].n_steps * 1e6,
-         "us_per_step_per_wheel": best[c] / models[c].n_steps / (4 * c) * 1e6}
+        {
+            "cars": c,
+            "wheels": 4 * c,
+            "rail_dofs": models[c].mesh.n_dof,
+            "steps": models[c].n_steps,
+            "seconds": best[c],
+            "us_per_step": best[c] / models[c].n_steps * 1e6,
+            "us_per_step_per_wheel": best[c] / models[c].n_steps / (4 * c) * 1e6,
+        }
         for c in cars
-    ]  # fmt: skip
+    ]
 
 
 def main() -> None:
@@ -93,16 +98,28 @@ def main() -> None:
     p.add_argument("--child", type=int, default=0, help=argparse.SUPPRESS)
     p.add_argument("--length", type=float, default=25.0, help=argparse.SUPPRESS)
     p.add_argument("--run-out", type=float, default=5.0, help=argparse.SUPPRESS)
-    p.add_argument("--interleaved", type=int, default=0, metavar="ROUNDS",
-                   help="time all counts alternately in one process, ROUNDS rounds")  # fmt: skip
+    p.add_argument(
+        "--interleaved",
+        type=int,
+        default=0,
+        metavar="ROUNDS",
+        help="time all counts alternately in one process, ROUNDS rounds",
+    )
     a = p.parse_args()
     if a.interleaved:
         rows = interleaved(a.cars, a.interleaved)
         for r in rows:
-            print(f"{r['cars']} cars: {r['us_per_step']:.2f} us/step, "
-                  f"{r['us_per_step_per_wheel']:.3f} us/step/wheel", flush=True)  # fmt: skip
-        doc = {"machine": machine(), "case": CASE, "interleaved_rounds": a.interleaved,
-               "runs": rows}  # fmt: skip
+            print(
+                f"{r['cars']} cars: {r['us_per_step']:.2f} us/step, "
+                f"{r['us_per_step_per_wheel']:.3f} us/step/wheel",
+                flush=True,
+            )
+        doc = {
+            "machine": machine(),
+            "case": CASE,
+            "interleaved_rounds": a.interleaved,
+            "runs": rows,
+        }
         (DATA / "bench_train_interleaved.json").write_text(json.dumps(doc, indent=1) + "\n")
         return
     if a.child:
@@ -113,9 +130,20 @@ def main() -> None:
         runs = [(8, 1, 300.0, 5.0), (8, 1, 1000.0, 5.0)]
     rows = []
     for cars, repeat, length, run_out in runs:
-        cmd = [sys.executable, __file__, "--child", str(cars), "--repeat", str(repeat),
-               "--length", str(length), "--run-out", str(run_out),
-               "--corrector", a.corrector]  # fmt: skip
+        cmd = [
+            sys.executable,
+            __file__,
+            "--child",
+            str(cars),
+            "--repeat",
+            str(repeat),
+            "--length",
+            str(length),
+            "--run-out",
+            str(run_out),
+            "--corrector",
+            a.corrector,
+        ]
         out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
         row = json.loads(out.strip().splitlines()[-1])
         rows.append(row)

@@ -42,8 +42,7 @@ def receptance() -> Path:
     fig = Figure(figsize=(8.0, 4.5), layout="constrained")
     ax = fig.subplots()
     for k, (name, v) in enumerate({**r, **cont}.items()):
-        ax.loglog(f, np.abs(v), color=f"C{k}", ls="--" if "continuous" in name else "-",
-                  label=name)  # fmt: skip
+        ax.loglog(f, np.abs(v), color=f"C{k}", ls="--" if "continuous" in name else "-", label=name)
     mid = np.abs(r["mid-span"])
     low = f < 300
     f_track = f[low][np.argmax(mid[low])]
@@ -61,9 +60,11 @@ def receptance() -> Path:
     ax.set_title("FE track receptance, discrete defaults (s = 0.6 m, UIC60, Zhai et al. 2004)")
     ax.grid(alpha=0.3, which="both")
     ax.legend(loc="lower left")
-    print(f"track resonance {f_track:.1f} Hz, rail and sleepers on the ballast {f_pad:.1f} Hz, "
-          f"pinned-pinned "
-          f"{fpp:.1f} Hz (mid-span peak {f[np.argmax(mid)]:.1f} Hz)")  # fmt: skip
+    print(
+        f"track resonance {f_track:.1f} Hz, rail and sleepers on the ballast {f_pad:.1f} Hz, "
+        f"pinned-pinned "
+        f"{fpp:.1f} Hz (mid-span peak {f[np.argmax(mid)]:.1f} Hz)"
+    )
     return save_figure(fig, [FIGURES / "track_receptance.png"])[0]
 
 
@@ -87,18 +88,29 @@ def transition() -> Path:
             if x is None:
                 x = v / 3.6 * ds.time + float(ds.wheel_offset.sel(wheel=1))
             p0 = float(ds.static_wheel_load[0])
-            ax.plot(x, ds.contact_force.sel(wheel=1) / 1e3, color=f"C{k}", ls=ls, lw=0.8,
-                    label=f"{v:g} km/h, {name}")  # fmt: skip
+            ax.plot(
+                x,
+                ds.contact_force.sel(wheel=1) / 1e3,
+                color=f"C{k}",
+                ls=ls,
+                lw=0.8,
+                label=f"{v:g} km/h, {name}",
+            )
     for sec in cfg.track.sections:
-        ax.axvspan(sec.start, sec.end, color="0.5",
-                   alpha=0.08 + 0.06 * (sec.sleepers.pad_stiffness / 6.5e7 - 1))  # fmt: skip
+        ax.axvspan(
+            sec.start,
+            sec.end,
+            color="0.5",
+            alpha=0.08 + 0.06 * (sec.sleepers.pad_stiffness / 6.5e7 - 1),
+        )
     ax.axhline(p0 / 1e3, color="0.3", lw=0.6)
     ax.set_xlim(20.0, None)
     ax.set_ylim(0.8 * p0 / 1e3, 1.25 * p0 / 1e3)
     ax.set_xlabel("position of the leading wheel x [m]")
     ax.set_ylabel("contact force, leading wheel [kN]")
-    ax.set_title("1:4 stiffness transition (30-40 m in three steps; bridge 40-60 m), "
-                 "discrete track")  # fmt: skip
+    ax.set_title(
+        "1:4 stiffness transition (30-40 m in three steps; bridge 40-60 m), discrete track"
+    )
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, ncol=2)
     return save_figure(fig, [FIGURES / "transition.png"])[0]
@@ -115,8 +127,11 @@ def figure5() -> Path:
     cont = load_config(None)
     disc = load_config(ROOT / "config" / "examples" / "discrete_track.yaml")
     tables = {}
-    for name, cfg, amp in (("continuous", cont, 0.5), ("discrete", disc, 0.5),
-                           ("discrete_smooth", disc, 0.0)):  # fmt: skip
+    for name, cfg, amp in (
+        ("continuous", cont, 0.5),
+        ("discrete", disc, 0.5),
+        ("discrete_smooth", disc, 0.0),
+    ):
         path = DATA / f"figure5_{name}.csv"
         if path.exists() and "--rerun" not in sys.argv:
             tables[name] = pd.read_csv(path)
@@ -126,11 +141,19 @@ def figure5() -> Path:
             for lam in cfg.study.wavelengths_m if amp > 0 else (1.0,):
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
-                    ds = simulate(cfg, speed_kmh=v, wavelength_m=lam, amplitude_mm=amp,
-                                  progress=False)  # fmt: skip
+                    ds = simulate(
+                        cfg, speed_kmh=v, wavelength_m=lam, amplitude_mm=amp, progress=False
+                    )
                 for w in (1, 4):
-                    rows.append({"speed_kmh": v, "wavelength_m": lam, "amplitude_mm": amp,
-                                 "wheel": w, "daf": float(ds.daf.sel(wheel=w))})  # fmt: skip
+                    rows.append(
+                        {
+                            "speed_kmh": v,
+                            "wavelength_m": lam,
+                            "amplitude_mm": amp,
+                            "wheel": w,
+                            "daf": float(ds.daf.sel(wheel=w)),
+                        }
+                    )
         df = pd.DataFrame(rows)
         df.to_csv(path, index=False, float_format="%.6g")
         tables[name] = df
@@ -142,12 +165,14 @@ def figure5() -> Path:
         for ax, wheel in zip(row, (1, 4), strict=True):
             sub = df[df.wheel == wheel]
             for k, (lam, grp) in enumerate(sub.groupby("wavelength_m")):
-                ax.plot(grp.speed_kmh, grp.daf, marker="o", ms=3, color=f"C{k}",
-                        label=f"λ = {lam:g} m")  # fmt: skip
+                ax.plot(
+                    grp.speed_kmh, grp.daf, marker="o", ms=3, color=f"C{k}", label=f"λ = {lam:g} m"
+                )
             if name == "discrete":
                 sm = smooth[smooth.wheel == wheel]
-                ax.plot(sm.speed_kmh, sm.daf, color="0.3", ls="--", lw=1.0,
-                        label="smooth rail (a = 0)")  # fmt: skip
+                ax.plot(
+                    sm.speed_kmh, sm.daf, color="0.3", ls="--", lw=1.0, label="smooth rail (a = 0)"
+                )
             ax.set_title(f"{name} track, {'front' if wheel == 1 else 'rear'} wheel ({wheel})")
             ax.grid(alpha=0.3)
         row[0].set_ylabel("DAF = max f / P0 [-]")
@@ -176,8 +201,9 @@ def convergence() -> Path:
         comparison.append(a)
         ladder.append(b)
     vt.write_table(pd.concat(ladder, ignore_index=True), DATA / "discrete_convergence_ladder.csv")
-    return vt.write_table(pd.concat(comparison, ignore_index=True),
-                          DATA / "discrete_convergence_daf.csv")  # fmt: skip
+    return vt.write_table(
+        pd.concat(comparison, ignore_index=True), DATA / "discrete_convergence_daf.csv"
+    )
 
 
 if __name__ == "__main__":

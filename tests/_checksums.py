@@ -22,8 +22,16 @@ SAMPLE = [(200.0, 1.0, 0.5, "window"), (200.0, 1.0, 0.5, "fixed")] + [
 #: the steady-state sample (speed_kmh, wavelength_m, amplitude_mm)
 STEADY = [(200.0, 1.0, 0.5), (100.0, 0.5, 0.25), (400.0, 2.0, 1.0), (330.0, 1.5, 0.75)]
 #: numeric per-case attributes that are results, not metadata
-ATTRS = ("n_steps", "sample_stride", "rail_dofs", "newton_iterations", "reinjections",
-         "rough_zone_start_m", "rough_zone_end_m", "speed_m_per_s")  # fmt: skip
+ATTRS = (
+    "n_steps",
+    "sample_stride",
+    "rail_dofs",
+    "newton_iterations",
+    "reinjections",
+    "rough_zone_start_m",
+    "rough_zone_end_m",
+    "speed_m_per_s",
+)
 
 
 def digest(values) -> str:

@@ -14,9 +14,17 @@ from hsrdyna.model.build import build_model
 from hsrdyna.solver.batch import batch_groups, integrate_batch, integrate_many
 from hsrdyna.solver.newmark import integrate
 
-FIELDS = ("contact_force", "wheel_displacement", "rail_displacement_at_wheel",
-          "irregularity_at_wheel", "max_contact_force", "min_contact_force", "loss_fraction",
-          "observation", "time")  # fmt: skip
+FIELDS = (
+    "contact_force",
+    "wheel_displacement",
+    "rail_displacement_at_wheel",
+    "irregularity_at_wheel",
+    "max_contact_force",
+    "min_contact_force",
+    "loss_fraction",
+    "observation",
+    "time",
+)
 
 
 def assert_bitwise(batch, one):
@@ -34,8 +42,11 @@ def assert_bitwise(batch, one):
 
 
 def short(cfg, **extra):
-    over = {"irregularity.rough_start": 11.0, "irregularity.rough_length": 3.0,
-            "output.snapshot_times": [0.1, 0.2]}  # fmt: skip
+    over = {
+        "irregularity.rough_start": 11.0,
+        "irregularity.rough_length": 3.0,
+        "output.snapshot_times": [0.1, 0.2],
+    }
     over.update(extra)
     return cfg.replace(over)
 
@@ -64,9 +75,15 @@ def test_batch_of_a_train_equals_one_at_a_time_bitwise(cfg):
 
 
 def test_batch_on_discrete_track_equals_one_at_a_time_bitwise(cfg):
-    c = short(cfg, **{"track.support": "discrete", "track.mesh.fine_element_size": 0.3,
-                      "solver.reinjection_interval": 1.2,
-                      "output.observation_points": [12.5]})  # fmt: skip
+    c = short(
+        cfg,
+        **{
+            "track.support": "discrete",
+            "track.mesh.fine_element_size": 0.3,
+            "solver.reinjection_interval": 1.2,
+            "output.observation_points": [12.5],
+        },
+    )
     models = [build_model(c, 200, wl, 0.5) for wl in (0.9, 1.8)]
     batch = integrate_batch(models)
     for b, m in zip(batch, models, strict=True):
@@ -76,8 +93,12 @@ def test_batch_on_discrete_track_equals_one_at_a_time_bitwise(cfg):
 def test_groups_split_what_cannot_share_a_kernel(cfg):
     c = short(cfg)
     fixed = short(cfg, **{"solver.mode": "fixed"})
-    models = [build_model(c, 250, 1.0, 0.5), build_model(c, 300, 1.0, 0.5),
-              build_model(c, 250, 2.0, 1.0), build_model(fixed, 250, 1.0, 0.5)]  # fmt: skip
+    models = [
+        build_model(c, 250, 1.0, 0.5),
+        build_model(c, 300, 1.0, 0.5),
+        build_model(c, 250, 2.0, 1.0),
+        build_model(fixed, 250, 1.0, 0.5),
+    ]
     assert batch_groups(models) == [[0, 2], [1], [3]]
     assert batch_groups(models, max_size=1) == [[0], [1], [2], [3]]
     with pytest.raises(ValueError, match="batch_groups"):
@@ -86,8 +107,11 @@ def test_groups_split_what_cannot_share_a_kernel(cfg):
 
 def test_a_failing_case_fails_alone(cfg):
     c = short(cfg)
-    models = [build_model(c, 250, 1.0, 0.5), build_model(c, 250, 1.0, 1e250),
-              build_model(c, 250, 2.0, 1.0)]  # fmt: skip
+    models = [
+        build_model(c, 250, 1.0, 0.5),
+        build_model(c, 250, 1.0, 1e250),
+        build_model(c, 250, 2.0, 1.0),
+    ]
     runs = integrate_many(models)
     assert isinstance(runs[1], NonFiniteError)
     assert_bitwise(runs[0], integrate(models[0]))
@@ -108,11 +132,20 @@ def test_jit_batch_kernel_equals_the_built_one(cfg, monkeypatch):
 
 def test_batch_across_track_sections_equals_one_at_a_time_bitwise(cfg):
     # the window's track changes under the train: the driver swaps the matrices for all cases
-    sections = [{"start": 25.0, "end": 31.0, "sleepers": {"pad_stiffness": 1.3e8}},
-                {"start": 31.0, "end": 60.0, "sleepers": {"pad_stiffness": 2.6e8}}]  # fmt: skip
-    c = short(cfg, **{"track.support": "discrete", "track.mesh.fine_element_size": 0.3,
-                      "solver.reinjection_interval": 1.2, "track.sections": sections,
-                      "irregularity.rough_length": 5.0})  # fmt: skip
+    sections = [
+        {"start": 25.0, "end": 31.0, "sleepers": {"pad_stiffness": 1.3e8}},
+        {"start": 31.0, "end": 60.0, "sleepers": {"pad_stiffness": 2.6e8}},
+    ]
+    c = short(
+        cfg,
+        **{
+            "track.support": "discrete",
+            "track.mesh.fine_element_size": 0.3,
+            "solver.reinjection_interval": 1.2,
+            "track.sections": sections,
+            "irregularity.rough_length": 5.0,
+        },
+    )
     models = [build_model(c, 250, wl, 0.5) for wl in (1.0, 2.0)]
     batch = integrate_batch(models)
     for b, m in zip(batch, models, strict=True):

@@ -78,11 +78,16 @@ def test_bad_config_exits_2_and_writes_nothing(tmp_path, capsys, args, fragment)
 
 @pytest.mark.parametrize(
     ("option", "value", "name"),
-    [("--speed-kmh", "-200", "--speed-kmh"), ("--speed-kmh", "nan", "--speed-kmh"),
-     ("--wavelength-m", "0", "--wavelength-m"), ("--amplitude-mm", "-0.5", "--amplitude-mm"),
-     ("--amplitude-mm", "inf", "--amplitude-mm"), ("--speed-kmh", "abc", "--speed-kmh"),
-     ("--speed-kmh", "4000", "critical speed")],
-)  # fmt: skip
+    [
+        ("--speed-kmh", "-200", "--speed-kmh"),
+        ("--speed-kmh", "nan", "--speed-kmh"),
+        ("--wavelength-m", "0", "--wavelength-m"),
+        ("--amplitude-mm", "-0.5", "--amplitude-mm"),
+        ("--amplitude-mm", "inf", "--amplitude-mm"),
+        ("--speed-kmh", "abc", "--speed-kmh"),
+        ("--speed-kmh", "4000", "critical speed"),
+    ],
+)
 def test_bad_case_exits_2_and_writes_nothing(tmp_path, capsys, option, value, name):
     args = dict(zip(CASE[0::2], CASE[1::2], strict=True))
     args[option] = value
@@ -93,16 +98,29 @@ def test_bad_case_exits_2_and_writes_nothing(tmp_path, capsys, option, value, na
 
 
 def test_solver_failure_exits_3_and_writes_nothing(tmp_path, capsys):
-    argv = ["run", *CASE, *SHORT, "--set", "solver.max_iterations=1", "--set",
-            "solver.tolerance=1e-12", "--output", str(tmp_path / "c.nc")]  # fmt: skip
+    argv = [
+        "run",
+        *CASE,
+        *SHORT,
+        "--set",
+        "solver.max_iterations=1",
+        "--set",
+        "solver.tolerance=1e-12",
+        "--output",
+        str(tmp_path / "c.nc"),
+    ]
     assert main(argv) == 3
     assert "did not converge at t =" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
 
 
 def test_failed_write_leaves_no_partial_file(tmp_path, monkeypatch):
-    ds = hsrdyna.simulate(hsrdyna.load_config(overrides={"irregularity.rough_length": 1.0}),
-                          speed_kmh=400, wavelength_m=1.0, amplitude_mm=0.1)  # fmt: skip
+    ds = hsrdyna.simulate(
+        hsrdyna.load_config(overrides={"irregularity.rough_length": 1.0}),
+        speed_kmh=400,
+        wavelength_m=1.0,
+        amplitude_mm=0.1,
+    )
 
     def boom(self, path, *a, **k):
         with open(path, "wb") as fh:

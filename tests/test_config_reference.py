@@ -40,22 +40,46 @@ def test_reference_of_a_small_schema_gives_units_defaults_and_ranges():
                 "description": "Section A.",
                 "type": "object",
                 "properties": {
-                    "mass": {"description": "Mass [kg].", "type": "number",
-                             "exclusiveMinimum": 0, "default": 1.5e3},
-                    "mode": {"description": "Mode.", "type": "string",
-                             "enum": ["x", "y"], "default": "x"},
-                    "k": {"description": "A | pipe [N/m].", "type": ["number", "null"],
-                          "minimum": 0, "maximum": 2, "default": None},
-                    "inner": {"type": "object", "properties": {
-                        "n": {"description": "Count.", "type": "integer", "minimum": 1,
-                              "default": 3}}},
-                    "defects": {"description": "Defects.", "type": "array", "default": [],
-                                "items": {"type": "object",
-                                          "properties": {"kind": {}, "position": {}}}},
+                    "mass": {
+                        "description": "Mass [kg].",
+                        "type": "number",
+                        "exclusiveMinimum": 0,
+                        "default": 1.5e3,
+                    },
+                    "mode": {
+                        "description": "Mode.",
+                        "type": "string",
+                        "enum": ["x", "y"],
+                        "default": "x",
+                    },
+                    "k": {
+                        "description": "A | pipe [N/m].",
+                        "type": ["number", "null"],
+                        "minimum": 0,
+                        "maximum": 2,
+                        "default": None,
+                    },
+                    "inner": {
+                        "type": "object",
+                        "properties": {
+                            "n": {
+                                "description": "Count.",
+                                "type": "integer",
+                                "minimum": 1,
+                                "default": 3,
+                            }
+                        },
+                    },
+                    "defects": {
+                        "description": "Defects.",
+                        "type": "array",
+                        "default": [],
+                        "items": {"type": "object", "properties": {"kind": {}, "position": {}}},
+                    },
                 },
             }
         },
-    }  # fmt: skip
+    }
     text = ref.config_reference(small)
     assert "## `a`" in text and "A test schema." in text
     assert "| `a.mass` | kg | `1500` | number > 0 | Mass [kg]. |" in text

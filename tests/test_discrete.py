@@ -35,8 +35,9 @@ def test_default_track_is_continuous_with_no_sections():
 
 
 def test_fine_element_not_dividing_spacing_is_refused_naming_allowed_sizes():
-    with pytest.raises(ConfigError, match="fine_element_size.*allowed fine element sizes: 0.6, "
-                       "0.3, 0.2, 0.15"):  # fmt: skip
+    with pytest.raises(
+        ConfigError, match="fine_element_size.*allowed fine element sizes: 0.6, 0.3, 0.2, 0.15"
+    ):
         load_config(None, {**DISCRETE, "track.mesh.fine_element_size": 0.25})
 
 
@@ -50,12 +51,16 @@ def test_reinjection_interval_not_whole_bays_is_refused():
     [
         ([{"start": 10.0, "end": 5.0}], r"track.sections\[0\].*must end after it starts"),
         ([{"start": 0.0, "end": 5.0}, {"start": 4.0, "end": 6.0}], r"sections\[1\].*overlaps"),
-        ([{"start": 0.0, "end": 5.0, "foundation": {"stiffness": 1e8}}],
-         r"sections\[0\].foundation.*discrete"),
-        ([{"start": 0.0, "end": 5.0, "sleepers": {"pad_stiffness": -1.0}}],
-         r"sections\[0\].sleepers.pad_stiffness"),
+        (
+            [{"start": 0.0, "end": 5.0, "foundation": {"stiffness": 1e8}}],
+            r"sections\[0\].foundation.*discrete",
+        ),
+        (
+            [{"start": 0.0, "end": 5.0, "sleepers": {"pad_stiffness": -1.0}}],
+            r"sections\[0\].sleepers.pad_stiffness",
+        ),
     ],
-)  # fmt: skip
+)
 def test_bad_sections_are_refused(sections, match):
     with pytest.raises(ConfigError, match=match):
         load_config(None, {**DISCRETE, "track.sections": sections})
@@ -88,8 +93,21 @@ def test_steady_state_solver_refuses_discrete_track_naming_the_key():
 
 def test_cli_run_discrete_with_default_mesh_exits_2_and_writes_no_file(tmp_path, capsys):
     out = tmp_path / "case.nc"
-    code = main(["run", "--set", "track.support=discrete", "--speed-kmh", "200",
-                 "--wavelength-m", "1", "--amplitude-mm", "0.5", "--output", str(out)])  # fmt: skip
+    code = main(
+        [
+            "run",
+            "--set",
+            "track.support=discrete",
+            "--speed-kmh",
+            "200",
+            "--wavelength-m",
+            "1",
+            "--amplitude-mm",
+            "0.5",
+            "--output",
+            str(out),
+        ]
+    )
     assert code == 2
     err = capsys.readouterr().err
     assert "track.mesh.fine_element_size" in err and "reinjection_interval" in err
@@ -190,9 +208,14 @@ def test_window_matches_long_fixed_mesh_on_discrete_track_one_corner():
 def test_window_through_track_sections_matches_the_fixed_mesh():
     # 24.3 m and 30.3 m are sleeper positions: a sleeper on a boundary belongs to one section
     # at every position of the window
-    sec = [{"start": 24.3, "end": 30.3, "sleepers": {"pad_stiffness": 1.5e8}},
-           {"start": 30.3, "end": 120.0, "sleepers": {"pad_stiffness": 2.6e8,
-                                                      "ballast_stiffness": 5.5e8}}]  # fmt: skip
+    sec = [
+        {"start": 24.3, "end": 30.3, "sleepers": {"pad_stiffness": 1.5e8}},
+        {
+            "start": 30.3,
+            "end": 120.0,
+            "sleepers": {"pad_stiffness": 2.6e8, "ballast_stiffness": 5.5e8},
+        },
+    ]
     cfg = _cfg(**{"track.sections": sec, "irregularity.rough_length": 5.0})
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -225,8 +248,9 @@ def test_receptance_mid_span_peaks_at_the_pinned_pinned_frequency():
 
 def test_discrete_window_mesh_has_a_node_at_every_sleeper():
     cfg = _cfg()
-    mesh = discrete_window_mesh(cfg.track.mesh, cfg.track.sleepers,
-                                np.array([-8.75, -6.25, 6.25, 8.75]), 1.2)  # fmt: skip
+    mesh = discrete_window_mesh(
+        cfg.track.mesh, cfg.track.sleepers, np.array([-8.75, -6.25, 6.25, 8.75]), 1.2
+    )
     xs = np.arange(-29.7, 29.7, 0.6)
     assert np.all(np.min(np.abs(mesh.nodes[:, None] - xs[None]), axis=0) < 1e-9)
 
@@ -235,8 +259,19 @@ def test_cli_runs_the_discrete_example_and_writes_the_case_file(tmp_path):
     import xarray as xr
 
     out = tmp_path / "case.nc"
-    args = ["run", "--config", "config/examples/discrete_track.yaml", "--speed-kmh", "300",
-            "--wavelength-m", "1", "--amplitude-mm", "0.5", "--output", str(out)]  # fmt: skip
+    args = [
+        "run",
+        "--config",
+        "config/examples/discrete_track.yaml",
+        "--speed-kmh",
+        "300",
+        "--wavelength-m",
+        "1",
+        "--amplitude-mm",
+        "0.5",
+        "--output",
+        str(out),
+    ]
     assert main(args) == 0
     with xr.open_dataset(out) as ds:
         assert ds.daf.size == 4 and bool((ds.daf > 1).all())
@@ -273,8 +308,9 @@ def test_a_hanging_sleeper_softens_the_rail_above_it():
     from hsrdyna.physics.supports import discrete_fixed_mesh
 
     cfg = _cfg()
-    hang = _cfg(**{"track.sections": [{"start": 0.2, "end": 0.4,
-                                       "sleepers": {"pad_stiffness": 1.0e3}}]})  # fmt: skip
+    hang = _cfg(
+        **{"track.sections": [{"start": 0.2, "end": 0.4, "sleepers": {"pad_stiffness": 1.0e3}}]}
+    )
     mesh = discrete_fixed_mesh(-20.0, 20.0, 0.3, cfg.track.sleepers)
     x = np.array([0.3, 3.3])
     plain, hanging = D.static_deflection(cfg, mesh, 0.3, x), D.static_deflection(hang, mesh, 0.3, x)

@@ -23,8 +23,13 @@ from hsrdyna.verification import discrete as D
 DISCRETE = dict(D.DISCRETE_OVERRIDES)
 #: a softer subgrade under car 1 at t = 0 (its front wheel just outside), so that the points'
 #: k_f differ by section where the load is
-SOFT = [{"start": -8.1, "end": 9.3, "sleepers": {"subgrade_stiffness": 3.0e7,
-                                                  "subgrade_damping": 6.0e4}}]  # fmt: skip
+SOFT = [
+    {
+        "start": -8.1,
+        "end": 9.3,
+        "sleepers": {"subgrade_stiffness": 3.0e7, "subgrade_damping": 6.0e4},
+    }
+]
 
 
 @pytest.fixture(autouse=True)
@@ -104,8 +109,7 @@ def test_kernel_ground_force_equals_numpy_functional_after_window_shifts():
     m0 = _model({"train.cars": 2})
     # near car 1's third wheel at the end (in the window at the last step)
     x = float(nearest_sleeper(m0.config.track, np.array([m0.end_position - 7.85]))[0]) + 0.1
-    m = _model({"train.cars": 2, "output.observation_points": [x],
-                "output.sample_interval": None})  # fmt: skip
+    m = _model({"train.cars": 2, "output.observation_points": [x], "output.sample_interval": None})
     r = integrate(m)
     fin = r.final
     assert r.reinjections > 10
@@ -150,8 +154,7 @@ def test_window_ground_force_history_matches_the_fixed_mesh():
 
 def test_simulate_on_discrete_track_labels_the_subgrade_force():
     cfg = hsrdyna.load_config(overrides={**DISCRETE, "output.observation_points": [40.5]})
-    ds = hsrdyna.simulate(cfg, speed_kmh=200.0, wavelength_m=1.0, amplitude_mm=0.5,
-                          progress=False)  # fmt: skip
+    ds = hsrdyna.simulate(cfg, speed_kmh=200.0, wavelength_m=1.0, amplitude_mm=0.5, progress=False)
     g = ds["ground_force"]
     assert g.attrs["positive"] == "down"
     assert "k_f z_b + c_f dz_b/dt" in g.attrs["comment"] and "0.6 m bay" in g.attrs["comment"]

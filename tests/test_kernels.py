@@ -76,9 +76,12 @@ def test_status_codes_are_defined_once():
 
 @pytest.mark.parametrize(
     ("func", "table"),
-    [(kernels.advance, kernel_abi.ADVANCE_PARAMS), (kernels.reinject, kernel_abi.REINJECT_PARAMS),
-     (kernels_batch.advance_batch, kernel_abi.ADVANCE_BATCH_PARAMS)],
-)  # fmt: skip
+    [
+        (kernels.advance, kernel_abi.ADVANCE_PARAMS),
+        (kernels.reinject, kernel_abi.REINJECT_PARAMS),
+        (kernels_batch.advance_batch, kernel_abi.ADVANCE_BATCH_PARAMS),
+    ],
+)
 def test_aot_signature_table_matches_the_kernel_parameters(func, table):
     names = list(inspect.signature(func.py_func).parameters)
     assert names == [name for name, _, _ in table]
@@ -88,9 +91,13 @@ def test_aot_signature_table_matches_the_kernel_parameters(func, table):
 
 def test_packed_slots_are_distinct_and_in_range():
     # the batched kernel's slots extend the one-case arrays (I_FAIL_CASE, W_FPREV)
-    groups = {"I_": kernel_abi.N_ICTL_BATCH, "P_": kernel_abi.N_PAR,
-              "W_": kernel_abi.N_WHEEL_F_BATCH,
-              "IW_": kernel_abi.N_WHEEL_I, "O_": kernel_abi.N_OUT}  # fmt: skip
+    groups = {
+        "I_": kernel_abi.N_ICTL_BATCH,
+        "P_": kernel_abi.N_PAR,
+        "W_": kernel_abi.N_WHEEL_F_BATCH,
+        "IW_": kernel_abi.N_WHEEL_I,
+        "O_": kernel_abi.N_OUT,
+    }
     for prefix, size in groups.items():
         slots = [v for k, v in vars(kernel_abi).items() if k.startswith(prefix)]
         assert sorted(slots) == sorted(set(slots)) and all(0 <= v < size for v in slots), prefix
@@ -162,9 +169,23 @@ def test_corrector_for_more_wheels_keeps_the_four_wheel_result(extra):
         iwheel[kernel_abi.IW_DOF] = np.arange(nw) % 4 + 6
         rail = np.tile(ustar * 0.9, (3, 1))
         veh = np.tile(qstar * 0.9, (3, 1))
-        kernels.correct(par, N, cols, f, ustar, qstar, vmat, iwheel, *rail, *veh,
-                        np.empty((nw, 4)), np.empty(n), np.zeros((n, 7)),
-                        np.zeros((nw, 4), dtype=np.int64), np.empty(n))  # fmt: skip
+        kernels.correct(
+            par,
+            N,
+            cols,
+            f,
+            ustar,
+            qstar,
+            vmat,
+            iwheel,
+            *rail,
+            *veh,
+            np.empty((nw, 4)),
+            np.empty(n),
+            np.zeros((n, 7)),
+            np.zeros((nw, 4), dtype=np.int64),
+            np.empty(n),
+        )
         results.append((rail, veh))
     assert np.array_equal(results[0][0], results[1][0])
     assert np.array_equal(results[0][1], results[1][1])
@@ -180,8 +201,9 @@ def test_contact_residual_is_nan_when_a_force_is_not_finite():
     # a NaN penetration must not pass for converged (NaN > tol is False)
     f = np.full(4, 1e4)
     scratch = [np.empty(4) for _ in range(7)]
-    it, res = contact.solve_contact(f, np.full(4, np.nan), G, 1e11, 1e-3, 50, *scratch,
-                                    np.empty((4, 4)), np.empty((4, 4)))  # fmt: skip
+    it, res = contact.solve_contact(
+        f, np.full(4, np.nan), G, 1e11, 1e-3, 50, *scratch, np.empty((4, 4)), np.empty((4, 4))
+    )
     assert np.isnan(res)
 
 

@@ -51,8 +51,11 @@ def test_unresolved_low_bands_are_nan():
 def test_spectra_dataset_states_its_reference():
     ds = hsrdyna.simulate(
         hsrdyna.load_config(overrides={"train.cars": 2, "output.observation_points": [30.0]}),
-        speed_kmh=200.0, wavelength_m=1.0, amplitude_mm=0.5, progress=False,
-    )  # fmt: skip
+        speed_kmh=200.0,
+        wavelength_m=1.0,
+        amplitude_mm=0.5,
+        progress=False,
+    )
     sp = spectra_dataset(ds)
     assert sp.ground_force_level.attrs["reference_value"] == "1 N"
     assert sp.car_body_acceleration_level.attrs["reference_value"] == "1e-6 m s-2"
@@ -68,7 +71,7 @@ def _peaks(dt, h):
             "solver.time_step": dt,
             "track.mesh.fine_element_size": h,
             "output.sample_interval": None,
-        }  # fmt: skip
+        }
     )
     r = integrate(build_model(cfg, 200.0, 1.0, 0.5))
     o = split_observation(r.observation, 2, 2)
@@ -79,7 +82,7 @@ def _peaks(dt, h):
             "rail_acceleration",
             "car_body_acceleration",
             "bogie_acceleration",
-        )  # fmt: skip
+        )
     }
 
 

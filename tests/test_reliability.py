@@ -24,8 +24,11 @@ from hsrdyna.steady.coupled import linear_steady_state
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 #: a short run: wheel 1 starts at 10.85 m, a 1.5 m rough zone just ahead of it
-SHORT = {"irregularity.rough_start": 11.5, "irregularity.rough_length": 1.5,
-         "scenario.run_out": 0.5}  # fmt: skip
+SHORT = {
+    "irregularity.rough_start": 11.5,
+    "irregularity.rough_length": 1.5,
+    "scenario.run_out": 0.5,
+}
 
 
 # ------------------------------------------------------------------------------ YAML 1.2
@@ -44,9 +47,13 @@ def test_yaml_leading_zero_integer_reads_as_decimal(tmp_path, text, value):
 
 @pytest.mark.parametrize(
     ("key", "text"),
-    [("vehicle.car_body_mass", "1:30"), ("track.foundation.damping", "2:10:00"),
-     ("irregularity.end_at_zero_crossing", "yes"), ("solver.mode", "1:1")],
-)  # fmt: skip
+    [
+        ("vehicle.car_body_mass", "1:30"),
+        ("track.foundation.damping", "2:10:00"),
+        ("irregularity.end_at_zero_crossing", "yes"),
+        ("solver.mode", "1:1"),
+    ],
+)
 def test_yaml_11_values_are_strings_refused_naming_the_key(tmp_path, key, text):
     section, *rest = key.split(".")
     body = f"{section}:\n" + "".join(
@@ -78,10 +85,12 @@ def test_duplicated_nested_key_is_refused_naming_key_and_line(tmp_path):
 
 @pytest.mark.parametrize(
     ("content", "fragment"),
-    [(b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR", "binary"),
-     ("vehicle:\n  car_body_mass: 2e4 # caf\u00e9\n".encode("latin-1"), "not UTF-8"),
-     (b"\xff\xfe\x00v\x00e", "binary")],
-)  # fmt: skip
+    [
+        (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR", "binary"),
+        ("vehicle:\n  car_body_mass: 2e4 # caf\u00e9\n".encode("latin-1"), "not UTF-8"),
+        (b"\xff\xfe\x00v\x00e", "binary"),
+    ],
+)
 def test_binary_or_non_utf8_file_gives_a_config_error(tmp_path, content, fragment):
     with pytest.raises(ConfigError, match=fragment) as err:
         _load_text(tmp_path, content)
@@ -96,8 +105,12 @@ def test_invalid_yaml_gives_a_config_error_with_the_line(tmp_path):
 def test_read_yaml_reads_paths_bytes_and_text_alike(tmp_path):
     p = tmp_path / "c.yaml"
     p.write_text("a: 010\nb: 1.5e3\n")
-    assert read_yaml(p) == read_yaml(p.read_bytes()) == read_yaml(p.read_text()) == {
-        "a": 10, "b": 1500.0}  # fmt: skip
+    assert (
+        read_yaml(p)
+        == read_yaml(p.read_bytes())
+        == read_yaml(p.read_text())
+        == {"a": 10, "b": 1500.0}
+    )
     with pytest.raises(ConfigTypeError):
         read_yaml(12)  # type: ignore[arg-type]
 
@@ -119,12 +132,20 @@ def test_dump_yaml_of_the_default_config_is_stable_and_reads_back():
 
 # ------------------------------------------------------------------------------ Python API
 def test_simulate_accepts_a_mapping_as_a_partial_config():
-    partial = {"irregularity": {"rough_start": 11.5, "rough_length": 1.5},
-               "scenario": {"run_out": 0.5}}  # fmt: skip
-    ds = hsrdyna.simulate(partial, speed_kmh=300, wavelength_m=1.0, amplitude_mm=0.5,
-                          progress=False)  # fmt: skip
-    ref = hsrdyna.simulate(load_config(overrides=SHORT), speed_kmh=300, wavelength_m=1.0,
-                           amplitude_mm=0.5, progress=False)  # fmt: skip
+    partial = {
+        "irregularity": {"rough_start": 11.5, "rough_length": 1.5},
+        "scenario": {"run_out": 0.5},
+    }
+    ds = hsrdyna.simulate(
+        partial, speed_kmh=300, wavelength_m=1.0, amplitude_mm=0.5, progress=False
+    )
+    ref = hsrdyna.simulate(
+        load_config(overrides=SHORT),
+        speed_kmh=300,
+        wavelength_m=1.0,
+        amplitude_mm=0.5,
+        progress=False,
+    )
     assert np.array_equal(ds.contact_force.values, ref.contact_force.values)
 
 
@@ -148,10 +169,16 @@ def test_load_config_refuses_a_mapping_as_path_pointing_to_config_from_dict():
 
 @pytest.mark.parametrize(
     ("name", "value"),
-    [("speed_kmh", True), ("speed_kmh", "200"), ("wavelength_m", False),
-     ("amplitude_mm", "0.5"), ("speed_kmh", None), ("wavelength_m", [1.0]),
-     ("amplitude_mm", np.array([0.5]))],
-)  # fmt: skip
+    [
+        ("speed_kmh", True),
+        ("speed_kmh", "200"),
+        ("wavelength_m", False),
+        ("amplitude_mm", "0.5"),
+        ("speed_kmh", None),
+        ("wavelength_m", [1.0]),
+        ("amplitude_mm", np.array([0.5])),
+    ],
+)
 def test_case_values_of_the_wrong_type_are_refused_naming_the_parameter(cfg, name, value):
     case = {"speed_kmh": 200.0, "wavelength_m": 1.0, "amplitude_mm": 0.5, name: value}
     with pytest.raises(TypeError, match=f"^{name} = ") as err:
@@ -165,11 +192,19 @@ def test_numpy_scalars_are_accepted_as_case_values_and_overrides(cfg):
     a = build_model(cfg, np.float32(250.0), np.int64(1), np.float64(0.5))
     b = build_model(cfg, 250.0, 1.0, 0.5)
     assert (a.speed, a.wavelength_m, a.amplitude_mm, a.n_steps) == (
-        b.speed, b.wavelength_m, b.amplitude_mm, b.n_steps)  # fmt: skip
-    c = load_config(overrides={"solver.max_iterations": np.int64(30),
-                               "study.speeds_kmh": np.array([150, 250]),
-                               "study.amplitudes_mm": (0.5, 1.0),
-                               "track.foundation.stiffness": np.float32(8e7)})  # fmt: skip
+        b.speed,
+        b.wavelength_m,
+        b.amplitude_mm,
+        b.n_steps,
+    )
+    c = load_config(
+        overrides={
+            "solver.max_iterations": np.int64(30),
+            "study.speeds_kmh": np.array([150, 250]),
+            "study.amplitudes_mm": (0.5, 1.0),
+            "track.foundation.stiffness": np.float32(8e7),
+        }
+    )
     assert c.solver.max_iterations == 30 and type(c.solver.max_iterations) is int
     assert c.study.speeds_kmh == (150.0, 250.0) and c.study.amplitudes_mm == (0.5, 1.0)
 
@@ -199,17 +234,35 @@ def test_whole_default_grid_is_accepted_without_warnings(cfg):
 
 @pytest.mark.parametrize(
     ("overrides", "case", "key", "limit"),
-    [({"solver.time_step": 4e-4}, (350, 1.2, 0.5), "solver.time_step", "limit of 20"),
-     ({"solver.time_step": 2.5e-4}, (380, 0.35, 0.3), "solver.time_step", "limit of 20"),
-     ({"track.mesh.fine_element_size": 1.0}, (250, 0.75, 0.5), "track.mesh.fine_element_size",
-      "limit of 5"),
-     ({"track.mesh.fine_element_size": 0.5, "track.mesh.coarse_element_size": 1.0},
-      (150, 0.08, 0.05), "track.mesh.fine_element_size", "limit of 5"),
-     ({"track.mesh.window_length": 30.0, "track.mesh.end_margin": 1.0}, (220, 1.3, 0.4),
-      "track.mesh.window_length", "limit of 8"),
-     ({"track.mesh.fine_zone_margin": 3.0, "track.mesh.coarse_element_size": 2.0},
-      (220, 1.3, 0.4), "track.mesh.fine_zone_margin", "limit of 8")],
-)  # fmt: skip
+    [
+        ({"solver.time_step": 4e-4}, (350, 1.2, 0.5), "solver.time_step", "limit of 20"),
+        ({"solver.time_step": 2.5e-4}, (380, 0.35, 0.3), "solver.time_step", "limit of 20"),
+        (
+            {"track.mesh.fine_element_size": 1.0},
+            (250, 0.75, 0.5),
+            "track.mesh.fine_element_size",
+            "limit of 5",
+        ),
+        (
+            {"track.mesh.fine_element_size": 0.5, "track.mesh.coarse_element_size": 1.0},
+            (150, 0.08, 0.05),
+            "track.mesh.fine_element_size",
+            "limit of 5",
+        ),
+        (
+            {"track.mesh.window_length": 30.0, "track.mesh.end_margin": 1.0},
+            (220, 1.3, 0.4),
+            "track.mesh.window_length",
+            "limit of 8",
+        ),
+        (
+            {"track.mesh.fine_zone_margin": 3.0, "track.mesh.coarse_element_size": 2.0},
+            (220, 1.3, 0.4),
+            "track.mesh.fine_zone_margin",
+            "limit of 8",
+        ),
+    ],
+)
 def test_unresolved_case_is_refused_naming_key_value_and_limit(cfg, overrides, case, key, limit):
     c = cfg.replace(overrides)
     with pytest.raises(ConfigError, match="unresolved case") as err:
@@ -219,14 +272,20 @@ def test_unresolved_case_is_refused_naming_key_value_and_limit(cfg, overrides, c
 
 
 def test_allow_unresolved_runs_with_a_stored_warning(cfg):
-    c = cfg.replace({**SHORT, "track.mesh.window_length": 29.0, "track.mesh.end_margin": 0.5,
-                     "solver.allow_unresolved": True})  # fmt: skip
+    c = cfg.replace(
+        {
+            **SHORT,
+            "track.mesh.window_length": 29.0,
+            "track.mesh.end_margin": 0.5,
+            "solver.allow_unresolved": True,
+        }
+    )
     with pytest.warns(limits.UnresolvedInputWarning, match="track.mesh.window_length"):
-        ds = hsrdyna.simulate(c, speed_kmh=260, wavelength_m=0.9, amplitude_mm=0.4,
-                              progress=False)  # fmt: skip
+        ds = hsrdyna.simulate(c, speed_kmh=260, wavelength_m=0.9, amplitude_mm=0.4, progress=False)
     assert "track.mesh.window_length" in ds.attrs["warnings"]
-    resolved = hsrdyna.simulate(cfg.replace(SHORT), speed_kmh=260, wavelength_m=0.9,
-                                amplitude_mm=0.4, progress=False)  # fmt: skip
+    resolved = hsrdyna.simulate(
+        cfg.replace(SHORT), speed_kmh=260, wavelength_m=0.9, amplitude_mm=0.4, progress=False
+    )
     assert "warnings" not in resolved.attrs
 
 
@@ -253,9 +312,13 @@ def test_limits_are_at_the_measured_edges(cfg):
 # ------------------------------------------------------------------------------ crossing
 @pytest.mark.parametrize(
     ("start", "length", "how"),
-    [(5.0, 30.0, "miss its first part"), (-40.0, 12.0, "never reach it"),
-     (10.0, 3.0, "misses its first part"), (-3.0, 20.0, "miss its first part")],
-)  # fmt: skip
+    [
+        (5.0, 30.0, "miss its first part"),
+        (-40.0, 12.0, "never reach it"),
+        (10.0, 3.0, "misses its first part"),
+        (-3.0, 20.0, "miss its first part"),
+    ],
+)
 def test_rough_zone_not_crossed_by_every_wheel_is_refused(cfg, start, length, how):
     c = cfg.replace({"irregularity.rough_start": start, "irregularity.rough_length": length})
     with pytest.raises(ConfigError, match="irregularity.rough_start") as err:
@@ -281,15 +344,32 @@ def test_tiny_speed_is_refused_by_max_steps_before_any_work(cfg):
 
 @pytest.mark.parametrize(
     ("overrides", "key"),
-    [({"output.snapshot_spacing": 1e-9}, "output.snapshot_spacing"),
-     ({"output.sample_interval": None, "irregularity.rough_length": 40000.0,
-       "solver.max_steps": 10**9}, "output.sample_interval"),
-     ({"track.mesh.fine_element_size": 1e-6, "track.mesh.coarse_element_size": 1.0},
-      "track.mesh.fine_element_size"),
-     ({"solver.mode": "fixed", "irregularity.rough_length": 5e5, "output.sample_interval": 1.0,
-       "solver.max_steps": 10**10, "solver.max_dof_steps": 1e20},
-      "track.mesh.fine_element_size")],
-)  # fmt: skip
+    [
+        ({"output.snapshot_spacing": 1e-9}, "output.snapshot_spacing"),
+        (
+            {
+                "output.sample_interval": None,
+                "irregularity.rough_length": 40000.0,
+                "solver.max_steps": 10**9,
+            },
+            "output.sample_interval",
+        ),
+        (
+            {"track.mesh.fine_element_size": 1e-6, "track.mesh.coarse_element_size": 1.0},
+            "track.mesh.fine_element_size",
+        ),
+        (
+            {
+                "solver.mode": "fixed",
+                "irregularity.rough_length": 5e5,
+                "output.sample_interval": 1.0,
+                "solver.max_steps": 10**10,
+                "solver.max_dof_steps": 1e20,
+            },
+            "track.mesh.fine_element_size",
+        ),
+    ],
+)
 def test_run_too_large_for_memory_is_refused_naming_the_key(cfg, overrides, key):
     with pytest.raises(ConfigError, match="output.max_memory_mb = 1024 MiB") as err:
         build_model(cfg.replace(overrides), 200, 1.0, 0.5)
@@ -353,11 +433,13 @@ def test_steady_refuses_on_a_soft_track_like_run(cfg):
 # ------------------------------------------------------------------------------ no file left
 @pytest.mark.parametrize(
     "args",
-    [["--set", "solver.time_step=1e-3"],
-     ["--set", "irregularity.rough_start=3"],
-     ["--set", "output.snapshot_spacing=1e-9"],
-     ["--speed-kmh", "0.2"]],
-)  # fmt: skip
+    [
+        ["--set", "solver.time_step=1e-3"],
+        ["--set", "irregularity.rough_start=3"],
+        ["--set", "output.snapshot_spacing=1e-9"],
+        ["--speed-kmh", "0.2"],
+    ],
+)
 def test_cli_refusal_exits_2_and_writes_no_file(tmp_path, args):
     out = tmp_path / "sub" / "case.nc"
     base = ["--speed-kmh", "260", "--wavelength-m", "1.0", "--amplitude-mm", "0.5"]
@@ -422,10 +504,12 @@ def test_steady_refuses_a_config_of_the_wrong_type():
 
 @pytest.mark.parametrize(
     ("content", "fragment"),
-    [(b"solver:\n  mode: fixed\nsolver:\n  time_step: 1.0e-4\n", "duplicate key 'solver'"),
-     (b"\x00\x01\x02binary", "binary"),
-     (b"vehicle:\n  car_body_mass: 1:30\n", "'vehicle.car_body_mass' = '1:30'")],
-)  # fmt: skip
+    [
+        (b"solver:\n  mode: fixed\nsolver:\n  time_step: 1.0e-4\n", "duplicate key 'solver'"),
+        (b"\x00\x01\x02binary", "binary"),
+        (b"vehicle:\n  car_body_mass: 1:30\n", "'vehicle.car_body_mass' = '1:30'"),
+    ],
+)
 def test_cli_refuses_a_bad_config_file_with_exit_2_and_no_file(tmp_path, content, fragment):
     config = tmp_path / "bad.yaml"
     config.write_bytes(content)
@@ -449,7 +533,12 @@ def test_cli_refuses_a_bad_config_file_with_exit_2_and_no_file(tmp_path, content
 
 
 def test_run_ending_behind_its_start_is_refused_with_the_values(cfg):
-    c = cfg.replace({"irregularity.rough_start": -60.0, "irregularity.rough_length": 2.0,
-                     "scenario.run_out": 0.0})  # fmt: skip
+    c = cfg.replace(
+        {
+            "irregularity.rough_start": -60.0,
+            "irregularity.rough_length": 2.0,
+            "scenario.run_out": 0.0,
+        }
+    )
     with pytest.raises(ConfigError, match=r"rough_start = -60 m .* behind its start"):
         build_model(c, 200, 1.0, 0.0)

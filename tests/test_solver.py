@@ -44,19 +44,23 @@ def test_moving_constant_load_matches_fryba(cfg, speed_kmh):
     # loads P0 moving on the infinite beam (docs/model.md §9). Measured error: 0.07-0.09 %.
     V = speed_kmh / 3.6
     t_snap = 12.0 / V
-    c = cfg.replace({
-        "irregularity.rough_start": 0.0, "irregularity.rough_length": 2.0,
-        "output.snapshot_times": [t_snap],
-    })  # fmt: skip
+    c = cfg.replace(
+        {
+            "irregularity.rough_start": 0.0,
+            "irregularity.rough_length": 2.0,
+            "output.snapshot_times": [t_snap],
+        }
+    )
     ds = hsrdyna.simulate(c, speed_kmh=speed_kmh, wavelength_m=1.0, amplitude_mm=0.0)
     rail, fd = c.track.rail, c.track.foundation
     P0 = float(ds.static_wheel_load[0])
     x = ds.x_rel.values
     ref = sum(
-        moving_load_deflection(x - d, P0, V, rail.bending_stiffness, rail.mass_per_length,
-                               fd.stiffness, fd.damping).real
+        moving_load_deflection(
+            x - d, P0, V, rail.bending_stiffness, rail.mass_per_length, fd.stiffness, fd.damping
+        ).real
         for d in ds.wheel_offset.values
-    )  # fmt: skip
+    )
     w = ds.rail_deflection_snapshot.values[0]
     near = np.abs(x) < 25.0
     err = np.abs(w - ref)[near].max() / np.abs(ref).max()
@@ -68,14 +72,20 @@ def _free_vibration_case(cfg, dt, duration=0.2):
     """Undamped, contact-free linear system: rail with a smooth bump, vehicle displaced and
     lifted off the rail, (almost) no gravity. The train runs at 100 m/s for exactly
     ``duration`` seconds (a whole number of steps for every dt used)."""
-    c = cfg.replace({
-        "solver.mode": "fixed", "solver.time_step": dt,
-        "track.foundation.damping": 0.0, "vehicle.primary_damping": 0.0,
-        "vehicle.secondary_damping": 0.0, "scenario.gravity": 1e-9,
-        "irregularity.rough_start": 100.0 * duration - 10.85 - 0.1,
-        "irregularity.rough_length": 0.1, "scenario.run_out": 0.0,
-        "irregularity.end_at_zero_crossing": False,
-    })  # fmt: skip
+    c = cfg.replace(
+        {
+            "solver.mode": "fixed",
+            "solver.time_step": dt,
+            "track.foundation.damping": 0.0,
+            "vehicle.primary_damping": 0.0,
+            "vehicle.secondary_damping": 0.0,
+            "scenario.gravity": 1e-9,
+            "irregularity.rough_start": 100.0 * duration - 10.85 - 0.1,
+            "irregularity.rough_length": 0.1,
+            "scenario.run_out": 0.0,
+            "irregularity.end_at_zero_crossing": False,
+        }
+    )
     model = build_model(c, 360.0, 1.0, 0.0)
     nodes = model.mesh.nodes
     u0 = np.zeros(model.mesh.n_dof)
@@ -88,17 +98,26 @@ def _free_vibration_case(cfg, dt, duration=0.2):
     Mr, Kr = banded_to_dense(model.track.M), banded_to_dense(model.track.K)
     hv = model.vehicle
     state = State(
-        u=u0, v=np.zeros_like(u0), a=np.linalg.solve(Mr, -Kr @ u0),
-        q=q0, qd=np.zeros(10), qdd=np.linalg.solve(hv.M, hv.gravity_load - hv.K @ q0),
+        u=u0,
+        v=np.zeros_like(u0),
+        a=np.linalg.solve(Mr, -Kr @ u0),
+        q=q0,
+        qd=np.zeros(10),
+        qdd=np.linalg.solve(hv.M, hv.gravity_load - hv.K @ q0),
         f=np.zeros(4),
-    )  # fmt: skip
+    )
     return model, state, Mr, Kr
 
 
 def _energy(model, Mr, Kr, s: State) -> float:
     hv = model.vehicle
-    return (0.5 * s.v @ Mr @ s.v + 0.5 * s.u @ Kr @ s.u + 0.5 * s.qd @ hv.M @ s.qd
-            + 0.5 * s.q @ hv.K @ s.q - hv.gravity_load @ s.q)  # fmt: skip
+    return (
+        0.5 * s.v @ Mr @ s.v
+        + 0.5 * s.u @ Kr @ s.u
+        + 0.5 * s.qd @ hv.M @ s.qd
+        + 0.5 * s.q @ hv.K @ s.q
+        - hv.gravity_load @ s.q
+    )
 
 
 def test_newmark_average_acceleration_conserves_energy(cfg):
@@ -157,8 +176,9 @@ def test_newmark_error_falls_at_second_order(cfg):
 def test_loss_of_contact_and_reimpact_base_case(cfg, base_case):
     ds = hsrdyna.simulate(cfg, **base_case)
     f = ds.contact_force.values
-    delta = (ds.rail_displacement_at_wheel + ds.irregularity_at_wheel
-             - ds.wheel_displacement).values  # fmt: skip
+    delta = (
+        ds.rail_displacement_at_wheel + ds.irregularity_at_wheel - ds.wheel_displacement
+    ).values
     kh = float(ds.attrs["hertz_constant_N_per_m1_5"])
     assert np.all(f[delta <= 0] == 0.0)  # exactly zero while out of contact
     inside = delta > 1e-7
@@ -192,8 +212,16 @@ def test_non_finite_state_stops_at_the_first_step(cfg):
     st = static_equilibrium(model)
     v = np.zeros_like(st.rail)
     v[len(v) // 2] = np.nan
-    bad = State(st.rail, v, np.zeros_like(v), st.vehicle, np.zeros(10), np.zeros(10),
-                st.contact_force, model.mesh.origin)  # fmt: skip
+    bad = State(
+        st.rail,
+        v,
+        np.zeros_like(v),
+        st.vehicle,
+        np.zeros(10),
+        np.zeros(10),
+        st.contact_force,
+        model.mesh.origin,
+    )
     with pytest.raises(NonFiniteError, match=r"at t = \S+ s \(step 1,"):
         integrate(model, initial=bad)
 
@@ -215,10 +243,15 @@ def test_fast_solver_equals_monolithic_reference(cfg):
     # the split solver (flexibility at the contact points) and the paper's monolithic
     # Newton-Raphson solve the same discrete equations: identical to round-off, through
     # loss of contact and re-impact
-    c = cfg.replace({
-        "solver.mode": "fixed", "solver.time_step": 1e-4, "output.sample_interval": None,
-        "irregularity.rough_start": 11.0, "irregularity.rough_length": 3.0,
-    })  # fmt: skip
+    c = cfg.replace(
+        {
+            "solver.mode": "fixed",
+            "solver.time_step": 1e-4,
+            "output.sample_interval": None,
+            "irregularity.rough_start": 11.0,
+            "irregularity.rough_length": 3.0,
+        }
+    )
     model = build_model(c, 200, 1.0, 1.0)
     n = 1200
     ref = integrate_reference(model, n_steps=n)
@@ -235,14 +268,20 @@ def test_default_dt_and_mesh_are_converged_for_the_base_case(cfg, base_case):
     # solver-core issue, item 6: DAF of wheels 1 and 4 at the defaults vs dt/4 and elements/2
     # within 1 % (measured 0.18 %; benchmarks/convergence_daf.py covers the grid corners)
     default = hsrdyna.simulate(cfg, **base_case)
-    refined = hsrdyna.simulate(cfg.replace({
-        "solver.time_step": cfg.solver.time_step / 4,
-        "track.mesh.fine_element_size": cfg.track.mesh.fine_element_size / 2,
-    }), **base_case)  # fmt: skip
+    refined = hsrdyna.simulate(
+        cfg.replace(
+            {
+                "solver.time_step": cfg.solver.time_step / 4,
+                "track.mesh.fine_element_size": cfg.track.mesh.fine_element_size / 2,
+            }
+        ),
+        **base_case,
+    )
     rel = np.abs(default.daf.sel(wheel=[1, 4]) / refined.daf.sel(wheel=[1, 4]) - 1)
     assert float(rel.max()) < 0.01
     # the paper's coarser mesh is measurably further off: the study is not insensitive
-    coarse = hsrdyna.simulate(cfg.replace({"track.mesh.fine_element_size": 0.5,
-                                           "solver.time_step": 1e-4}), **base_case)  # fmt: skip
+    coarse = hsrdyna.simulate(
+        cfg.replace({"track.mesh.fine_element_size": 0.5, "solver.time_step": 1e-4}), **base_case
+    )
     rel_coarse = np.abs(coarse.daf.sel(wheel=[1, 4]) / refined.daf.sel(wheel=[1, 4]) - 1)
     assert float(rel_coarse.max()) > 2 * float(rel.max())

@@ -576,9 +576,13 @@ def test_case_coordinates_make_open_mfdataset_work(tmp_path):
     cfg = _axes_config(**{"vehicle.wheelset_mass": [1500, 2003]})
     paths = [_physics_case(tmp_path, cfg, c) for c in study.study_grid(cfg)]
     with xr.open_mfdataset(
-        paths, combine="nested", concat_dim="case", join="outer", preprocess=study.case_coordinates,
+        paths,
+        combine="nested",
+        concat_dim="case",
+        join="outer",
+        preprocess=study.case_coordinates,
         decode_times=False,
-    ) as ds:  # fmt: skip
+    ) as ds:
         assert ds["daf"].dims == ("case", "wheel")
         assert ds["vehicle.wheelset_mass_kg"].attrs["units"] == "kg"
         assert list(ds["speed_kmh"].values) == [200.0, 300.0, 200.0, 300.0]
@@ -589,8 +593,10 @@ def test_workflow_config_files_merge_as_snakemake_with_the_package_reader(tmp_pa
     from hsrdyna.config.yamlio import read_yaml
 
     base = tmp_path / "base.yaml"
-    base.write_text("track:\n  foundation: {stiffness: 6.0e+7, damping: 6.0e+4}\nstudy:\n"
-                    "  speeds_kmh: [100, 200]\n")  # fmt: skip
+    base.write_text(
+        "track:\n  foundation: {stiffness: 6.0e+7, damping: 6.0e+4}\nstudy:\n"
+        "  speeds_kmh: [100, 200]\n"
+    )
     over = tmp_path / "over.yaml"
     over.write_text("track:\n  foundation:\n    stiffness: 8e7\nstudy:\n  speeds_kmh: [300]\n")
     data = study.workflow_config_data([over, base], [over], {"study": {"batch_size": 2}})

@@ -161,8 +161,17 @@ def test_bad_profile_file_exits_2_on_the_command_line_and_leaves_no_file(
     out = tmp_path / "out"
     out.mkdir()
     monkeypatch.chdir(out)
-    argv = ["run", "--speed-kmh", "200", "--output", "case.nc", "--set",
-            "irregularity.kind=profile", "--set", f"irregularity.profile.file={path}"]  # fmt: skip
+    argv = [
+        "run",
+        "--speed-kmh",
+        "200",
+        "--output",
+        "case.nc",
+        "--set",
+        "irregularity.kind=profile",
+        "--set",
+        f"irregularity.profile.file={path}",
+    ]
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert "irregularity.profile.file" in err and BAD_FILES[name][1] in err
@@ -174,8 +183,19 @@ def test_sinusoid_options_are_refused_for_another_kind(tmp_path, monkeypatch, ca
     with pytest.raises(ConfigError, match="only irregularity.kind = 'sinusoidal'"):
         hsrdyna.simulate(cfg, speed_kmh=300, wavelength_m=1.0, amplitude_mm=0.5)
     monkeypatch.chdir(tmp_path)
-    argv = ["run", "--speed-kmh", "300", "--wavelength-m", "1", "--amplitude-mm", "0.5",
-            "--set", "irregularity.kind=random", "--output", "case.nc"]  # fmt: skip
+    argv = [
+        "run",
+        "--speed-kmh",
+        "300",
+        "--wavelength-m",
+        "1",
+        "--amplitude-mm",
+        "0.5",
+        "--set",
+        "irregularity.kind=random",
+        "--output",
+        "case.nc",
+    ]
     assert main(argv) == 2
     assert "--wavelength-m and --amplitude-mm" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
@@ -192,8 +212,17 @@ def test_sinusoid_without_its_wavelength_is_refused(tmp_path, monkeypatch, capsy
 
 def test_profile_command_refuses_bad_input_and_writes_nothing(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    argv = ["profile", "--set", "irregularity.kind=random", "--set",
-            "irregularity.random.seed=-3", "--output", "p.csv", "--figure", "p.png"]  # fmt: skip
+    argv = [
+        "profile",
+        "--set",
+        "irregularity.kind=random",
+        "--set",
+        "irregularity.random.seed=-3",
+        "--output",
+        "p.csv",
+        "--figure",
+        "p.png",
+    ]
     assert main(argv) == 2
     assert "irregularity.random.seed" in capsys.readouterr().err
     assert main(["profile", "--output", "p.csv"]) == 2  # sinusoid without its wavelength
@@ -209,7 +238,16 @@ def test_steady_state_refuses_a_profile_that_is_not_a_sinusoid(capsys):
     cfg = hsrdyna.load_config(overrides=RANDOM)
     with pytest.raises(ConfigError, match="irregularity.kind = 'random'"):
         linear_steady_state(cfg, 300.0, 1.0, 0.5)
-    argv = ["steady", "--speed-kmh", "300", "--wavelength-m", "1", "--amplitude-mm", "0.5",
-            "--set", "irregularity.kind=none"]  # fmt: skip
+    argv = [
+        "steady",
+        "--speed-kmh",
+        "300",
+        "--wavelength-m",
+        "1",
+        "--amplitude-mm",
+        "0.5",
+        "--set",
+        "irregularity.kind=none",
+    ]
     assert main(argv) == 2
     assert "irregularity.kind = 'none'" in capsys.readouterr().err

@@ -98,8 +98,13 @@ def test_flat_is_felt_by_its_own_wheel_only(cfg):
 
 
 def test_random_case_file_names_its_track(cfg, tmp_path):
-    c = cfg.replace({"irregularity.kind": "random", "irregularity.random.seed": 7,
-                     "irregularity.random.length": 30.0})  # fmt: skip
+    c = cfg.replace(
+        {
+            "irregularity.kind": "random",
+            "irregularity.random.seed": 7,
+            "irregularity.random.length": 30.0,
+        }
+    )
     ds = hsrdyna.simulate(c, speed_kmh=300, progress=False)
     path = tmp_path / "case.nc"
     hsrdyna.outputs.dataset.write_netcdf(ds, path)
@@ -141,8 +146,12 @@ ROUND_TRIP_PEAK_TOLERANCE = 0.002
 
 @pytest.fixture(scope="module")
 def round_trip(cfg, tmp_path_factory):
-    over = {"irregularity.kind": "random", "irregularity.random.level": "high",
-            "irregularity.random.length": 40.0, "output.sample_interval": None}  # fmt: skip
+    over = {
+        "irregularity.kind": "random",
+        "irregularity.random.level": "high",
+        "irregularity.random.length": 40.0,
+        "output.sample_interval": None,
+    }
     c = cfg.replace(over)
     ref = hsrdyna.simulate(c, speed_kmh=300, progress=False)
     prof = rail_profile(c)
@@ -151,8 +160,13 @@ def round_trip(cfg, tmp_path_factory):
         path = tmp_path_factory.mktemp("rt") / "profile.csv"
         x = sample(prof, *prof.extent, h)
         write_profile_csv(path, x, prof(x))
-        c2 = cfg.replace({"irregularity.kind": "profile", "irregularity.profile.file": str(path),
-                          "output.sample_interval": None})  # fmt: skip
+        c2 = cfg.replace(
+            {
+                "irregularity.kind": "profile",
+                "irregularity.profile.file": str(path),
+                "output.sample_interval": None,
+            }
+        )
         out[h] = hsrdyna.simulate(c2, speed_kmh=300, progress=False)
     return ref, out
 
@@ -168,8 +182,9 @@ def test_round_trip_random_csv_profile_gives_the_same_forces(round_trip):
 
 def test_round_trip_error_is_the_interpolation_error(round_trip):
     ref, out = round_trip
-    err = {h: np.abs(ds.contact_force.values - ref.contact_force.values).max()
-           for h, ds in out.items()}  # fmt: skip
+    err = {
+        h: np.abs(ds.contact_force.values - ref.contact_force.values).max() for h, ds in out.items()
+    }
     assert err[0.05] / err[0.025] > 2.5  # second order: a factor ~4 per halving
 
 
@@ -177,8 +192,18 @@ def test_round_trip_error_is_the_interpolation_error(round_trip):
 # the command line
 def test_run_command_runs_a_random_track_without_wavelength(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    argv = ["run", "--speed-kmh", "300", "--set", "irregularity.kind=random", "--set",
-            "irregularity.random.length=30", "--json", "--output", "case.nc"]  # fmt: skip
+    argv = [
+        "run",
+        "--speed-kmh",
+        "300",
+        "--set",
+        "irregularity.kind=random",
+        "--set",
+        "irregularity.random.length=30",
+        "--json",
+        "--output",
+        "case.nc",
+    ]
     assert main(argv) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["case"] == {"speed_kmh": 300.0, "wavelength_m": None, "amplitude_mm": None}
@@ -189,21 +214,38 @@ def test_run_command_runs_a_random_track_without_wavelength(tmp_path, monkeypatc
 def test_run_command_table_names_the_kind(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     joint = json.dumps([JOINT])
-    argv = ["run", "--speed-kmh", "200", "--set", "irregularity.kind=none", "--set",
-            f"irregularity.defects={joint}"]  # fmt: skip
+    argv = [
+        "run",
+        "--speed-kmh",
+        "200",
+        "--set",
+        "irregularity.kind=none",
+        "--set",
+        f"irregularity.defects={joint}",
+    ]
     assert main(argv) == 0
     assert "irregularity none, defects" in capsys.readouterr().out
 
 
 def test_profile_command_writes_a_csv_that_reads_back_exactly(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    argv = ["profile", "--set", "irregularity.kind=random", "--set",
-            "irregularity.random.length=30", "--output", "p.csv", "--figure", "p.png"]  # fmt: skip
+    argv = [
+        "profile",
+        "--set",
+        "irregularity.kind=random",
+        "--set",
+        "irregularity.random.length=30",
+        "--output",
+        "p.csv",
+        "--figure",
+        "p.png",
+    ]
     assert main(argv) == 0
     prof = read_profile_csv(tmp_path / "p.csv")
     assert prof.extent == (20.0, 50.0)
     assert np.diff(prof.x).max() == pytest.approx(0.025)
-    c = hsrdyna.load_config(overrides={"irregularity.kind": "random",
-                                       "irregularity.random.length": 30.0})  # fmt: skip
+    c = hsrdyna.load_config(
+        overrides={"irregularity.kind": "random", "irregularity.random.length": 30.0}
+    )
     assert np.array_equal(prof.eta, rail_profile(c)(prof.x))
     assert (tmp_path / "p.png").read_bytes()[:4] == b"\x89PNG"

@@ -18,8 +18,15 @@ def _table(n_seeds: int = 20) -> pd.DataFrame:
         for spectrum in ("german", "fra"):
             for w in (1, 4):
                 for s in range(n_seeds):
-                    rows.append({"speed_kmh": v, "spectrum": spectrum, "wheel": w, SEED: s,
-                                 "daf": 1 + v / 1000 + 0.1 * rng.standard_normal()})  # fmt: skip
+                    rows.append(
+                        {
+                            "speed_kmh": v,
+                            "spectrum": spectrum,
+                            "wheel": w,
+                            SEED: s,
+                            "daf": 1 + v / 1000 + 0.1 * rng.standard_normal(),
+                        }
+                    )
     return pd.DataFrame(rows)
 
 

@@ -92,16 +92,35 @@ def test_tracks_section_reports_pass_fail_and_the_information(cfg):
 
     conv = pd.DataFrame(
         [
-            {"speed_kmh": 300.0, "wavelength_m": np.nan, "amplitude_mm": np.nan, "wheel": 1,
-             "daf_default": 2.0, "daf_refined": 2.1, "rel_diff": 0.0476, "tolerance": 0.01,
-             "case": "random"},
+            {
+                "speed_kmh": 300.0,
+                "wavelength_m": np.nan,
+                "amplitude_mm": np.nan,
+                "wheel": 1,
+                "daf_default": 2.0,
+                "daf_refined": 2.1,
+                "rel_diff": 0.0476,
+                "tolerance": 0.01,
+                "case": "random",
+            },
         ]
-    )  # fmt: skip
+    )
     flat = pd.DataFrame(
-        [{"speed_kmh": v, "flat_length_m": 0.05, "flat_depth_m": 3.4e-4, "P0_N": 46710.0,
-          "peak_N": p, "min_N": 0.0, "daf": p / 46710.0, "contact_loss": True,
-          "contact_loss_fraction": 0.01} for v, p in ((100.0, 1.5e5), (160.0, 2.0e5))]
-    )  # fmt: skip
+        [
+            {
+                "speed_kmh": v,
+                "flat_length_m": 0.05,
+                "flat_depth_m": 3.4e-4,
+                "P0_N": 46710.0,
+                "peak_N": p,
+                "min_N": 0.0,
+                "daf": p / 46710.0,
+                "contact_loss": True,
+                "contact_loss_fraction": 0.01,
+            }
+            for v, p in ((100.0, 1.5e5), (160.0, 2.0e5))
+        ]
+    )
     check = tracks_check(cfg, conv, None, flat)
     assert not check.passed
     paths = {name: name for name in tables.DATA_FILES}

@@ -55,8 +55,11 @@ def test_train_layout_numbers_wheels_from_the_front():
 def test_train_output_covers_every_wheel_car_and_bogie():
     ds = hsrdyna.simulate(
         hsrdyna.load_config(overrides={"train.cars": 2, "output.observation_points": [30.0]}),
-        speed_kmh=200.0, wavelength_m=1.0, amplitude_mm=0.5, progress=False,
-    )  # fmt: skip
+        speed_kmh=200.0,
+        wavelength_m=1.0,
+        amplitude_mm=0.5,
+        progress=False,
+    )
     assert ds.sizes["wheel"] == 8 and ds.sizes["car"] == 2 and ds.sizes["bogie"] == 4
     assert list(ds.wheel.values) == list(range(1, 9))
     assert ds.daf.dims == ("wheel",) and np.all(ds.daf.values > 1.0)
@@ -191,8 +194,11 @@ def test_bad_train_input_is_refused_naming_the_key(overrides, key):
     with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
         hsrdyna.simulate(
             hsrdyna.load_config(overrides=overrides),
-            speed_kmh=200.0, wavelength_m=1.0, amplitude_mm=0.5, progress=False,
-        )  # fmt: skip
+            speed_kmh=200.0,
+            wavelength_m=1.0,
+            amplitude_mm=0.5,
+            progress=False,
+        )
 
 
 @pytest.mark.parametrize(
@@ -208,10 +214,27 @@ def test_cli_refuses_bad_train_input_without_a_file(tmp_path, setting, key):
     out = tmp_path / "case.nc"
     extra = ["--set", "train.cars=2"] if "car_length" in setting else []
     proc = subprocess.run(
-        [sys.executable, "-m", "hsrdyna.cli", "run", *extra, "--set", setting, "--speed-kmh", "200",
-         "--wavelength-m", "1", "--amplitude-mm", "0.5", "--output", str(out)],
-        capture_output=True, text=True, timeout=300,
-    )  # fmt: skip
+        [
+            sys.executable,
+            "-m",
+            "hsrdyna.cli",
+            "run",
+            *extra,
+            "--set",
+            setting,
+            "--speed-kmh",
+            "200",
+            "--wavelength-m",
+            "1",
+            "--amplitude-mm",
+            "0.5",
+            "--output",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert proc.returncode == 2, proc.stderr
     assert key in proc.stderr
     assert not out.exists() and not list(tmp_path.iterdir())
@@ -223,8 +246,7 @@ def test_vehicle_data_set_loads_and_runs(name):
     text = path.read_text()
     assert "Source" in text or "source" in text
     cfg = hsrdyna.load_config(path, overrides={"irregularity.rough_length": 5.0})
-    ds = hsrdyna.simulate(cfg, speed_kmh=250.0, wavelength_m=2.0, amplitude_mm=0.2,
-                          progress=False)  # fmt: skip
+    ds = hsrdyna.simulate(cfg, speed_kmh=250.0, wavelength_m=2.0, amplitude_mm=0.2, progress=False)
     assert np.all(np.isfinite(ds.daf.values)) and np.all(ds.daf.values > 1.0)
 
 

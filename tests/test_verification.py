@@ -258,9 +258,13 @@ def test_settings_reject_bad_values_naming_the_key(tmp_path):
 
 def _snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
     cmd = [
-        sys.executable, "-m", "snakemake", *args,
-        "--configfile", str(ROOT / "tests" / "data" / "tiny.yaml"),
-    ]  # fmt: skip
+        sys.executable,
+        "-m",
+        "snakemake",
+        *args,
+        "--configfile",
+        str(ROOT / "tests" / "data" / "tiny.yaml"),
+    ]
     proc = subprocess.run(cmd, capture_output=True, text=True, cwd=workdir, timeout=600)
     assert proc.returncode == 0, f"{' '.join(cmd)}:\n{proc.stdout}\n{proc.stderr}"
     return proc

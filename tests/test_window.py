@@ -36,8 +36,11 @@ def test_reinjection_reproduces_a_cubic_exactly(cfg):
     # unchanged (inside the old window) and starts the entering front nodes at rest
     mesh = _mesh(cfg)
     old, new = 3.0, 4.0
-    polys = [np.poly1d([1e-5, -2e-4, 3e-3, 0.1]), np.poly1d([2e-6, 1e-5, -1e-3, 0.0]),
-             np.poly1d([-3e-6, 0.0, 2e-3, 1.0])]  # fmt: skip
+    polys = [
+        np.poly1d([1e-5, -2e-4, 3e-3, 0.1]),
+        np.poly1d([2e-6, 1e-5, -1e-3, 0.0]),
+        np.poly1d([-3e-6, 0.0, 2e-3, 1.0]),
+    ]
     fields = np.array([_nodal(p, old + mesh.offsets) for p in polys])
     work = np.empty_like(fields)
     got = fields.copy()

@@ -56,9 +56,17 @@ TINY_CASES = study.study_grid(workflow_config().study)
 def snakemake(workdir: Path, *args: str, configfile: Path = TINY, check: bool = True):
     """Run snakemake on the repository's Snakefile in ``workdir``; returns the process."""
     cmd = [
-        sys.executable, "-m", "snakemake", *args,
-        "-s", str(SNAKEFILE), "-d", str(workdir), "--configfile", str(configfile),
-    ]  # fmt: skip
+        sys.executable,
+        "-m",
+        "snakemake",
+        *args,
+        "-s",
+        str(SNAKEFILE),
+        "-d",
+        str(workdir),
+        "--configfile",
+        str(configfile),
+    ]
     proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=300)
     if check and proc.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}")
@@ -91,13 +99,25 @@ def study_dir(tmp_path_factory) -> Path:
     work = tmp_path_factory.mktemp("study")
     first = [str(c.path("results")) for c in TINY_CASES if c.speed_kmh == 200.0]
     cmd = [
-        sys.executable, "-m", "snakemake", "--cores", "1", "-s", str(SNAKEFILE),
-        "-d", str(work), "--configfile", str(TINY),
-    ]  # fmt: skip
+        sys.executable,
+        "-m",
+        "snakemake",
+        "--cores",
+        "1",
+        "-s",
+        str(SNAKEFILE),
+        "-d",
+        str(work),
+        "--configfile",
+        str(TINY),
+    ]
     proc = subprocess.Popen(
-        cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        cmd,
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
         start_new_session=True,
-    )  # fmt: skip
+    )
     incomplete = work / ".snakemake" / "incomplete"
     deadline = time.monotonic() + 120
     try:
@@ -184,8 +204,13 @@ def test_adding_a_speed_runs_only_new_cases(study_dir, tmp_path):
     cfg = _variant(tmp_path, "speeds", study__speeds_kmh=[200, 250, 300])
     counts = job_counts(snakemake(study_dir, "-n", configfile=cfg))
     assert counts == {
-        "solve_0": 1, "daf_table": 1, "summary": 1, "figure_5": 1, "figure_6": 1, "all": 1,
-    }  # fmt: skip
+        "solve_0": 1,
+        "daf_table": 1,
+        "summary": 1,
+        "figure_5": 1,
+        "figure_6": 1,
+        "all": 1,
+    }
 
 
 def test_other_physics_under_the_same_name_is_refused_naming_the_folder(study_dir, tmp_path):
@@ -225,8 +250,13 @@ def test_adding_an_amplitude_runs_only_the_new_cases(study_dir, tmp_path):
     proc = snakemake(study_dir, "-n", "--printshellcmds", configfile=cfg)
     counts = job_counts(proc)
     assert counts == {
-        "solve_0": 1, "daf_table": 1, "summary": 1, "figure_5": 1, "figure_6": 1, "all": 1,
-    }  # fmt: skip
+        "solve_0": 1,
+        "daf_table": 1,
+        "summary": 1,
+        "figure_5": 1,
+        "figure_6": 1,
+        "all": 1,
+    }
     # one solver job (the two speeds' new cases fit in one batch) whose only outputs are the
     # new case of each speed
     missing = re.findall(r"Missing output files: (.+)", proc.stdout + proc.stderr)
@@ -302,8 +332,11 @@ SOFTWARE_LINT = "Specify a conda environment or container for each rule."
 def test_lint_and_format():
     proc = subprocess.run(
         [sys.executable, "-m", "snakemake", "--lint", "-s", str(SNAKEFILE)],
-        capture_output=True, text=True, cwd=ROOT, timeout=120,
-    )  # fmt: skip
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=120,
+    )
     text = proc.stdout + proc.stderr
     assert proc.returncode in (0, 1), text
     titles = {

@@ -26,9 +26,18 @@ TABLE = "results/daf.parquet"
 def snakemake(workdir: Path, *args: str, configs: tuple[Path, ...] = (), check: bool = True):
     """Run snakemake on the repository's Snakefile in ``workdir`` (target: the table)."""
     cmd = [
-        sys.executable, "-m", "snakemake", *args, "-s", str(SNAKEFILE), "-d", str(workdir),
-        "--configfile", str(TINY), *map(str, configs),
-    ]  # fmt: skip
+        sys.executable,
+        "-m",
+        "snakemake",
+        *args,
+        "-s",
+        str(SNAKEFILE),
+        "-d",
+        str(workdir),
+        "--configfile",
+        str(TINY),
+        *map(str, configs),
+    ]
     proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=300)
     if check and proc.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}")
@@ -144,16 +153,22 @@ def test_case_of_other_physics_is_refused_by_name(copy, tmp_path):
     ("changes", "message"),
     [
         # a wavelength longer than twice the 2 m rough zone
-        ({"study": {"speeds_kmh": [300], "wavelengths_m": [1.0, 100.0]}},
-         r"λ = 100.0 m.*irregularity.rough_length = 2.0 m"),
+        (
+            {"study": {"speeds_kmh": [300], "wavelengths_m": [1.0, 100.0]}},
+            r"λ = 100.0 m.*irregularity.rough_length = 2.0 m",
+        ),
         # a speed above the critical speed of a soft track (584 km/h)
-        ({"study": {"speeds_kmh": [300, 600]}, "track": {"foundation": {"stiffness": 1.0e5}}},
-         r"V = 600 km/h.*critical speed"),
+        (
+            {"study": {"speeds_kmh": [300, 600]}, "track": {"foundation": {"stiffness": 1.0e5}}},
+            r"V = 600 km/h.*critical speed",
+        ),
         # an axis value the model refuses
-        ({"study": {"speeds_kmh": [300], "axes": {"irregularity.rough_length": [2.0, 0.1]}}},
-         r"irregularity.rough_length = 0.1"),
+        (
+            {"study": {"speeds_kmh": [300], "axes": {"irregularity.rough_length": [2.0, 0.1]}}},
+            r"irregularity.rough_length = 0.1",
+        ),
     ],
-)  # fmt: skip
+)
 def test_bad_grid_value_is_refused_before_any_job(copy, tmp_path, changes, message):
     work, _ = copy
     bad = config(tmp_path, "bad", changes)

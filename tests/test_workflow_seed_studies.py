@@ -28,9 +28,18 @@ SEED = study.SEED_AXIS
 
 def snakemake(workdir: Path, *configs: Path, check: bool = True) -> subprocess.CompletedProcess:
     cmd = [
-        sys.executable, "-m", "snakemake", "--cores", "2", "-s", str(SNAKEFILE),
-        "-d", str(workdir), "--configfile", *map(str, configs),
-    ]  # fmt: skip
+        sys.executable,
+        "-m",
+        "snakemake",
+        "--cores",
+        "2",
+        "-s",
+        str(SNAKEFILE),
+        "-d",
+        str(workdir),
+        "--configfile",
+        *map(str, configs),
+    ]
     proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=300)
     if check and proc.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}")
@@ -145,7 +154,7 @@ def test_seed_axis_on_a_sinusoidal_study_is_refused_before_any_job(tmp_path):
     cfg.write_text(
         yaml.safe_dump(
             {"study": {"name": "sine_seeds", "speeds_kmh": [200], "axes": {SEED: [0, 1]}}}
-        )  # fmt: skip
+        )
     )
     proc = snakemake(tmp_path, ROOT / "tests" / "data" / "tiny.yaml", cfg, check=False)
     assert proc.returncode != 0
@@ -174,8 +183,16 @@ def test_study_stats_cli_writes_the_statistics(random_study, tmp_path):
     out = tmp_path / "copy"
     out.mkdir()
     (out / "daf.parquet").write_bytes((results / "daf.parquet").read_bytes())
-    cmd = [sys.executable, "-m", "hsrdyna.cli", "study-stats", "--config", str(TINY_RANDOM),
-           "--results", str(out)]  # fmt: skip
+    cmd = [
+        sys.executable,
+        "-m",
+        "hsrdyna.cli",
+        "study-stats",
+        "--config",
+        str(TINY_RANDOM),
+        "--results",
+        str(out),
+    ]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     a = study.read_stats(out / "daf_stats.parquet")

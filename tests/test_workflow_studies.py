@@ -26,9 +26,18 @@ TINY = ROOT / "tests" / "data" / "tiny.yaml"
 
 def snakemake(workdir: Path, *args: str, configs: tuple[Path, ...] = (), check: bool = True):
     cmd = [
-        sys.executable, "-m", "snakemake", *args, "-s", str(SNAKEFILE), "-d", str(workdir),
-        "--configfile", str(TINY), *map(str, configs),
-    ]  # fmt: skip
+        sys.executable,
+        "-m",
+        "snakemake",
+        *args,
+        "-s",
+        str(SNAKEFILE),
+        "-d",
+        str(workdir),
+        "--configfile",
+        str(TINY),
+        *map(str, configs),
+    ]
     proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=300)
     if check and proc.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}")

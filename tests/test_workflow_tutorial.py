@@ -14,9 +14,13 @@ TUTORIAL = ROOT / "docs" / "examples" / "tutorial.py"
 def test_tutorial_runs_and_draws_its_figures(tmp_path):
     env = dict(os.environ, MPLBACKEND="Agg")
     proc = subprocess.run(
-        [sys.executable, str(TUTORIAL)], cwd=tmp_path, env=env, capture_output=True, text=True,
+        [sys.executable, str(TUTORIAL)],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
         timeout=300,
-    )  # fmt: skip
+    )
     assert proc.returncode == 0, proc.stdout + proc.stderr
     work = tmp_path / "tutorial_run"
     for name in ("contact_force.png", "daf_vs_speed.png", "my_study.yaml"):

@@ -118,6 +118,7 @@ my_config.write_text(dump_yaml(config))
 # (A study with extra axes gets no Figures 3-6: those draw the paper's study.)
 
 # %%
+# (fmt: skip below keeps the command and its options on the lines a reader would type)
 subprocess.run(
     [sys.executable, "-m", "snakemake", "--cores", "2", "--quiet", "all",
      "-s", str(REPO / "Snakefile"), "-d", str(WORK), "--configfile", str(my_config)],
@@ -138,6 +139,7 @@ print(sorted(p.relative_to(results).as_posix() for p in results.rglob("*.nc"))[:
 
 # %%
 files = sorted((results / "cases").rglob("*.nc"))
+# (fmt: skip below keeps the call's options together, as in xarray's documentation)
 cases = xr.open_mfdataset(
     files, combine="nested", concat_dim="case", join="outer",
     preprocess=study.case_coordinates, decode_times=False,

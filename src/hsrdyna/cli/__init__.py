@@ -50,13 +50,22 @@ def build_parser() -> Parser:
     parser.add_argument("--version", action="version", version=f"hsrdyna {__version__}")
     loud = parser.add_mutually_exclusive_group()
     loud.add_argument(
-        "-q", "--quiet", action="store_const", const=-1, dest="verbosity", default=0,
+        "-q",
+        "--quiet",
+        action="store_const",
+        const=-1,
+        dest="verbosity",
+        default=0,
         help="no status lines on stderr (warnings and errors only)",
-    )  # fmt: skip
+    )
     loud.add_argument(
-        "-v", "--verbose", action="store_const", const=1, dest="verbosity",
+        "-v",
+        "--verbose",
+        action="store_const",
+        const=1,
+        dest="verbosity",
         help="debug messages on stderr",
-    )  # fmt: skip
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     sub.required = True
     for group in _GROUPS:

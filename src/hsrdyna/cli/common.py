@@ -138,13 +138,17 @@ def add_sinusoid_arguments(parser: argparse.ArgumentParser) -> None:
     """Add ``--wavelength-m`` and ``--amplitude-mm``: the case of ``irregularity.kind:
     sinusoidal`` (checked against the kind by :func:`check_sinusoid_arguments`)."""
     parser.add_argument(
-        "--wavelength-m", type=positive_number, metavar="L",
+        "--wavelength-m",
+        type=positive_number,
+        metavar="L",
         help=f"{UNITS['wavelength_m']}, > 0 (irregularity.kind sinusoidal only, needed there)",
-    )  # fmt: skip
+    )
     parser.add_argument(
-        "--amplitude-mm", type=nonnegative_number, metavar="A",
+        "--amplitude-mm",
+        type=nonnegative_number,
+        metavar="A",
         help=f"{UNITS['amplitude_mm']}, >= 0 (irregularity.kind sinusoidal only, needed there)",
-    )  # fmt: skip
+    )
 
 
 def check_sinusoid_arguments(cfg: Config, args: argparse.Namespace) -> None:
@@ -159,8 +163,11 @@ def check_sinusoid_arguments(cfg: Config, args: argparse.Namespace) -> None:
     from hsrdyna.errors import ConfigError
 
     kind = cfg.irregularity.kind
-    given = [o for o, v in (("--wavelength-m", args.wavelength_m),
-                            ("--amplitude-mm", args.amplitude_mm)) if v is not None]  # fmt: skip
+    given = [
+        o
+        for o, v in (("--wavelength-m", args.wavelength_m), ("--amplitude-mm", args.amplitude_mm))
+        if v is not None
+    ]
     if kind == "sinusoidal" and len(given) < 2:
         missing = [o for o in ("--wavelength-m", "--amplitude-mm") if o not in given]
         raise ConfigError(

@@ -141,16 +141,21 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--output", "-o", metavar="CSV", help="CSV file to write (x_m,eta_m)")
     p.add_argument("--figure", metavar="PNG", help="PNG figure to draw (profile and PSD)")
     p.add_argument(
-        "--spacing", type=positive_number, default=DEFAULT_SPACING, metavar="H",
+        "--spacing",
+        type=positive_number,
+        default=DEFAULT_SPACING,
+        metavar="H",
         help=f"sample spacing [m] (default {DEFAULT_SPACING:g}; adjusted down to fit a whole "
         "number of intervals)",
-    )  # fmt: skip
+    )
     p.add_argument("--start", type=_number, metavar="X", help="first x [m] (default: extent)")
     p.add_argument("--end", type=_number, metavar="X", help="last x [m] (default: extent)")
     p.add_argument(
-        "--segment-length", type=positive_number, metavar="M",
+        "--segment-length",
+        type=positive_number,
+        metavar="M",
         help="Welch segment length [m] (default: a quarter of the profile, at most 512 m)",
-    )  # fmt: skip
+    )
     add_sinusoid_arguments(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_profile)

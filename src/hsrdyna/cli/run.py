@@ -130,13 +130,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     add_config_arguments(p)
     p.add_argument(
-        "--speed-kmh", type=positive_number, required=True, metavar="V",
+        "--speed-kmh",
+        type=positive_number,
+        required=True,
+        metavar="V",
         help=f"{UNITS['speed_kmh']}, > 0",
-    )  # fmt: skip
+    )
     add_sinusoid_arguments(p)
     p.add_argument(
-        "--output", "-o", metavar="FILE",
+        "--output",
+        "-o",
+        metavar="FILE",
         help="NetCDF file to write (default: none); checked before the run",
-    )  # fmt: skip
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     p.set_defaults(func=_run)

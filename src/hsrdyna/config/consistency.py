@@ -123,8 +123,13 @@ def _check_supports(cfg: Config) -> list[str]:
         (f"track.sections[{i}].sleepers", sec.sleepers) for i, sec in enumerate(t.sections)
     ]
     for key, sp in sleepers:
-        ballast = (sp.ballast_stiffness, sp.ballast_damping, sp.ballast_mass,
-                   sp.subgrade_stiffness, sp.subgrade_damping)  # fmt: skip
+        ballast = (
+            sp.ballast_stiffness,
+            sp.ballast_damping,
+            sp.ballast_mass,
+            sp.subgrade_stiffness,
+            sp.subgrade_damping,
+        )
         if sp.sleeper_mass == 0 and any(v != 0 for v in ballast):
             problems.append(
                 f"config key '{key}.sleeper_mass' = 0 with a non-zero ballast or subgrade: a "
@@ -149,8 +154,9 @@ def _check_supports(cfg: Config) -> list[str]:
             f"sizes: {allowed} m, ..."
         )
     ratio = s.reinjection_interval / sp
-    if s.mode == "window" and (abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio)
-                               or round(ratio) < 1):  # fmt: skip
+    if s.mode == "window" and (
+        abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1
+    ):
         problems.append(
             f"config key 'solver.reinjection_interval' = {s.reinjection_interval:g} m: on "
             f"discrete track the window shifts by whole sleeper bays; it must be a whole "

@@ -145,7 +145,8 @@ def config_reference(schema: Mapping[str, Any]) -> str:
     lines = [
         "# Configuration reference",
         "",
-        f"Generated from the configuration schema (`src/hsrdyna/config/schema.yaml`) by `{REGENERATE}`;",
+        "Generated from the configuration schema (`src/hsrdyna/config/schema.yaml`) by "
+        f"`{REGENERATE}`;",
         "do not edit by hand (a test checks that this file equals the generated text).",
         "",
         _cell(schema.get("description", "")),

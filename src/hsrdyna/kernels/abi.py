@@ -34,8 +34,12 @@ OK = 0  #: all steps done
 NOT_CONVERGED = 1  #: the contact Newton iteration of a step did not converge
 OUT_OF_MESH = 2  #: a wheel left the rail mesh
 NON_FINITE = 3  #: a contact force, the contact residual or a wheel displacement is NaN or inf
-STATUS_NAMES = {OK: "ok", NOT_CONVERGED: "not converged", OUT_OF_MESH: "out of mesh",
-                NON_FINITE: "non-finite"}  # fmt: skip
+STATUS_NAMES = {
+    OK: "ok",
+    NOT_CONVERGED: "not converged",
+    OUT_OF_MESH: "out of mesh",
+    NON_FINITE: "non-finite",
+}
 
 # --- ictl: int64 control and counters (inputs, then in/out counters, then outputs)
 I_N_STEPS = 0  #: steps to advance in this call
@@ -127,8 +131,13 @@ N_OBS_POINT = 3  #: point blocks; then the car bodies (n_cars) and the bogies (2
 
 _I8, _F8 = "i8", "f8"
 _F1, _F2, _F3, _F4, _I1, _I2 = (
-    "f8[::1]", "f8[:, ::1]", "f8[:, :, ::1]", "f8[:, :, :, ::1]", "i8[::1]", "i8[:, ::1]",
-)  # fmt: skip
+    "f8[::1]",
+    "f8[:, ::1]",
+    "f8[:, :, ::1]",
+    "f8[:, :, :, ::1]",
+    "i8[::1]",
+    "i8[:, ::1]",
+)
 
 #: advance's parameters in order, with their numba types (C-contiguous arrays) and meaning
 ADVANCE_PARAMS: tuple[tuple[str, str, str], ...] = (

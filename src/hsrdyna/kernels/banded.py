@@ -24,7 +24,8 @@ __all__ = [
 
 @njit(cache=True, _nrt=False)
 def cho_solve(fac, b, x):
-    """Solve ``A x = b`` with a bandwidth-3 factor packed by :func:`hsrdyna.solver.packing.scaled_factor`.
+    """Solve ``A x = b`` with a bandwidth-3 factor packed by
+    :func:`hsrdyna.solver.packing.scaled_factor`.
 
     x may alias b.
 
@@ -127,9 +128,9 @@ def band_solve(fac, b, x):
 @njit(cache=True, _nrt=False)
 def band_predictor(Md, Cd, p_pad, c_pad, y):
     """``y = M p + C c`` for M, C given by their ``2 bw + 1`` diagonals
-    (``hsrdyna.solver.packing.band_diagonals``); ``p_pad`` and ``c_pad`` hold p and c at offset bw with bw
-    zeros at each end. Diagonal by diagonal, each inner loop is a contiguous multiply-add that
-    vectorises."""
+    (``hsrdyna.solver.packing.band_diagonals``); ``p_pad`` and ``c_pad`` hold p and c at
+    offset bw with bw zeros at each end. Diagonal by diagonal, each inner loop is a contiguous
+    multiply-add that vectorises."""
     n = y.shape[0]
     for i in range(n):
         y[i] = 0.0

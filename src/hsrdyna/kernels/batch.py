@@ -155,8 +155,9 @@ def cho_solve4(fac, b0, b1, b2, b3, x0, x1, x2, x3):
 
 
 @njit(cache=True, _nrt=False)
-def predict_all(par, Md, Cd, cmask, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad,
-                rhs, ustar, rv, qstar):  # fmt: skip
+def predict_all(
+    par, Md, Cd, cmask, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar, rv, qstar
+):
     """Phase 3 for all cases (rows b of the (B, .) arrays): the track loads, the banded
     solves four cases at a time on bandwidth 3 (else one by one), the vehicles."""
     B = u.shape[0]
@@ -165,8 +166,17 @@ def predict_all(par, Md, Cd, cmask, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad
     b = 0
     if fac.shape[1] == 7:
         while b + 4 <= B:
-            cho_solve4(fac, rhs[b], rhs[b + 1], rhs[b + 2], rhs[b + 3], ustar[b], ustar[b + 1],
-                       ustar[b + 2], ustar[b + 3])  # fmt: skip
+            cho_solve4(
+                fac,
+                rhs[b],
+                rhs[b + 1],
+                rhs[b + 2],
+                rhs[b + 3],
+                ustar[b],
+                ustar[b + 1],
+                ustar[b + 2],
+                ustar[b + 3],
+            )
             b += 4
     while b < B:
         band_solve(fac, rhs[b], ustar[b])
@@ -177,9 +187,27 @@ def predict_all(par, Md, Cd, cmask, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad
 
 @njit(cache=True)
 def advance_batch(
-    ictl, par, offsets, rail_dof, carry, bands, fac, vmat, vload, eta, rail, veh, wheel,
-    iwheel, loss, newton, cols, out, points, obs,
-):  # fmt: skip
+    ictl,
+    par,
+    offsets,
+    rail_dof,
+    carry,
+    bands,
+    fac,
+    vmat,
+    vload,
+    eta,
+    rail,
+    veh,
+    wheel,
+    iwheel,
+    loss,
+    newton,
+    cols,
+    out,
+    points,
+    obs,
+):
     """Advance ``B`` cases that share everything but their irregularity
     ``ictl[I_N_STEPS]`` Newmark steps from global step ``ictl[I_STEP0]``.
 
@@ -279,8 +307,27 @@ def advance_batch(
             ictl[I_REINJECTIONS] += 1
         if not locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel0, iwheel, N, dofs, cols):
             return OUT_OF_MESH
-        predict_all(par, Md, Cd, cmask, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad,
-                    rhs, ustar, rv, qstar)  # fmt: skip
+        predict_all(
+            par,
+            Md,
+            Cd,
+            cmask,
+            fac,
+            vmat,
+            vload,
+            u,
+            v,
+            a,
+            q,
+            qd,
+            qdd,
+            p_pad,
+            c_pad,
+            rhs,
+            ustar,
+            rv,
+            qstar,
+        )
         flexibility(N, dofs, cols, vmat, iwheel, G)
         o = ictl[I_OUT_N]
         for b in range(B):
@@ -294,9 +341,22 @@ def advance_batch(
                         fb[j] = max(2.0 * fj - fp[j], 0.0)
                     fp[j] = fj
             it, res = solve_contact(
-                fb, dstar, G, par[P_HERTZ], par[P_TOL], maxit, delta, g, gt, dtrial, ftrial, dx,
-                bwork, nJ, nA,
-            )  # fmt: skip
+                fb,
+                dstar,
+                G,
+                par[P_HERTZ],
+                par[P_TOL],
+                maxit,
+                delta,
+                g,
+                gt,
+                dtrial,
+                ftrial,
+                dx,
+                bwork,
+                nJ,
+                nA,
+            )
             newton[b] += it
             if res != res or it > maxit:
                 note_failure(par, ictl, t, res, xc, it)
@@ -306,17 +366,63 @@ def advance_batch(
             vb = v[b]
             ab = a[b]
             qb = q[b]
-            correct(par, N, cols, fb, ustar[b], qstar[b], vmat, iwheel, ub, vb, ab, qb, qd[b],
-                    qdd[b], W, corr, fac, dofs, bload)  # fmt: skip
+            correct(
+                par,
+                N,
+                cols,
+                fb,
+                ustar[b],
+                qstar[b],
+                vmat,
+                iwheel,
+                ub,
+                vb,
+                ab,
+                qb,
+                qd[b],
+                qdd[b],
+                W,
+                corr,
+                fac,
+                dofs,
+                bload,
+            )
             if not wheels_finite(fb, iwheel, qb, nq):
                 note_failure(par, ictl, t, res, xc, it)
                 ictl[I_FAIL_CASE] = b
                 return NON_FINITE
             if k % stride == 0:
-                observe(o, par, points, nodes, rail_dof, ub, ab, vb, qdd[b], nq, ncar, pguess[b],
-                        N1, obs[b])  # fmt: skip
-            record_case(k, o, stride, N, dofs, eta[s, b], ub, qb, nq, wheel[:, b], iwheel,
-                        loss[b], out[:, b])  # fmt: skip
+                observe(
+                    o,
+                    par,
+                    points,
+                    nodes,
+                    rail_dof,
+                    ub,
+                    ab,
+                    vb,
+                    qdd[b],
+                    nq,
+                    ncar,
+                    pguess[b],
+                    N1,
+                    obs[b],
+                )
+            record_case(
+                k,
+                o,
+                stride,
+                N,
+                dofs,
+                eta[s, b],
+                ub,
+                qb,
+                nq,
+                wheel[:, b],
+                iwheel,
+                loss[b],
+                out[:, b],
+            )
         if k % stride == 0:
             ictl[I_OUT_N] = o + 1
     ictl[I_STEP] = step0 + n_steps

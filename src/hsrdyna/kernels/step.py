@@ -30,9 +30,10 @@ step once the body was split into phases. Only :func:`advance` (its scratch arra
 :func:`reinject` and :func:`shift_window` allocate.
 
 Storage conventions: symmetric banded matrices of half-bandwidth ``bw`` by diagonals
-(``hsrdyna.solver.packing.band_diagonals``), Cholesky factors from ``scipy.linalg.cholesky_banded`` (upper,
-``A = Uᵀ U``) packed by ``hsrdyna.solver.packing.scaled_factor``. Floating-point operations run in a fixed
-order (no fastmath), so a result is bitwise reproducible and equal between the ahead-of-time
+(``hsrdyna.solver.packing.band_diagonals``), Cholesky factors from
+``scipy.linalg.cholesky_banded`` (upper, ``A = Uᵀ U``) packed by
+``hsrdyna.solver.packing.scaled_factor``. Floating-point operations run in a fixed order
+(no fastmath), so a result is bitwise reproducible and equal between the ahead-of-time
 and the JIT build.
 """
 
@@ -296,9 +297,26 @@ def record_case(k, o, stride, N, dofs, eta_s, u, q, nq, wheel, iwheel, loss, out
 
 @njit(cache=True, _nrt=False)
 def predict(
-    par, Md, Cd, cmask, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar, rv,
+    par,
+    Md,
+    Cd,
+    cmask,
+    fac,
+    vmat,
+    vload,
+    u,
+    v,
+    a,
+    q,
+    qd,
+    qdd,
+    p_pad,
+    c_pad,
+    rhs,
+    ustar,
+    rv,
     qstar,
-):  # fmt: skip
+):
     """Phase 3: the states at t + dt without contact, track ``u* = A⁻¹ (M p + C c)`` and
     vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by car, with the Newmark predictors p, c."""
     predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs)
@@ -309,7 +327,7 @@ def predict(
 @njit(cache=True, _nrt=False)
 def correct(
     par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr, fac, dofs, b
-):  # fmt: skip
+):
     """Phase 5: the states at t + dt with the contact forces ``f``, then the Newmark
     velocities and accelerations.
 
@@ -522,9 +540,25 @@ def note_failure(par, ictl, t, res, x, it):
 
 @njit(cache=True)
 def advance(
-    ictl, par, offsets, rail_dof, carry, bands, fac, vmat, vload, eta, rail, veh, wheel,
-    iwheel, cols, out, points, obs,
-):  # fmt: skip
+    ictl,
+    par,
+    offsets,
+    rail_dof,
+    carry,
+    bands,
+    fac,
+    vmat,
+    vload,
+    eta,
+    rail,
+    veh,
+    wheel,
+    iwheel,
+    cols,
+    out,
+    points,
+    obs,
+):
     """Advance the coupled system ``ictl[I_N_STEPS]`` Newmark steps from global step
     ``ictl[I_STEP0]``.
 
@@ -607,9 +641,26 @@ def advance(
         if not locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
             return OUT_OF_MESH
         predict(
-            par, Md, Cd, cmask, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar,
-            rv, qstar,
-        )  # fmt: skip
+            par,
+            Md,
+            Cd,
+            cmask,
+            fac,
+            vmat,
+            vload,
+            u,
+            v,
+            a,
+            q,
+            qd,
+            qdd,
+            p_pad,
+            c_pad,
+            rhs,
+            ustar,
+            rv,
+            qstar,
+        )
         contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G)
         if nw > 4:  # start the Newton from the forces extrapolated linearly in time
             for j in range(nw):
@@ -639,15 +690,33 @@ def advance(
             note_failure(par, ictl, t, res, xc, it)
             return NON_FINITE if res != res else NOT_CONVERGED
         correct(
-            par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr, fac, dofs,
+            par,
+            N,
+            cols,
+            f,
+            ustar,
+            qstar,
+            vmat,
+            iwheel,
+            u,
+            v,
+            a,
+            q,
+            qd,
+            qdd,
+            W,
+            corr,
+            fac,
+            dofs,
             bload,
-        )  # fmt: skip
+        )
         if not wheels_finite(f, iwheel, q, nq):
             note_failure(par, ictl, t, res, xc, it)
             return NON_FINITE
         if k % ictl[I_STRIDE] == 0:
-            observe(ictl[I_OUT_N], par, points, nodes, rail_dof, u, a, v, qdd, nq, ncar, pguess,
-                    N1, obs)  # fmt: skip
+            observe(
+                ictl[I_OUT_N], par, points, nodes, rail_dof, u, a, v, qdd, nq, ncar, pguess, N1, obs
+            )
         record(k, s, ictl, N, dofs, eta, u, q, nq, wheel, iwheel, out)
     ictl[I_STEP] = step0 + n_steps
     return OK

@@ -423,7 +423,8 @@ def run_length(
 
     The run ends when the trailing wheel is ``scenario.run_out`` past the last excitation
     (the rough zone used, ``irregularity.end_at_zero_crossing`` included; the random zone, a
-    measured profile, the last defect; wheel flats: :mod:`hsrdyna.model.excitation`). Cheap (the checks of
+    measured profile, the last defect; wheel flats: :mod:`hsrdyna.model.excitation`). Cheap
+    (the checks of
     :func:`check_model`, no matrices), so the workflow can call it for every case when it
     plans the jobs.
 

@@ -5,8 +5,8 @@ dotted key, its value and the limit:
 
 * **physical** (:func:`check_physical_case`, shared by the time integrator's
   :func:`hsrdyna.model.build.build_model` and the steady state's
-  :func:`hsrdyna.steady.coupled.linear_steady_state`): finite case values in range, a speed below the
-  track's critical speed;
+  :func:`hsrdyna.steady.coupled.linear_steady_state`): finite case values in range, a speed
+  below the track's critical speed;
 * **excitation** (:func:`check_excitation_crossed`): every wheel crosses the whole rough zone;
 * **resolution** (:func:`resolution_problems`): enough time steps per period, fine elements
   per wavelength and mesh clearance around the wheels; the limits come from the convergence
@@ -219,7 +219,8 @@ def resolution_problems(
 
     ``wavelength_m`` is the shortest length [m] the excitation varies over (the sinusoid's
     wavelength; for the other irregularity kinds see
-    :func:`hsrdyna.model.excitation.shortest_excitation_length`, named ``length_name`` in the messages);
+    :func:`hsrdyna.model.excitation.shortest_excitation_length`, named ``length_name`` in the
+    messages);
     None: only the wheel-on-Hertz-spring period limits the time step.
 
     * time step: at least :data:`MIN_STEPS_PER_PERIOD` steps per ``min(lambda / V, T_H)``;

@@ -130,55 +130,85 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
     daf = run.max_contact_force / (p0_wheel if per_car else P0)
     data_vars = {
         "contact_force": _var(
-            ("time", "wheel"), run.contact_force, "N", "wheel-rail contact force",
+            ("time", "wheel"),
+            run.contact_force,
+            "N",
+            "wheel-rail contact force",
             comment="positive in compression; 0 while the wheel is out of contact",
         ),
         "wheel_displacement": _var(
-            ("time", "wheel"), run.wheel_displacement, "m", "vertical wheel displacement",
+            ("time", "wheel"),
+            run.wheel_displacement,
+            "m",
+            "vertical wheel displacement",
             positive="up",
         ),
         "rail_displacement_at_wheel": _var(
-            ("time", "wheel"), run.rail_displacement_at_wheel, "m",
-            "rail deflection at the contact point", positive="up",
+            ("time", "wheel"),
+            run.rail_displacement_at_wheel,
+            "m",
+            "rail deflection at the contact point",
+            positive="up",
         ),
         "irregularity_at_wheel": _var(
-            ("time", "wheel"), run.irregularity_at_wheel, "m",
-            "rail irregularity at the contact point", positive="up",
+            ("time", "wheel"),
+            run.irregularity_at_wheel,
+            "m",
+            "rail irregularity at the contact point",
+            positive="up",
         ),
         "static_wheel_load": _var(("wheel",), p0_wheel, "N", "static wheel load P0"),
         "daf": _var(
-            ("wheel",), daf, "1", "dynamic amplification factor max_t f / P0",
+            ("wheel",),
+            daf,
+            "1",
+            "dynamic amplification factor max_t f / P0",
             comment="maximum over every time step, not only the stored samples",
         ),
-        "max_contact_force": _var(("wheel",), run.max_contact_force, "N",
-                                  "maximum contact force over the run"),
-        "min_contact_force": _var(("wheel",), run.min_contact_force, "N",
-                                  "minimum contact force over the run"),
-        "contact_loss": _flag(("wheel",), run.min_contact_force <= 0.0,
-                              "the wheel lost contact at least once"),
-        "contact_loss_fraction": _var(("wheel",), run.loss_fraction, "1",
-                                      "fraction of time steps out of contact"),
+        "max_contact_force": _var(
+            ("wheel",), run.max_contact_force, "N", "maximum contact force over the run"
+        ),
+        "min_contact_force": _var(
+            ("wheel",), run.min_contact_force, "N", "minimum contact force over the run"
+        ),
+        "contact_loss": _flag(
+            ("wheel",), run.min_contact_force <= 0.0, "the wheel lost contact at least once"
+        ),
+        "contact_loss_fraction": _var(
+            ("wheel",), run.loss_fraction, "1", "fraction of time steps out of contact"
+        ),
         "rail_deflection_snapshot": _var(
-            ("snapshot_time", "x_rel"), snap_w, "m", "rail deflection along the track",
+            ("snapshot_time", "x_rel"),
+            snap_w,
+            "m",
+            "rail deflection along the track",
             positive="up",
         ),
-    }  # fmt: skip
+    }
     coords = {
         # model time, not a calendar instant: no axis "T" or standard_name (module docstring)
         "time": _coord(("time",), run.time, "s", "time since the start of the run"),
         "wheel": xr.Variable(
-            ("wheel",), wheel,
+            ("wheel",),
+            wheel,
             attrs={"units": "1", "long_name": f"wheelset number (1 leads, {nw} trails)"},
         ),
-        "wheel_offset": _coord(("wheel",), offsets, "m",
-                               "wheel position relative to the car centre" if n_cars == 1 else
-                               "wheel position relative to the centre of car 1"),
-        "snapshot_time": _coord(("snapshot_time",), snap_t, "s",
-                                "time of the rail snapshot since the start of the run"),
+        "wheel_offset": _coord(
+            ("wheel",),
+            offsets,
+            "m",
+            "wheel position relative to the car centre"
+            if n_cars == 1
+            else "wheel position relative to the centre of car 1",
+        ),
+        "snapshot_time": _coord(
+            ("snapshot_time",), snap_t, "s", "time of the rail snapshot since the start of the run"
+        ),
         "x_rel": _coord(("x_rel",), x_rel, "m", "position relative to the car centre"),
-        "snapshot_x": _coord(("snapshot_time", "x_rel"), snap_x, "m",
-                             "track position x of the snapshot point"),
-    }  # fmt: skip
+        "snapshot_x": _coord(
+            ("snapshot_time", "x_rel"), snap_x, "m", "track position x of the snapshot point"
+        ),
+    }
     data_vars.update(observation_variables(model, run, n_cars))
     coords.update(observation_coords(model, n_cars))
     attrs = {
@@ -232,17 +262,30 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
 def observation_coords(model: Model, n_cars: int) -> dict[str, xr.Variable]:
     """Coordinates ``car``, ``bogie``, ``wheel_car`` and (with observation points) ``point``."""
     coords = {
-        "car": xr.Variable(("car",), np.arange(1, n_cars + 1),
-                           attrs={"units": "1", "long_name": "car number (1 leads)"}),
-        "bogie": xr.Variable(("bogie",), np.arange(1, 2 * n_cars + 1),
-                             attrs={"units": "1", "long_name": "bogie number (1 leads)"}),
-        "wheel_car": xr.Variable(("wheel",), np.repeat(np.arange(1, n_cars + 1), 4),
-                                 attrs={"units": "1", "long_name": "car of the wheelset"}),
-    }  # fmt: skip
+        "car": xr.Variable(
+            ("car",),
+            np.arange(1, n_cars + 1),
+            attrs={"units": "1", "long_name": "car number (1 leads)"},
+        ),
+        "bogie": xr.Variable(
+            ("bogie",),
+            np.arange(1, 2 * n_cars + 1),
+            attrs={"units": "1", "long_name": "bogie number (1 leads)"},
+        ),
+        "wheel_car": xr.Variable(
+            ("wheel",),
+            np.repeat(np.arange(1, n_cars + 1), 4),
+            attrs={"units": "1", "long_name": "car of the wheelset"},
+        ),
+    }
     pts = model.config.output.observation_points
     if pts:
-        coords["point"] = _coord(("point",), np.asarray(pts, dtype=float), "m",
-                                 "track position x of the observation point")  # fmt: skip
+        coords["point"] = _coord(
+            ("point",),
+            np.asarray(pts, dtype=float),
+            "m",
+            "track position x of the observation point",
+        )
     return coords
 
 
@@ -253,35 +296,56 @@ def observation_variables(model: Model, run: RunResult, n_cars: int) -> dict[str
     if obs is None:
         return {}
     h = split_observation(obs, len(pts), n_cars)
-    cover = ("recorded while the computational window covers the bay centred on the point; "
-             "0 before the window arrives and after it has left")  # fmt: skip
+    cover = (
+        "recorded while the computational window covers the bay centred on the point; "
+        "0 before the window arrives and after it has left"
+    )
     ground_name, ground_comment = _ground_text(model.config.track, cover)
     out = {
         "car_body_acceleration": _var(
-            ("time", "car"), h.car_body_acceleration, "m s-2",
-            "vertical (bounce) acceleration of the car body at its centre", positive="up",
+            ("time", "car"),
+            h.car_body_acceleration,
+            "m s-2",
+            "vertical (bounce) acceleration of the car body at its centre",
+            positive="up",
         ),
         "bogie_acceleration": _var(
-            ("time", "bogie"), h.bogie_acceleration, "m s-2",
-            "vertical (bounce) acceleration of the bogie frame at its centre", positive="up",
+            ("time", "bogie"),
+            h.bogie_acceleration,
+            "m s-2",
+            "vertical (bounce) acceleration of the bogie frame at its centre",
+            positive="up",
         ),
-    }  # fmt: skip
+    }
     if pts:
-        out.update({
-            "rail_displacement_at_point": _var(
-                ("time", "point"), h.rail_displacement, "m",
-                "rail deflection at the observation point", positive="up", comment=cover,
-            ),
-            "rail_acceleration_at_point": _var(
-                ("time", "point"), h.rail_acceleration, "m s-2",
-                "rail vertical acceleration at the observation point", positive="up",
-                comment=cover,
-            ),
-            "ground_force": _var(
-                ("time", "point"), h.ground_force, "N", ground_name, positive="down",
-                comment=ground_comment,
-            ),
-        })  # fmt: skip
+        out.update(
+            {
+                "rail_displacement_at_point": _var(
+                    ("time", "point"),
+                    h.rail_displacement,
+                    "m",
+                    "rail deflection at the observation point",
+                    positive="up",
+                    comment=cover,
+                ),
+                "rail_acceleration_at_point": _var(
+                    ("time", "point"),
+                    h.rail_acceleration,
+                    "m s-2",
+                    "rail vertical acceleration at the observation point",
+                    positive="up",
+                    comment=cover,
+                ),
+                "ground_force": _var(
+                    ("time", "point"),
+                    h.ground_force,
+                    "N",
+                    ground_name,
+                    positive="down",
+                    comment=ground_comment,
+                ),
+            }
+        )
     return out
 
 
@@ -294,9 +358,11 @@ def _ground_text(track: TrackParams, cover: str) -> tuple[str, str]:
             "(z_b upward positive; that sleeper's subgrade values); "
             + cover.replace("the bay centred", f"the {ground_bay(track):g} m bay centred"),
         )
-    return ("force into the ground over one sleeper bay centred on the point",
-            f"continuous track: -integral of (k w + c dw/dt) dx over {GROUND_BAY:g} m centred "
-            "on the point; " + cover)  # fmt: skip
+    return (
+        "force into the ground over one sleeper bay centred on the point",
+        f"continuous track: -integral of (k w + c dw/dt) dx over {GROUND_BAY:g} m centred "
+        "on the point; " + cover,
+    )
 
 
 def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:

@@ -143,19 +143,24 @@ def spectra_dataset(ds: xr.Dataset, f_min: float = 1.0, f_max: float | None = No
             levels.append(sp.level)
             centre = sp.centre
         out[f"{name}_level"] = xr.Variable(
-            ("band", other), np.array(levels).T,
-            attrs={"units": "dB", "long_name": f"one-third-octave band level of {name}",
-                   "reference_value": ref_text,
-                   "comment": "10 log10(band mean square / reference^2); periodogram of the "
-                              "whole record integrated over IEC 61260-1 base-10 bands; NaN "
-                              "where the band is narrower than 1 / record length"},
-        )  # fmt: skip
+            ("band", other),
+            np.array(levels).T,
+            attrs={
+                "units": "dB",
+                "long_name": f"one-third-octave band level of {name}",
+                "reference_value": ref_text,
+                "comment": "10 log10(band mean square / reference^2); periodogram of the "
+                "whole record integrated over IEC 61260-1 base-10 bands; NaN "
+                "where the band is narrower than 1 / record length",
+            },
+        )
     coords = {}
     if centre is not None:
         coords["band"] = xr.Variable(
-            ("band",), centre,
+            ("band",),
+            centre,
             attrs={"units": "Hz", "long_name": "exact mid-band frequency (IEC 61260-1 base 10)"},
-        )  # fmt: skip
+        )
     for c in ("point", "car", "bogie"):
         if c in ds.coords:
             coords[c] = ds[c].variable

@@ -1,9 +1,10 @@
 """Point receptance of the finite-element track: ``(K + i omega C - omega^2 M) u = F``.
 
-The matrices are those the time integrator uses (:func:`hsrdyna.physics.supports.assemble_track` on a
-long fixed mesh), so the receptance shows the track the solver sees: on discrete track the
-full-track resonance (rail and sleepers on the ballast and subgrade), the rail-on-pad
-resonance and the pinned-pinned resonance of the rail between sleepers.
+The matrices are those the time integrator uses
+(:func:`hsrdyna.physics.supports.assemble_track` on a long fixed mesh), so the receptance shows
+the track the solver sees: on discrete track the full-track resonance (rail and sleepers on the
+ballast and subgrade), the rail-on-pad resonance and the pinned-pinned resonance of the rail
+between sleepers.
 """
 
 from __future__ import annotations

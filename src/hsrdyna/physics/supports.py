@@ -61,10 +61,17 @@ __all__ = [
 
 SUPPORT_DOFS = 2  #: DOFs per rail seat: sleeper z_s, ballast z_b
 _VALUE_NAMES = (
-    "pad_stiffness", "pad_damping", "sleeper_mass", "ballast_stiffness", "ballast_damping",
-    "ballast_mass", "subgrade_stiffness", "subgrade_damping", "ballast_shear_stiffness",
+    "pad_stiffness",
+    "pad_damping",
+    "sleeper_mass",
+    "ballast_stiffness",
+    "ballast_damping",
+    "ballast_mass",
+    "subgrade_stiffness",
+    "subgrade_damping",
+    "ballast_shear_stiffness",
     "ballast_shear_damping",
-)  # fmt: skip
+)
 
 
 @dataclass(frozen=True)
@@ -213,8 +220,7 @@ def track_content(track: TrackParams, mesh: Mesh) -> bytes:
     if is_uniform(track):
         return b""
     if track.support == "discrete":
-        x = _sleeper_positions(mesh.nodes[_is_sleeper(mesh.nodes, track.sleepers)],
-                               track.sleepers)  # fmt: skip
+        x = _sleeper_positions(mesh.nodes[_is_sleeper(mesh.nodes, track.sleepers)], track.sleepers)
     else:
         x = 0.5 * (mesh.nodes[1:] + mesh.nodes[:-1])
     return _section_index(track, x).tobytes()
@@ -231,14 +237,16 @@ def assemble_track(mesh: Mesh, track: TrackParams) -> tuple[TrackMatrices, Track
         if is_uniform(track):
             return assemble(mesh, track.rail, track.foundation), layout
         k, c = element_foundation(track, mesh)
-        return _assemble_general(mesh.offsets.tobytes(), track.rail, k.tobytes(), c.tobytes(),
-                                 None, b""), layout  # fmt: skip
+        return _assemble_general(
+            mesh.offsets.tobytes(), track.rail, k.tobytes(), c.tobytes(), None, b""
+        ), layout
     layout = discrete_layout(mesh, track.sleepers)
     vals = sleeper_values(track, mesh.nodes[layout.sleeper_node])
     table = np.stack([vals[k] for k in _VALUE_NAMES]).tobytes()
     zeros = np.zeros(mesh.n_nodes - 1).tobytes()
-    return _assemble_general(mesh.offsets.tobytes(), track.rail, zeros, zeros,
-                             layout.sleeper_node.tobytes(), table), layout  # fmt: skip
+    return _assemble_general(
+        mesh.offsets.tobytes(), track.rail, zeros, zeros, layout.sleeper_node.tobytes(), table
+    ), layout
 
 
 @lru_cache(maxsize=128)
@@ -285,8 +293,13 @@ def _assemble_general(
     edofs = np.stack([rd[:-1], rd[:-1] + 1, rd[1:], rd[1:] + 1], axis=1)
     for a in range(4):
         for b in range(a, 4):
-            add(edofs[:, a], edofs[:, b], mr * HtH[:, a, b], c_el * HtH[:, a, b],
-                EI * BtB[:, a, b] + k_el * HtH[:, a, b])  # fmt: skip
+            add(
+                edofs[:, a],
+                edofs[:, b],
+                mr * HtH[:, a, b],
+                c_el * HtH[:, a, b],
+                EI * BtB[:, a, b] + k_el * HtH[:, a, b],
+            )
     if sleeper_nodes is not None and layout.sleeper_node.size:
         r = rd[layout.sleeper_node]
         zs, zb = layout.sleeper_dof, layout.sleeper_dof + 1
@@ -349,8 +362,11 @@ def ground_support(
     if abs(xs[j] - x) > 0.5 * track.sleepers.spacing + 1e-9:
         raise ValueError(f"no sleeper of the mesh near x = {x} m")
     vals = sleeper_values(track, xs[j : j + 1])
-    return (int(layout.ballast_dof[j]), float(vals["subgrade_stiffness"][0]),
-            float(vals["subgrade_damping"][0]))  # fmt: skip
+    return (
+        int(layout.ballast_dof[j]),
+        float(vals["subgrade_stiffness"][0]),
+        float(vals["subgrade_damping"][0]),
+    )
 
 
 def foundation_of(track: TrackParams, x: float) -> FoundationParams:

@@ -56,8 +56,9 @@ def _eisenmann_lines(ax, speeds: np.ndarray) -> None:
         label = f"Eisenmann φ = {phi:g} ({_QUALITY_NAMES[quality]}), t = 3"
         ax.plot(v[inside], e[inside], color="0.4", lw=1.0, ls="--", label=label)
         ax.plot(v[~inside], e[~inside], color="0.4", lw=1.0, ls=":")
-        ax.annotate(f"φ = {phi:g}", (v[-1], e[-1]), fontsize=7, color="0.3", ha="right",
-                    va="bottom")  # fmt: skip
+        ax.annotate(
+            f"φ = {phi:g}", (v[-1], e[-1]), fontsize=7, color="0.3", ha="right", va="bottom"
+        )
 
 
 def stats_figure(stats: pd.DataFrame) -> Figure:
@@ -75,10 +76,12 @@ def stats_figure(stats: pd.DataFrame) -> Figure:
         daf_mean=("daf_mean", "max"), daf_q95=("daf_q95", "max"), daf_q99_7=("daf_q99_7", "max")
     )
     panels = (
-        (stats[stats["wheel"] == stats["wheel"].min()].set_index([*combos, "speed_kmh"]),
-         f"wheel {int(stats['wheel'].min())} (front)"),
+        (
+            stats[stats["wheel"] == stats["wheel"].min()].set_index([*combos, "speed_kmh"]),
+            f"wheel {int(stats['wheel'].min())} (front)",
+        ),
         (worst, "worst wheel"),
-    )  # fmt: skip
+    )
     n = int(stats["n"].min())
     for ax, (data, title) in zip(axes, panels, strict=True):
         data = data.reset_index()
@@ -87,12 +90,17 @@ def stats_figure(stats: pd.DataFrame) -> Figure:
             values = values if isinstance(values, tuple) else (values,)
             color = f"C{k % 10}"
             v = group["speed_kmh"].to_numpy(float)
-            ax.plot(v, group["daf_mean"], color=color, lw=1.6, marker="o", ms=3,
-                    label=(_label(values, combos) + ": mean") if combos else "mean")  # fmt: skip
-            ax.fill_between(v, group["daf_mean"], group["daf_q95"], color=color, alpha=0.30,
-                            lw=0)  # fmt: skip
-            ax.fill_between(v, group["daf_q95"], group["daf_q99_7"], color=color, alpha=0.12,
-                            lw=0)  # fmt: skip
+            ax.plot(
+                v,
+                group["daf_mean"],
+                color=color,
+                lw=1.6,
+                marker="o",
+                ms=3,
+                label=(_label(values, combos) + ": mean") if combos else "mean",
+            )
+            ax.fill_between(v, group["daf_mean"], group["daf_q95"], color=color, alpha=0.30, lw=0)
+            ax.fill_between(v, group["daf_q95"], group["daf_q99_7"], color=color, alpha=0.12, lw=0)
             ax.plot(v, group["daf_q99_7"], color=color, lw=0.8, ls="-.")
         _eisenmann_lines(ax, stats["speed_kmh"].to_numpy(float))
         ax.set_title(title)
@@ -132,8 +140,9 @@ def axis_figure(table: pd.DataFrame, key: str, speeds_kmh: Sequence[float] | Non
         raise ValueError(f"the study table has no column {column!r} (axis {key})")
     speeds = np.array(sorted(table["speed_kmh"].unique()))
     if speeds_kmh is None:
-        pick = speeds[np.unique(np.round(np.linspace(0, len(speeds) - 1, min(5, len(speeds)))))
-                      .astype(int)]  # fmt: skip
+        pick = speeds[
+            np.unique(np.round(np.linspace(0, len(speeds) - 1, min(5, len(speeds))))).astype(int)
+        ]
     else:
         pick = sorted({nearest(speeds, v) for v in speeds_kmh})
     others = [c for c in table.attrs.get("axes", {}) if c != column]
@@ -147,9 +156,15 @@ def axis_figure(table: pd.DataFrame, key: str, speeds_kmh: Sequence[float] | Non
                 sub = sub[sub["wheel"] == front]
             grouped = sub.groupby([column, *others], sort=True)["daf"].max().reset_index()
             for j, (_, g) in enumerate(grouped.groupby(others) if others else [((), grouped)]):
-                ax.plot(g[column], g["daf"], marker="o", ms=3, color=f"C{k % 10}",
-                        ls=("-", "--", ":", "-.")[j % 4],
-                        label=f"{v:g} km/h" if j == 0 else None)  # fmt: skip
+                ax.plot(
+                    g[column],
+                    g["daf"],
+                    marker="o",
+                    ms=3,
+                    color=f"C{k % 10}",
+                    ls=("-", "--", ":", "-.")[j % 4],
+                    label=f"{v:g} km/h" if j == 0 else None,
+                )
         ax.set_title(title)
         ax.set_xlabel(f"{key} [{unit or '1'}]")
         ax.grid(True, alpha=0.3)
@@ -199,8 +214,14 @@ def speed_figure(table: pd.DataFrame, wheels: Sequence[int] | None = None) -> Fi
         groups = sub.groupby(combos, sort=True) if combos else [((), sub)]
         for k, (values, g) in enumerate(groups):
             values = values if isinstance(values, tuple) else (values,)
-            ax.plot(g["speed_kmh"], g["daf"], marker="o", ms=3, color=f"C{k % 10}",
-                    label=_label(values, combos) or None)  # fmt: skip
+            ax.plot(
+                g["speed_kmh"],
+                g["daf"],
+                marker="o",
+                ms=3,
+                color=f"C{k % 10}",
+                label=_label(values, combos) or None,
+            )
         ax.set_title(f"wheel {int(wheel)}")
         ax.grid(True, alpha=0.3)
         ax.set_xlabel("speed V [km/h]")

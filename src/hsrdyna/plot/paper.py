@@ -8,7 +8,8 @@
 - Figure 6: DAF vs speed for each amplitude a at λ = 1 m, front and rear panels.
 
 Every function returns a :class:`matplotlib.figure.Figure` (no pyplot state, no display
-needed); :func:`hsrdyna.plot.save.save_figure` writes PNG and PDF without timestamps in their metadata.
+needed); :func:`hsrdyna.plot.save.save_figure` writes PNG and PDF without timestamps in
+their metadata.
 Plots show displacements in mm and forces in kN; the data stay SI.
 """
 

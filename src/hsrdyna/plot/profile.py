@@ -2,7 +2,8 @@
 
 A front end (matplotlib): :func:`profile_figure` draws a sampled rail profile eta(x) [mm] and,
 on log-log axes, its Welch estimate ``G(Omega)`` [m^2/(rad/m)] (one-sided, of the spatial
-angular frequency ``Omega = 2 pi / lambda`` [rad/m]; :func:`hsrdyna.physics.irregularity.estimate_psd`)
+angular frequency ``Omega = 2 pi / lambda`` [rad/m];
+:func:`hsrdyna.physics.irregularity.estimate_psd`)
 beside the target spectrum of a random profile. :func:`hsrdyna.plot.save.save_figure` writes it.
 """
 

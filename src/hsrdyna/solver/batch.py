@@ -42,8 +42,20 @@ from hsrdyna.solver.state import RunResult, Snapshot, State, rest_state
 __all__ = ["batch_groups", "integrate_batch", "integrate_many"]
 
 #: the packed arrays that must be equal for cases to share the batched kernel
-_SHARED = ("par", "offsets", "rail_dof", "carry", "bands", "fac", "vmat", "vload", "iwheel",
-           "points", "x0", "ridx")  # fmt: skip
+_SHARED = (
+    "par",
+    "offsets",
+    "rail_dof",
+    "carry",
+    "bands",
+    "fac",
+    "vmat",
+    "vload",
+    "iwheel",
+    "points",
+    "x0",
+    "ridx",
+)
 
 
 def _shared_digest(pk: PackedCase, model: Model) -> str:
@@ -54,8 +66,18 @@ def _shared_digest(pk: PackedCase, model: Model) -> str:
         h.update(name.encode())
         h.update(str(arr.shape).encode())
         h.update(arr.tobytes())
-    h.update(repr((pk.stride, sorted(pk.repack.items()), model.window, model.time_step,
-                   model.speed, model.config.output.snapshot_times)).encode())  # fmt: skip
+    h.update(
+        repr(
+            (
+                pk.stride,
+                sorted(pk.repack.items()),
+                model.window,
+                model.time_step,
+                model.speed,
+                model.config.output.snapshot_times,
+            )
+        ).encode()
+    )
     return h.hexdigest()
 
 
@@ -103,8 +125,7 @@ def integrate_many(
     statics = list(statics) if statics is not None else [None] * len(models)
     results: list[RunResult | SolverError | None] = [None] * len(models)
     for group in batch_groups(models, max_batch):
-        runs = integrate_batch([models[i] for i in group], [statics[i] for i in group],
-                               chunk_steps)  # fmt: skip
+        runs = integrate_batch([models[i] for i in group], [statics[i] for i in group], chunk_steps)
         for i, run in zip(group, runs, strict=True):
             results[i] = run
     return results  # type: ignore[return-value]
@@ -138,8 +159,10 @@ def integrate_batch(
         return []
     statics = list(statics) if statics is not None else [None] * len(models)
     try:
-        statics = [s if s is not None else static_equilibrium(m)
-                   for m, s in zip(models, statics, strict=True)]  # fmt: skip
+        statics = [
+            s if s is not None else static_equilibrium(m)
+            for m, s in zip(models, statics, strict=True)
+        ]
         return _run_batch(models, statics, chunk_steps)
     except (SolverError, _BatchFailed):
         return _one_at_a_time(models, statics, chunk_steps)
@@ -173,8 +196,10 @@ def _run_batch(models: list[Model], statics: list[StaticState], chunk_steps: int
     key = _shared_digest(ref, model0)
     for pk, m in zip(packs[1:], models[1:], strict=True):
         if _shared_digest(pk, m) != key:
-            raise ValueError("integrate_batch: the cases do not share their operators; group "
-                             "them with hsrdyna.solver.batch.batch_groups")  # fmt: skip
+            raise ValueError(
+                "integrate_batch: the cases do not share their operators; group "
+                "them with hsrdyna.solver.batch.batch_groups"
+            )
     kern = backend.load_batch_kernels()
     B = len(models)
     nw = ref.x0.size
@@ -231,9 +256,27 @@ def _run_batch(models: list[Model], statics: list[StaticState], chunk_steps: int
         ictl[abi.I_N_STEPS] = m
         ictl[abi.I_STEP0] = step
         status = kern.advance_batch(
-            ictl, par, ref.offsets, ref.rail_dof, ref.carry, bands, fac, ref.vmat, ref.vload,
-            eta, rail, veh, wheel, iwheel, loss, newton, cols, out, ref.points, obs,
-        )  # fmt: skip
+            ictl,
+            par,
+            ref.offsets,
+            ref.rail_dof,
+            ref.carry,
+            bands,
+            fac,
+            ref.vmat,
+            ref.vload,
+            eta,
+            rail,
+            veh,
+            wheel,
+            iwheel,
+            loss,
+            newton,
+            cols,
+            out,
+            ref.points,
+            obs,
+        )
         if status != abi.OK:
             raise _BatchFailed(status)
         step = int(ictl[abi.I_STEP])
@@ -248,8 +291,22 @@ def _run_batch(models: list[Model], statics: list[StaticState], chunk_steps: int
         if done:
             for lane in done:
                 c = active[lane]
-                results[c] = _result(models[c], packs[c], statics[c], lane, ictl, par, rail,
-                                     veh, wheel, loss, newton, out, obs, snapshots[c])  # fmt: skip
+                results[c] = _result(
+                    models[c],
+                    packs[c],
+                    statics[c],
+                    lane,
+                    ictl,
+                    par,
+                    rail,
+                    veh,
+                    wheel,
+                    loss,
+                    newton,
+                    out,
+                    obs,
+                    snapshots[c],
+                )
             keep = [lane for lane in range(len(active)) if lane not in done]
             active = [active[lane] for lane in keep]
             rail = np.ascontiguousarray(rail[:, keep])
@@ -263,8 +320,9 @@ def _run_batch(models: list[Model], statics: list[StaticState], chunk_steps: int
     return results
 
 
-def _result(model, pk, static, lane, ictl, par, rail, veh, wheel, loss, newton, out, obs,
-            snapshots) -> RunResult:  # fmt: skip
+def _result(
+    model, pk, static, lane, ictl, par, rail, veh, wheel, loss, newton, out, obs, snapshots
+) -> RunResult:
     """Case ``lane``'s RunResult, as :func:`hsrdyna.solver.newmark.integrate` returns it."""
     n_out = pk.n_out
     k_out = int(ictl[abi.I_OUT_N])
@@ -290,5 +348,5 @@ def _result(model, pk, static, lane, ictl, par, rail, veh, wheel, loss, newton, 
         static=static,
         final=State(
             u, v, acc, q, qd, qdd, wheel[abi.W_FORCE, lane].copy(), float(par[abi.P_ORIGIN])
-        ),  # fmt: skip
+        ),
     )

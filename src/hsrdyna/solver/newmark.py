@@ -10,9 +10,10 @@ Two solvers of the same discrete equations:
   laws), O(number of DOFs) per step, and runs in the compiled kernel of :mod:`hsrdyna.kernels.step`.
   In mode window the mesh pattern is shifted and the rail state re-injected (
   :func:`hsrdyna.kernels.step.reinject`) whenever the train has moved one re-injection interval.
-* :func:`hsrdyna.solver.reference.integrate_reference` — the paper's Fig. 2 written plainly: Newton-Raphson on the whole
-  monolithic system with its full tangent (``A + Σ k_t b bᵀ``) refactorised every iteration, in
-  numpy/scipy. Slow; kept to verify the fast path (fixed mesh only).
+* :func:`hsrdyna.solver.reference.integrate_reference` — the paper's Fig. 2 written plainly:
+  Newton-Raphson on the whole monolithic system with its full tangent (``A + Σ k_t b bᵀ``)
+  refactorised every iteration, in numpy/scipy. Slow; kept to verify the fast path (fixed
+  mesh only).
 
 Newmark constants follow the paper's eq. 14 with ``alpha`` (β in most texts) and ``delta``
 (γ): ``a0 = 1/(α dt²)``, ``a1 = δ/(α dt)``, ``a2 = 1/(α dt)``, ``a3 = 1/(2α) - 1``,

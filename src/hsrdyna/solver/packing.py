@@ -280,16 +280,46 @@ def pack_case(model: Model, initial: State, corrector: str = "auto") -> PackedCa
     obs = np.zeros((n_out, abi.N_OBS_POINT * npt + 3 * len(cars)))
     ground = None
     if discrete and npt:
-        ground = sleeper_ground_force(points, initial.origin + offsets, layout, initial.u,
-                                      initial.v)  # fmt: skip
+        ground = sleeper_ground_force(
+            points, initial.origin + offsets, layout, initial.u, initial.v
+        )
     obs[0] = observation_row(
-        points[abi.PT_X], initial.origin + offsets, initial.u[ridx], initial.v[ridx],
-        initial.a[ridx], initial.qdd, len(cars), cfg.track.foundation, bay, ground,
-    )  # fmt: skip
+        points[abi.PT_X],
+        initial.origin + offsets,
+        initial.u[ridx],
+        initial.v[ridx],
+        initial.a[ridx],
+        initial.qdd,
+        len(cars),
+        cfg.track.foundation,
+        bay,
+        ground,
+    )
     return PackedCase(
-        ictl, par, offsets, rail_dof, carry, bands, fac, vmat, vload, rail, veh, wheel, iwheel,
-        cols, out, points, obs, x0, ridx, stride, n_out, repack, a,
-    )  # fmt: skip
+        ictl,
+        par,
+        offsets,
+        rail_dof,
+        carry,
+        bands,
+        fac,
+        vmat,
+        vload,
+        rail,
+        veh,
+        wheel,
+        iwheel,
+        cols,
+        out,
+        points,
+        obs,
+        x0,
+        ridx,
+        stride,
+        n_out,
+        repack,
+        a,
+    )
 
 
 def pack_track(tr: TrackMatrices, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -112,7 +112,12 @@ def rest_state(model: Model, static: StaticState) -> State:
     """The state at rest in the static equilibrium ``static``, on the mesh at t = 0."""
     nv0 = static.vehicle.size
     return State(
-        u=static.rail, v=np.zeros_like(static.rail), a=np.zeros_like(static.rail),
-        q=static.vehicle, qd=np.zeros(nv0), qdd=np.zeros(nv0), f=static.contact_force,
+        u=static.rail,
+        v=np.zeros_like(static.rail),
+        a=np.zeros_like(static.rail),
+        q=static.vehicle,
+        qd=np.zeros(nv0),
+        qdd=np.zeros(nv0),
+        f=static.contact_force,
         origin=model.mesh.origin,
-    )  # fmt: skip
+    )

@@ -337,7 +337,7 @@ def steady_state_grid(
         },
         coords=coords,
         attrs={
-            "method": "hsrdyna.steady.analytic: linearised frequency-domain steady state (docs/model.md §9)"
+            "method": "hsrdyna.steady: linearised frequency-domain steady state (docs/model.md §9)"
         },
     )
     return ds

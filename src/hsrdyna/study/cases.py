@@ -528,7 +528,8 @@ def config_from_physics(physics: Mapping[str, Any]) -> Config:
 
 
 def case_steps(cfg: Config, case: Case) -> int:
-    """Newmark steps of one case, as the solver will run it (:func:`hsrdyna.model.build.run_length`).
+    """Newmark steps of one case, as the solver will run it
+    (:func:`hsrdyna.model.build.run_length`).
 
     Cheap (no matrices are built), for planning job resources.
     """

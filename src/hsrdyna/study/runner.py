@@ -37,7 +37,8 @@ def run_cases(
 
     Every output path is checked before the first case is solved
     (:func:`hsrdyna.fileio.check_output_path`). Each file is written atomically
-    (:func:`hsrdyna.outputs.dataset.write_netcdf`), so an interrupted batch leaves only complete files;
+    (:func:`hsrdyna.outputs.dataset.write_netcdf`), so an interrupted batch leaves only complete
+    files;
     the temporary files a killed earlier write of these same outputs left behind are removed
     first. Each case is solved with its own config (:meth:`Case.config`: the extra-axis
     values of ``study.axes`` applied).
@@ -105,8 +106,10 @@ def run_cases(
         _remove_stale_temporaries_of(path)
     written: list[Path] = []
     failures: list[SolverError] = []
-    todo = [(i, case, path) for i, (case, path) in enumerate(zip(cases, out_paths, strict=True),
-                                                            start=1)]  # fmt: skip
+    todo = [
+        (i, case, path)
+        for i, (case, path) in enumerate(zip(cases, out_paths, strict=True), start=1)
+    ]
     for i, case, path in todo:
         if path in done:
             log.info("[%d/%d] %s: %s exists, skipped", i, len(cases), case.label(), path)
@@ -128,12 +131,17 @@ def run_cases(
             ds = to_dataset(models[k], run)
             write_netcdf(ds, path)
             daf = ", ".join(f"{float(x):.4f}" for x in np.asarray(ds["daf"].values))
-            log.info("[%d/%d] %s: DAF %s, %.2f s -> %s", i, len(cases), case.label(), daf,
-                     share, path)  # fmt: skip
+            log.info(
+                "[%d/%d] %s: DAF %s, %.2f s -> %s", i, len(cases), case.label(), daf, share, path
+            )
             written.append(path)
     if failures:
-        log.error("%d of %d cases failed; the %d others are written", len(failures),
-                  len(cases), len(written))  # fmt: skip
+        log.error(
+            "%d of %d cases failed; the %d others are written",
+            len(failures),
+            len(cases),
+            len(written),
+        )
         raise failures[0]
     return written
 

@@ -45,7 +45,8 @@ def fe_static_deflection(
     """Static rail deflection [m] under a downward point load, by the project's Hermite FE.
 
     A uniform mesh on ``[-half_length, half_length]`` (free ends, far from the load) from
-    :func:`hsrdyna.physics.track.uniform_mesh`; the banded K of :func:`hsrdyna.physics.track.assemble`
+    :func:`hsrdyna.physics.track.uniform_mesh`; the banded K of
+    :func:`hsrdyna.physics.track.assemble`
     (bending + consistent Winkler foundation) is solved with ``scipy.linalg.solveh_banded``;
     the load and the evaluation use :func:`hsrdyna.physics.track.interpolation_vector`.
 

@@ -75,10 +75,15 @@ SLEEPER_PASSING_TOLERANCE = 0.01  #: V/s force amplitude, default vs dt/4 and h/
 SECTION_TOLERANCE = 1e-3  #: static deflections, window mesh vs long mesh / uniform track [1]
 
 _RIGID = {
-    "pad_stiffness": 1e13, "pad_damping": 0.0, "sleeper_mass": 0.0, "ballast_stiffness": 0.0,
-    "ballast_damping": 0.0, "ballast_mass": 0.0, "subgrade_stiffness": 0.0,
+    "pad_stiffness": 1e13,
+    "pad_damping": 0.0,
+    "sleeper_mass": 0.0,
+    "ballast_stiffness": 0.0,
+    "ballast_damping": 0.0,
+    "ballast_mass": 0.0,
+    "subgrade_stiffness": 0.0,
     "subgrade_damping": 0.0,
-}  # fmt: skip
+}
 
 
 def discrete_config(cfg: Config) -> Config:
@@ -114,10 +119,17 @@ def pinned_pinned_check(cfg: Config, n_bays: int = 20) -> pd.DataFrame:
         f = np.sqrt(np.abs(w2)) / (2 * np.pi)
         f_fe = float(f[np.argmin(np.abs(f - f_ref))])
         rel = f_fe / f_ref - 1
-        rows.append({"fine_element_size": h, "elements_per_bay": round(s / h),
-                     "f_fe_hz": f_fe, "f_closed_form_hz": f_ref, "rel_diff": rel,
-                     "tolerance": PINNED_PINNED_TOLERANCE,
-                     "passed": abs(rel) <= PINNED_PINNED_TOLERANCE})  # fmt: skip
+        rows.append(
+            {
+                "fine_element_size": h,
+                "elements_per_bay": round(s / h),
+                "f_fe_hz": f_fe,
+                "f_closed_form_hz": f_ref,
+                "rel_diff": rel,
+                "tolerance": PINNED_PINNED_TOLERANCE,
+                "passed": abs(rel) <= PINNED_PINNED_TOLERANCE,
+            }
+        )
     return pd.DataFrame(rows)
 
 
@@ -152,8 +164,9 @@ def continuous_limit_check(
     from hsrdyna.steady.analytic import winkler_deflection
 
     base = cfg.track.sleepers
-    k_series = 1.0 / (1.0 / base.pad_stiffness + 1.0 / base.ballast_stiffness
-                      + 1.0 / base.subgrade_stiffness)  # fmt: skip
+    k_series = 1.0 / (
+        1.0 / base.pad_stiffness + 1.0 / base.ballast_stiffness + 1.0 / base.subgrade_stiffness
+    )
     k = k_series / base.spacing
     P = 1e5
     EI = cfg.track.rail.bending_stiffness
@@ -162,22 +175,36 @@ def continuous_limit_check(
     for s in spacings:
         n = max(1, math.ceil(s / 0.1 - 1e-9))
         scale = s / base.spacing
-        c = cfg.replace({
-            "track.support": "discrete", "track.mesh.fine_element_size": s / n,
-            "solver.reinjection_interval": s * math.ceil(1.0 / s),
-            "track.sleepers": {"spacing": s, "first": 0.0,
-                               "pad_stiffness": base.pad_stiffness * scale,
-                               "ballast_stiffness": base.ballast_stiffness * scale,
-                               "subgrade_stiffness": base.subgrade_stiffness * scale},
-        })  # fmt: skip
+        c = cfg.replace(
+            {
+                "track.support": "discrete",
+                "track.mesh.fine_element_size": s / n,
+                "solver.reinjection_interval": s * math.ceil(1.0 / s),
+                "track.sleepers": {
+                    "spacing": s,
+                    "first": 0.0,
+                    "pad_stiffness": base.pad_stiffness * scale,
+                    "ballast_stiffness": base.ballast_stiffness * scale,
+                    "subgrade_stiffness": base.subgrade_stiffness * scale,
+                },
+            }
+        )
         mesh = discrete_fixed_mesh(-25.0, 25.0, s / n, c.track.sleepers)
         for where, x in (("on a sleeper", 0.0), ("mid-span", s / 2)):
             w = -float(static_deflection(c, mesh, x, np.array([x]), P)[0])
             rel = w / w_ref - 1
-            rows.append({"spacing": s, "load": where, "k_series_per_spacing": k,
-                         "w_discrete_m": w, "w_winkler_m": w_ref, "rel_diff": rel,
-                         "tolerance": CONTINUOUS_LIMIT_TOLERANCE,
-                         "passed": abs(rel) <= CONTINUOUS_LIMIT_TOLERANCE})  # fmt: skip
+            rows.append(
+                {
+                    "spacing": s,
+                    "load": where,
+                    "k_series_per_spacing": k,
+                    "w_discrete_m": w,
+                    "w_winkler_m": w_ref,
+                    "rel_diff": rel,
+                    "tolerance": CONTINUOUS_LIMIT_TOLERANCE,
+                    "passed": abs(rel) <= CONTINUOUS_LIMIT_TOLERANCE,
+                }
+            )
     return pd.DataFrame(rows)
 
 
@@ -209,19 +236,29 @@ def sleeper_passing_check(cfg: Config, speed_kmh: float = 200.0) -> pd.DataFrame
     d = cfg if cfg.track.support == "discrete" else discrete_config(cfg)
     d = d.replace({"solver.allow_unresolved": True})
     dt, h = d.solver.time_step, d.track.mesh.fine_element_size
-    variants = {"default": {}, "dt/4": {"solver.time_step": dt / 4},
-                "h/2": {"track.mesh.fine_element_size": h / 2}}  # fmt: skip
+    variants = {
+        "default": {},
+        "dt/4": {"solver.time_step": dt / 4},
+        "h/2": {"track.mesh.fine_element_size": h / 2},
+    }
     rows = []
     ref = None
     for name, ov in variants.items():
         amp, peak, vs = _sleeper_harmonic(d.replace(ov), speed_kmh)
         ref = amp if ref is None else ref
         rel = amp / ref - 1
-        rows.append({"variant": name, "speed_kmh": speed_kmh, "peak_hz": peak, "v_over_s_hz": vs,
-                     "amplitude_n": amp, "rel_diff": rel,
-                     "tolerance": SLEEPER_PASSING_TOLERANCE,
-                     "passed": abs(rel) <= SLEEPER_PASSING_TOLERANCE
-                     and abs(peak / vs - 1) < 0.02})  # fmt: skip
+        rows.append(
+            {
+                "variant": name,
+                "speed_kmh": speed_kmh,
+                "peak_hz": peak,
+                "v_over_s_hz": vs,
+                "amplitude_n": amp,
+                "rel_diff": rel,
+                "tolerance": SLEEPER_PASSING_TOLERANCE,
+                "passed": abs(rel) <= SLEEPER_PASSING_TOLERANCE and abs(peak / vs - 1) < 0.02,
+            }
+        )
     return pd.DataFrame(rows)
 
 
@@ -237,34 +274,52 @@ def section_step_check(cfg: Config, ratio: float = 4.0, far: float = 12.0) -> pd
 
     d = cfg if cfg.track.support == "discrete" else discrete_config(cfg)
     sp = d.track.sleepers
-    stiff = {"pad_stiffness": sp.pad_stiffness * ratio,
-             "ballast_stiffness": sp.ballast_stiffness * ratio,
-             "subgrade_stiffness": sp.subgrade_stiffness * ratio}  # fmt: skip
+    stiff = {
+        "pad_stiffness": sp.pad_stiffness * ratio,
+        "ballast_stiffness": sp.ballast_stiffness * ratio,
+        "subgrade_stiffness": sp.subgrade_stiffness * ratio,
+    }
     step = d.replace({"track.sections": [{"start": 0.0, "end": 200.0, "sleepers": stiff}]})
     uniform_stiff = d.replace({"track.sleepers": stiff})
     h = d.track.mesh.fine_element_size
     x_step = sp.first - sp.spacing * math.floor(sp.first / sp.spacing)  # first sleeper >= 0
     long = discrete_fixed_mesh(-60.0, 60.0, h, sp)
-    win = discrete_window_mesh(d.track.mesh, sp, np.array([-8.75, -6.25, 6.25, 8.75]),
-                               d.solver.reinjection_interval)  # fmt: skip
+    win = discrete_window_mesh(
+        d.track.mesh, sp, np.array([-8.75, -6.25, 6.25, 8.75]), d.solver.reinjection_interval
+    )
     x_eval = np.array([x_step - 1.2, x_step, x_step + 1.2])
     rows = []
 
     def row(what: str, a: np.ndarray, b: np.ndarray) -> dict[str, object]:
         rel = float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
-        return {"check": what, "w_m": float(a[1]), "w_reference_m": float(b[1]),
-                "rel_diff": rel, "tolerance": SECTION_TOLERANCE,
-                "passed": rel <= SECTION_TOLERANCE}  # fmt: skip
+        return {
+            "check": what,
+            "w_m": float(a[1]),
+            "w_reference_m": float(b[1]),
+            "rel_diff": rel,
+            "tolerance": SECTION_TOLERANCE,
+            "passed": rel <= SECTION_TOLERANCE,
+        }
 
-    rows.append(row("at the step: window mesh vs long fixed mesh",
-                    static_deflection(step, win, x_step, x_eval),
-                    static_deflection(step, long, x_step, x_eval)))  # fmt: skip
-    for name, x, ref in (("soft side", x_step - far, d), ("stiff side", x_step + far,
-                                                          uniform_stiff)):  # fmt: skip
+    rows.append(
+        row(
+            "at the step: window mesh vs long fixed mesh",
+            static_deflection(step, win, x_step, x_eval),
+            static_deflection(step, long, x_step, x_eval),
+        )
+    )
+    for name, x, ref in (
+        ("soft side", x_step - far, d),
+        ("stiff side", x_step + far, uniform_stiff),
+    ):
         xe = x + np.array([-1.2, 0.0, 1.2])
-        rows.append(row(f"{far:g} m on the {name} vs uniform track",
-                        static_deflection(step, long, x, xe),
-                        static_deflection(ref, long, x, xe)))  # fmt: skip
+        rows.append(
+            row(
+                f"{far:g} m on the {name} vs uniform track",
+                static_deflection(step, long, x, xe),
+                static_deflection(ref, long, x, xe),
+            )
+        )
     return pd.DataFrame(rows)
 
 
@@ -312,8 +367,10 @@ class DiscreteCheck:
     @property
     def passed(self) -> bool:
         """Every check shown passed (an absent table counts as not failed)."""
-        ok = all(bool(t.passed.all()) for t in
-                 (self.pinned_pinned, self.continuous_limit, self.section_step))  # fmt: skip
+        ok = all(
+            bool(t.passed.all())
+            for t in (self.pinned_pinned, self.continuous_limit, self.section_step)
+        )
         if self.sleeper_passing is not None:
             ok = ok and bool(self.sleeper_passing.passed.all())
         if self.window is not None:

@@ -146,8 +146,13 @@ def tracks_p2_figure(check: TracksCheck) -> Figure:
     fig = Figure(figsize=(10, 4), layout="tight")
     ax1, ax2 = fig.subplots(1, 2)
     first = df[df.half_length_m == df.half_length_m.iloc[0]]
-    ax1.plot(first.speed_kmh, first.P2_formula_N / 1e3, "k--", lw=2,
-             label="P2 formula (Jenkins et al. 1974)")  # fmt: skip
+    ax1.plot(
+        first.speed_kmh,
+        first.P2_formula_N / 1e3,
+        "k--",
+        lw=2,
+        label="P2 formula (Jenkins et al. 1974)",
+    )
     for i, (b, d) in enumerate(df.groupby("half_length_m", sort=True)):
         c = f"C{i}"
         ax1.plot(d.speed_kmh, d.peak_N / 1e3, "o-", color=c, label=f"hsrdyna peak, b = {b:g} m")
@@ -158,8 +163,11 @@ def tracks_p2_figure(check: TracksCheck) -> Figure:
     ax1.axhline(df.P0_N.iloc[0] / 1e3, color="0.6", lw=0.8)
     ax1.set_xlabel("speed [km/h]")
     ax1.set_ylabel("peak contact force, wheel 1 [kN]")
-    ax1.set_title(f"dipped joint 2α = {2e3 * df.half_angle_rad.iloc[0]:g} mrad "
-                  "(x: contact lost after the peak)", fontsize=9)  # fmt: skip
+    ax1.set_title(
+        f"dipped joint 2α = {2e3 * df.half_angle_rad.iloc[0]:g} mrad "
+        "(x: contact lost after the peak)",
+        fontsize=9,
+    )
     ax1.legend(fontsize=8)
     ax1.grid(alpha=0.3)
     ax2.axhline(1.0, color="k", lw=0.8)

@@ -57,9 +57,23 @@ P2_SPEEDS_KMH: tuple[float, ...] = (50.0, 100.0, 150.0, 200.0, 250.0, 300.0)
 WHEEL_FLAT: dict[str, float] = {"wheel": 1, "length": 0.05, "first_contact": 12.0}
 #: speeds of the flat study [km/h]
 FLAT_SPEEDS_KMH: tuple[float, ...] = (
-    20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0, 90.0, 100.0, 120.0, 140.0, 160.0, 180.0, 200.0,
-    250.0, 300.0,
-)  # fmt: skip
+    20.0,
+    30.0,
+    40.0,
+    50.0,
+    60.0,
+    70.0,
+    80.0,
+    90.0,
+    100.0,
+    120.0,
+    140.0,
+    160.0,
+    180.0,
+    200.0,
+    250.0,
+    300.0,
+)
 #: solver settings of the flat study: 20 steps over the flat at 300 km/h, and the fine mesh
 #: the resolution limits ask for there (docs/limits.md)
 FLAT_SOLVER: dict[str, float] = {"solver.time_step": 2.5e-5, "track.mesh.fine_element_size": 0.125}

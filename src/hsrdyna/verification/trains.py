@@ -86,8 +86,13 @@ def _static_sum(cfg: Config) -> float:
 
 
 def _peaks(cfg: Config, dt: float, h: float) -> dict[str, np.ndarray]:
-    over = {"output.observation_points": [30.0, 35.0], "train.cars": 2, "solver.time_step": dt,
-            "track.mesh.fine_element_size": h, "output.sample_interval": None}  # fmt: skip
+    over = {
+        "output.observation_points": [30.0, 35.0],
+        "train.cars": 2,
+        "solver.time_step": dt,
+        "track.mesh.fine_element_size": h,
+        "output.sample_interval": None,
+    }
     o = split_observation(integrate(_model(cfg, over)).observation, 2, 2)
     names = ("ground_force", "rail_acceleration", "car_body_acceleration", "bogie_acceleration")
     return {k: np.abs(getattr(o, k)).max(axis=0) for k in names}
@@ -131,31 +136,57 @@ def train_checks(cfg: Config | None = None) -> pd.DataFrame:
     (None for information rows)."""
     cfg = load_config() if cfg is None else cfg
     rows = [
-        ("identical cars, smooth stiff track: max per-car force difference / P0",
-         _identical(cfg), 1e-5),
-        ("2 cars 50 m apart: ground force vs shifted single-car sum (relative)",
-         _superposition(cfg, 50.0), 1e-3),
-        ("2 cars 25 m apart: the same (information: the cars' interaction via the rail)",
-         _superposition(cfg, 25.0), None),
-        ("static ground force over all bays vs the train's load (relative)",
-         _static_sum(cfg), 1e-6),
-    ]  # fmt: skip
+        (
+            "identical cars, smooth stiff track: max per-car force difference / P0",
+            _identical(cfg),
+            1e-5,
+        ),
+        (
+            "2 cars 50 m apart: ground force vs shifted single-car sum (relative)",
+            _superposition(cfg, 50.0),
+            1e-3,
+        ),
+        (
+            "2 cars 25 m apart: the same (information: the cars' interaction via the rail)",
+            _superposition(cfg, 25.0),
+            None,
+        ),
+        (
+            "static ground force over all bays vs the train's load (relative)",
+            _static_sum(cfg),
+            1e-6,
+        ),
+    ]
     base, fine = _peaks(cfg, 5e-5, 0.25), _peaks(cfg, 1.25e-5, 0.125)
-    tol = {"ground_force": 0.01, "rail_acceleration": 0.02, "car_body_acceleration": 0.02,
-           "bogie_acceleration": 0.02}  # fmt: skip
+    tol = {
+        "ground_force": 0.01,
+        "rail_acceleration": 0.02,
+        "car_body_acceleration": 0.02,
+        "bogie_acceleration": 0.02,
+    }
     for k, t in tol.items():
-        rows.append((f"peak {k}: default vs dt/4 and h/2 (relative)",
-                     float(np.abs(base[k] / fine[k] - 1).max()), t))  # fmt: skip
+        rows.append(
+            (
+                f"peak {k}: default vs dt/4 and h/2 (relative)",
+                float(np.abs(base[k] / fine[k] - 1).max()),
+                t,
+            )
+        )
     peak, fb, df = _bounce(cfg)
     what = f"car body spectrum peak {peak:.3f} Hz vs damped bounce {fb:.3f} Hz"
     rows.append((f"{what}: abs. difference [Hz]", abs(peak - fb), 1.5 * df))
-    rows.append(("2-car window vs long fixed mesh: max DAF difference over the grid corners",
-                 _window_vs_fixed(cfg), 0.005))  # fmt: skip
+    rows.append(
+        (
+            "2-car window vs long fixed mesh: max DAF difference over the grid corners",
+            _window_vs_fixed(cfg),
+            0.005,
+        )
+    )
     return pd.DataFrame(
         [
             {"check": c, "value": v, "tolerance": t, "passed": None if t is None else bool(v <= t)}
             for c, v, t in rows
-        ]  # fmt: skip
+        ]
     )
 
 

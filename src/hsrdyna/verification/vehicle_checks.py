@@ -76,7 +76,8 @@ class VehicleCheck:
 
 
 def vehicle_check(cfg: Config, tolerance: float = 1e-6) -> VehicleCheck:
-    """:func:`hsrdyna.physics.vehicle.eigenfrequencies_rigid_rail` vs :func:`hand_eigenfrequencies`."""
+    """:func:`hsrdyna.physics.vehicle.eigenfrequencies_rigid_rail` vs
+    :func:`hand_eigenfrequencies`."""
     code = eigenfrequencies_rigid_rail(cfg.vehicle)
     hand = hand_eigenfrequencies(cfg.vehicle)
     names = [
