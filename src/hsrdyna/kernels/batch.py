@@ -66,12 +66,11 @@ from hsrdyna.kernels.abi import (
 )
 from hsrdyna.kernels.banded import band_solve, nonzero_diagonals
 from hsrdyna.kernels.contact import flexibility, locate_contacts, solve_contact, trial_penetration
+from hsrdyna.kernels.record import observe, record_case
 from hsrdyna.kernels.step import (
     correct,
     note_failure,
-    observe,
     predictor_load,
-    record_case,
     reinject,
     vehicle_predictor,
     wheels_finite,

@@ -40,7 +40,7 @@ FAILURE_PREFIX = "hsrdyna-build-failure: "  # the same as backend.BUILD_FAILURE_
 
 
 #: the kernel sources (modules of this package), each after the ones it imports
-SOURCES = ("banded", "contact", "step", "batch")
+SOURCES = ("banded", "contact", "record", "step", "batch")
 
 
 def _private_copy(name: str) -> types.ModuleType:

@@ -1,7 +1,7 @@
 """Observation outputs: what reaches the ground at points fixed on the track, and what the
 passengers feel (car-body and bogie bounce accelerations).
 
-At every stored sample the kernel (:func:`hsrdyna.kernels.step.observe`) records, for each
+At every stored sample the kernel (:func:`hsrdyna.kernels.record.observe`) records, for each
 observation point x fixed on the track, the rail displacement and acceleration at x and the
 ground force: the foundation force ``F = -∫ (k w + c ẇ) dx`` over one sleeper bay of length
 :data:`GROUND_BAY` centred on x (positive downward, into the ground; exact for the Hermite
