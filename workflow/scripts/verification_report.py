@@ -14,6 +14,7 @@ from hsrdyna.verification.discrete import (  # noqa: E402
 from hsrdyna.verification.report import gather, render_report  # noqa: E402
 from hsrdyna.verification.settings import settings_from_dict  # noqa: E402
 from hsrdyna.verification.solver_checks import td_fd_check  # noqa: E402
+from hsrdyna.verification.trains import TRAINS_TABLE  # noqa: E402
 
 cfg = config_from_dict(snakemake.params["config"])  # noqa: F821
 settings = settings_from_dict(snakemake.params["settings"])  # noqa: F821
@@ -29,6 +30,8 @@ paths = {
     tables.TRACKS_WHEEL_FLAT: inp["tracks_wheel_flat"],
     DISCRETE_WINDOW_VS_FIXED: inp["discrete_window"],
     DISCRETE_SLEEPER_PASSING: inp["discrete_sleeper_passing"],
+    # written by `hsrdyna verify-trains` (about a minute); the section is shown when it exists
+    TRAINS_TABLE: Path(snakemake.output["report"]).parent / "data" / TRAINS_TABLE,  # noqa: F821
 }
 td = td_fd_check(tables.read_table(inp["td_vs_fd"]), cfg, settings)
 path = render_report(

@@ -41,6 +41,7 @@ from hsrdyna.verification.sections import (
     receptance_section,
     td_fd_section,
     tracks_section,
+    trains_section,
     vehicle_section,
     window_section,
     winkler_section,
@@ -53,6 +54,7 @@ from hsrdyna.verification.solver_checks import (
     comparison_check,
 )
 from hsrdyna.verification.track_checks import TracksCheck, tracks_check
+from hsrdyna.verification.trains import TRAINS_TABLE
 from hsrdyna.verification.vehicle_checks import VehicleCheck, vehicle_check
 
 __all__ = [
@@ -112,6 +114,11 @@ class VerificationData:
         P0 [N].
     tracks : TracksCheck or None
         The real-track kinds (section 8); None when its convergence table is absent.
+    discrete : DiscreteCheck or None
+        The discrete track (section 9).
+    trains : DataFrame or None
+        The table of the trains' checks (section 10, ``hsrdyna verify-trains``); None when
+        its file is absent.
     """
 
     winkler: WinklerCheck
@@ -128,6 +135,7 @@ class VerificationData:
     static_wheel_load: float
     tracks: TracksCheck | None = None
     discrete: DiscreteCheck | None = None
+    trains: pd.DataFrame | None = None
 
 
 def gather(
@@ -150,7 +158,8 @@ def gather(
     td_fd_note : str
         What section 5 says when ``td_fd`` is None.
     """
-    shown = {name: Path(paths.get(name, name)).as_posix() for name in tables.DATA_FILES}
+    names = (*tables.DATA_FILES, TRAINS_TABLE)
+    shown = {name: Path(paths.get(name, name)).as_posix() for name in names}
 
     def read(name: str) -> pd.DataFrame | None:
         path = paths.get(name)
@@ -185,6 +194,7 @@ def gather(
         static_wheel_load=half_vehicle(cfg.vehicle, cfg.scenario.gravity).static_wheel_load,
         tracks=tracks,
         discrete=discrete_check(cfg, paths),
+        trains=read(TRAINS_TABLE),
     )
 
 
@@ -224,6 +234,8 @@ def build_report(
     ]
     if data.discrete is not None:
         sections.append(discrete_section(data.discrete))
+    if data.trains is not None:
+        sections.append(trains_section(data.trains, data.paths[TRAINS_TABLE]))
     summary = markdown_table(
         ["section", "result"],
         [[s.title, "not yet produced" if s.passed is None else mark(s.passed)] for s in sections],
@@ -303,6 +315,6 @@ def write_report(
         cfg = load_config()
     outdir = Path(outdir)
     td = time_domain_check(cfg) if time_domain else None
-    names = (*tables.DATA_FILES, *DISCRETE_FILES)
+    names = (*tables.DATA_FILES, *DISCRETE_FILES, TRAINS_TABLE)
     data = gather(cfg, {name: outdir / "data" / name for name in names}, td_fd=td)
     return render_report(data, outdir, f"hsrdyna verify --outdir {outdir.as_posix()}")

@@ -27,6 +27,7 @@ from hsrdyna.verification.discrete import (
 )
 from hsrdyna.verification.solver_checks import BoundCheck, ComparisonCheck, TdFdCheck
 from hsrdyna.verification.track_checks import TracksCheck
+from hsrdyna.verification.trains import trains_passed, trains_table
 from hsrdyna.verification.vehicle_checks import VehicleCheck
 
 __all__ = [
@@ -40,6 +41,7 @@ __all__ = [
     "receptance_section",
     "td_fd_section",
     "tracks_section",
+    "trains_section",
     "vehicle_section",
     "window_section",
     "winkler_section",
@@ -56,6 +58,7 @@ SECTIONS: dict[str, str] = {
     "window": "Moving window vs fixed mesh",
     "tracks": "Real-track kinds: random profile, dipped joint, wheel flat",
     "discrete": "Discrete track: supports, window and sections",
+    "trains": "Trains and observation outputs",
 }
 #: the number of each section
 NUMBERS: dict[str, int] = {name: i + 1 for i, name in enumerate(SECTIONS)}
@@ -572,3 +575,12 @@ def discrete_section(check: DiscreteCheck) -> Section:
     else:
         body += comparison_body(check.window, path, _text("discrete_window_intro"))
     return Section(_title("discrete"), body, check.passed)
+
+
+def trains_section(table: pd.DataFrame | None, path: str) -> Section:
+    """The trains section from the table of :func:`hsrdyna.verification.trains.train_checks`
+    (``docs/data/verification_trains.csv``, written by ``hsrdyna verify-trains``)."""
+    if table is None:
+        return Section(_title("trains"), _missing(path), None)
+    body = _render("trains", path=path, table=trains_table(table))
+    return Section(_title("trains"), body, trains_passed(table))
