@@ -1,11 +1,16 @@
 """Figures 3-6 of the paper from case files and the study table.
 
-- Figure 3: rail displacement at the contact point of wheel 1 vs time, and its amplitude
-  spectrum (one case, the base case V = 200 km/h, λ = 1 m, a = 0.5 mm).
-- Figure 4: contact force of wheel 1 vs time, and the deformed rail at t = 0.55 s (same case).
-- Figure 5: DAF vs speed for each wavelength λ at a = 0.5 mm, front (wheel 1) and rear
-  (wheel 4) panels.
-- Figure 6: DAF vs speed for each amplitude a at λ = 1 m, front and rear panels.
+- Figure 3 (:func:`rail_displacement_figure`): rail displacement at the contact point of
+  wheel 1 vs time, and its amplitude spectrum (one case, the base case V = 200 km/h,
+  λ = 1 m, a = 0.5 mm).
+- Figure 4 (:func:`contact_force_figure`): contact force of wheel 1 vs time, and the deformed
+  rail at t = 0.55 s (same case).
+- Figure 5 (:func:`daf_by_wavelength_figure`): DAF vs speed for each wavelength λ at
+  a = 0.5 mm, front (wheel 1) and rear (wheel 4) panels.
+- Figure 6 (:func:`daf_by_amplitude_figure`): DAF vs speed for each amplitude a at λ = 1 m,
+  front and rear panels.
+
+``figure3`` ... ``figure6`` are the same functions under the paper's numbers.
 
 Every function returns a :class:`matplotlib.figure.Figure` (no pyplot state, no display
 needed); :func:`hsrdyna.plot.save.save_figure` writes PNG and PDF without timestamps in
@@ -39,12 +44,16 @@ __all__ = [
     "FIGURE_NAMES",
     "FIGURE_SOURCES",
     "amplitude_spectrum",
+    "contact_force_figure",
+    "daf_by_amplitude_figure",
+    "daf_by_wavelength_figure",
     "figure3",
     "figure4",
     "figure5",
     "figure6",
     "figure_options",
     "draw_figure",
+    "rail_displacement_figure",
     "save_figure",
     "study_figures",
 ]
@@ -95,7 +104,7 @@ def amplitude_spectrum(t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.nda
     return np.fft.rfftfreq(y.size, dt.mean()), amp
 
 
-def figure3(ds: xr.Dataset, max_frequency_hz: float | None = None) -> Figure:
+def rail_displacement_figure(ds: xr.Dataset, max_frequency_hz: float | None = None) -> Figure:
     """Figure 3: rail displacement at wheel 1 vs time and its amplitude spectrum.
 
     Parameters
@@ -132,7 +141,7 @@ def figure3(ds: xr.Dataset, max_frequency_hz: float | None = None) -> Figure:
     return fig
 
 
-def figure4(ds: xr.Dataset, snapshot_time: float = 0.55) -> Figure:
+def contact_force_figure(ds: xr.Dataset, snapshot_time: float = 0.55) -> Figure:
     """Figure 4: contact force of wheel 1 vs time and the deformed rail at ``snapshot_time``.
 
     Panel (b) draws the rail where the computational window covers it at that instant. The
@@ -238,7 +247,7 @@ def _daf_vs_speed(
     return fig
 
 
-def figure5(df: pd.DataFrame, amplitude_mm: float = 0.5) -> Figure:
+def daf_by_wavelength_figure(df: pd.DataFrame, amplitude_mm: float = 0.5) -> Figure:
     """Figure 5: DAF vs speed for each wavelength λ at amplitude ``amplitude_mm`` [mm].
 
     ``df`` is the study table (:func:`hsrdyna.study.daf_table`); the amplitude nearest to
@@ -254,7 +263,7 @@ def figure5(df: pd.DataFrame, amplitude_mm: float = 0.5) -> Figure:
     )
 
 
-def figure6(df: pd.DataFrame, wavelength_m: float = 1.0) -> Figure:
+def daf_by_amplitude_figure(df: pd.DataFrame, wavelength_m: float = 1.0) -> Figure:
     """Figure 6: DAF vs speed for each amplitude a at wavelength ``wavelength_m`` [m]."""
     return _daf_vs_speed(
         df,
@@ -274,7 +283,14 @@ def _figure(**kwargs: Any) -> Figure:
     return Figure(**kwargs)
 
 
-_FIGURES: dict[int, Callable[..., Figure]] = {3: figure3, 4: figure4, 5: figure5, 6: figure6}
+_FIGURES: dict[int, Callable[..., Figure]] = {
+    3: rail_displacement_figure,
+    4: contact_force_figure,
+    5: daf_by_wavelength_figure,
+    6: daf_by_amplitude_figure,
+}
+#: the paper's numbers as names (the study's figure files are named so: fig3.png ...)
+figure3, figure4, figure5, figure6 = (_FIGURES[n] for n in (3, 4, 5, 6))
 
 
 def figure_options(number: int, cfg: Config) -> dict[str, float]:
