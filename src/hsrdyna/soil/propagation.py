@@ -1,0 +1,548 @@
+"""Ground-borne vibration at surface receivers by superposition of point-load responses.
+
+Model (one-way): sources ``j`` are vertical point loads ``F_j(t)`` [N], positive **down**, on
+the surface at ``(x_j, 0)``; receivers are surface points ``(x_r, y_r)``, ``y_r ≥ 0``. With
+``H(r, f)`` [m/N] the surface Green's function (vertical displacement, positive down, for a
+unit downward harmonic load, ``e^{+iωt}``), the receiver velocity, positive **up** like every
+displacement in hsrdyna, is
+
+    ``V_r(f) = -iω Σ_j H(r_rj, f) F_j(f)``,  ``r_rj = sqrt((x_r - x_j)² + y_r²)``,
+
+evaluated with real FFTs of the zero-padded forces (:func:`propagate_to_receivers`). This
+module does not compute ``H``: it takes either a callable ``green(distance_m, frequency_hz)
+-> complex (n_distance, n_frequency)`` evaluated at the exact distances and FFT frequencies,
+or a :class:`GreenTable` on a distance grid and a regular frequency grid from 0 Hz, which is
+interpolated (:func:`interpolate_green`).
+
+No wrap-around: the circular convolution of the FFT equals the linear one when the padded
+record is longer than the record plus the duration of the longest impulse response. The
+record is extended by :func:`record_extension` ``= r_max / c_min + t_decay`` (the slowest wave
+from the farthest source, then the decay of the soil's response) and rounded up to a fast FFT
+length; the forces are taken as zero after the record. What of the impulse response is still
+left beyond the extension is measured and returned (:func:`tail_fraction`).
+
+Interpolation of a table: in distance, 4-point Lagrange (cubic) interpolation of ``r H(r, f)``
+(which removes the ``1/r`` of the static near field, Boussinesq's ``H ∝ 1/r``), then ``/ r``;
+in frequency, 4-point Lagrange on the regular grid, one-sided at 0 Hz (hysteretic damping
+makes ``H`` non-analytic at ``f = 0``) and at the top. The error is fourth order in the
+steps: for a wave ``e^{-iωr/c}`` through a resonance (``tests/test_propagation.py``), with
+``N`` table points per wavelength the largest relative error is 8.5e-3, 5.3e-4, 3.3e-5 for
+``N`` = 8, 16, 32; in frequency, with ``N`` points per ``1/T`` (``T`` = travel time plus
+decay time constant) 7.0e-2, 7.7e-3, 5.5e-4 for ``N`` = 6, 12, 25. A table must therefore
+sample ``H`` at ``Δf ≪ 1/T``; :func:`interpolation_error_estimate` measures the error on the
+table itself and :func:`propagate_to_receivers` refuses a table whose estimate exceeds
+``max_interpolation_error``. Frequencies above the table's last one are not
+extrapolated: the response is low-passed by a cosine taper (1 below ``taper · f_max``, 0 at
+``f_max``) and the share of the force spectrum above the taper's start is returned, or, with
+``above_table="refuse"``, a record whose Nyquist frequency exceeds the table is refused.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import scipy.fft as sfft
+import scipy.sparse as sps
+
+__all__ = [
+    "GreenTable",
+    "ReceiverResponse",
+    "tabulate_green",
+    "lagrange_weights",
+    "interpolate_green",
+    "interpolation_error_estimate",
+    "record_extension",
+    "lowpass_taper",
+    "tail_fraction",
+    "propagate_to_receivers",
+]
+
+GreenFunction = Callable[[np.ndarray, np.ndarray], np.ndarray]
+
+
+@dataclass(frozen=True)
+class GreenTable:
+    """``H(r, f)`` tabulated on distances and a regular frequency grid from 0 Hz.
+
+    Attributes
+    ----------
+    distance_m : ndarray (n_distance,)
+        Strictly increasing distances [m], all ``> 0``.
+    frequency_hz : ndarray (n_frequency,)
+        ``k Δf``, ``k = 0 ... n_frequency - 1`` [Hz] (at least 4 frequencies).
+    values : complex ndarray (n_distance, n_frequency)
+        ``H`` [m/N], positive down for a downward load, ``e^{+iωt}``.
+    """
+
+    distance_m: np.ndarray
+    frequency_hz: np.ndarray
+    values: np.ndarray
+
+    def __post_init__(self) -> None:
+        r = np.asarray(self.distance_m, dtype=float)
+        f = np.asarray(self.frequency_hz, dtype=float)
+        h = np.asarray(self.values, dtype=complex)
+        if r.ndim != 1 or r.size < 1 or not np.all(np.isfinite(r)) or r[0] <= 0:
+            raise ValueError(f"distance_m must be 1-D, finite and > 0 [m], got {r!r}")
+        if np.any(np.diff(r) <= 0):
+            raise ValueError("distance_m must be strictly increasing")
+        if f.ndim != 1 or f.size < 4 or f[0] != 0.0:
+            raise ValueError(
+                f"frequency_hz must be a regular grid from 0 Hz with at least 4 frequencies, "
+                f"got {f[:4]!r}... ({f.size} values)"
+            )
+        df = f[1]
+        if df <= 0 or not np.allclose(f, df * np.arange(f.size), rtol=0, atol=1e-9 * f[-1]):
+            raise ValueError("frequency_hz must be regular: f_k = k Δf")
+        if h.shape != (r.size, f.size):
+            raise ValueError(f"values must have shape {(r.size, f.size)}, got {h.shape}")
+        if not np.all(np.isfinite(h)):
+            raise ValueError("values must be finite (no NaN or infinite H)")
+        object.__setattr__(self, "distance_m", r)
+        object.__setattr__(self, "frequency_hz", f)
+        object.__setattr__(self, "values", h)
+
+    @property
+    def f_max(self) -> float:
+        """The last tabulated frequency [Hz]."""
+        return float(self.frequency_hz[-1])
+
+
+@dataclass(frozen=True)
+class ReceiverResponse:
+    """Result of :func:`propagate_to_receivers`.
+
+    Attributes
+    ----------
+    time_s : ndarray (n_total,)
+        Sample times of the extended record [s] (``t0 + n dt``).
+    velocity : ndarray (n_total, n_receiver)
+        Vertical surface velocity [m/s], positive up.
+    n_record : int
+        Samples of the given record; the rest is the extension.
+    extension_s : float
+        By how much the record was extended [s] (the rule rounded up to a fast FFT length).
+    required_extension_s : float
+        What the rule asked for [s].
+    max_distance_m : ndarray (n_receiver,)
+        Largest source distance of each receiver [m].
+    tail_fraction : ndarray (n_receiver,)
+        Share of the energy of the velocity impulse response at each receiver's largest
+        distance that arrives after the extension (NaN when not checked).
+    lowpass_hz : tuple of float or None
+        ``(start, end)`` of the cosine taper applied, or None.
+    force_fraction_above_lowpass : float
+        Share of the forces' spectral energy above the taper's start (0 without taper).
+    interpolation_error : tuple of float
+        :func:`interpolation_error_estimate` of the table (distance, frequency); NaN for a
+        callable (evaluated exactly).
+    """
+
+    time_s: np.ndarray
+    velocity: np.ndarray
+    n_record: int
+    extension_s: float
+    required_extension_s: float
+    max_distance_m: np.ndarray
+    tail_fraction: np.ndarray
+    lowpass_hz: tuple[float, float] | None
+    force_fraction_above_lowpass: float
+    interpolation_error: tuple[float, float]
+
+
+def tabulate_green(
+    green: GreenFunction, distance_m: np.ndarray, frequency_hz: np.ndarray
+) -> GreenTable:
+    """Evaluate a Green's function callable once on a table.
+
+    Parameters
+    ----------
+    green : callable
+        ``green(distance_m, frequency_hz) -> complex (n_distance, n_frequency)`` [m/N].
+    distance_m, frequency_hz : ndarray
+        The grids (see :class:`GreenTable`).
+    """
+    r = np.asarray(distance_m, dtype=float)
+    f = np.asarray(frequency_hz, dtype=float)
+    return GreenTable(r, f, np.asarray(green(r, f), dtype=complex))
+
+
+def lagrange_weights(nodes: np.ndarray, x: np.ndarray, name: str = "x") -> sps.csr_matrix:
+    """Sparse weights of 4-point Lagrange interpolation from ``nodes`` to ``x``.
+
+    Each ``x`` uses the 4 nodes around its interval (one-sided at the ends; fewer when there
+    are fewer than 4 nodes). ``x`` outside ``[nodes[0], nodes[-1]]`` is refused.
+
+    Returns
+    -------
+    scipy.sparse.csr_matrix (len(x), len(nodes))
+    """
+    nodes = np.asarray(nodes, dtype=float)
+    x = np.asarray(x, dtype=float)
+    n = nodes.size
+    tol = 1e-12 * max(1.0, abs(nodes[-1]))
+    if np.any(x < nodes[0] - tol) or np.any(x > nodes[-1] + tol) or not np.all(np.isfinite(x)):
+        bad = x[(x < nodes[0] - tol) | (x > nodes[-1] + tol) | ~np.isfinite(x)]
+        raise ValueError(
+            f"{name} {bad[:3].tolist()} outside the tabulated range [{nodes[0]}, {nodes[-1]}]"
+        )
+    m = min(4, n)
+    i = np.clip(np.searchsorted(nodes, x, side="right") - 1, 0, n - 1)
+    start = np.clip(i - (m // 2 - 1), 0, n - m)
+    idx = start[:, None] + np.arange(m)[None, :]
+    xn = nodes[idx]
+    w = np.ones(idx.shape)
+    for a in range(m):
+        for b in range(m):
+            if a != b:
+                w[:, a] *= (x - xn[:, b]) / (xn[:, a] - xn[:, b])
+    rows = np.repeat(np.arange(x.size), m)
+    return sps.csr_matrix((w.ravel(), (rows, idx.ravel())), shape=(x.size, n))
+
+
+def interpolate_green(
+    table: GreenTable, distance_m: np.ndarray, frequency_hz: np.ndarray
+) -> np.ndarray:
+    """``H`` at any distances and frequencies inside a table [m/N].
+
+    Cubic (4-point Lagrange) in distance on ``r H`` and in frequency on the regular grid.
+
+    Returns
+    -------
+    complex ndarray (len(distance_m), len(frequency_hz))
+    """
+    r = np.atleast_1d(np.asarray(distance_m, dtype=float))
+    f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+    hd = _distance_interp(table, r)
+    wf = lagrange_weights(table.frequency_hz, f, "frequency_hz")
+    return np.asarray(wf @ hd.T).T
+
+
+def _distance_interp(table: GreenTable, r: np.ndarray) -> np.ndarray:
+    wd = lagrange_weights(table.distance_m, r, "distance")
+    rh = table.distance_m[:, None] * table.values
+    return np.asarray(wd @ rh) / r[:, None]
+
+
+def interpolation_error_estimate(
+    table: GreenTable, distance_m: np.ndarray, f_max_hz: float | None = None
+) -> tuple[float, float]:
+    """Estimated error of :func:`interpolate_green` on a table, in distance and in frequency.
+
+    Each is measured on the table itself: every other node is dropped, the dropped nodes are
+    interpolated from the rest, and the largest difference (relative to the largest ``|H|``
+    of its row or column) is divided by 8 (a fourth-order method at twice the step has 16
+    times the error asymptotically; 8 keeps the estimate above the true error also before
+    the asymptotic range: measured 8.8e-3 against 7.7e-3 and 9.7e-4 against 5.5e-4 in
+    frequency, 1.7e-3 against 5.3e-4 in distance, on a travelling wave through a resonance).
+    Only the distance range
+    ``[min(distance_m), max(distance_m)]`` and the frequencies up to ``f_max_hz`` count.
+
+    Returns
+    -------
+    (error_in_distance, error_in_frequency) : tuple of float
+        Relative errors (0 when there are too few nodes to tell: fewer than 8).
+    """
+    d = np.asarray(distance_m, dtype=float)
+    r, f, h = table.distance_m, table.frequency_hz, table.values
+    fm = f[-1] if f_max_hz is None else min(float(f_max_hz), f[-1])
+    fsel = f <= fm * (1 + 1e-12)
+    lo, hi = np.searchsorted(r, d.min(), "right") - 1, np.searchsorted(r, d.max(), "left")
+    rsel = np.arange(max(lo - 2, 0), min(hi + 3, r.size))
+    err_d = 0.0
+    if rsel.size >= 8:
+        rs, hs = r[rsel], (r[:, None] * h)[rsel][:, fsel]
+        even, odd = rs[::2], rs[1::2]
+        odd_in = odd[odd <= even[-1]]
+        approx = lagrange_weights(even, odd_in) @ hs[::2]
+        scale = np.abs(hs).max(axis=0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            e = np.abs(approx - hs[1::2][: odd_in.size]).max(axis=0) / scale
+        err_d = float(np.nanmax(np.where(scale > 0, e, 0.0))) / 8
+    err_f = 0.0
+    fi = np.nonzero(fsel)[0]
+    if fi.size >= 8:
+        rows = _distance_interp(table, np.unique(np.clip(np.linspace(d.min(), d.max(), 9),
+                                                         r[0], r[-1])))[:, fi]  # fmt: skip
+        even, odd = f[fi][::2], f[fi][1::2]
+        odd_in = odd[odd <= even[-1]]
+        approx = (lagrange_weights(even, odd_in) @ rows[:, ::2].T).T
+        scale = np.abs(rows).max(axis=1)
+        e = np.abs(approx - rows[:, 1::2][:, : odd_in.size]).max(axis=1)
+        err_f = float(np.max(np.where(scale > 0, e / np.where(scale > 0, scale, 1), 0.0))) / 8
+    return err_d, err_f
+
+
+def record_extension(max_distance_m: float, c_min: float, decay_time_s: float) -> float:
+    """How long to extend a record so that no response wraps around [s].
+
+    ``r_max / c_min + t_decay``: the slowest wave from the farthest source reaches the
+    receiver after ``r_max / c_min``; the soil's response then dies out in ``t_decay``.
+
+    Parameters
+    ----------
+    max_distance_m : float
+        Largest source-receiver distance [m].
+    c_min : float
+        Lowest wave speed of the soil [m/s].
+    decay_time_s : float
+        Decay time of the soil's response after the slowest arrival [s], ``≥ 0``.
+    """
+    if not (np.isfinite(max_distance_m) and max_distance_m >= 0):
+        raise ValueError(f"max_distance_m must be finite and >= 0 [m], got {max_distance_m!r}")
+    if not (np.isfinite(c_min) and c_min > 0):
+        raise ValueError(f"c_min must be finite and > 0 [m/s], got {c_min!r}")
+    if not (np.isfinite(decay_time_s) and decay_time_s >= 0):
+        raise ValueError(f"decay_time_s must be finite and >= 0 [s], got {decay_time_s!r}")
+    return float(max_distance_m) / float(c_min) + float(decay_time_s)
+
+
+def lowpass_taper(frequency_hz: np.ndarray, start_hz: float, end_hz: float) -> np.ndarray:
+    """Cosine taper: 1 below ``start_hz``, ``cos²`` down to 0 at ``end_hz``, 0 above."""
+    f = np.asarray(frequency_hz, dtype=float)
+    s = np.clip((f - start_hz) / max(end_hz - start_hz, 1e-300), 0.0, 1.0)
+    return np.cos(0.5 * np.pi * s) ** 2
+
+
+def _green_on_grid(
+    green: GreenTable | GreenFunction, r: np.ndarray, f: np.ndarray, wf: sps.csr_matrix | None
+) -> np.ndarray:
+    """H at distances r (n_u,) on the FFT frequencies f (n_f,) -> (n_f, n_u)."""
+    if isinstance(green, GreenTable):
+        return np.asarray(wf @ _distance_interp(green, r).T)
+    h = np.asarray(green(r, f), dtype=complex)
+    if h.shape != (r.size, f.size):
+        raise ValueError(
+            f"green(distance_m, frequency_hz) must return shape {(r.size, f.size)}, got {h.shape}"
+        )
+    if not np.all(np.isfinite(h)):
+        raise ValueError("green(distance_m, frequency_hz) returned NaN or infinite values")
+    return h.T
+
+
+def _band(green: GreenTable | GreenFunction, f_max_hz: float | None, taper: float, nyq: float,
+          above_table: str) -> tuple[float | None, float | None]:  # fmt: skip
+    """(taper start, taper end) or (None, None) when no low-pass is needed."""
+    f_top = green.f_max if isinstance(green, GreenTable) else f_max_hz
+    if f_top is None or f_top >= nyq:
+        return None, None
+    if above_table == "refuse":
+        raise ValueError(
+            f"the record's Nyquist frequency {nyq} Hz exceeds the Green's function's last "
+            f"frequency {f_top} Hz (above_table='refuse'); resample the forces or allow "
+            f"above_table='lowpass'"
+        )
+    if not 0 < taper < 1:
+        raise ValueError(f"taper must lie in (0, 1), got {taper!r}")
+    return taper * f_top, f_top
+
+
+def tail_fraction(
+    green: GreenTable | GreenFunction,
+    distance_m: float,
+    dt: float,
+    extension_s: float,
+    lowpass_hz: tuple[float, float] | None = None,
+) -> float:
+    """Share of the velocity impulse response's energy that arrives after ``extension_s``.
+
+    The impulse response ``irfft(iω H(r, f))`` at ``r = distance_m`` on a record of
+    ``8 × extension_s``; the energy in ``[extension_s, 4 extension_s]`` over that in
+    ``[0, 4 extension_s]`` (the last half of the periodic record holds what a non-causal
+    damping law puts before ``t = 0`` and is left out).
+    """
+    n = sfft.next_fast_len(max(int(np.ceil(8 * extension_s / dt)), 64), real=True)
+    f = sfft.rfftfreq(n, dt)
+    keep = f <= (lowpass_hz[1] if lowpass_hz else np.inf)
+    if isinstance(green, GreenTable):
+        keep &= f <= green.f_max
+    wf = lagrange_weights(green.frequency_hz, f[keep]) if isinstance(green, GreenTable) else None
+    spec = np.zeros(f.size, dtype=complex)
+    h = _green_on_grid(green, np.array([float(distance_m)]), f[keep], wf)[:, 0]
+    spec[keep] = 2j * np.pi * f[keep] * h
+    if lowpass_hz:
+        spec *= lowpass_taper(f, *lowpass_hz)
+    hv = sfft.irfft(spec, n)
+    e = hv[: n // 2] ** 2
+    m = int(np.ceil(extension_s / dt))
+    total = e.sum()
+    return float(e[m:].sum() / total) if total > 0 else 0.0
+
+
+def propagate_to_receivers(
+    force: np.ndarray,
+    dt: float,
+    source_x: np.ndarray,
+    receiver_x: np.ndarray,
+    receiver_y: np.ndarray,
+    green: GreenTable | GreenFunction,
+    *,
+    c_min: float,
+    decay_time_s: float = 0.5,
+    extension_s: float | None = None,
+    f_max_hz: float | None = None,
+    above_table: Literal["lowpass", "refuse"] = "lowpass",
+    taper: float = 0.8,
+    t0: float = 0.0,
+    check_tail: bool = True,
+    max_interpolation_error: float = 1e-2,
+    max_chunk_bytes: int = 64 * 2**20,
+) -> ReceiverResponse:
+    """Surface velocity at receivers from vertical point loads on the track centreline.
+
+    Parameters
+    ----------
+    force : ndarray (n_time, n_source)
+        Vertical loads [N], positive down, sampled at ``dt`` from ``t0``; zero after the
+        record.
+    dt : float
+        Sample interval [s].
+    source_x : ndarray (n_source,)
+        Source positions along the track [m] (at ``y = 0``).
+    receiver_x, receiver_y : ndarray (n_receiver,)
+        Receiver positions [m]; ``receiver_y ≥ 0``; no receiver on a source.
+    green : GreenTable or callable
+        ``H(r, f)`` [m/N] (positive down, ``e^{+iωt}``); a table is interpolated (module
+        docstring), a callable ``green(distance_m, frequency_hz)`` is evaluated at the exact
+        distances and FFT frequencies.
+    c_min : float
+        Lowest wave speed of the soil [m/s] (for :func:`record_extension`).
+    decay_time_s : float
+        Decay time of the soil's response [s] (for :func:`record_extension`).
+    extension_s : float, optional
+        Extension of the record [s] instead of the rule.
+    f_max_hz : float, optional
+        For a callable: the highest frequency it is valid for [Hz] (default: all FFT
+        frequencies). A table's is its last frequency.
+    above_table : {"lowpass", "refuse"}
+        When the Nyquist frequency exceeds the Green's function's: taper the response to 0
+        over ``[taper f_max, f_max]`` (stated in the result), or refuse.
+    taper : float
+        Start of the taper as a fraction of ``f_max``.
+    t0 : float
+        Time of the first sample [s].
+    check_tail : bool
+        Measure :func:`tail_fraction` at each receiver's largest distance.
+    max_interpolation_error : float
+        Largest allowed :func:`interpolation_error_estimate` of a table (in distance or in
+        frequency) over the distances and frequencies used; above it the table is refused.
+    max_chunk_bytes : int
+        Memory bound of one block of source spectra (sources are processed in chunks).
+
+    Returns
+    -------
+    ReceiverResponse
+    """
+    force = np.asarray(force, dtype=float)
+    if force.ndim != 2 or force.shape[0] < 2:
+        raise ValueError(f"force must be (n_time, n_source) with n_time >= 2, got {force.shape}")
+    if not np.all(np.isfinite(force)):
+        raise ValueError("force must be finite (it holds NaN or infinite values)")
+    dt = float(dt)
+    if not (np.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt must be finite and > 0 [s], got {dt!r}")
+    sx = np.atleast_1d(np.asarray(source_x, dtype=float))
+    rx = np.atleast_1d(np.asarray(receiver_x, dtype=float))
+    ry = np.atleast_1d(np.asarray(receiver_y, dtype=float))
+    if sx.shape != (force.shape[1],) or not np.all(np.isfinite(sx)):
+        raise ValueError(
+            f"source_x must be finite with one entry per force column ({force.shape[1]}), "
+            f"got shape {sx.shape}"
+        )
+    if rx.shape != ry.shape or rx.ndim != 1 or rx.size == 0:
+        raise ValueError(f"receiver_x and receiver_y must be 1-D of one length, got "
+                         f"{rx.shape} and {ry.shape}")  # fmt: skip
+    if not (np.all(np.isfinite(rx)) and np.all(np.isfinite(ry))) or np.any(ry < 0):
+        raise ValueError(f"receiver_y must be finite and >= 0 [m], got {ry.tolist()}")
+    if above_table not in ("lowpass", "refuse"):
+        raise ValueError(f"above_table must be 'lowpass' or 'refuse', got {above_table!r}")
+    if not (isinstance(green, GreenTable) or callable(green)):
+        raise ValueError("green must be a GreenTable or a callable green(distance_m, frequency_hz)")
+    dist = np.hypot(rx[:, None] - sx[None, :], ry[:, None])  # (n_receiver, n_source)
+    if np.any(dist <= 0):
+        r_bad = int(np.nonzero((dist <= 0).any(axis=1))[0][0])
+        raise ValueError(f"receiver {r_bad} at ({rx[r_bad]}, {ry[r_bad]}) m lies on a source "
+                         f"(distance 0: H is singular there)")  # fmt: skip
+    if isinstance(green, GreenTable):
+        lo, hi = green.distance_m[0], green.distance_m[-1]
+        out = (dist < lo) | (dist > hi)
+        if np.any(out):
+            r_bad, j_bad = (int(a[0]) for a in np.nonzero(out))
+            raise ValueError(
+                f"receiver {r_bad}: source {j_bad} at distance {dist[r_bad, j_bad]:.6g} m lies "
+                f"outside the Green's function table [{lo}, {hi}] m"
+            )
+
+    r_max = dist.max(axis=1)
+    required = (
+        record_extension(float(r_max.max()), c_min, decay_time_s)
+        if extension_s is None
+        else float(extension_s)
+    )
+    if not (np.isfinite(required) and required >= 0):
+        raise ValueError(f"extension_s must be finite and >= 0 [s], got {extension_s!r}")
+    n_t, n_s = force.shape
+    n_fft = sfft.next_fast_len(n_t + int(np.ceil(required / dt)), real=True)
+    f = sfft.rfftfreq(n_fft, dt)
+    n_f = f.size
+    lp = _band(green, f_max_hz, taper, 0.5 / dt, above_table)
+    lowpass = None if lp[0] is None else (float(lp[0]), float(lp[1]))
+    keep = f <= (lowpass[1] if lowpass else np.inf)
+    fk = f[keep]
+    wf = lagrange_weights(green.frequency_hz, fk) if isinstance(green, GreenTable) else None
+    interp_err = (np.nan, np.nan)
+    if isinstance(green, GreenTable):
+        interp_err = interpolation_error_estimate(green, dist.ravel(), float(fk[-1]))
+        if max(interp_err) > max_interpolation_error:
+            raise ValueError(
+                f"the Green's function table is too coarse for these distances and "
+                f"frequencies: estimated interpolation error {interp_err[0]:.3g} in distance "
+                f"(step {np.diff(green.distance_m).max():.4g} m) and {interp_err[1]:.3g} in "
+                f"frequency (step {green.frequency_hz[1]:.4g} Hz) > max_interpolation_error = "
+                f"{max_interpolation_error}; refine the table"
+            )
+
+    chunk = max(1, int(max_chunk_bytes // (16 * n_f)))
+    u = np.zeros((int(keep.sum()), rx.size), dtype=complex)  # Σ_j H F_j (down) per receiver
+    e_all = 0.0
+    e_above = 0.0
+    for j0 in range(0, n_s, chunk):
+        fj = sfft.rfft(force[:, j0 : j0 + chunk], n=n_fft, axis=0)
+        if lowpass:
+            p = np.abs(fj) ** 2
+            e_all += float(p.sum())
+            e_above += float(p[f >= lowpass[0]].sum())
+        fj = fj[keep]
+        for r in range(rx.size):
+            # group the sources of this chunk by distance: equal distances share one H
+            d_u, inv = np.unique(np.round(dist[r, j0 : j0 + chunk], 9), return_inverse=True)
+            group = sps.csr_matrix(
+                (np.ones(inv.size), (inv, np.arange(inv.size))), shape=(d_u.size, inv.size)
+            )
+            g = np.asarray(group @ fj.T).T  # (n_keep, n_u): force summed per distance
+            h = _green_on_grid(green, d_u, fk, wf)  # (n_keep, n_u)
+            u[:, r] += np.einsum("fu,fu->f", h, g)
+    spec = np.zeros((n_f, rx.size), dtype=complex)
+    spec[keep] = -2j * np.pi * fk[:, None] * u  # velocity up = iω (−H F_down)
+    if lowpass:
+        spec *= lowpass_taper(f, *lowpass)[:, None]
+    v = sfft.irfft(spec, n_fft, axis=0)
+    ext = (n_fft - n_t) * dt
+    tail = np.full(rx.size, np.nan)
+    if check_tail:
+        tail = np.array([tail_fraction(green, float(rm), dt, ext, lowpass) for rm in r_max])
+    return ReceiverResponse(
+        time_s=t0 + dt * np.arange(n_fft),
+        velocity=v,
+        n_record=n_t,
+        extension_s=ext,
+        required_extension_s=required,
+        max_distance_m=r_max,
+        tail_fraction=tail,
+        lowpass_hz=lowpass,
+        force_fraction_above_lowpass=(e_above / e_all) if e_all > 0 else 0.0,
+        interpolation_error=interp_err,
+    )
