@@ -29,12 +29,12 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from scipy.special import j0
+from scipy.special import binom, gamma, j0, kv
 
 from hsrdyna.soil.flexibility import surface_flexibility
 from hsrdyna.soil.layers import Layer, Soil
 
-__all__ = ["surface_green", "GreenOptions", "lamb_b1"]
+__all__ = ["surface_green", "GreenOptions", "lamb_coefficients"]
 
 from dataclasses import dataclass
 
@@ -65,6 +65,10 @@ class GreenOptions:
     kmax_shear: float = 6.0
     kmax_layer: float = 20.0
     chunk: int = 4096
+    asymptotic_order: int = 3
+    interp_nodes: int = 12
+    interp_panel: float = 1.0
+    taper: float = 0.7
 
 
 #: Smallest damping ratio the quadrature accepts (the poles sit ``~beta k`` off the real axis).
@@ -73,14 +77,68 @@ MIN_DAMPING = 1.0e-3
 _BATCH_POINTS = 200_000
 
 
-def lamb_b1(layer: Layer) -> float:
-    """Second coefficient of the homogeneous flexibility at large ``k``.
+def _ps_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    n = a.size
+    return np.convolve(a, b)[:n]
 
-    ``Hhat = (1 - nu)/(mu k) [1 + b1 (k_s/k)^2 + O(k^-4)]`` with ``q = C_s^2/C_p^2``:
-    ``b1 = -q/2 + (q^2 - 2 q + 3)/(4 (1 - q))`` (expansion of Lamb's denominator).
+
+def _ps_pow(t: np.ndarray, p: float) -> np.ndarray:
+    """(1 + t(x))^p as a truncated power series (t[0] must be 0)."""
+    n = t.size
+    out = np.zeros(n)
+    term = np.zeros(n)
+    term[0] = 1.0
+    coef = 1.0
+    for m in range(n):
+        out += coef * term
+        term = _ps_mul(term, t)
+        coef *= (p - m) / (m + 1)
+    return out
+
+
+def lamb_coefficients(layer: Layer, order: int) -> np.ndarray:
+    """Coefficients ``a_n`` of the homogeneous flexibility at large ``k``.
+
+    ``mu k Hhat = sum_n a_n x^n`` with ``x = k_s^2 / k^2`` (``k_s^2 = rho omega^2 / mu*``), from
+    Lamb's closed form ``mu k Hhat = x sqrt(1 - q x) / D(x)``,
+    ``D = 4 sqrt((1 - q x)(1 - x)) - (2 - x)^2``, ``q = C_s^2 / C_p^2`` (real: the damping
+    factors of both moduli are equal). ``a_0 = 1 - nu``; ``a_1 / a_0 = -q/2 + (q^2 - 2q + 3) /
+    (4 (1 - q))``.
     """
     q = (layer.shear_wave_speed / layer.compression_wave_speed) ** 2
-    return -q / 2.0 + (q * q - 2.0 * q + 3.0) / (4.0 * (1.0 - q))
+    n = order + 2
+    x = np.zeros(n)
+    x[1] = 1.0
+    prod = np.zeros(n)
+    prod[1], prod[2] = -(1.0 + q), q  # (1 - q x)(1 - x) - 1
+    d = 4.0 * _ps_pow(prod, 0.5)
+    d[0] -= 4.0
+    d[1] += 4.0
+    d[2] -= 1.0  # D(x) = 4 sqrt(...) - (4 - 4x + x^2)
+    d1 = d[1:]  # D / x
+    inv = _ps_pow(d1[: order + 1] / d1[0] - np.eye(1, order + 1).ravel(), -1.0) / d1[0]
+    sq = np.zeros(order + 1)
+    sq[1] = -q
+    return _ps_mul(_ps_pow(sq, 0.5), inv)
+
+
+def _regularised(a: np.ndarray, ks2: complex, kappa: float) -> np.ndarray:
+    """Coefficients ``c_n`` with ``sum_n c_n (k^2 + kappa^2)^-(n+1/2)`` matching
+    ``sum_{n>=1} a_n ks2^n k^-(2n+1)`` to order ``k^-(2N+1)``; returns c[1..N] (c[0] = 0)."""
+    order = a.size - 1
+    c = np.zeros(order + 1, dtype=complex)
+    for j in range(1, order + 1):
+        acc = a[j] * ks2**j
+        for n in range(1, j):
+            acc -= c[n] * binom(-(n + 0.5), j - n) * kappa ** (2 * (j - n))
+        c[j] = acc
+    return c
+
+
+def _transform(n: int, r: np.ndarray, kappa: float) -> np.ndarray:
+    """``int_0^inf J0(k r) k (k^2 + kappa^2)^-(n+1/2) dk`` (n >= 1, kappa > 0)."""
+    m = n - 0.5
+    return (r / (2.0 * kappa)) ** m * kv(m, kappa * r) / gamma(m + 1.0)
 
 
 def _panels(k_lo: float, k_hi: float, width_j0: float, rel_pole: float) -> np.ndarray:
@@ -103,6 +161,168 @@ def _panels(k_lo: float, k_hi: float, width_j0: float, rel_pole: float) -> np.nd
         m = int(np.ceil((k_hi - k) / width_j0))
         edges.extend((k + width_j0 * np.arange(1, m + 1)).tolist())
     return np.asarray(edges)
+
+
+def _taper(t: np.ndarray, start: float) -> np.ndarray:
+    """Smooth (C-infinity) window: 1 for t <= start, 0 for t >= 1 (Planck taper)."""
+    out = np.ones_like(t)
+    if start >= 1.0:
+        out[t >= 1.0] = 0.0
+        return out
+    u = (t - start) / (1.0 - start)
+    mid = (u > 0.0) & (u < 1.0)
+    um = u[mid]
+    out[mid] = 1.0 / (1.0 + np.exp(np.minimum(1.0 / (1.0 - um) - 1.0 / um, 700.0)))
+    out[u >= 1.0] = 0.0
+    return out
+
+
+@dataclass(frozen=True)
+class _Asymptote:
+    """``Hhat_a(k)`` per frequency: ``c0 [1/k + sum_n coef_n (k^2 + kappa^2)^-(n+1/2)]``."""
+
+    c0: np.ndarray
+    coef: np.ndarray
+    kappa: np.ndarray
+    order: int
+
+    def __call__(self, j: int, k: np.ndarray) -> np.ndarray:
+        ha = 1.0 / k
+        if self.kappa[j] > 0:
+            q2 = k * k + self.kappa[j] ** 2
+            for m in range(1, self.order + 1):
+                ha = ha + self.coef[j, m] * q2 ** -(m + 0.5)
+        return self.c0[j] * ha
+
+
+@dataclass(frozen=True)
+class _Grid:
+    """Quadrature panels shared by all frequencies, and the flexibility sample points.
+
+    ``nodes``/``weights``: Gauss-Legendre nodes of the fine panels (what ``J0`` is sampled on).
+    The flexibility is evaluated directly at the fine nodes of a ``direct`` panel, and on
+    ``interp_nodes`` Gauss-Legendre nodes of a coarser group of fine panels (width about
+    ``beta_min k``, wide enough for the poles) and interpolated (Lagrange) to its fine nodes.
+    """
+
+    edges: np.ndarray
+    nodes: np.ndarray
+    weights: np.ndarray
+    n: int
+    # groups: (first fine panel, number of fine panels, left edge, right edge)
+    g_first: np.ndarray
+    g_count: np.ndarray
+    g_nodes: np.ndarray  # (G, nc) flexibility nodes
+    g_lagr: list[np.ndarray]  # per group (count*n, nc) Lagrange matrix (empty for direct)
+
+    @classmethod
+    def build(cls, k_lo, k_hi, width_j0, rel_pole, opt: GreenOptions) -> _Grid:
+        edges = _panels(k_lo, k_hi, width_j0, rel_pole)
+        n = opt.nodes
+        x, wt = np.polynomial.legendre.leggauss(n)
+        a = edges[:-1, None]
+        b = edges[1:, None]
+        nodes = (0.5 * (b - a) * x[None, :] + 0.5 * (a + b)).ravel()
+        weights = (0.5 * (b - a) * wt[None, :]).ravel()
+        npan = edges.size - 1
+        width = np.diff(edges)
+        nc = opt.interp_nodes
+        xc, _ = np.polynomial.legendre.leggauss(nc)
+        bary = _bary_weights(xc)
+        firsts, counts, gnodes, lagr = [], [], [], []
+        p = 0
+        flex = opt.interp_panel * rel_pole / max(opt.pole_panel, 1e-300)  # in units of k
+        while p < npan:
+            m = int(flex * edges[p] // width[p]) if width[p] > 0 else 1
+            m = max(1, min(m, npan - p))
+            lo, hi = edges[p], edges[p + m]
+            firsts.append(p)
+            counts.append(m)
+            if m == 1:
+                gnodes.append(np.full(nc, np.nan))
+                lagr.append(np.empty((0, nc)))
+            else:
+                gnodes.append(0.5 * (hi - lo) * xc + 0.5 * (hi + lo))
+                t = (nodes[p * n : (p + m) * n] - 0.5 * (hi + lo)) / (0.5 * (hi - lo))
+                lagr.append(_lagrange(xc, bary, t))
+            p += m
+        return cls(
+            edges, nodes, weights, n, np.array(firsts), np.array(counts), np.array(gnodes), lagr
+        )
+
+    def integrand(self, soil, w, kmax, needs, asym: _Asymptote, taper: float) -> np.ndarray:
+        """``w_i k_i (Hhat - Hhat_a)(k_i) taper / (2 pi)`` on the fine nodes, (nodes, freqs)."""
+        n = self.n
+        # groups used per frequency: those whose first panel starts below k_max
+        g_left = self.edges[self.g_first]
+        ng = np.searchsorted(g_left, kmax, side="left")
+        ng = np.where(needs, np.maximum(ng, 1), 0)
+        last = self.g_first[np.maximum(ng - 1, 0)] + self.g_count[np.maximum(ng - 1, 0)]
+        nk_f = np.where(needs, last * n, 0)
+        nk = int(nk_f.max())
+        g = np.zeros((nk, w.size), dtype=complex)
+        direct = self.g_count == 1
+        # sample points per group: the fine nodes (direct) or the group's own nodes
+        pts = []
+        for gi in range(self.g_first.size):
+            if direct[gi]:
+                p0 = self.g_first[gi]
+                pts.append(self.nodes[p0 * n : (p0 + 1) * n])
+            else:
+                pts.append(self.g_nodes[gi])
+        sizes = np.array([q.size for q in pts])
+        offs = np.concatenate([[0], np.cumsum(sizes)])
+        allpts = np.concatenate(pts) if pts else np.empty(0)
+        order = np.flatnonzero(needs).tolist()
+        batches: list[list[int]] = [[]]
+        count = 0
+        for jf in order:
+            c = int(offs[ng[jf]])
+            if batches[-1] and count + c > _BATCH_POINTS:
+                batches.append([])
+                count = 0
+            batches[-1].append(jf)
+            count += c
+        for batch in batches:
+            if not batch:
+                continue
+            kk = np.concatenate([allpts[: offs[ng[j]]] for j in batch])
+            ww = np.concatenate([np.full(int(offs[ng[j]]), w[j]) for j in batch])
+            hh = surface_flexibility(soil, kk, ww)
+            pos = 0
+            for j in batch:
+                npts = int(offs[ng[j]])
+                kj = kk[pos : pos + npts]
+                vals = (hh[pos : pos + npts] - asym(j, kj)) * kj
+                pos += npts
+                fine = np.empty(int(nk_f[j]), dtype=complex)
+                for gi in range(int(ng[j])):
+                    p0 = self.g_first[gi]
+                    sl = slice(p0 * n, (p0 + self.g_count[gi]) * n)
+                    v = vals[offs[gi] : offs[gi + 1]]
+                    fine[sl] = v if direct[gi] else self.g_lagr[gi] @ v
+                kf = self.nodes[: fine.size]
+                fine *= self.weights[: fine.size] * _taper(kf / kmax[j], taper) / (2.0 * np.pi)
+                g[: fine.size, j] = fine
+        return g
+
+
+def _bary_weights(x: np.ndarray) -> np.ndarray:
+    d = x[:, None] - x[None, :]
+    np.fill_diagonal(d, 1.0)
+    return 1.0 / d.prod(axis=1)
+
+
+def _lagrange(x: np.ndarray, bary: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Lagrange interpolation matrix (len(t), len(x)) (barycentric form, exact at nodes)."""
+    d = t[:, None] - x[None, :]
+    exact = d == 0.0
+    d[exact] = 1.0
+    q = bary[None, :] / d
+    m = q / q.sum(axis=1, keepdims=True)
+    rows = exact.any(axis=1)
+    m[rows] = exact[rows].astype(float)
+    return m
 
 
 def surface_green(
@@ -163,7 +383,6 @@ def surface_green(
 
     top = soil.layers[0]
     nu0 = top.poisson_ratio
-    b1 = lamb_b1(top)
     cs_min = min(layer.shear_wave_speed for layer in soil.layers)
     cp_max = max(layer.compression_wave_speed for layer in soil.layers)
     beta_min = min(layer.damping_ratio for layer in soil.layers)
@@ -179,60 +398,32 @@ def surface_green(
     wpos = w[w > 0]
     k_lo = 0.5 * float(wpos.min()) / cp_max if wpos.size else 0.0
 
-    # analytic part: Boussinesq with the complex modulus + the b1 correction
+    # analytic part: Boussinesq with the complex modulus + the regularised Lamb terms
     mu0 = top.shear_modulus(w)  # (nf,)
     ks2 = top.density * w * w / mu0
     kappa = np.sqrt(np.abs(ks2))
-    kap_safe = np.where(kappa > 0, kappa, 1.0)
     c0 = (1.0 - nu0) / mu0
-    h_an = (
-        c0[None, :]
-        / (2.0 * np.pi)
-        * (
-            1.0 / r[:, None]
-            + b1 * ks2[None, :] * np.where(kappa > 0, np.exp(-np.outer(r, kappa)) / kap_safe, 0.0)
-        )
-    )
+    an = lamb_coefficients(top, opt.asymptotic_order) / (1.0 - nu0)
+    coef = np.zeros((fa.size, opt.asymptotic_order + 1), dtype=complex)
+    h_an = np.empty((r.size, fa.size), dtype=complex)
+    for jf in range(fa.size):
+        h_an[:, jf] = 1.0 / r
+        if kappa[jf] > 0:
+            coef[jf] = _regularised(an, ks2[jf], kappa[jf])
+            for n in range(1, opt.asymptotic_order + 1):
+                h_an[:, jf] += coef[jf, n] * _transform(n, r, kappa[jf])
+    h_an *= c0[None, :] / (2.0 * np.pi)
 
     needs = (kmax > 0) & ~((h_top is None) & (w == 0.0))  # homogeneous static: exact already
     h_num = np.zeros((r.size, fa.size), dtype=complex)
     if np.any(needs):
-        edges = _panels(k_lo, float(kmax[needs].max()), width_j0, opt.pole_panel * beta_min)
-        x, wt = np.polynomial.legendre.leggauss(opt.nodes)
-        a = edges[:-1, None]
-        b = edges[1:, None]
-        nodes = (0.5 * (b - a) * x[None, :] + 0.5 * (a + b)).ravel()
-        weights = (0.5 * (b - a) * wt[None, :]).ravel()
-        # number of nodes per frequency: whole panels whose left edge is below k_max
-        n_f = np.searchsorted(edges[:-1], kmax, side="left") * opt.nodes
-        n_f = np.where(needs, np.maximum(n_f, opt.nodes), 0)
-        nk = int(n_f.max())
-        g = np.zeros((nk, fa.size), dtype=complex)
-        # flexibility in batches of frequencies (memory bound ~ 2e5 points per call)
-        batches: list[list[int]] = [[]]
-        count = 0
-        for jf in np.flatnonzero(needs).tolist():
-            if batches[-1] and count + n_f[jf] > _BATCH_POINTS:
-                batches.append([])
-                count = 0
-            batches[-1].append(jf)
-            count += int(n_f[jf])
-        for batch in batches:
-            if not batch:
-                continue
-            kk = np.concatenate([nodes[: n_f[j]] for j in batch])
-            ww = np.concatenate([np.full(n_f[j], w[j]) for j in batch])
-            hh = surface_flexibility(soil, kk, ww)
-            pos = 0
-            for j in batch:
-                n = int(n_f[j])
-                kj = kk[pos : pos + n]
-                ha = c0[j] * (1.0 / kj + b1 * ks2[j] / (kj * kj + kappa[j] ** 2) ** 1.5)
-                g[:n, j] = (hh[pos : pos + n] - ha) * kj * weights[:n] / (2.0 * np.pi)
-                pos += n
+        grid = _Grid.build(k_lo, float(kmax[needs].max()), width_j0, opt.pole_panel * beta_min, opt)
+        asym = _Asymptote(c0, coef, kappa, opt.asymptotic_order)
+        g = grid.integrand(soil, w, kmax, needs, asym, opt.taper)
+        nk = g.shape[0]
         for s in range(0, nk, opt.chunk):
             e = min(s + opt.chunk, nk)
-            jm = j0(np.outer(r, nodes[s:e]))
+            jm = j0(np.outer(r, grid.nodes[s:e]))
             h_num += jm @ g[s:e].real + 1j * (jm @ g[s:e].imag)
     res = (h_an + h_num)[:, inv]
     neg = f < 0.0
