@@ -52,6 +52,7 @@ __all__ = [
     "ReceiverResponse",
     "tabulate_green",
     "lagrange_weights",
+    "frequency_weights",
     "interpolate_green",
     "interpolation_error_estimate",
     "record_extension",
@@ -182,13 +183,42 @@ def lagrange_weights(nodes: np.ndarray, x: np.ndarray, name: str = "x") -> sps.c
     """
     nodes = np.asarray(nodes, dtype=float)
     x = np.asarray(x, dtype=float)
-    n = nodes.size
     tol = 1e-12 * max(1.0, abs(nodes[-1]))
     if np.any(x < nodes[0] - tol) or np.any(x > nodes[-1] + tol) or not np.all(np.isfinite(x)):
         bad = x[(x < nodes[0] - tol) | (x > nodes[-1] + tol) | ~np.isfinite(x)]
         raise ValueError(
             f"{name} {bad[:3].tolist()} outside the tabulated range [{nodes[0]}, {nodes[-1]}]"
         )
+    return _lagrange_rows(nodes, x)
+
+
+def frequency_weights(table_frequency_hz: np.ndarray, frequency_hz: np.ndarray) -> sps.csr_matrix:
+    """Sparse weights of the frequency interpolation of a table (regular grid from 0 Hz).
+
+    ``f = 0`` takes the 0 Hz node; ``f > 0`` takes 4-point Lagrange interpolation on the nodes
+    ``Δf, 2Δf, ...`` only (extrapolated over ``(0, Δf)``): with hysteretic damping
+    (``sgn ω`` in the moduli) ``H`` jumps at ``f = 0`` (its imaginary part is 0 there and
+    ``≈ −2β Re H`` just above), so no stencil may straddle 0 Hz.
+    """
+    ft = np.asarray(table_frequency_hz, dtype=float)
+    f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+    if np.any(f < 0) or np.any(f > ft[-1] * (1 + 1e-12)) or not np.all(np.isfinite(f)):
+        raise ValueError(
+            f"frequency_hz must lie in the tabulated range [0, {ft[-1]}] Hz, got "
+            f"[{f.min()}, {f.max()}]"
+        )
+    pos = np.nonzero(f > 0)[0]
+    zero = np.nonzero(f <= 0)[0]
+    inner = _lagrange_rows(ft[1:], f[pos]).tocoo()  # nodes Δf, 2Δf, ...; f < Δf extrapolated
+    rows = np.concatenate([zero, pos[inner.row]])
+    cols = np.concatenate([np.zeros(zero.size, dtype=int), inner.col + 1])
+    data = np.concatenate([np.ones(zero.size), inner.data])
+    return sps.csr_matrix((data, (rows, cols)), shape=(f.size, ft.size))
+
+
+def _lagrange_rows(nodes: np.ndarray, x: np.ndarray) -> sps.csr_matrix:
+    """4-point Lagrange weights without a range check (stencils clipped to the nodes)."""
+    n = nodes.size
     m = min(4, n)
     i = np.clip(np.searchsorted(nodes, x, side="right") - 1, 0, n - 1)
     start = np.clip(i - (m // 2 - 1), 0, n - m)
@@ -217,7 +247,7 @@ def interpolate_green(
     r = np.atleast_1d(np.asarray(distance_m, dtype=float))
     f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
     hd = _distance_interp(table, r)
-    wf = lagrange_weights(table.frequency_hz, f, "frequency_hz")
+    wf = frequency_weights(table.frequency_hz, f)
     return np.asarray(wf @ hd.T).T
 
 
@@ -236,7 +266,7 @@ def interpolation_error_estimate(
     interpolated from the rest, and the largest difference (relative to the largest ``|H|``
     of its row or column) is divided by 8 (a fourth-order method at twice the step has 16
     times the error asymptotically; 8 keeps the estimate above the true error also before
-    the asymptotic range: measured 8.8e-3 against 7.7e-3 and 9.7e-4 against 5.5e-4 in
+    the asymptotic range: measured 1.0e-3 against 5.5e-4 in
     frequency, 1.7e-3 against 5.3e-4 in distance, on a travelling wave through a resonance).
     Only the distance range
     ``[min(distance_m), max(distance_m)]`` and the frequencies up to ``f_max_hz`` count.
@@ -251,7 +281,10 @@ def interpolation_error_estimate(
     fm = f[-1] if f_max_hz is None else min(float(f_max_hz), f[-1])
     fsel = f <= fm * (1 + 1e-12)
     lo, hi = np.searchsorted(r, d.min(), "right") - 1, np.searchsorted(r, d.max(), "left")
-    rsel = np.arange(max(lo - 2, 0), min(hi + 3, r.size))
+    lo, hi = max(lo - 2, 0), min(hi + 3, r.size)
+    while hi - lo < 9 and (lo > 0 or hi < r.size):  # at least 9 nodes to tell the error
+        lo, hi = max(lo - 1, 0), min(hi + 1, r.size)
+    rsel = np.arange(lo, hi)
     err_d = 0.0
     if rsel.size >= 8:
         rs, hs = r[rsel], (r[:, None] * h)[rsel][:, fsel]
@@ -263,7 +296,7 @@ def interpolation_error_estimate(
             e = np.abs(approx - hs[1::2][: odd_in.size]).max(axis=0) / scale
         err_d = float(np.nanmax(np.where(scale > 0, e, 0.0))) / 8
     err_f = 0.0
-    fi = np.nonzero(fsel)[0]
+    fi = np.nonzero(fsel)[0][1:]  # the 0 Hz node is never in a stencil for f > 0
     if fi.size >= 8:
         rows = _distance_interp(table, np.unique(np.clip(np.linspace(d.min(), d.max(), 9),
                                                          r[0], r[-1])))[:, fi]  # fmt: skip
@@ -359,7 +392,7 @@ def tail_fraction(
     keep = f <= (lowpass_hz[1] if lowpass_hz else np.inf)
     if isinstance(green, GreenTable):
         keep &= f <= green.f_max
-    wf = lagrange_weights(green.frequency_hz, f[keep]) if isinstance(green, GreenTable) else None
+    wf = frequency_weights(green.frequency_hz, f[keep]) if isinstance(green, GreenTable) else None
     spec = np.zeros(f.size, dtype=complex)
     h = _green_on_grid(green, np.array([float(distance_m)]), f[keep], wf)[:, 0]
     spec[keep] = 2j * np.pi * f[keep] * h
@@ -492,7 +525,7 @@ def propagate_to_receivers(
     lowpass = None if lp[0] is None else (float(lp[0]), float(lp[1]))
     keep = f <= (lowpass[1] if lowpass else np.inf)
     fk = f[keep]
-    wf = lagrange_weights(green.frequency_hz, fk) if isinstance(green, GreenTable) else None
+    wf = frequency_weights(green.frequency_hz, fk) if isinstance(green, GreenTable) else None
     interp_err = (np.nan, np.nan)
     if isinstance(green, GreenTable):
         interp_err = interpolation_error_estimate(green, dist.ravel(), float(fk[-1]))
