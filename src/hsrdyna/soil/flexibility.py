@@ -28,9 +28,10 @@ from hsrdyna.soil.layers import Layer, Soil
 __all__ = ["surface_flexibility", "STATIC_OFFSET"]
 
 #: At ``omega -> 0`` the P and SV solutions of a layer coincide (``nu_p = nu_s = k``). The
-#: frequency used inside the stiffness matrices is floored at ``omega^2 >= STATIC_OFFSET k^2
-#: max(C_s)^2`` (the moduli keep the value of the true ``omega``), which changes ``Hhat`` by a
-#: relative ``O(STATIC_OFFSET)`` and costs ``O(1/STATIC_OFFSET)`` in round-off: both ~1e-7..1e-9.
+#: frequency used inside each layer's stiffness matrix is floored at ``omega^2 >= STATIC_OFFSET
+#: (k C_s)^2`` of that layer (the moduli keep the value of the true ``omega``: real at 0), which
+#: changes ``Hhat`` by a relative ``O(STATIC_OFFSET)`` and costs ``O(1/STATIC_OFFSET)`` in
+#: round-off: both ~1e-7..1e-9 (measured in tests/test_soil_flexibility.py).
 STATIC_OFFSET = 1.0e-7
 
 
@@ -49,6 +50,8 @@ def _waves(
     """Vertical wavenumbers and moduli of one layer: nu_p, nu_s, mu, lambda, M."""
     mu, m = _moduli(layer, damped)
     k2 = k * k
+    # static degeneracy (nu_p = nu_s = k): floor omega^2 at STATIC_OFFSET (k C_s)^2 in this layer
+    w2 = np.maximum(w2, STATIC_OFFSET * layer.shear_wave_speed**2 * k2)
     nu_p = np.sqrt(k2 - layer.density * w2 / m + 0j)
     nu_s = np.sqrt(k2 - layer.density * w2 / mu + 0j)
     # principal branch: Re >= 0 (outgoing / decaying with depth for exp(+i omega t))
@@ -169,9 +172,8 @@ def surface_flexibility(soil: Any, wavenumber: Any, angular_frequency: Any) -> n
     k = k.ravel()
     w = w.ravel()
     aw = np.abs(w)
-    cmax2 = max(layer.shear_wave_speed for layer in soil.layers) ** 2
-    w2 = np.maximum(aw * aw, STATIC_OFFSET * cmax2 * k * k)
-    singular = w2 == 0.0  # k = 0 and omega = 0
+    w2 = aw * aw
+    singular = (w2 == 0.0) & (k == 0.0)  # static 1/k
     w2 = np.where(singular, 1.0, w2)  # placeholder; replaced by inf below
     damped = aw > 0.0
     kk = _surface_stiffness(soil, k, w2, damped)
