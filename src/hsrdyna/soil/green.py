@@ -36,6 +36,7 @@ from hsrdyna.soil.layers import Layer, Soil
 
 __all__ = ["surface_green", "GreenOptions", "lamb_coefficients"]
 
+import dataclasses
 from dataclasses import dataclass
 
 
@@ -66,7 +67,7 @@ class GreenOptions:
     kmax_layer: float = 20.0
     chunk: int = 4096
     asymptotic_order: int = 3
-    interp_nodes: int = 12
+    interp_nodes: int = 16
     interp_panel: float = 1.0
     taper: float = 0.7
 
@@ -197,23 +198,24 @@ class _Asymptote:
 
 @dataclass(frozen=True)
 class _Grid:
-    """Quadrature panels shared by all frequencies, and the flexibility sample points.
+    """Quadrature panels shared by all frequencies, and per-frequency flexibility samples.
 
-    ``nodes``/``weights``: Gauss-Legendre nodes of the fine panels (what ``J0`` is sampled on).
-    The flexibility is evaluated directly at the fine nodes of a ``direct`` panel, and on
-    ``interp_nodes`` Gauss-Legendre nodes of a coarser group of fine panels (width about
-    ``beta_min k``, wide enough for the poles) and interpolated (Lagrange) to its fine nodes.
+    ``nodes``/``weights``: Gauss-Legendre nodes of the fine panels (what ``J0`` is sampled on;
+    fine enough for ``J0(k r_max)`` and, at small ``k``, for a pole of any frequency). For one
+    frequency the flexibility is smooth on a coarser scale away from its own poles and branch
+    points, so consecutive fine panels are grouped (width ``target_width``), the flexibility is
+    evaluated on ``interp_nodes`` Gauss-Legendre nodes of each group and interpolated
+    (Lagrange) to the group's fine nodes; a group of one panel is evaluated directly.
     """
 
     edges: np.ndarray
     nodes: np.ndarray
     weights: np.ndarray
     n: int
-    # groups: (first fine panel, number of fine panels, left edge, right edge)
-    g_first: np.ndarray
-    g_count: np.ndarray
-    g_nodes: np.ndarray  # (G, nc) flexibility nodes
-    g_lagr: list[np.ndarray]  # per group (count*n, nc) Lagrange matrix (empty for direct)
+    nc: int
+    xc: np.ndarray
+    bary: np.ndarray
+    _lagrange_cache: dict = dataclasses.field(default_factory=dict)
 
     @classmethod
     def build(cls, k_lo, k_hi, width_j0, rel_pole, opt: GreenOptions) -> _Grid:
@@ -224,87 +226,119 @@ class _Grid:
         b = edges[1:, None]
         nodes = (0.5 * (b - a) * x[None, :] + 0.5 * (a + b)).ravel()
         weights = (0.5 * (b - a) * wt[None, :]).ravel()
-        npan = edges.size - 1
-        width = np.diff(edges)
-        nc = opt.interp_nodes
-        xc, _ = np.polynomial.legendre.leggauss(nc)
-        bary = _bary_weights(xc)
-        firsts, counts, gnodes, lagr = [], [], [], []
+        xc, _ = np.polynomial.legendre.leggauss(opt.interp_nodes)
+        return cls(edges, nodes, weights, n, opt.interp_nodes, xc, _bary_weights(xc))
+
+    def groups(self, npan: int, width_fn) -> tuple[np.ndarray, np.ndarray]:
+        """Greedy grouping of fine panels 0..npan-1: (first panel, count) per group."""
+        e = self.edges
+        firsts, counts = [], []
         p = 0
-        flex = opt.interp_panel * rel_pole / max(opt.pole_panel, 1e-300)  # in units of k
         while p < npan:
-            m = int(flex * edges[p] // width[p]) if width[p] > 0 else 1
-            m = max(1, min(m, npan - p))
-            lo, hi = edges[p], edges[p + m]
+            target = float(width_fn(e[p]))
+            q = int(np.searchsorted(e, e[p] + target, side="right")) - 1
+            m = max(1, min(q - p, npan - p))
             firsts.append(p)
             counts.append(m)
-            if m == 1:
-                gnodes.append(np.full(nc, np.nan))
-                lagr.append(np.empty((0, nc)))
-            else:
-                gnodes.append(0.5 * (hi - lo) * xc + 0.5 * (hi + lo))
-                t = (nodes[p * n : (p + m) * n] - 0.5 * (hi + lo)) / (0.5 * (hi - lo))
-                lagr.append(_lagrange(xc, bary, t))
             p += m
-        return cls(
-            edges, nodes, weights, n, np.array(firsts), np.array(counts), np.array(gnodes), lagr
-        )
+        return np.asarray(firsts), np.asarray(counts)
 
-    def integrand(self, soil, w, kmax, needs, asym: _Asymptote, taper: float) -> np.ndarray:
-        """``w_i k_i (Hhat - Hhat_a)(k_i) taper / (2 pi)`` on the fine nodes, (nodes, freqs)."""
+    def samples(self, firsts, counts) -> tuple[np.ndarray, list]:
+        """Flexibility sample points of the groups and, per group, its interpolation matrix."""
         n = self.n
-        # groups used per frequency: those whose first panel starts below k_max
-        g_left = self.edges[self.g_first]
-        ng = np.searchsorted(g_left, kmax, side="left")
-        ng = np.where(needs, np.maximum(ng, 1), 0)
-        last = self.g_first[np.maximum(ng - 1, 0)] + self.g_count[np.maximum(ng - 1, 0)]
-        nk_f = np.where(needs, last * n, 0)
-        nk = int(nk_f.max())
-        g = np.zeros((nk, w.size), dtype=complex)
-        direct = self.g_count == 1
-        # sample points per group: the fine nodes (direct) or the group's own nodes
-        pts = []
-        for gi in range(self.g_first.size):
-            if direct[gi]:
-                p0 = self.g_first[gi]
-                pts.append(self.nodes[p0 * n : (p0 + 1) * n])
+        pts, mats = [], []
+        cache: dict[int, np.ndarray] = self._lagrange_cache
+        for p, m in zip(firsts.tolist(), counts.tolist(), strict=True):
+            if m == 1:
+                pts.append(self.nodes[p * n : (p + 1) * n])
+                mats.append(None)
             else:
-                pts.append(self.g_nodes[gi])
-        sizes = np.array([q.size for q in pts])
-        offs = np.concatenate([[0], np.cumsum(sizes)])
-        allpts = np.concatenate(pts) if pts else np.empty(0)
-        order = np.flatnonzero(needs).tolist()
-        batches: list[list[int]] = [[]]
-        count = 0
-        for jf in order:
-            c = int(offs[ng[jf]])
-            if batches[-1] and count + c > _BATCH_POINTS:
-                batches.append([])
-                count = 0
-            batches[-1].append(jf)
-            count += c
-        for batch in batches:
-            if not batch:
-                continue
-            kk = np.concatenate([allpts[: offs[ng[j]]] for j in batch])
-            ww = np.concatenate([np.full(int(offs[ng[j]]), w[j]) for j in batch])
-            hh = surface_flexibility(soil, kk, ww)
-            pos = 0
-            for j in batch:
-                npts = int(offs[ng[j]])
-                kj = kk[pos : pos + npts]
-                vals = (hh[pos : pos + npts] - asym(j, kj)) * kj
-                pos += npts
-                fine = np.empty(int(nk_f[j]), dtype=complex)
-                for gi in range(int(ng[j])):
-                    p0 = self.g_first[gi]
-                    sl = slice(p0 * n, (p0 + self.g_count[gi]) * n)
-                    v = vals[offs[gi] : offs[gi + 1]]
-                    fine[sl] = v if direct[gi] else self.g_lagr[gi] @ v
-                kf = self.nodes[: fine.size]
-                fine *= self.weights[: fine.size] * _taper(kf / kmax[j], taper) / (2.0 * np.pi)
-                g[: fine.size, j] = fine
-        return g
+                lo, hi = self.edges[p], self.edges[p + m]
+                mid, half = 0.5 * (hi + lo), 0.5 * (hi - lo)
+                pts.append(half * self.xc + mid)
+                wd = np.diff(self.edges[p : p + m + 1])
+                uniform = wd.max() - wd.min() <= 1e-9 * wd.max()
+                mat = cache.get(m) if uniform else None
+                if mat is None:
+                    t = (self.nodes[p * n : (p + m) * n] - mid) / half
+                    mat = _lagrange(self.xc, self.bary, t)
+                    if uniform:
+                        cache[m] = mat
+                mats.append(mat)
+        return np.concatenate(pts), mats
+
+
+def _width_function(
+    w: float, beta: float, cp_max: float, cs_min: float, h_min: float | None, opt: GreenOptions
+):
+    """Group width [rad/m] at ``k`` for one frequency.
+
+    ``interp_panel * beta k`` inside the zone of poles and branch points
+    ``[0.5 omega/C_p,max, omega/(0.8 C_s,min)]``; outside it a quarter of the distance to the
+    zone (the flexibility is analytic there), at most ``1/h_min`` (scale of ``exp(-2 k h)``).
+    """
+    ka = 0.5 * w / cp_max
+    kb = w / (0.8 * cs_min)
+    cap = 1.0 / h_min if h_min else np.inf
+    rel = opt.interp_panel * beta
+
+    def width(k: float) -> float:
+        dist = ka - k if k < ka else (k - kb if k > kb else 0.0)
+        return min(max(rel * k, 0.25 * dist), cap) if w > 0 else cap if h_min else 0.25 * k
+
+    return width
+
+
+def _integrand(grid: _Grid, soil: Soil, w, kmax, needs, asym: _Asymptote, opt: GreenOptions):
+    """``w_i k_i (Hhat - Hhat_a)(k_i) taper / (2 pi)`` on the fine nodes, shape (nodes, freqs)."""
+    n = grid.n
+    npan_f = np.searchsorted(grid.edges[:-1], kmax, side="left")
+    npan_f = np.where(needs, np.maximum(npan_f, 1), 0)
+    nk = int(npan_f.max()) * n
+    g = np.zeros((nk, w.size), dtype=complex)
+    layers = soil.layers
+    beta = min(layer.damping_ratio for layer in layers)
+    cp_max = max(layer.compression_wave_speed for layer in layers)
+    cs_min = min(layer.shear_wave_speed for layer in layers)
+    h_min = min(soil.thicknesses) if len(layers) > 1 else None
+    plans = []
+    for j in np.flatnonzero(needs).tolist():
+        fn = _width_function(float(w[j]), beta, cp_max, cs_min, h_min, opt)
+        firsts, counts = grid.groups(int(npan_f[j]), fn)
+        pts, mats = grid.samples(firsts, counts)
+        plans.append((j, firsts, counts, pts, mats))
+    # evaluate the flexibility in batches of ~_BATCH_POINTS points
+    batch: list = []
+    count = 0
+    for item in plans + [None]:
+        if item is not None and (not batch or count + item[3].size <= _BATCH_POINTS):
+            batch.append(item)
+            count += item[3].size
+            continue
+        kk = np.concatenate([b[3] for b in batch])
+        ww = np.concatenate([np.full(b[3].size, w[b[0]]) for b in batch])
+        hh = surface_flexibility(soil, kk, ww)
+        pos = 0
+        for j, firsts, counts, pts, mats in batch:
+            vals = (hh[pos : pos + pts.size] - asym(j, pts)) * pts
+            pos += pts.size
+            fine = np.empty(int(npan_f[j]) * n, dtype=complex)
+            off = 0
+            for p, m, mat in zip(firsts.tolist(), counts.tolist(), mats, strict=True):
+                if mat is None:
+                    fine[p * n : (p + 1) * n] = vals[off : off + n]
+                    off += n
+                else:
+                    fine[p * n : (p + m) * n] = mat @ vals[off : off + grid.nc]
+                    off += grid.nc
+            kf = grid.nodes[: fine.size]
+            fine *= grid.weights[: fine.size] * _taper(kf / kmax[j], opt.taper) / (2.0 * np.pi)
+            g[: fine.size, j] = fine
+        if item is None:
+            break
+        batch = [item]
+        count = item[3].size
+    return g
 
 
 def _bary_weights(x: np.ndarray) -> np.ndarray:
@@ -419,7 +453,7 @@ def surface_green(
     if np.any(needs):
         grid = _Grid.build(k_lo, float(kmax[needs].max()), width_j0, opt.pole_panel * beta_min, opt)
         asym = _Asymptote(c0, coef, kappa, opt.asymptotic_order)
-        g = grid.integrand(soil, w, kmax, needs, asym, opt.taper)
+        g = _integrand(grid, soil, w, kmax, needs, asym, opt)
         nk = g.shape[0]
         for s in range(0, nk, opt.chunk):
             e = min(s + opt.chunk, nk)
