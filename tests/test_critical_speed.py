@@ -44,6 +44,9 @@ class HalfSpace:
     rho: float = 1900.0
     beta: float = 0.03
 
+    #: the moving-load solver uses its homogeneous wavenumber grid for this soil
+    is_homogeneous = True
+
     @property
     def nu(self) -> float:
         return (self.cp**2 - 2 * self.cs**2) / (2 * (self.cp**2 - self.cs**2))
@@ -284,6 +287,32 @@ def test_convergence_in_wavenumber_grid(cfg, soil):
         assert np.abs(p / base - 1).max() < tol, grid
 
 
+SOFT_LAYERED = [
+    {
+        "thickness": 5.0,
+        "shear_wave_speed": 80.0,
+        "compression_wave_speed": 400.0,
+        "density": 1600.0,
+        "damping_ratio": 0.04,
+    },
+    DEFAULT.layers()[0],
+]
+
+
+@pytest.mark.slow
+def test_convergence_layered_soil(cfg):
+    """A soft layer over the half-space (c_min = 76.2 m/s), the package's soil: unit-load peak
+    at 0.6, 1.0, 1.3 and 1.6 c_min (supersonic for the top layer, where K(k, -kV) has sharp
+    modal features) with 96 instead of 48 soil nodes per decade (measured: <= 3.5e-4 over
+    60..150 m/s; 24 per decade was off by 1.1e-2, hence the default of 48)."""
+    from hsrdyna.soil.layers import Soil
+
+    tr = ml.TrackOnSoil.from_config(cfg, soil=Soil.from_config(SOFT_LAYERED))
+    fine = dataclasses.replace(tr, grid=dataclasses.replace(tr.grid, soil_per_decade_layered=96))
+    for v in 76.2 * np.array([0.6, 1.0, 1.3, 1.6]):
+        assert ml.unit_load_peak(tr, v) == pytest.approx(ml.unit_load_peak(fine, v), rel=1e-3)
+
+
 # --------------------------------------------------------------------------------------------
 # (d) the chain with the package's soil against the independent closed form
 def test_chain_package_soil_against_lamb(cfg):
@@ -362,6 +391,25 @@ def test_report_json(cfg):
 def test_report_bad_speeds(cfg, speeds, match):
     with pytest.raises(ValueError, match=match):
         ml.critical_speed_report(cfg, speeds)
+
+
+def test_figures(cfg):
+    from hsrdyna.soil.critical_speed_figure import amplification_figure, critical_speed_figure
+
+    report = {
+        "speed_kmh": [100.0, 200.0, 300.0],
+        "rail_displacement_max_m": [6e-4, 7e-4, 9e-4],
+        "critical_speed_kmh": 280.0,
+        "c_min_m_s": 80.0,
+    }
+    fig = critical_speed_figure(report, title="t")
+    assert len(fig.axes) == 1 and len(fig.axes[0].lines) == 3
+    r = np.array([0.1, 0.5, 1.0])
+    fig = amplification_figure(
+        [{"label": "a", "speed_ratio": r, "coupled": 1 + r, "one_way": 1 + r / 10}],
+        max_speed_ratio=0.3,
+    )
+    assert len(fig.axes) == 2
 
 
 def test_bad_input(cfg):

@@ -65,6 +65,7 @@ __all__ = [
     "unit_load_peak",
     "critical_speed",
     "critical_speed_report",
+    "kelvin_only_max_rail_displacement",
     "lowest_wave_speed_of",
 ]
 
@@ -128,7 +129,11 @@ class WavenumberGrid:
     coarse_panel : float
         Panel width from ``k_fine`` to ``k_max`` [1/m].
     soil_per_decade : float
-        Soil (strip-stiffness) nodes per decade of ``k`` between ``0.01`` and ``k_max``.
+        Soil (strip-stiffness) nodes per decade of ``k`` between ``0.01`` and ``k_max`` for a
+        homogeneous half-space (no length scale: ``K / |k|`` varies with ``k b`` only).
+    soil_per_decade_layered : float
+        The same for a layered soil, whose ``K(k, -k V)`` has sharp features once ``V``
+        exceeds a layer's wave speeds (a mode's phase velocity equals ``V`` at some ``k``).
     soil_per_decade_low : float
         Soil nodes per decade below ``0.01 1/m``.
     strip_refine : float
@@ -141,6 +146,7 @@ class WavenumberGrid:
     fine_panel: float = 0.025
     coarse_panel: float = 0.1
     soil_per_decade: float = 12.0
+    soil_per_decade_layered: float = 48.0
     soil_per_decade_low: float = 3.0
     strip_refine: float = 1.0
 
@@ -151,15 +157,17 @@ class WavenumberGrid:
             fine_panel=self.fine_panel / factor,
             coarse_panel=self.coarse_panel / factor,
             soil_per_decade=self.soil_per_decade * factor,
+            soil_per_decade_layered=self.soil_per_decade_layered * factor,
             soil_per_decade_low=self.soil_per_decade_low * factor,
             strip_refine=self.strip_refine * factor,
         )
 
-    def soil_wavenumbers(self) -> np.ndarray:
+    def soil_wavenumbers(self, layered: bool = True) -> np.ndarray:
         """The log-spaced wavenumbers where the strip stiffness is computed [1/m]."""
+        per_decade = self.soil_per_decade_layered if layered else self.soil_per_decade
         lo, mid, hi = math.log10(self.k_min), -2.0, math.log10(self.k_max * 1.001)
         n_lo = max(2, int(math.ceil((mid - lo) * self.soil_per_decade_low)) + 1)
-        n_hi = max(2, int(math.ceil((hi - mid) * self.soil_per_decade)) + 1)
+        n_hi = max(2, int(math.ceil((hi - mid) * per_decade)) + 1)
         low = np.logspace(lo - 0.01, mid, n_lo)
         return np.concatenate([low[:-1], np.logspace(mid, hi, n_hi)])
 
@@ -343,7 +351,7 @@ class _Solver:
             from .flexibility import surface_flexibility
 
             flex = surface_flexibility
-        ks = g.soil_wavenumbers()
+        ks = g.soil_wavenumbers(layered=not _is_homogeneous(track.soil))
         ky, wy = _cached_strip_nodes(tuple(ks), track.track_width, g.strip_refine)
         K_soil = strip_stiffness_on_nodes(
             track.soil, ks, -ks * speed, track.track_width, ky, wy, flex
@@ -404,6 +412,12 @@ class _Solver:
             options={"xatol": 1e-3},
         )
         return float(max(-res.fun, u[i]))
+
+
+def _is_homogeneous(soil: Any) -> bool:
+    """True for a soil that says it is one homogeneous half-space (``is_homogeneous``);
+    anything else is treated as layered (the denser wavenumber grid)."""
+    return bool(getattr(soil, "is_homogeneous", False))
 
 
 _NODE_CACHE: dict[tuple[Any, ...], tuple[np.ndarray, np.ndarray]] = {}
@@ -520,6 +534,49 @@ def max_rail_displacement(
     out = np.empty(V.size)
     for i, v in enumerate(V):
         out[i] = _Solver(track, float(v), extent).peak(d, P, lo, hi)
+    return out
+
+
+def kelvin_only_max_rail_displacement(
+    track: TrackOnSoil,
+    speeds_m_s: Sequence[float] | np.ndarray,
+    wheel_offsets: Sequence[float] | np.ndarray,
+    wheel_loads: Sequence[float] | np.ndarray,
+    *,
+    margin: float = 10.0,
+) -> np.ndarray:
+    """The one-way model's counterpart of :func:`max_rail_displacement`: the Euler-Bernoulli
+    rail on its Kelvin foundation on rigid ground (no track mass, no soil), by the residue
+    solution :func:`hsrdyna.steady.moving_load_deflection`. Largest downward displacement [m],
+    positive, per speed."""
+    from ..steady import moving_load_deflection
+
+    V = _check_speeds(speeds_m_s, "speeds_m_s")
+    d, P = _loads(wheel_offsets, wheel_loads)
+    lo, hi = float(d.min() - margin), float(d.max() + margin)
+    xi = np.linspace(lo, hi, max(3, int(math.ceil((hi - lo) / 0.25)) + 1))
+    out = np.empty(V.size)
+    args = (
+        track.bending_stiffness,
+        track.rail_mass_per_length,
+        track.foundation_stiffness,
+        track.foundation_damping,
+    )
+
+    def u(x: np.ndarray, v: float) -> np.ndarray:
+        w = moving_load_deflection(x[:, None] - d[None, :], 1.0, v, *args).real
+        return -(w @ P)
+
+    for i, v in enumerate(V):
+        ug = u(xi, float(v))
+        j = int(np.argmax(ug))
+        res = minimize_scalar(
+            lambda x, v=float(v): -float(u(np.array([x]), v)[0]),
+            bounds=(xi[max(j - 1, 0)], xi[min(j + 1, xi.size - 1)]),
+            method="bounded",
+            options={"xatol": 1e-3},
+        )
+        out[i] = max(-res.fun, ug[j])
     return out
 
 
