@@ -58,6 +58,16 @@ class GreenOptions:
         See ``kmax_shear`` [1]; not used for a homogeneous half-space.
     chunk : int
         Wavenumber nodes per chunk of the ``J0`` matrix (memory bound).
+    asymptotic_order : int
+        Number of Lagrange-regularised Lamb terms beyond Boussinesq subtracted and added back
+        analytically (the remainder then decays like ``k^-(2 N + 3)``).
+    interp_nodes : int
+        Gauss-Legendre nodes of a flexibility group (interpolated to the fine nodes).
+    interp_panel : float
+        Group width in the zone of poles and branch points, in units of ``beta_min k``.
+    taper : float
+        The remainder is multiplied by a smooth (Planck) window from ``taper * k_max`` to
+        ``k_max``: no truncation ripple ``~ J0(k_max r)`` at large ``r``.
     """
 
     nodes: int = 8
@@ -400,11 +410,11 @@ def surface_green(
     bad = ~(np.isfinite(r) & (r > 0.0))
     if np.any(bad):
         raise ValueError(
-            f"distance_m = {r[bad][0]!r}: finite distances > 0 [m] are required "
+            f"distance_m = {float(r[bad][0])!r}: finite distances > 0 [m] are required "
             "(H is singular like 1/r at the load)"
         )
     if not np.all(np.isfinite(f)):
-        raise ValueError(f"frequency_hz = {f[~np.isfinite(f)][0]!r}: finite values are required")
+        raise ValueError(f"frequency_hz = {float(f[~np.isfinite(f)][0])!r}: finite values are required")
     for i, layer in enumerate(soil.layers):
         if layer.damping_ratio < MIN_DAMPING:
             raise ValueError(
