@@ -28,7 +28,7 @@ import numpy as np
 import pytest
 
 from hsrdyna.soil.propagation import (
-    GreenTable,
+    GreenGrid,
     interpolate_green,
     interpolation_error_estimate,
     lagrange_weights,
@@ -82,7 +82,7 @@ def test_distance_interpolation_converges(n_per_wavelength, tol):
     dr = C / 100.0 / n_per_wavelength
     r = np.arange(2.0, 60.0 + dr / 2, dr)
     ft = np.arange(4) * 100.0 / 3
-    table = GreenTable(r, ft, wave_1dof(r, ft))
+    table = GreenGrid(r, ft, wave_1dof(r, ft))
     rq = np.linspace(5, 55, 2001)
     err = np.max(np.abs(interpolate_green(table, rq, f) - wave_1dof(rq, f)) / abs(wave_1dof(rq, f)))
     assert err < tol
@@ -96,7 +96,7 @@ def test_frequency_interpolation_and_its_estimate():
     df = C / r[0] / 64
     ft = np.arange(0, 200 + df, df)
     rt = np.array([1.0, 10.0, 20.0, 30.0])
-    table = GreenTable(rt, ft, wave_1dof(rt, ft))
+    table = GreenGrid(rt, ft, wave_1dof(rt, ft))
     fq = np.linspace(0, 190, 4001)
     h = wave_1dof(r, fq)[0]
     err = np.max(np.abs(interpolate_green(table, r, fq)[0] - h)) / np.abs(h).max()
@@ -274,23 +274,69 @@ def test_timing_300_sources_4_receivers_20000_samples():
     assert res.velocity.shape[1] == 4
 
 
-def test_with_the_layered_soil_green_function():
-    """The package's H (hsrdyna.soil.green) on the default half-space: a harmonic source
-    through a table gives iω H at the receiver; the tolerance is the table's measured
-    interpolation estimate (times 3) — the chain adds nothing of its own."""
-    green_mod = pytest.importorskip("hsrdyna.soil.green")
-    layers = [dict(thickness=None, shear_wave_speed=250.0, compression_wave_speed=500.0,
+HALF_SPACE = [dict(thickness=None, shear_wave_speed=250.0, compression_wave_speed=500.0,
                    density=1900.0, damping_ratio=0.03)]  # fmt: skip
-    ft = np.arange(0, 321) * 0.125  # 0–40 Hz
-    rt = np.arange(6.0, 14.01, 0.5)
-    table = tabulate_green(lambda r, f: green_mod.surface_green(layers, r, f), rt, ft)
+
+
+@pytest.fixture(scope="module")
+def half_space_table():
+    """The package's H of the default half-space, 8–12 m × 0–25 Hz (Δr = 0.5 m, Δf = 0.125 Hz),
+    from ``hsrdyna.soil.green_table`` (no disk cache)."""
+    soil = pytest.importorskip("hsrdyna.soil")
+    if not hasattr(soil, "green_table"):
+        pytest.skip("hsrdyna.soil.green_table not available")
+    return soil.green_table(HALF_SPACE, np.arange(8.0, 12.01, 0.5), np.arange(0, 201) * 0.125,
+                            use_cache=False)  # fmt: skip
+
+
+def test_with_the_layered_soil_green_function(half_space_table):
+    """The package's H (hsrdyna.soil) on the default half-space: a harmonic source through
+    its table gives iω H at the receiver; the tolerance is 3 times the table's own
+    interpolation estimate (measured error 1.7e-5, the chain's floor, at three table steps)."""
+    from hsrdyna.soil import surface_green
+
     dt, f0 = 2e-3, 10.0
     w0 = 2 * np.pi * f0
     t = np.arange(0, 4.0, dt)
-    res = propagate_to_receivers(np.cos(w0 * t)[:, None], dt, [0.0], [6.0], [8.0], table,
-                                 c_min=230.0, decay_time_s=1.0)  # fmt: skip
-    h = green_mod.surface_green(layers, [10.0], [f0])[0, 0]
+    res = propagate_to_receivers(np.cos(w0 * t)[:, None], dt, [0.0], [6.0], [8.0],
+                                 half_space_table, c_min=230.0, decay_time_s=1.0)  # fmt: skip
+    assert res.lowpass_hz == (20.0, 25.0)
+    h = surface_green(HALF_SPACE, [10.0], [f0])[0, 0]
     exact = np.real(-1j * w0 * h * np.exp(1j * w0 * t))
     mid = (t > 1.5) & (t < 3.0)
     err = np.abs(res.velocity[: t.size, 0][mid] - exact[mid]).max() / np.abs(exact).max()
     assert err < max(3 * max(res.interpolation_error), 1e-4)
+
+
+def test_the_soil_packages_cached_table_is_taken_as_is(half_space_table):
+    """``hsrdyna.soil.green_table``'s table (attributes distance_m, frequency_hz, green) goes
+    in directly and gives the same velocity as the same values in a GreenGrid."""
+    table = half_space_table
+    dt = 2e-3
+    force = np.cos(2 * np.pi * 10.0 * np.arange(0, 2.0, dt))[:, None]
+    kw = dict(c_min=230.0, decay_time_s=1.0, check_tail=False)
+    a = propagate_to_receivers(force, dt, [0.0], [6.0], [8.0], table, **kw)
+    grid = GreenGrid(table.distance_m, table.frequency_hz, table.green)
+    b = propagate_to_receivers(force, dt, [0.0], [6.0], [8.0], grid, **kw)
+    np.testing.assert_array_equal(a.velocity, b.velocity)
+
+
+def test_automatic_decay_time_meets_its_tail_tolerance():
+    """The synthetic 1-DOF soil rings with e^{−ζω_n t} (6.3 s⁻¹): ``"auto"`` extends until the
+    tail is below 1e-6 and the velocity then agrees with a 4 s extension to sqrt(1e-6)."""
+    rng = np.random.default_rng(11)
+    dt = 2e-3
+    force = rng.normal(size=(1000, 2)) * 1e3
+    kw = dict(c_min=C, f_max_hz=150.0)
+    auto = propagate_to_receivers(force, dt, [0.0, 5.0], [2.0], [6.0], wave_1dof,
+                                  decay_time_s="auto", **kw)  # fmt: skip
+    assert auto.tail_fraction[0] <= 1e-6
+    assert auto.required_extension_s == pytest.approx(np.hypot(3.0, 6.0) / C + 1.6)
+    ref = propagate_to_receivers(force, dt, [0.0, 5.0], [2.0], [6.0], wave_1dof,
+                                 extension_s=4.0, **kw)  # fmt: skip
+    n = auto.velocity.shape[0]
+    scale = np.abs(ref.velocity).max()
+    assert np.abs(auto.velocity[:, 0] - ref.velocity[:n, 0]).max() < 1e-3 * scale
+    with pytest.raises(ValueError, match="decay_time_s"):
+        propagate_to_receivers(force, dt, [0.0, 5.0], [2.0], [6.0], wave_1dof,
+                               decay_time_s="long", **kw)  # fmt: skip

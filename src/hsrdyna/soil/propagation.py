@@ -11,7 +11,7 @@ displacement in hsrdyna, is
 evaluated with real FFTs of the zero-padded forces (:func:`propagate_to_receivers`). This
 module does not compute ``H``: it takes either a callable ``green(distance_m, frequency_hz)
 -> complex (n_distance, n_frequency)`` evaluated at the exact distances and FFT frequencies,
-or a :class:`GreenTable` on a distance grid and a regular frequency grid from 0 Hz, which is
+or a :class:`GreenGrid` on a distance grid and a regular frequency grid from 0 Hz, which is
 interpolated (:func:`interpolate_green`).
 
 No wrap-around: the circular convolution of the FFT equals the linear one when the padded
@@ -48,7 +48,7 @@ import scipy.fft as sfft
 import scipy.sparse as sps
 
 __all__ = [
-    "GreenTable",
+    "GreenGrid",
     "ReceiverResponse",
     "tabulate_green",
     "lagrange_weights",
@@ -56,6 +56,8 @@ __all__ = [
     "interpolate_green",
     "interpolation_error_estimate",
     "record_extension",
+    "as_green",
+    "automatic_decay_time",
     "lowpass_taper",
     "tail_fraction",
     "propagate_to_receivers",
@@ -65,7 +67,7 @@ GreenFunction = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 
 @dataclass(frozen=True)
-class GreenTable:
+class GreenGrid:
     """``H(r, f)`` tabulated on distances and a regular frequency grid from 0 Hz.
 
     Attributes
@@ -156,7 +158,7 @@ class ReceiverResponse:
 
 def tabulate_green(
     green: GreenFunction, distance_m: np.ndarray, frequency_hz: np.ndarray
-) -> GreenTable:
+) -> GreenGrid:
     """Evaluate a Green's function callable once on a table.
 
     Parameters
@@ -164,11 +166,11 @@ def tabulate_green(
     green : callable
         ``green(distance_m, frequency_hz) -> complex (n_distance, n_frequency)`` [m/N].
     distance_m, frequency_hz : ndarray
-        The grids (see :class:`GreenTable`).
+        The grids (see :class:`GreenGrid`).
     """
     r = np.asarray(distance_m, dtype=float)
     f = np.asarray(frequency_hz, dtype=float)
-    return GreenTable(r, f, np.asarray(green(r, f), dtype=complex))
+    return GreenGrid(r, f, np.asarray(green(r, f), dtype=complex))
 
 
 def lagrange_weights(nodes: np.ndarray, x: np.ndarray, name: str = "x") -> sps.csr_matrix:
@@ -234,7 +236,7 @@ def _lagrange_rows(nodes: np.ndarray, x: np.ndarray) -> sps.csr_matrix:
 
 
 def interpolate_green(
-    table: GreenTable, distance_m: np.ndarray, frequency_hz: np.ndarray
+    table: GreenGrid, distance_m: np.ndarray, frequency_hz: np.ndarray
 ) -> np.ndarray:
     """``H`` at any distances and frequencies inside a table [m/N].
 
@@ -251,14 +253,14 @@ def interpolate_green(
     return np.asarray(wf @ hd.T).T
 
 
-def _distance_interp(table: GreenTable, r: np.ndarray) -> np.ndarray:
+def _distance_interp(table: GreenGrid, r: np.ndarray) -> np.ndarray:
     wd = lagrange_weights(table.distance_m, r, "distance")
     rh = table.distance_m[:, None] * table.values
     return np.asarray(wd @ rh) / r[:, None]
 
 
 def interpolation_error_estimate(
-    table: GreenTable, distance_m: np.ndarray, f_max_hz: float | None = None
+    table: GreenGrid, distance_m: np.ndarray, f_max_hz: float | None = None
 ) -> tuple[float, float]:
     """Estimated error of :func:`interpolate_green` on a table, in distance and in frequency.
 
@@ -341,10 +343,10 @@ def lowpass_taper(frequency_hz: np.ndarray, start_hz: float, end_hz: float) -> n
 
 
 def _green_on_grid(
-    green: GreenTable | GreenFunction, r: np.ndarray, f: np.ndarray, wf: sps.csr_matrix | None
+    green: GreenGrid | GreenFunction, r: np.ndarray, f: np.ndarray, wf: sps.csr_matrix | None
 ) -> np.ndarray:
     """H at distances r (n_u,) on the FFT frequencies f (n_f,) -> (n_f, n_u)."""
-    if isinstance(green, GreenTable):
+    if isinstance(green, GreenGrid):
         return np.asarray(wf @ _distance_interp(green, r).T)
     h = np.asarray(green(r, f), dtype=complex)
     if h.shape != (r.size, f.size):
@@ -356,10 +358,10 @@ def _green_on_grid(
     return h.T
 
 
-def _band(green: GreenTable | GreenFunction, f_max_hz: float | None, taper: float, nyq: float,
+def _band(green: GreenGrid | GreenFunction, f_max_hz: float | None, taper: float, nyq: float,
           above_table: str) -> tuple[float | None, float | None]:  # fmt: skip
     """(taper start, taper end) or (None, None) when no low-pass is needed."""
-    f_top = green.f_max if isinstance(green, GreenTable) else f_max_hz
+    f_top = green.f_max if isinstance(green, GreenGrid) else f_max_hz
     if f_top is None or f_top >= nyq:
         return None, None
     if above_table == "refuse":
@@ -374,7 +376,7 @@ def _band(green: GreenTable | GreenFunction, f_max_hz: float | None, taper: floa
 
 
 def tail_fraction(
-    green: GreenTable | GreenFunction,
+    green: GreenGrid | GreenFunction,
     distance_m: float,
     dt: float,
     extension_s: float,
@@ -390,9 +392,9 @@ def tail_fraction(
     n = sfft.next_fast_len(max(int(np.ceil(8 * extension_s / dt)), 64), real=True)
     f = sfft.rfftfreq(n, dt)
     keep = f <= (lowpass_hz[1] if lowpass_hz else np.inf)
-    if isinstance(green, GreenTable):
+    if isinstance(green, GreenGrid):
         keep &= f <= green.f_max
-    wf = frequency_weights(green.frequency_hz, f[keep]) if isinstance(green, GreenTable) else None
+    wf = frequency_weights(green.frequency_hz, f[keep]) if isinstance(green, GreenGrid) else None
     spec = np.zeros(f.size, dtype=complex)
     h = _green_on_grid(green, np.array([float(distance_m)]), f[keep], wf)[:, 0]
     spec[keep] = 2j * np.pi * f[keep] * h
@@ -405,17 +407,71 @@ def tail_fraction(
     return float(e[m:].sum() / total) if total > 0 else 0.0
 
 
+def as_green(green: object) -> GreenGrid | GreenFunction:
+    """The Green's function in a form :func:`propagate_to_receivers` takes.
+
+    A :class:`GreenGrid` or a callable is returned as is; any other object with attributes
+    ``distance_m``, ``frequency_hz`` and ``green`` (or ``values``) — such as the disk-cached
+    table of :func:`hsrdyna.soil.green_table` — becomes a :class:`GreenGrid`.
+    """
+    if isinstance(green, GreenGrid):
+        return green
+    values = getattr(green, "green", None)
+    if values is None:
+        values = getattr(green, "values", None)
+    if hasattr(green, "distance_m") and hasattr(green, "frequency_hz") and values is not None:
+        if not callable(values):
+            return GreenGrid(green.distance_m, green.frequency_hz, values)
+    if callable(green):
+        return green
+    raise ValueError(
+        f"green must be a callable green(distance_m, frequency_hz), a GreenGrid or a table with "
+        f"distance_m, frequency_hz and green; got {type(green).__name__}"
+    )
+
+
+def automatic_decay_time(
+    green: GreenGrid | GreenFunction,
+    max_distance_m: float,
+    c_min: float,
+    dt: float,
+    lowpass_hz: tuple[float, float] | None = None,
+    tail_tolerance: float = 1e-6,
+    longest_s: float = 10.0,
+) -> float:
+    """The smallest decay time of :func:`record_extension` whose tail is small enough [s].
+
+    Tries ``t_decay = 0.05 · 2^k`` s, ``k = 0, 1, ...`` until :func:`tail_fraction` at
+    ``max_distance_m`` with the extension ``r_max / c_min + t_decay`` is at most
+    ``tail_tolerance``; refuses a soil that still rings after ``longest_s``.
+    """
+    if not (0 < tail_tolerance < 1):
+        raise ValueError(f"tail_tolerance must lie in (0, 1), got {tail_tolerance!r}")
+    decay = 0.05
+    while decay <= longest_s:
+        ext = record_extension(max_distance_m, c_min, decay)
+        if tail_fraction(green, max_distance_m, dt, ext, lowpass_hz) <= tail_tolerance:
+            return decay
+        decay *= 2
+    raise ValueError(
+        f"the soil's response at {max_distance_m:.6g} m still holds more than "
+        f"tail_tolerance = {tail_tolerance} of its energy after {longest_s} s of decay; "
+        f"give decay_time_s or extension_s explicitly"
+    )
+
+
 def propagate_to_receivers(
     force: np.ndarray,
     dt: float,
     source_x: np.ndarray,
     receiver_x: np.ndarray,
     receiver_y: np.ndarray,
-    green: GreenTable | GreenFunction,
+    green: GreenGrid | GreenFunction | object,
     *,
     c_min: float,
-    decay_time_s: float = 0.5,
+    decay_time_s: float | Literal["auto"] = 0.5,
     extension_s: float | None = None,
+    tail_tolerance: float = 1e-6,
     f_max_hz: float | None = None,
     above_table: Literal["lowpass", "refuse"] = "lowpass",
     taper: float = 0.8,
@@ -437,16 +493,21 @@ def propagate_to_receivers(
         Source positions along the track [m] (at ``y = 0``).
     receiver_x, receiver_y : ndarray (n_receiver,)
         Receiver positions [m]; ``receiver_y ≥ 0``; no receiver on a source.
-    green : GreenTable or callable
-        ``H(r, f)`` [m/N] (positive down, ``e^{+iωt}``); a table is interpolated (module
-        docstring), a callable ``green(distance_m, frequency_hz)`` is evaluated at the exact
-        distances and FFT frequencies.
+    green : GreenGrid, table or callable
+        ``H(r, f)`` [m/N] (positive down, ``e^{+iωt}``); a table (a :class:`GreenGrid` or the
+        table of :func:`hsrdyna.soil.green_table`, see :func:`as_green`) is interpolated
+        (module docstring), a callable ``green(distance_m, frequency_hz)`` is evaluated at the
+        exact distances and FFT frequencies.
     c_min : float
         Lowest wave speed of the soil [m/s] (for :func:`record_extension`).
-    decay_time_s : float
-        Decay time of the soil's response [s] (for :func:`record_extension`).
+    decay_time_s : float or "auto"
+        Decay time of the soil's response [s] (for :func:`record_extension`); ``"auto"``:
+        :func:`automatic_decay_time` with ``tail_tolerance`` at the largest distance.
     extension_s : float, optional
         Extension of the record [s] instead of the rule.
+    tail_tolerance : float
+        For ``decay_time_s="auto"``: the largest share of the impulse response's energy
+        allowed beyond the extension.
     f_max_hz : float, optional
         For a callable: the highest frequency it is valid for [Hz] (default: all FFT
         frequencies). A table's is its last frequency.
@@ -492,14 +553,13 @@ def propagate_to_receivers(
         raise ValueError(f"receiver_y must be finite and >= 0 [m], got {ry.tolist()}")
     if above_table not in ("lowpass", "refuse"):
         raise ValueError(f"above_table must be 'lowpass' or 'refuse', got {above_table!r}")
-    if not (isinstance(green, GreenTable) or callable(green)):
-        raise ValueError("green must be a GreenTable or a callable green(distance_m, frequency_hz)")
+    green = as_green(green)
     dist = np.hypot(rx[:, None] - sx[None, :], ry[:, None])  # (n_receiver, n_source)
     if np.any(dist <= 0):
         r_bad = int(np.nonzero((dist <= 0).any(axis=1))[0][0])
         raise ValueError(f"receiver {r_bad} at ({rx[r_bad]}, {ry[r_bad]}) m lies on a source "
                          f"(distance 0: H is singular there)")  # fmt: skip
-    if isinstance(green, GreenTable):
+    if isinstance(green, GreenGrid):
         lo, hi = green.distance_m[0], green.distance_m[-1]
         out = (dist < lo) | (dist > hi)
         if np.any(out):
@@ -510,24 +570,29 @@ def propagate_to_receivers(
             )
 
     r_max = dist.max(axis=1)
-    required = (
-        record_extension(float(r_max.max()), c_min, decay_time_s)
-        if extension_s is None
-        else float(extension_s)
-    )
+    lp = _band(green, f_max_hz, taper, 0.5 / dt, above_table)
+    lowpass = None if lp[0] is None else (float(lp[0]), float(lp[1]))
+    if extension_s is not None:
+        required = float(extension_s)
+    elif isinstance(decay_time_s, str):
+        if decay_time_s != "auto":
+            raise ValueError(f"decay_time_s must be a time [s] or 'auto', got {decay_time_s!r}")
+        decay = automatic_decay_time(green, float(r_max.max()), c_min, dt, lowpass,
+                                     tail_tolerance)  # fmt: skip
+        required = record_extension(float(r_max.max()), c_min, decay)
+    else:
+        required = record_extension(float(r_max.max()), c_min, decay_time_s)
     if not (np.isfinite(required) and required >= 0):
         raise ValueError(f"extension_s must be finite and >= 0 [s], got {extension_s!r}")
     n_t, n_s = force.shape
     n_fft = sfft.next_fast_len(n_t + int(np.ceil(required / dt)), real=True)
     f = sfft.rfftfreq(n_fft, dt)
     n_f = f.size
-    lp = _band(green, f_max_hz, taper, 0.5 / dt, above_table)
-    lowpass = None if lp[0] is None else (float(lp[0]), float(lp[1]))
     keep = f <= (lowpass[1] if lowpass else np.inf)
     fk = f[keep]
-    wf = frequency_weights(green.frequency_hz, fk) if isinstance(green, GreenTable) else None
+    wf = frequency_weights(green.frequency_hz, fk) if isinstance(green, GreenGrid) else None
     interp_err = (np.nan, np.nan)
-    if isinstance(green, GreenTable):
+    if isinstance(green, GreenGrid):
         interp_err = interpolation_error_estimate(green, dist.ravel(), float(fk[-1]))
         if max(interp_err) > max_interpolation_error:
             raise ValueError(
