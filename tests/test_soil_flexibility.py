@@ -157,3 +157,18 @@ def test_dissipation_sign():
 def test_bad_arguments(k, w, name):
     with pytest.raises(ValueError, match=name):
         surface_flexibility([HS], k, w)
+
+
+def test_numba_and_numpy_backends_agree():
+    """The compiled kernel solves the same equations point by point: agreement to round-off
+    amplified by the static conditioning (measured 4e-8 over random (k, omega) and limits)."""
+    rng = np.random.default_rng(7)
+    k = np.concatenate([rng.random(3000) * 50.0, np.logspace(-6, 4, 200), [0.0, 0.0]])
+    w = np.concatenate([rng.random(3000) * 1500.0, np.full(200, 0.05), [5.0, 0.0]])
+    w[::7] *= -1.0
+    a = surface_flexibility(LAYERED, k, w, backend="numpy")
+    b = surface_flexibility(LAYERED, k, w, backend="numba")
+    assert np.isinf(a[-1]) and np.isinf(b[-1])
+    np.testing.assert_allclose(b[:-1], a[:-1], rtol=1e-6)
+    with pytest.raises(ValueError, match="backend"):
+        surface_flexibility(LAYERED, k, w, backend="fortran")
