@@ -21,6 +21,7 @@ from hsrdyna.outputs.ground_vibration import (
     kb_f_max,
     kb_weighting,
     receiver_measures,
+    receiver_measures_from_response,
     running_rms,
     running_rms_max,
     vdb,
@@ -187,3 +188,26 @@ def test_receiver_measures_dataset():
 def test_bad_input_is_refused(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+def test_receiver_measures_from_a_propagation_result():
+    from hsrdyna.soil.propagation import propagate_to_receivers
+
+    def green(r, f):
+        w = 2 * np.pi * np.asarray(f)[None, :]
+        r = np.asarray(r)[:, None]
+        return np.exp(-1j * w * r / 200.0) / (1e8 * r * (1 + 1j * w / 300.0))
+
+    dt = 2e-3
+    t = np.arange(0, 2.0, dt)
+    force = 1e4 * np.exp(-(((t - 1.0) / 0.05) ** 2))[:, None]
+    res = propagate_to_receivers(force, dt, [0.0], [0.0, 0.0], [8.0, 16.0], green,
+                                 c_min=200.0, decay_time_s=0.2, f_max_hz=200.0)  # fmt: skip
+    ds = receiver_measures_from_response(res, [0.0, 0.0], [8.0, 16.0])
+    assert ds.sizes["time"] == res.velocity.shape[0] > t.size
+    np.testing.assert_allclose(ds.receiver_running_rms_max, running_rms_max(res.velocity, dt))
+    assert ds.receiver_velocity.attrs["record_extension_s"] == res.extension_s
+    assert "200 Hz" in ds.receiver_velocity.attrs["lowpass"]
+    assert np.all(ds.receiver_tail_fraction < 1e-6)
+    # farther receiver, lower level
+    assert ds.receiver_vdb[1] < ds.receiver_vdb[0]

@@ -292,7 +292,7 @@ def half_space_table():
 def test_with_the_layered_soil_green_function(half_space_table):
     """The package's H (hsrdyna.soil) on the default half-space: a harmonic source through
     its table gives iω H at the receiver; the tolerance is 3 times the table's own
-    interpolation estimate (measured error 1.7e-5, the chain's floor, at three table steps)."""
+    interpolation estimate (measured 4.3e-5 with this table; estimate 1.1e-3)."""
     from hsrdyna.soil import surface_green
 
     dt, f0 = 2e-3, 10.0

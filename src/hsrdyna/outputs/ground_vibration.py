@@ -64,6 +64,7 @@ __all__ = [
     "velocity_band_levels",
     "vdb_margin",
     "receiver_measures",
+    "receiver_measures_from_response",
 ]
 
 VDB_REFERENCE = 2.54e-8  #: reference of VdB: 1 micro-inch per second [m/s]
@@ -378,3 +379,59 @@ def receiver_measures(
         ),
     }  # fmt: skip
     return xr.Dataset(data, coords=coords)
+
+
+def receiver_measures_from_response(
+    response,
+    receiver_x: np.ndarray,
+    receiver_y: np.ndarray,
+    criterion_vdb: float = DEFAULT_CRITERION_VDB,
+    f_min: float = 1.0,
+    f_max: float | None = None,
+) -> xr.Dataset:
+    """:func:`receiver_measures` of the extended record of a propagation result, with what the
+    propagation did stated.
+
+    Parameters
+    ----------
+    response : hsrdyna.soil.propagation.ReceiverResponse
+        (or any object with ``time_s``, ``velocity``, ``n_record``, ``extension_s``,
+        ``tail_fraction``, ``lowpass_hz``, ``force_fraction_above_lowpass``).
+    receiver_x, receiver_y, criterion_vdb, f_min, f_max
+        As :func:`receiver_measures`.
+
+    Returns
+    -------
+    xarray.Dataset
+        The variables of :func:`receiver_measures` over the whole extended record, plus
+        ``receiver_tail_fraction(receiver)`` (the share of the impulse response's energy at
+        the receiver's farthest source beyond the extension: what the record leaves out);
+        the extension, the low-pass and the share of the force spectrum above it in the
+        attributes of ``receiver_velocity``.
+    """
+    ds = receiver_measures(
+        response.time_s, response.velocity, receiver_x, receiver_y, criterion_vdb, f_min, f_max
+    )
+    attrs = ds["receiver_velocity"].attrs
+    attrs["record_extension_s"] = float(response.extension_s)
+    attrs["record_extension"] = (
+        f"the record of the forces ({response.n_record} samples) was extended by "
+        f"{response.extension_s:.6g} s (forces zero after it) so that no response wraps "
+        f"around; the measures are over the extended record"
+    )
+    if response.lowpass_hz is None:
+        attrs["lowpass"] = "none"
+    else:
+        lo, hi = response.lowpass_hz
+        attrs["lowpass"] = (
+            f"cosine taper {lo:.6g}-{hi:.6g} Hz (the Green's function's last frequency); "
+            f"{response.force_fraction_above_lowpass:.3g} of the forces' spectral energy lies "
+            f"above {lo:.6g} Hz"
+        )
+    ds["receiver_tail_fraction"] = xr.Variable(
+        ("receiver",), np.asarray(response.tail_fraction, dtype=float),
+        attrs={"units": "1",
+               "long_name": "share of the velocity impulse response energy beyond the record",
+               "comment": "at the receiver's farthest source; NaN: not checked"},
+    )  # fmt: skip
+    return ds
