@@ -212,7 +212,7 @@ def test_strip_symmetry_and_bad_input():
 @pytest.mark.parametrize("speed", [0.0, 50.0, 150.0, 300.0])
 def test_stiff_soil_gives_kelvin_only_solution(cfg, speed):
     """Cs = 2e5 m/s: the rail deflection equals hsrdyna.steady's residue solution of the rail
-    on its Kelvin foundation (measured: 3.6e-7 of the peak over |xi| <= 6 m)."""
+    on its Kelvin foundation (measured: 3.3e-7 .. 2.8e-6 of the peak over |xi| <= 6 m)."""
     stiff = HalfSpace(cs=2e5, cp=4e5)
     tr = track_on(cfg, stiff)
     xi = np.linspace(-6.0, 6.0, 25)
@@ -238,7 +238,7 @@ def _beam(soil: HalfSpace, EI: float = 6.4155e6, m: float = 60.34, M: float = 0.
 
 def test_light_beam_critical_speed_just_below_rayleigh():
     """A rail lying on the half-space (stiff Kelvin layer, no track mass): the critical speed is
-    slightly below c_R (Dieterman & Metrikine 1996); measured 0.9906 c_R (beta = 0.03)."""
+    slightly below c_R (Dieterman & Metrikine 1996); measured 0.9905 c_R (beta = 0.03)."""
     cR = DEFAULT.c_rayleigh
     v = ml.critical_speed(_beam(DEFAULT), speed_range_m_s=(0.3 * cR, 1.5 * cR))
     assert 0.98 * cR < v < cR
@@ -251,8 +251,8 @@ def test_critical_speed_falls_with_mass_and_rises_with_bending_stiffness():
     ``chi(k, V)`` (Dieterman & Metrikine 1996), which falls to 0 as ``V -> c_R``:
     ``m V^2 k^2 - EI k^4 = chi`` has a real root once ``chi`` is below ``max_k`` of the left
     side ``= (m V^2)^2 / (4 EI)``: larger ``m`` reaches it at a lower ``V``, larger ``EI``
-    only closer to ``c_R``. Measured (beta = 0.03): m = 60, 600, 1200 kg/m -> 0.9906, 0.9859,
-    0.9557 c_R; EI x 1, 4, 16 under 2400 kg/m -> 0.9506, 0.9842, 0.9885 c_R."""
+    only closer to ``c_R``. Measured (beta = 0.03): m = 60, 600, 1200 kg/m -> 0.9905, 0.9858,
+    0.9558 c_R; EI x 1, 4, 16 under 2400 kg/m -> 0.9506, 0.9844, 0.9886 c_R."""
     cR = DEFAULT.c_rayleigh
     rng = (0.85 * cR, 1.1 * cR)
 
@@ -271,16 +271,16 @@ def test_critical_speed_falls_with_mass_and_rises_with_bending_stiffness():
 @pytest.mark.parametrize("soil", [DEFAULT, SOFT], ids=["default", "soft"])
 def test_convergence_in_wavenumber_grid(cfg, soil):
     """Peak displacement of a unit load at 0.6, 1.0 and 1.5 c_R: resolution x2 (every panel
-    and node density), k_max 25 -> 50, k_min 1e-5 -> 1e-6 change it by at most (measured)
-    8.6e-6, 4.1e-7, 4.4e-5."""
+    and node density), k_max 12 -> 24 (with 0.1 panels above k_fine), k_min 1e-6 -> 1e-7
+    change it by at most (measured over 0.3..1.2 V_cr) 8.9e-6, 2.3e-6 and 5.2e-6."""
     tr = track_on(cfg, soil)
     g = tr.grid
     V = soil.c_rayleigh * np.array([0.6, 1.0, 1.5])
     base = np.array([ml.unit_load_peak(tr, v) for v in V])
     for grid, tol in (
         (g.refined(2.0), 3e-5),
-        (dataclasses.replace(g, k_max=50.0), 3e-6),
-        (dataclasses.replace(g, k_min=1e-6), 1e-4),
+        (dataclasses.replace(g, k_max=24.0, coarse_panel=0.1), 1e-5),
+        (dataclasses.replace(g, k_min=1e-7), 2e-5),
     ):
         tr2 = dataclasses.replace(tr, grid=grid)
         p = np.array([ml.unit_load_peak(tr2, v) for v in V])
@@ -303,8 +303,8 @@ SOFT_LAYERED = [
 def test_convergence_layered_soil(cfg):
     """A soft layer over the half-space (c_min = 76.2 m/s), the package's soil: unit-load peak
     at 0.6, 1.0, 1.3 and 1.6 c_min (supersonic for the top layer, where K(k, -kV) has sharp
-    modal features) with 96 instead of 48 soil nodes per decade (measured: <= 3.5e-4 over
-    60..150 m/s; 24 per decade was off by 1.1e-2, hence the default of 48)."""
+    modal features) with 96 instead of 48 soil nodes per decade (measured: <= 3.0e-4 over
+    0.6..2.0 c_min; 24 per decade was off by 6.8e-3, hence the default of 48)."""
     from hsrdyna.soil.layers import Soil
 
     tr = ml.TrackOnSoil.from_config(cfg, soil=Soil.from_config(SOFT_LAYERED))
@@ -317,7 +317,7 @@ def test_convergence_layered_soil(cfg):
 # (d) the chain with the package's soil against the independent closed form
 def test_chain_package_soil_against_lamb(cfg):
     """Critical speed and peak displacement at 0.6 V_cr with the package's soil code versus
-    the closed-form flexibility (measured: 2e-7 and 1e-6)."""
+    the closed-form flexibility (measured: 5e-13 and 5e-11)."""
     from hsrdyna.soil.layers import Soil
 
     ours = ml.TrackOnSoil.from_config(cfg, soil=Soil.from_config(DEFAULT.layers()))
@@ -407,7 +407,7 @@ def test_figures(cfg):
     r = np.array([0.1, 0.5, 1.0])
     fig = amplification_figure(
         [{"label": "a", "speed_ratio": r, "coupled": 1 + r, "one_way": 1 + r / 10}],
-        max_speed_ratio=0.3,
+        speed_ratio_marks=[(0.4, "limit")],
     )
     assert len(fig.axes) == 2
 

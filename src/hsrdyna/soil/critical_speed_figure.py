@@ -53,7 +53,9 @@ def critical_speed_figure(report: Mapping[str, Any], *, title: str | None = None
 
 
 def amplification_figure(
-    curves: Sequence[Mapping[str, Any]], *, max_speed_ratio: float | None = None
+    curves: Sequence[Mapping[str, Any]],
+    *,
+    speed_ratio_marks: Sequence[tuple[float, str]] = (),
 ) -> Any:
     """Dynamic amplification of the rail displacement against ``V / c_min``, coupled solution
     beside the one-way model, and what the one-way model misses.
@@ -63,8 +65,9 @@ def amplification_figure(
     curves : sequence of mappings
         One per soil: ``label``, ``speed_ratio`` (``V / c_min``), ``coupled`` and ``one_way``
         (amplification = displacement / its value at the lowest speed, [1]).
-    max_speed_ratio : float, optional
-        Drawn as a vertical line (the one-way receivers' limit).
+    speed_ratio_marks : sequence of (float, str)
+        Vertical lines at these ``V / c_min`` with their labels (e.g. the one-way receivers'
+        limit ``ground.max_speed_ratio``).
 
     Returns
     -------
@@ -86,8 +89,8 @@ def amplification_figure(
     for ax in (ax1, ax2):
         ax.set_xlabel("$V / c_{min}$")
         ax.grid(alpha=0.3)
-        if max_speed_ratio is not None:
-            ax.axvline(max_speed_ratio, color="k", ls=":", lw=1)
+        for j, (r, text) in enumerate(speed_ratio_marks):
+            ax.axvline(r, color="k", ls=(":", "-.", "--")[j % 3], lw=1, label=text)
     ax1.set_ylabel("rail displacement / its value at low speed [1]")
     ax1.legend(fontsize=7)
     ax2.set_ylabel("one-way model misses  $1 - A_{one\\,way} / A_{coupled}$ [%]")

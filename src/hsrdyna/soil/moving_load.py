@@ -20,16 +20,28 @@ components ``exp(i k xi)`` at ``omega = -k V``; the rail's downward displacement
 ``u(xi) = (1 / pi) Re int_0^inf exp(i k xi) P / D(k) dk``. Several loads ``P_j`` at offsets
 ``d_j`` superpose in the wavenumber domain: ``P -> sum_j P_j exp(-i k d_j)``.
 
-Numerics (:class:`WavenumberGrid`, convergence in ``docs/critical_speed.md`` and
+Numerics (:class:`WavenumberGrid`; convergence in ``docs/critical_speed.md`` and
 ``tests/test_critical_speed.py``):
 
-* the soil's ``K`` is computed at log-spaced wavenumbers (it is smooth in ``ln k`` at a given
-  speed) and interpolated (cubic spline of ``k / K`` in ``ln k``) onto the transform's nodes;
-* the transform: 8-point Gauss-Legendre panels, geometric from ``k_min`` (the integrand has
-  a logarithmic singularity at ``k = 0``: the half-space's static line-load flexibility), then
-  uniform panels (fine up to ``k_fine``, where the track-soil resonances lie, coarser up to
-  ``k_max``), their width also limited by ``3 / max|xi|`` so that ``exp(i k xi)`` is resolved;
-  the part beyond ``k_max`` is dropped (the integrand falls as ``1 / (EI k^4)``).
+* the static Euler-Bernoulli beam on the Kelvin spring, ``1 / (EI k^4 + k_f)``, is subtracted
+  from ``1 / D`` and added back in closed form (Winkler's ``(beta / 2 k_f) exp(-beta |xi|)
+  (cos beta |xi| + sin beta |xi|)``): for an Euler-Bernoulli rail the remainder falls as
+  ``k^-6`` and its truncation at ``k_max`` does not show (``k_max`` 12 -> 24 changes the
+  peak displacement by 2e-6);
+* the soil's ``K`` is computed at log-spaced wavenumbers (12 per decade for a homogeneous
+  half-space, whose ``K / |k|`` depends on ``k b`` only; 48 per decade for a layered soil,
+  whose ``K(k, -k V)`` has sharp modal features once ``V`` exceeds a layer's wave speeds) and
+  interpolated (cubic spline of ``k / K`` in ``ln k``) onto the transform's nodes;
+* the transform: 8-point Gauss-Legendre panels, geometric (ratio 2) from ``k_min = 1e-6``
+  (the integrand has a logarithmic singularity at ``k = 0``, the half-space's static
+  line-load flexibility; the dropped ``int_0^{k_min}`` is about 1e-6 of the result), then
+  uniform panels of ``0.05 1/m`` up to ``k_fine = 6 1/m`` (where the track-soil resonances
+  lie; narrower when ``3 / max|xi|`` asks for it, so that ``exp(i k xi)`` is resolved), then
+  ``0.5 1/m`` up to ``k_max = 12 1/m``.
+
+A Timoshenko (or any) rail passed as ``rail_stiffness`` goes through the same subtraction;
+its remainder then falls only as ``1 / (kappa G A k^2)``, whose truncation is about
+``1 / (pi kappa G A k_max)`` of the displacement under the load: raise ``k_max`` for it.
 
 Conventions: loads positive **downward**; :func:`rail_deflection` returns the rail's
 displacement positive **upward** like every displacement in hsrdyna (negative under the load);
@@ -140,11 +152,11 @@ class WavenumberGrid:
         Passed to :func:`hsrdyna.soil.strip.strip_nodes` (1: its default rule).
     """
 
-    k_min: float = 1e-5
+    k_min: float = 1e-6
     k_fine: float = 6.0
-    k_max: float = 25.0
-    fine_panel: float = 0.025
-    coarse_panel: float = 0.1
+    k_max: float = 12.0
+    fine_panel: float = 0.05
+    coarse_panel: float = 0.5
     soil_per_decade: float = 12.0
     soil_per_decade_layered: float = 48.0
     soil_per_decade_low: float = 3.0
@@ -176,9 +188,8 @@ class WavenumberGrid:
 
         ``xi_extent`` is the largest ``|xi|`` [m] the transform is evaluated at.
         """
-        limit = 3.0 / max(xi_extent, 1e-9)
-        fine = min(self.fine_panel, limit)
-        coarse = min(self.coarse_panel, limit)
+        fine = min(self.fine_panel, 3.0 / max(xi_extent, 1e-9))
+        coarse = self.coarse_panel
         n_geo = max(1, int(math.ceil(math.log2(fine / self.k_min))))
         geo = self.k_min * (fine / self.k_min) ** np.linspace(0.0, 1.0, n_geo + 1)
         n_fine = max(1, int(math.ceil((self.k_fine - fine) / fine)))

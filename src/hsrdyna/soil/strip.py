@@ -15,25 +15,29 @@ that the point-load Green's function is ``(1 / 2 pi) int H J0(k_r r) k_r dk_r``)
 Sign convention: load and displacement both positive **downward** (the soil's convention),
 time dependence ``exp(+i omega t)``; K is the complex stiffness per unit length [N/m^2].
 
-Quadrature of the ``k_y`` integral (even in ``k_y``, so twice the half line):
+Quadrature of the ``k_y`` integral (even in ``k_y``, so twice the half line), with
+``u = k_y b / 2``:
 
-* ``0 <= k_y <= Y_A = 2 pi / b`` (up to the first zero of the sinc): ``k_y = |k| sinh s``, so
-  that ``k_r = |k| cosh s`` and the integrand ``H k_r ds`` stays bounded where ``H ~ 1/k_r``;
-  Gauss-Legendre panels of width ``<= 0.15`` in ``s`` up to ``s = 2.4`` (they resolve the
-  Rayleigh peak of the supersonic case ``|omega / k| > c_R``, whose width in ``s`` is about
-  ``beta |omega / k| / (c_R t_0)``, ``t_0 = sqrt(omega^2 / (k c_R)^2 - 1)``, and the
-  near-sonic peak at ``s = 0``), then wider panels in ``s`` (where ``H`` is close to its
-  quasi-static ``1/k_r`` form and ``s`` is the logarithm of ``k_r``);
-* ``Y_A <= k_y <= Y_B = 2 U_B / b``: panels of a quarter period of the sinc (``pi / 2`` in
-  ``u = k_y b / 2``) up to ``U_B = 12 pi``;
-* the tail ``k_y > Y_B`` analytically with ``H ~ A / k_y`` (``A`` = ``H k_r`` at ``Y_B``):
-  ``2 int_{Y_B}^inf (A / k_y) sinc(k_y b / 2) dk_y = 2 A (sin U_B / U_B - Ci(U_B))``.
+* ``0 <= k_y <= Y_end = max(2 U_END / b, min(6 |k|, 2 U_CAP / b))`` (``U_END = 6 pi``,
+  ``U_CAP = 16 pi``) in the variable ``s``, ``k_y = |k| sinh s``: then ``k_r = |k| cosh s``
+  and the integrand ``H k_r ds`` stays bounded where ``H ~ 1/k_r``. 8-point Gauss-Legendre
+  panels at most ``0.1`` wide in ``s`` below ``s = 2.5`` (``k_r <= 6.1 |k|``: they resolve
+  the Rayleigh peak of the supersonic case ``|omega / k| > c_R`` at
+  ``k_r = |omega| / c_R``, about ``beta |omega / k| / (c_R t_0)`` wide in ``s`` with
+  ``t_0 = sqrt(omega^2 / (k c_R)^2 - 1)``, and the near-sonic peak at ``s = 0``), ``2.0``
+  wide beyond (there ``H`` is nearly quasi-static and ``s`` is the logarithm of ``k_r``), and
+  never wider than ``3 pi / 2`` in ``u`` (3/4 of a period of the sinc);
+* the tail ``k_y > Y_end`` analytically with ``H ~ A / k_y`` (``A = H k_r`` at ``Y_end``):
+  ``2 int_{Y_end}^inf (A / k_y) sinc(k_y b / 2) dk_y = 2 A (sin u_e / u_e - Ci(u_e))``,
+  ``u_e = Y_end b / 2``; the tail itself is ``O(1 / u_e^2)`` of the integral.
 
-The rule is accurate (relative error of ``K`` below ``1e-5``, measured in
-``tests/test_critical_speed.py`` against an adaptive reference quadrature of the closed-form
-half-space) for ``|omega / k| <= 3 c_R`` of the top material; beyond that the supersonic peak
-falls into the coarse panels. ``k = 0`` is refused (a line load with no variation along the
-track has no finite static strip stiffness).
+Accuracy, measured in ``tests/test_critical_speed.py`` against an adaptive quadrature of
+Lamb's closed form and against the closed-form static strip: relative error of ``K`` at most
+``1e-5`` for ``|k| <= 1 1/m`` below ``c_R`` and ``4e-4`` up to ``|omega / k| = 3 c_R`` and
+``|k| = 3 1/m``; ``1.6e-4`` (static) at ``k = 10 1/m``, where the soil no longer matters to
+the rail. Rows of wavenumbers with fewer panels are padded with zero weights and the soil
+is evaluated only where a weight is nonzero. ``k = 0`` is refused (a line load with no
+variation along the track has no finite static strip stiffness).
 """
 
 from __future__ import annotations
@@ -93,8 +97,9 @@ def strip_nodes(
 
     Panels of 8-point Gauss-Legendre in ``s`` (``k_y = |k| sinh s``) from ``s = 0`` to
     ``Y_end`` (:func:`strip_end`), as many as the density ``max(1 / ds(s), |k| cosh(s) /
-    dk_max)`` asks for: ``ds = 0.1`` below ``s = 2.5`` and ``0.5`` beyond, ``dk_max = 2 pi / b``
-    (half a period of the sinc). Rows with fewer panels are padded with zero weights.
+    dk_max)`` asks for: ``ds = 0.1`` below ``s = 2.5`` and ``2.0`` beyond,
+    ``dk_max = 3 pi / b`` (3/4 of a period of the sinc). Rows with fewer panels are
+    padded with zero weights.
 
     Parameters
     ----------
