@@ -340,3 +340,34 @@ def test_automatic_decay_time_meets_its_tail_tolerance():
     with pytest.raises(ValueError, match="decay_time_s"):
         propagate_to_receivers(force, dt, [0.0, 5.0], [2.0], [6.0], wave_1dof,
                                decay_time_s="long", **kw)  # fmt: skip
+
+
+def test_phase_removal_on_the_half_space():
+    """Taking the phase e^{-iωr/c_min} out before interpolating (the default of
+    propagate_to_receivers) on the package's half-space H (c_min = c_R = 233.1 m/s):
+    in distance (Δr = 0.5 m, 200 Hz, 10–30 m) measured 2.8e-3 against 0.59 without; in
+    frequency (Δf = 0.5 Hz, 50 m, 1–55 Hz) 2.0e-5 against 4.5e-3 without, and the table's
+    own estimate (6.2e-5) above it."""
+    soil = pytest.importorskip("hsrdyna.soil")
+    c_r = soil.lowest_wave_speed(HALF_SPACE)
+    assert c_r == pytest.approx(233.13, rel=1e-3)
+    ft = np.arange(4) * 200.0 / 3  # only the 200 Hz column is used
+    rt = np.arange(8.0, 32.01, 0.5)
+    grid = GreenGrid(rt, ft, soil.surface_green(HALF_SPACE, rt, ft))
+    rq = np.linspace(10, 30, 201)
+    href = soil.surface_green(HALF_SPACE, rq, [200.0])[:, 0]
+    scale = np.abs(href).max()
+    with_phase = interpolate_green(grid, rq, [200.0], c_r)[:, 0]
+    plain = interpolate_green(grid, rq, [200.0])[:, 0]
+    assert np.abs(with_phase - href).max() / scale < 4e-3
+    assert np.abs(plain - href).max() / scale > 0.1
+    ft = np.arange(0, 60.01, 0.5)
+    rt = np.arange(46.0, 54.01, 1.0)
+    grid = GreenGrid(rt, ft, soil.surface_green(HALF_SPACE, rt, ft))
+    fq = np.linspace(1, 55, 301)
+    href = soil.surface_green(HALF_SPACE, [50.0], fq)[0]
+    err = np.abs(interpolate_green(grid, [50.0], fq, c_r)[0] - href).max() / np.abs(href).max()
+    assert err < 3e-5
+    assert interpolation_error_estimate(grid, [50.0], phase_speed_m_s=c_r)[1] > err
+    plain = np.abs(interpolate_green(grid, [50.0], fq)[0] - href).max() / np.abs(href).max()
+    assert plain > 1e-3

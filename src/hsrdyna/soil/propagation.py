@@ -21,16 +21,20 @@ from the farthest source, then the decay of the soil's response) and rounded up 
 length; the forces are taken as zero after the record. What of the impulse response is still
 left beyond the extension is measured and returned (:func:`tail_fraction`).
 
-Interpolation of a table: in distance, 4-point Lagrange (cubic) interpolation of ``r H(r, f)``
-(which removes the ``1/r`` of the static near field, Boussinesq's ``H ∝ 1/r``), then ``/ r``;
-in frequency, 4-point Lagrange on the regular grid, one-sided at 0 Hz (hysteretic damping
-makes ``H`` non-analytic at ``f = 0``) and at the top. The error is fourth order in the
-steps: for a wave ``e^{-iωr/c}`` through a resonance (``tests/test_propagation.py``), with
-``N`` table points per wavelength the largest relative error is 8.5e-3, 5.3e-4, 3.3e-5 for
-``N`` = 8, 16, 32; in frequency, with ``N`` points per ``1/T`` (``T`` = travel time plus
-decay time constant) 7.0e-2, 7.7e-3, 5.5e-4 for ``N`` = 6, 12, 25. A table must therefore
-sample ``H`` at ``Δf ≪ 1/T``; :func:`interpolation_error_estimate` measures the error on the
-table itself and :func:`propagate_to_receivers` refuses a table whose estimate exceeds
+Interpolation of a table (:func:`interpolate_green`): the reference phase
+``e^{-iωr/c}`` (default in :func:`propagate_to_receivers`: ``c = c_min``, the Rayleigh
+speed of a half-space) is taken out, then 4-point Lagrange (cubic) interpolation of
+``r H e^{+iωr/c}`` in distance (the ``r`` removes the ``1/r`` of the static near field,
+Boussinesq's ``H ∝ 1/r``) and then in frequency on the regular grid, with no stencil across
+0 Hz (hysteretic damping makes ``H`` jump there); the phase and ``1/r`` are restored at the
+exact distance and frequency. The error is fourth order in the steps. Without the phase
+removal, on a wave through a resonance, ``N`` table points per wavelength give 8.5e-3,
+5.3e-4, 3.3e-5 for ``N`` = 8, 16, 32; with it, on the package's half-space, the error at
+200 Hz and ``Δr = 0.5 m`` falls from 0.59 to 2.8e-3, and in frequency at 50 m and
+``Δf = 0.5 Hz`` from 4.5e-3 to 2.0e-5 (``tests/test_propagation.py``). A table must still
+sample what is left (the decay of resonances, other wave speeds) finely:
+:func:`interpolation_error_estimate` measures the error on the table itself and
+:func:`propagate_to_receivers` refuses a table whose estimate exceeds
 ``max_interpolation_error``. Frequencies above the table's last one are not
 extrapolated: the response is low-passed by a cosine taper (1 below ``taper · f_max``, 0 at
 ``f_max``) and the share of the force spectrum above the taper's start is returned, or, with
@@ -235,12 +239,71 @@ def _lagrange_rows(nodes: np.ndarray, x: np.ndarray) -> sps.csr_matrix:
     return sps.csr_matrix((w.ravel(), (rows, idx.ravel())), shape=(x.size, n))
 
 
+def _slowness(table: GreenGrid, phase_speed_m_s: float | np.ndarray | None) -> np.ndarray:
+    """Reference slowness 1/c [s/m] on the table's frequencies (0: no phase removed)."""
+    nf = table.frequency_hz.size
+    if phase_speed_m_s is None:
+        return np.zeros(nf)
+    c = np.asarray(phase_speed_m_s, dtype=float)
+    if c.ndim == 0:
+        c = np.full(nf, float(c))
+    if c.shape != (nf,) or np.any(np.isnan(c)) or np.any(c <= 0):
+        raise ValueError(
+            f"phase_speed_m_s must be > 0 [m/s] (np.inf: no phase removed), one value or one "
+            f"per table frequency ({nf}); got shape {c.shape}"
+        )
+    return 1.0 / c
+
+
+class _TableInterpolator:
+    """Interpolation of a :class:`GreenGrid` onto fixed target frequencies.
+
+    ``H(r, f) = e^{-2πi f r s(f)} S(r, f) / r`` with ``S = r H e^{+2πi f r s(f)}`` interpolated
+    (4-point Lagrange in distance at the table frequencies, then in frequency), ``s`` the
+    reference slowness (0: plain interpolation of ``r H``).
+    """
+
+    def __init__(self, table: GreenGrid, frequency_hz: np.ndarray, slowness: np.ndarray):
+        self.table = table
+        ft, rt = table.frequency_hz, table.distance_m
+        self.f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+        self.s_tab = slowness
+        self.wf = frequency_weights(ft, self.f)
+        self.s = np.asarray(self.wf @ slowness)
+        self.rs = rt[:, None] * table.values * np.exp(2j * np.pi * ft * rt[:, None] * slowness)
+
+    def smooth(self, r: np.ndarray) -> np.ndarray:
+        """``S(r, f_table) / r`` (n_r, n_f_table): phase-free, at the exact distances."""
+        wd = lagrange_weights(self.table.distance_m, r, "distance")
+        return np.asarray(wd @ self.rs) / r[:, None]
+
+    def __call__(self, r: np.ndarray) -> np.ndarray:
+        """``H`` at distances ``r`` on the target frequencies -> (n_f, n_r)."""
+        r = np.atleast_1d(np.asarray(r, dtype=float))
+        out = np.asarray(self.wf @ self.smooth(r).T)
+        return out * np.exp(-2j * np.pi * (self.f * self.s)[:, None] * r[None, :])
+
+
 def interpolate_green(
-    table: GreenGrid, distance_m: np.ndarray, frequency_hz: np.ndarray
+    table: GreenGrid,
+    distance_m: np.ndarray,
+    frequency_hz: np.ndarray,
+    phase_speed_m_s: float | np.ndarray | None = None,
 ) -> np.ndarray:
     """``H`` at any distances and frequencies inside a table [m/N].
 
-    Cubic (4-point Lagrange) in distance on ``r H`` and in frequency on the regular grid.
+    4-point Lagrange in distance on ``r H e^{+iωr/c}`` and then in frequency on the regular
+    grid (no stencil across 0 Hz), the phase ``e^{-iωr/c}`` restored at the end.
+
+    Parameters
+    ----------
+    table : GreenGrid
+    distance_m, frequency_hz : ndarray
+        Where [m], [Hz].
+    phase_speed_m_s : float or ndarray (n_table_frequency,), optional
+        Reference phase speed ``c`` [m/s] whose travelling phase is taken out before
+        interpolating (the Rayleigh or lowest wave speed: the dominant far-field phase);
+        None or ``np.inf``: none.
 
     Returns
     -------
@@ -248,29 +311,24 @@ def interpolate_green(
     """
     r = np.atleast_1d(np.asarray(distance_m, dtype=float))
     f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
-    hd = _distance_interp(table, r)
-    wf = frequency_weights(table.frequency_hz, f)
-    return np.asarray(wf @ hd.T).T
-
-
-def _distance_interp(table: GreenGrid, r: np.ndarray) -> np.ndarray:
-    wd = lagrange_weights(table.distance_m, r, "distance")
-    rh = table.distance_m[:, None] * table.values
-    return np.asarray(wd @ rh) / r[:, None]
+    return _TableInterpolator(table, f, _slowness(table, phase_speed_m_s))(r).T
 
 
 def interpolation_error_estimate(
-    table: GreenGrid, distance_m: np.ndarray, f_max_hz: float | None = None
+    table: GreenGrid,
+    distance_m: np.ndarray,
+    f_max_hz: float | None = None,
+    phase_speed_m_s: float | np.ndarray | None = None,
 ) -> tuple[float, float]:
     """Estimated error of :func:`interpolate_green` on a table, in distance and in frequency.
 
-    Each is measured on the table itself: every other node is dropped, the dropped nodes are
+    Each is measured on the table itself, on the function that is interpolated (with the
+    reference phase taken out): every other node is dropped, the dropped nodes are
     interpolated from the rest, and the largest difference (relative to the largest ``|H|``
     of its row or column) is divided by 8 (a fourth-order method at twice the step has 16
     times the error asymptotically; 8 keeps the estimate above the true error also before
-    the asymptotic range: measured 1.0e-3 against 5.5e-4 in
-    frequency, 1.7e-3 against 5.3e-4 in distance, on a travelling wave through a resonance).
-    Only the distance range
+    the asymptotic range: measured 1.0e-3 against 5.5e-4 in frequency, 1.7e-3 against
+    5.3e-4 in distance, on a travelling wave through a resonance). Only the distance range
     ``[min(distance_m), max(distance_m)]`` and the frequencies up to ``f_max_hz`` count.
 
     Returns
@@ -279,7 +337,8 @@ def interpolation_error_estimate(
         Relative errors (0 when there are too few nodes to tell: fewer than 8).
     """
     d = np.asarray(distance_m, dtype=float)
-    r, f, h = table.distance_m, table.frequency_hz, table.values
+    r, f = table.distance_m, table.frequency_hz
+    interp = _TableInterpolator(table, f[:1], _slowness(table, phase_speed_m_s))
     fm = f[-1] if f_max_hz is None else min(float(f_max_hz), f[-1])
     fsel = f <= fm * (1 + 1e-12)
     lo, hi = np.searchsorted(r, d.min(), "right") - 1, np.searchsorted(r, d.max(), "left")
@@ -289,7 +348,7 @@ def interpolation_error_estimate(
     rsel = np.arange(lo, hi)
     err_d = 0.0
     if rsel.size >= 8:
-        rs, hs = r[rsel], (r[:, None] * h)[rsel][:, fsel]
+        rs, hs = r[rsel], interp.rs[rsel][:, fsel]
         even, odd = rs[::2], rs[1::2]
         odd_in = odd[odd <= even[-1]]
         approx = lagrange_weights(even, odd_in) @ hs[::2]
@@ -300,8 +359,8 @@ def interpolation_error_estimate(
     err_f = 0.0
     fi = np.nonzero(fsel)[0][1:]  # the 0 Hz node is never in a stencil for f > 0
     if fi.size >= 8:
-        rows = _distance_interp(table, np.unique(np.clip(np.linspace(d.min(), d.max(), 9),
-                                                         r[0], r[-1])))[:, fi]  # fmt: skip
+        dd = np.unique(np.clip(np.linspace(d.min(), d.max(), 9), r[0], r[-1]))
+        rows = interp.smooth(dd)[:, fi]
         even, odd = f[fi][::2], f[fi][1::2]
         odd_in = odd[odd <= even[-1]]
         approx = (lagrange_weights(even, odd_in) @ rows[:, ::2].T).T
@@ -343,11 +402,11 @@ def lowpass_taper(frequency_hz: np.ndarray, start_hz: float, end_hz: float) -> n
 
 
 def _green_on_grid(
-    green: GreenGrid | GreenFunction, r: np.ndarray, f: np.ndarray, wf: sps.csr_matrix | None
+    green: GreenGrid | GreenFunction, r: np.ndarray, f: np.ndarray, interp: object | None
 ) -> np.ndarray:
     """H at distances r (n_u,) on the FFT frequencies f (n_f,) -> (n_f, n_u)."""
     if isinstance(green, GreenGrid):
-        return np.asarray(wf @ _distance_interp(green, r).T)
+        return interp(r)
     h = np.asarray(green(r, f), dtype=complex)
     if h.shape != (r.size, f.size):
         raise ValueError(
@@ -381,22 +440,28 @@ def tail_fraction(
     dt: float,
     extension_s: float,
     lowpass_hz: tuple[float, float] | None = None,
+    phase_speed_m_s: float | np.ndarray | None = None,
 ) -> float:
     """Share of the velocity impulse response's energy that arrives after ``extension_s``.
 
     The impulse response ``irfft(iω H(r, f))`` at ``r = distance_m`` on a record of
     ``8 × extension_s``; the energy in ``[extension_s, 4 extension_s]`` over that in
     ``[0, 4 extension_s]`` (the last half of the periodic record holds what a non-causal
-    damping law puts before ``t = 0`` and is left out).
+    damping law puts before ``t = 0`` and is left out). A table is interpolated as by
+    :func:`interpolate_green` with ``phase_speed_m_s``.
     """
     n = sfft.next_fast_len(max(int(np.ceil(8 * extension_s / dt)), 64), real=True)
     f = sfft.rfftfreq(n, dt)
     keep = f <= (lowpass_hz[1] if lowpass_hz else np.inf)
     if isinstance(green, GreenGrid):
         keep &= f <= green.f_max
-    wf = frequency_weights(green.frequency_hz, f[keep]) if isinstance(green, GreenGrid) else None
+    interp = (
+        _TableInterpolator(green, f[keep], _slowness(green, phase_speed_m_s))
+        if isinstance(green, GreenGrid)
+        else None
+    )
     spec = np.zeros(f.size, dtype=complex)
-    h = _green_on_grid(green, np.array([float(distance_m)]), f[keep], wf)[:, 0]
+    h = _green_on_grid(green, np.array([float(distance_m)]), f[keep], interp)[:, 0]
     spec[keep] = 2j * np.pi * f[keep] * h
     if lowpass_hz:
         spec *= lowpass_taper(f, *lowpass_hz)
@@ -438,6 +503,7 @@ def automatic_decay_time(
     lowpass_hz: tuple[float, float] | None = None,
     tail_tolerance: float = 1e-6,
     longest_s: float = 10.0,
+    phase_speed_m_s: float | np.ndarray | None = None,
 ) -> float:
     """The smallest decay time of :func:`record_extension` whose tail is small enough [s].
 
@@ -450,7 +516,8 @@ def automatic_decay_time(
     decay = 0.05
     while decay <= longest_s:
         ext = record_extension(max_distance_m, c_min, decay)
-        if tail_fraction(green, max_distance_m, dt, ext, lowpass_hz) <= tail_tolerance:
+        tail = tail_fraction(green, max_distance_m, dt, ext, lowpass_hz, phase_speed_m_s)
+        if tail <= tail_tolerance:
             return decay
         decay *= 2
     raise ValueError(
@@ -472,6 +539,7 @@ def propagate_to_receivers(
     decay_time_s: float | Literal["auto"] = 0.5,
     extension_s: float | None = None,
     tail_tolerance: float = 1e-6,
+    phase_speed_m_s: float | np.ndarray | Literal["c_min"] | None = "c_min",
     f_max_hz: float | None = None,
     above_table: Literal["lowpass", "refuse"] = "lowpass",
     taper: float = 0.8,
@@ -508,6 +576,9 @@ def propagate_to_receivers(
     tail_tolerance : float
         For ``decay_time_s="auto"``: the largest share of the impulse response's energy
         allowed beyond the extension.
+    phase_speed_m_s : float, ndarray (n_table_frequency,), "c_min" or None
+        For a table: the reference phase speed taken out before interpolating (see
+        :func:`interpolate_green`); ``"c_min"`` (default): ``c_min``; None: none.
     f_max_hz : float, optional
         For a callable: the highest frequency it is valid for [Hz] (default: all FFT
         frequencies). A table's is its last frequency.
@@ -570,6 +641,12 @@ def propagate_to_receivers(
             )
 
     r_max = dist.max(axis=1)
+    if isinstance(phase_speed_m_s, str):
+        if phase_speed_m_s != "c_min":
+            raise ValueError(
+                f"phase_speed_m_s must be a speed [m/s], 'c_min' or None, got {phase_speed_m_s!r}"
+            )
+        phase_speed_m_s = c_min
     lp = _band(green, f_max_hz, taper, 0.5 / dt, above_table)
     lowpass = None if lp[0] is None else (float(lp[0]), float(lp[1]))
     if extension_s is not None:
@@ -578,7 +655,7 @@ def propagate_to_receivers(
         if decay_time_s != "auto":
             raise ValueError(f"decay_time_s must be a time [s] or 'auto', got {decay_time_s!r}")
         decay = automatic_decay_time(green, float(r_max.max()), c_min, dt, lowpass,
-                                     tail_tolerance)  # fmt: skip
+                                     tail_tolerance, phase_speed_m_s=phase_speed_m_s)  # fmt: skip
         required = record_extension(float(r_max.max()), c_min, decay)
     else:
         required = record_extension(float(r_max.max()), c_min, decay_time_s)
@@ -590,10 +667,13 @@ def propagate_to_receivers(
     n_f = f.size
     keep = f <= (lowpass[1] if lowpass else np.inf)
     fk = f[keep]
-    wf = frequency_weights(green.frequency_hz, fk) if isinstance(green, GreenGrid) else None
+    interp = None
     interp_err = (np.nan, np.nan)
     if isinstance(green, GreenGrid):
-        interp_err = interpolation_error_estimate(green, dist.ravel(), float(fk[-1]))
+        interp = _TableInterpolator(green, fk, _slowness(green, phase_speed_m_s))
+        interp_err = interpolation_error_estimate(
+            green, dist.ravel(), float(fk[-1]), phase_speed_m_s
+        )
         if max(interp_err) > max_interpolation_error:
             raise ValueError(
                 f"the Green's function table is too coarse for these distances and "
@@ -621,7 +701,7 @@ def propagate_to_receivers(
                 (np.ones(inv.size), (inv, np.arange(inv.size))), shape=(d_u.size, inv.size)
             )
             g = np.asarray(group @ fj.T).T  # (n_keep, n_u): force summed per distance
-            h = _green_on_grid(green, d_u, fk, wf)  # (n_keep, n_u)
+            h = _green_on_grid(green, d_u, fk, interp)  # (n_keep, n_u)
             u[:, r] += np.einsum("fu,fu->f", h, g)
     spec = np.zeros((n_f, rx.size), dtype=complex)
     spec[keep] = -2j * np.pi * fk[:, None] * u  # velocity up = iω (−H F_down)
@@ -631,7 +711,9 @@ def propagate_to_receivers(
     ext = (n_fft - n_t) * dt
     tail = np.full(rx.size, np.nan)
     if check_tail:
-        tail = np.array([tail_fraction(green, float(rm), dt, ext, lowpass) for rm in r_max])
+        tail = np.array(
+            [tail_fraction(green, float(rm), dt, ext, lowpass, phase_speed_m_s) for rm in r_max]
+        )
     return ReceiverResponse(
         time_s=t0 + dt * np.arange(n_fft),
         velocity=v,
