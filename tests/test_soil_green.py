@@ -6,9 +6,10 @@ Figures measured when these tests were written (docs/soil.md has the full tables
 * Lamb's far field, 50 Hz, beta = 0.01, r = 100-140 m: |H/H_R - 1| <= 1.3 % (body waves, which
   decay like r^-2 against r^-1/2), phase speed from the phase gradient 3.3e-4 from c_R.
 * Independent quadrature (J0 zeros + Wynn epsilon, Boussinesq-only subtraction), 1 m of
-  C_s = 80 m/s over C_s = 300 m/s, beta = 1 %: <= 2.2e-7 except r = 200 m, f = 250 Hz
-  (|H| = 5e-6 of the static term): 4.4e-3.
-* Refinement of all grid parameters: <= 7e-4 where |H| >= 1e-6 of the static term.
+  C_s = 80 m/s over C_s = 300 m/s, beta = 1 %: <= 6e-11 except r = 200 m, f = 250 Hz
+  (|H| = 4.8e-6 of the static term): 1.9e-7.
+* Refinement of all grid parameters (4 soils, r = 1..200 m, f = 0..250 Hz): <= 2.8e-6 where
+  |H| >= 1e-7 of the static term (1/(2 pi mu r) of the top layer).
 """
 
 from __future__ import annotations
@@ -158,14 +159,14 @@ def test_lamb_rayleigh_far_field():
 @pytest.mark.parametrize(
     ("r", "f", "tol"),
     [
-        (1.0, 10.0, 1e-6),
-        (5.0, 50.0, 1e-6),
-        (20.0, 250.0, 1e-6),
-        (50.0, 100.0, 1e-6),
-        (100.0, 30.0, 1e-6),
-        (200.0, 10.0, 1e-6),
-        (200.0, 50.0, 1e-5),
-        (200.0, 250.0, 1e-2),
+        (1.0, 10.0, 1e-9),
+        (5.0, 50.0, 1e-9),
+        (20.0, 250.0, 1e-9),
+        (50.0, 100.0, 1e-9),
+        (100.0, 30.0, 1e-9),
+        (200.0, 10.0, 1e-9),
+        (200.0, 50.0, 1e-9),
+        (200.0, 250.0, 1e-5),  # |H| = 4.8e-6 of the static term
     ],
 )
 def test_independent_quadrature_thin_soft_layer(r, f, tol):
@@ -180,19 +181,19 @@ def test_refinement(soil):
     f = np.array([0.0, 1.0, 4.0, 16.0, 63.0, 125.0, 250.0])
     h = surface_green(soil, r, f)
     fine = GreenOptions(
-        nodes=12,
+        nodes=16,
         j0_panel=0.5,
         pole_panel=0.5,
         interp_panel=0.5,
-        interp_nodes=20,
+        interp_nodes=24,
         kmax_shear=12.0,
         kmax_layer=40.0,
     )
     h2 = surface_green(soil, r, f, options=fine)
     err = np.abs(h - h2) / np.abs(h2)
-    resolved = np.abs(h2) >= 1e-6 * static_scale(soil, r)[:, None]
+    resolved = np.abs(h2) >= 1e-7 * static_scale(soil, r)[:, None]
     assert resolved.sum() >= 30
-    assert err[resolved].max() < 1e-3
+    assert err[resolved].max() < 1e-4
 
 
 def pole_speed(layers, f, beta=5e-4):

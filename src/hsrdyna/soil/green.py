@@ -70,14 +70,14 @@ class GreenOptions:
         ``k_max``: no truncation ripple ``~ J0(k_max r)`` at large ``r``.
     """
 
-    nodes: int = 8
+    nodes: int = 12
     j0_panel: float = 1.0
     pole_panel: float = 1.0
     kmax_shear: float = 6.0
     kmax_layer: float = 20.0
     chunk: int = 4096
     asymptotic_order: int = 3
-    interp_nodes: int = 16
+    interp_nodes: int = 20
     interp_panel: float = 1.0
     taper: float = 0.7
 
