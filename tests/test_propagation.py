@@ -260,7 +260,8 @@ def test_table_distance_range_is_checked():
 
 @pytest.mark.slow
 def test_timing_300_sources_4_receivers_20000_samples():
-    """Measured ~1 s on this 2-core machine (docs/ground_vibration.md); bound 30 s."""
+    """Measured 1.4–2.1 s on this 2-core machine under load (docs/ground_vibration.md);
+    bound 30 s."""
     rng = np.random.default_rng(3)
     dt = 2.5e-4
     force = rng.normal(size=(20000, 300))
