@@ -9,7 +9,7 @@ Synthetic soils (causal, closed form in time):
 
 Measured figures behind the tolerances (docs/ground_vibration.md):
 - harmonic source, 2.5–4.5 s of a 6 s record, callable H low-passed at 100 Hz: 2.4e-7;
-  through a table (Δr = 0.05 m, Δf = 0.05 Hz): 4.9e-7;
+  through a table (Δr = 0.05 m, Δf = 0.05 Hz, phase removed at c): 4.2e-7;
 - Hann pulse near the end: error against the closed form 6.0e-5 of the peak (dt = 1 ms);
   start of the record 1.1e-6 of the peak; with the extension cut to 0.05, 0.2, 0.5, 1.0 s
   the start picks up 0.46, 0.21, 1.7e-2, 1.4e-3 of the peak (wrap-around), and
