@@ -426,5 +426,10 @@ def test_bad_input(cfg):
         dataclasses.replace(tr, track_width=0.0)
     with pytest.raises(ValueError, match="speed_range_m_s"):
         ml.critical_speed(tr, speed_range_m_s=(100.0, 50.0))
+    from hsrdyna.soil.layers import Soil
+
+    undamped = [{**DEFAULT.layers()[0], "damping_ratio": 0.0}]
+    with pytest.raises(ValueError, match=r"soil.layers\[0\].damping_ratio"):
+        ml.TrackOnSoil.from_config(cfg, soil=Soil.from_config(undamped))
     with pytest.raises(ValueError, match="no critical speed"):
         ml.critical_speed(tr, speed_range_m_s=(20.0, 60.0))

@@ -40,8 +40,9 @@ Numerics (:class:`WavenumberGrid`; convergence in ``docs/critical_speed.md`` and
   ``0.5 1/m`` up to ``k_max = 12 1/m``.
 
 A Timoshenko (or any) rail passed as ``rail_stiffness`` goes through the same subtraction;
-its remainder then falls only as ``1 / (kappa G A k^2)``, whose truncation is about
-``1 / (pi kappa G A k_max)`` of the displacement under the load: raise ``k_max`` for it.
+its remainder then falls only as ``1 / (kappa G A k^2)``, whose truncation misses about
+``1 / (pi kappa G A k_max)`` per newton under the load (1.1e-10 m/N with the UIC60 values at
+``k_max = 12``, 0.8 % of the default track's displacement): raise ``k_max`` for it.
 
 Conventions: loads positive **downward**; :func:`rail_deflection` returns the rail's
 displacement positive **upward** like every displacement in hsrdyna (negative under the load);
@@ -260,6 +261,15 @@ class TrackOnSoil:
         for name in ("foundation_damping", "track_mass_per_length"):
             _finite_positive(name, getattr(self, name), allow_zero=True)
         _finite_positive("track_width", self.track_width)
+        layers = getattr(self.soil, "layers", ())
+        for i, layer in enumerate(layers if isinstance(layers, tuple | list) else ()):
+            beta = getattr(layer, "damping_ratio", None)
+            if beta is not None and not beta > 0:
+                raise ValueError(
+                    f"soil.layers[{i}].damping_ratio = {beta!r}: the moving-load solution needs "
+                    "a damped soil (> 0): an undamped layer has real poles in the wavenumber "
+                    "integrals once a load is faster than its waves"
+                )
 
     @classmethod
     def from_config(
