@@ -313,6 +313,40 @@ def test_convergence_layered_soil(cfg):
         assert ml.unit_load_peak(tr, v) == pytest.approx(ml.unit_load_peak(fine, v), rel=1e-3)
 
 
+def quad_rail_displacement(track: ml.TrackOnSoil, speed: float, xi: float) -> float:
+    """A second method for the whole chain: ``(1/pi) Re int_0^inf exp(i k xi) / D(k) dk`` by
+    adaptive quadrature (scipy ``quad``) with the strip stiffness computed at every
+    wavenumber the quadrature asks for (no interpolation, no Winkler subtraction), up to
+    ``k = 160 1/m`` (the dropped tail is below 1e-6 of the result)."""
+
+    def f(k: float) -> float:
+        K = strip_stiffness(
+            track.soil, k, -k * speed, track.track_width, flexibility=lamb_flexibility
+        )
+        D = ml.track_dynamic_stiffness(track, np.array(k), np.array(-k * speed), K)
+        return float((np.exp(1j * k * xi) / D).real)
+
+    edges = [0.0, 1e-4, 1e-2, 0.1, 0.3, 0.6, 1, 1.5, 2, 3, 4, 6, 9, 13, 20, 40, 80, 160]
+    total = sum(
+        quad(f, a, b, limit=400, epsabs=0, epsrel=1e-9)[0]
+        for a, b in zip(edges[:-1], edges[1:], strict=True)
+    )
+    return total / math.pi
+
+
+@pytest.mark.parametrize("soil", [DEFAULT, SOFT], ids=["default", "soft"])
+@pytest.mark.parametrize("ratio", [0.6, pytest.param(0.95, marks=pytest.mark.slow)])
+@pytest.mark.filterwarnings("ignore::scipy.integrate.IntegrationWarning")
+def test_chain_against_direct_quadrature(cfg, soil, ratio):
+    """Rail displacement under the load and 1.5 m behind it against the direct quadrature
+    (measured: <= 1.8e-5 on the four cases)."""
+    tr = track_on(cfg, soil)
+    V = ratio * soil.c_rayleigh
+    for xi in (0.0, -1.5):
+        got = -ml.rail_deflection(tr, V, np.array([xi]))[0]
+        assert got == pytest.approx(quad_rail_displacement(tr, V, xi), rel=5e-5)
+
+
 # --------------------------------------------------------------------------------------------
 # (d) the chain with the package's soil against the independent closed form
 def test_chain_package_soil_against_lamb(cfg):
