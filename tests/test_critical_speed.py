@@ -418,6 +418,19 @@ def test_report_json(cfg):
     assert r["critical_speed_kmh"] == pytest.approx(0.9541 * DEFAULT.c_rayleigh * 3.6, rel=2e-3)
 
 
+@pytest.mark.slow
+def test_report_speed_default_config(cfg):
+    """The default configuration's report (46 speeds, c_min, critical speed) within 5 s of CPU
+    time (measured 1.1 s on one core)."""
+    import time
+
+    ml._NODE_CACHE.clear()
+    t0 = time.process_time()
+    r = ml.critical_speed_report(cfg)
+    assert time.process_time() - t0 < 5.0
+    assert len(r["speed_kmh"]) == 46
+
+
 @pytest.mark.parametrize(
     ("speeds", "match"),
     [([], "speeds_kmh"), ([100.0, -10.0], "speeds_kmh.*-10"), ([np.nan], "speeds_kmh.*nan")],
