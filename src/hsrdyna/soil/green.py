@@ -257,7 +257,7 @@ class _Grid:
         """Flexibility sample points of the groups and, per group, its interpolation matrix."""
         n = self.n
         pts, mats = [], []
-        cache: dict[int, np.ndarray] = self._lagrange_cache
+        cache: dict[tuple[int, float], np.ndarray] = self._lagrange_cache
         for p, m in zip(firsts.tolist(), counts.tolist(), strict=True):
             if m == 1:
                 pts.append(self.nodes[p * n : (p + 1) * n])
@@ -267,13 +267,16 @@ class _Grid:
                 mid, half = 0.5 * (hi + lo), 0.5 * (hi - lo)
                 pts.append(half * self.xc + mid)
                 wd = np.diff(self.edges[p : p + m + 1])
-                uniform = wd.max() - wd.min() <= 1e-9 * wd.max()
-                mat = cache.get(m) if uniform else None
+                ratio = wd[1:] / wd[:-1]
+                # uniform or geometric panels: the relative node positions depend on (m, ratio)
+                regular = ratio.max() - ratio.min() <= 1e-9
+                key = (m, round(float(ratio[0]), 9))
+                mat = cache.get(key) if regular else None
                 if mat is None:
                     t = (self.nodes[p * n : (p + m) * n] - mid) / half
                     mat = _lagrange(self.xc, self.bary, t)
-                    if uniform:
-                        cache[m] = mat
+                    if regular:
+                        cache[key] = mat
                 mats.append(mat)
         return np.concatenate(pts), mats
 
@@ -311,16 +314,18 @@ def _integrand(grid: _Grid, soil: Soil, w, kmax, needs, asym: _Asymptote, opt: G
     cp_max = max(layer.compression_wave_speed for layer in layers)
     cs_min = min(layer.shear_wave_speed for layer in layers)
     h_min = min(soil.thicknesses) if len(layers) > 1 else None
-    plans = []
-    for j in np.flatnonzero(needs).tolist():
+
+    def plan(j: int):
         fn = _width_function(float(w[j]), beta, cp_max, cs_min, h_min, opt)
         firsts, counts = grid.groups(int(npan_f[j]), fn)
         pts, mats = grid.samples(firsts, counts)
-        plans.append((j, firsts, counts, pts, mats))
-    # evaluate the flexibility in batches of ~_BATCH_POINTS points
+        return j, firsts, counts, pts, mats
+
+    # plan and evaluate the flexibility in batches of ~_BATCH_POINTS points (memory bound)
     batch: list = []
     count = 0
-    for item in plans + [None]:
+    for jf in np.flatnonzero(needs).tolist() + [-1]:
+        item = plan(jf) if jf >= 0 else None
         if item is not None and (not batch or count + item[3].size <= _BATCH_POINTS):
             batch.append(item)
             count += item[3].size
@@ -414,7 +419,9 @@ def surface_green(
             "(H is singular like 1/r at the load)"
         )
     if not np.all(np.isfinite(f)):
-        raise ValueError(f"frequency_hz = {float(f[~np.isfinite(f)][0])!r}: finite values are required")
+        raise ValueError(
+            f"frequency_hz = {float(f[~np.isfinite(f)][0])!r}: finite values are required"
+        )
     for i, layer in enumerate(soil.layers):
         if layer.damping_ratio < MIN_DAMPING:
             raise ValueError(
