@@ -8,24 +8,30 @@ down), time dependence ``exp(+i omega t)``:
 
 with ``Hhat`` from :func:`hsrdyna.soil.flexibility.surface_flexibility`.
 
-Method
+Method (details, figures and limits in docs/soil.md)
 ------
-1. The large-``k`` asymptote of the top material is subtracted and added back analytically:
-   ``Hhat_a = (1 - nu)/mu* [1/k + b1 k_s^2/(k^2 + kappa^2)^{3/2}]`` whose transform is
-   ``(1 - nu)/(2 pi mu*) [1/r + b1 k_s^2 exp(-kappa r)/kappa]`` (the first term is Boussinesq's
-   solution with the complex modulus of that frequency; ``b1`` is the exact second coefficient
-   of Lamb's flexibility at large ``k``, ``k_s^2 = rho omega^2/mu*``, ``kappa = |k_s|``). The
-   remainder decays like ``k^-5`` (homogeneous) or ``exp(-2 k h_top)`` (layered).
+1. The large-``k`` expansion of the top material's (Lamb) flexibility is subtracted and added
+   back analytically: ``Hhat_a = (1 - nu)/mu* [1/k + sum_n c_n (k^2 + kappa^2)^-(n+1/2)]``
+   (``n = 1..asymptotic_order``, ``kappa = |k_s|``), whose transform is
+   ``(1 - nu)/(2 pi mu*) [1/r + sum_n c_n (r/(2 kappa))^(n-1/2) K_(n-1/2)(kappa r) /
+   Gamma(n + 1/2)]``; the first term is Boussinesq's solution with the complex modulus of that
+   frequency. The remainder decays like ``k^-9`` (homogeneous) or ``exp(-2 k h_top)``.
 2. The remainder is integrated with Gauss-Legendre panels on one wavenumber grid shared by all
-   frequencies: geometric panels (width ``POLE_PANEL * beta_min * k``) where the poles need it,
-   capped at ``J0_PANEL`` periods of ``J0(k r_max)``. Each frequency uses the panels up to
-   ``k_max = KMAX_SHEAR * omega / C_s,min + KMAX_LAYER / h_top``.
-3. The ``J0(k r)`` matrix is built once (in chunks of ``k``) and applied to all frequencies as
+   frequencies: geometric panels (width ``pole_panel * beta_min * k``) where a pole of some
+   frequency may sit, capped at ``j0_panel`` periods of ``J0(k r_max)``; each frequency is
+   truncated at ``k_max = kmax_shear omega / C_s,min + kmax_layer / h_top`` with a smooth
+   window from ``taper * k_max``.
+3. Per frequency the flexibility is sampled on groups of panels (``interp_nodes`` nodes, width
+   ``interp_panel * beta_min * k`` near its own poles and branch points, wider elsewhere) and
+   interpolated to the panel nodes.
+4. The ``J0(k r)`` matrix is built once (in chunks of ``k``) and applied to all frequencies as
    one matrix product.
 """
 
 from __future__ import annotations
 
+import dataclasses
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -34,10 +40,7 @@ from scipy.special import binom, gamma, j0, kv
 from hsrdyna.soil.flexibility import surface_flexibility
 from hsrdyna.soil.layers import Layer, Soil
 
-__all__ = ["surface_green", "GreenOptions", "lamb_coefficients"]
-
-import dataclasses
-from dataclasses import dataclass
+__all__ = ["surface_green", "GreenOptions", "lamb_coefficients", "MIN_DAMPING"]
 
 
 @dataclass(frozen=True)
