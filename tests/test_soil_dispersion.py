@@ -60,3 +60,26 @@ def test_low_velocity_layer_minimum_inside_band():
     f = np.geomspace(1.0, 100.0, 400)
     assert c_min <= fundamental_phase_velocity(soil, f).min() * (1 + 1e-9)
     assert c_min > 0.87 * 150.0
+
+
+def test_half_space_slower_than_the_layers():
+    """Stiff crust on a slower half-space: where disba's Dunkin algorithm finds no root the fast
+    delta matrix is tried, roots above the half-space's C_s (not trapped) are discarded, and
+    with no trapped mode in the band the smallest layer Rayleigh speed is returned."""
+    crust = [layer(3.1, 738.0, 1500.0, 2000.0, 0.02), layer(None, 93.0, 200.0, 1800.0, 0.02)]
+    c = fundamental_phase_velocity(crust, np.geomspace(1.0, 100.0, 20))
+    assert np.all(np.isnan(c) | (c < 93.0))
+    expected = min(rayleigh_wave_speed(738.0, 1500.0), rayleigh_wave_speed(93.0, 200.0))
+    if np.all(np.isnan(c)):
+        assert lowest_wave_speed(crust) == pytest.approx(expected, rel=1e-15)
+    else:
+        assert 0.5 * 93.0 < lowest_wave_speed(crust) < 93.0
+
+
+def test_stiff_crust_with_a_trapped_mode_at_low_frequency():
+    soil = [layer(2.2, 841.0, 1700.0, 2000.0, 0.02), layer(None, 134.0, 280.0, 1800.0, 0.02)]
+    f = np.geomspace(1.0, 100.0, 100)
+    c = fundamental_phase_velocity(soil, f)
+    assert np.isfinite(c[0]) and np.isnan(c[-1])  # trapped at 1 Hz only
+    c_min = lowest_wave_speed(soil)
+    assert 0.99 * np.nanmin(c) < c_min <= np.nanmin(c)  # refined between the samples

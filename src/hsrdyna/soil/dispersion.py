@@ -56,11 +56,51 @@ def _model(soil: Soil) -> tuple[np.ndarray, ...]:
     )
 
 
+def _disba_curve(soil: Soil, periods: np.ndarray) -> np.ndarray:
+    """Fundamental-mode phase velocity [m/s] at ascending ``periods`` [s]; NaN where disba finds
+    no trapped root.
+
+    Dunkin's algorithm first, then the fast delta matrix; when a whole call fails, period by
+    period. A root is kept only where a trapped (normal) mode can exist: ``0.5 C_s,min < c <
+    C_s`` of the half-space (disba can return spurious roots above it when the half-space is
+    slower than the layers over it).
+    """
+    from disba import DispersionError, PhaseDispersion  # numba compilation on the first call
+
+    cs_min = min(layer.shear_wave_speed for layer in soil.layers)
+    cs_hs = soil.layers[-1].shear_wave_speed
+    dc = min(0.005, cs_min / 1000.0 / 100.0)
+    model = _model(soil)
+    out = np.full(periods.size, np.nan)
+    for algorithm in ("dunkin", "fast-delta"):
+        pd = PhaseDispersion(*model, algorithm=algorithm, dc=dc)
+        todo = np.flatnonzero(np.isnan(out))
+        if todo.size == 0:
+            break
+        try:
+            curve = pd(periods[todo], mode=0, wave="rayleigh")
+            found = np.searchsorted(periods[todo], curve.period)
+            out[todo[found]] = curve.velocity * 1000.0
+        except DispersionError:
+            for i in todo.tolist():
+                try:
+                    c = pd(periods[i : i + 1], mode=0, wave="rayleigh").velocity
+                except DispersionError:
+                    continue
+                if c.size:
+                    out[i] = c[0] * 1000.0
+        bad = ~((out > 0.5 * cs_min) & (out < cs_hs * (1.0 + 1e-9)))
+        out[bad] = np.nan
+    return out
+
+
 def fundamental_phase_velocity(layers: Any, frequency_hz: Any) -> np.ndarray:
     """Phase velocity [m/s] of the fundamental Rayleigh mode at ``frequency_hz`` (disba).
 
-    Damping is ignored (elastic speeds). A homogeneous half-space returns ``c_R`` everywhere
-    without calling disba.
+    Damping is ignored (elastic speeds). NaN where the fundamental mode is not a trapped mode
+    (phase velocity above the half-space's ``C_s``: possible when the half-space is slower than
+    a layer above it) or disba finds no root. A homogeneous half-space returns ``c_R``
+    everywhere without calling disba.
     """
     soil = Soil.from_config(layers)
     f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
@@ -71,20 +111,9 @@ def fundamental_phase_velocity(layers: Any, frequency_hz: Any) -> np.ndarray:
         return np.full(
             f.shape, rayleigh_wave_speed(top.shear_wave_speed, top.compression_wave_speed)
         )
-    from disba import PhaseDispersion  # numba compilation on the first call (cached on disk)
-
-    cs_min = min(layer.shear_wave_speed for layer in soil.layers)
-    pd = PhaseDispersion(*_model(soil), dc=min(0.005, cs_min / 1000.0 / 100.0))
-    order = np.argsort(1.0 / f)
-    periods = 1.0 / f[order]
-    curve = pd(periods, mode=0, wave="rayleigh")
-    if curve.period.size != periods.size:
-        raise ValueError(
-            "disba found no fundamental Rayleigh mode at some frequencies of "
-            f"{f.min():g}..{f.max():g} Hz for this soil"
-        )
+    order = np.argsort(1.0 / f, kind="stable")
     out = np.empty_like(f)
-    out[order] = curve.velocity * 1000.0
+    out[order] = _disba_curve(soil, 1.0 / f[order])
     return out
 
 
@@ -94,7 +123,12 @@ def lowest_wave_speed(layers: Any) -> float:
     The minimum over 1-100 Hz (``F_BAND_HZ``) of the fundamental Rayleigh mode's phase velocity:
     ``c_R`` of the half-space for a homogeneous soil (Rayleigh's equation), else from disba on
     100 log-spaced frequencies, refined by a bounded scalar minimisation around the smallest
-    sample (the curve is smooth).
+    sample (the curve is smooth). Frequencies where the fundamental mode is not trapped (see
+    :func:`fundamental_phase_velocity`) are left out.
+
+    When the fundamental mode is trapped nowhere in the band (a half-space slower than the
+    layers above it, where disba finds no normal mode), the smallest Rayleigh speed of any
+    layer is returned instead (a conservative bound for the critical-speed check).
     """
     soil = Soil.from_config(layers)
     if soil.is_homogeneous:
@@ -102,14 +136,21 @@ def lowest_wave_speed(layers: Any) -> float:
         return rayleigh_wave_speed(top.shear_wave_speed, top.compression_wave_speed)
     f = np.geomspace(F_BAND_HZ[0], F_BAND_HZ[1], 100)
     c = fundamental_phase_velocity(soil, f)
-    i = int(np.argmin(c))
-    if i in (0, f.size - 1):
+    if np.all(np.isnan(c)):
+        # no trapped fundamental mode in the band (a half-space slower than the layers above
+        # it): the conservative bound, the smallest Rayleigh speed of any layer
+        return min(
+            rayleigh_wave_speed(layer.shear_wave_speed, layer.compression_wave_speed)
+            for layer in soil.layers
+        )
+    i = int(np.nanargmin(c))
+    if i in (0, f.size - 1) or np.isnan(c[i - 1]) or np.isnan(c[i + 1]):
         return float(c[i])
     lo, hi = math.log(f[i - 1]), math.log(f[i + 1])
-    res = minimize_scalar(
-        lambda x: float(fundamental_phase_velocity(soil, [math.exp(x)])[0]),
-        bounds=(lo, hi),
-        method="bounded",
-        options={"xatol": 1e-6},
-    )
+
+    def speed(x: float) -> float:
+        v = float(fundamental_phase_velocity(soil, [math.exp(x)])[0])
+        return v if math.isfinite(v) else float(c[i])
+
+    res = minimize_scalar(speed, bounds=(lo, hi), method="bounded", options={"xatol": 1e-6})
     return float(min(res.fun, c[i]))
