@@ -244,3 +244,42 @@ def test_bad_input(r, f, soil, words):
     with pytest.raises(ValueError) as err:
         surface_green(soil, r, f)
     assert words in str(err.value)
+
+
+@pytest.mark.parametrize(
+    ("cs", "cp", "beta"),
+    [(250.0, 500.0, 0.03), (150.0, 260.0, 0.01), (400.0, 1200.0, 0.05), (80.0, 140.0, 0.02)],
+)
+def test_homogeneous_far_field_contour_form(cs, cp, beta):
+    """The contour-deformation form (Rayleigh residue + the two branch-cut integrals) against
+    the real-axis quadrature where the latter is resolved (|H| >= 1e-5 static, r >= 20 m):
+    measured <= 1.7e-6; its own convergence (400 -> 2000 panels) <= 4e-10."""
+    from hsrdyna.soil.green import _lamb_far_field
+
+    soil = [layer(None, cs, cp, 1900.0, beta)]
+    top = Soil.from_config(soil).layers[0]
+    r = np.array([20.0, 50.0, 100.0, 200.0])
+    f = np.array([10.0, 40.0, 100.0, 250.0])
+    real_axis = surface_green(soil, r, f, options=GreenOptions(far_field_switch=0.0))
+    contour = np.array([_lamb_far_field(top, r, 2 * np.pi * x) for x in f]).T
+    finer = np.array([_lamb_far_field(top, r, 2 * np.pi * x, panels=2000) for x in f]).T
+    resolved = np.abs(real_axis) >= 1e-5 * static_scale(soil, r)[:, None]
+    assert np.max(np.abs(contour - real_axis)[resolved] / np.abs(contour[resolved])) < 1e-5
+    assert np.max(np.abs(contour - finer) / np.abs(finer)) < 1e-8
+    # surface_green switches to it below far_field_switch (here 1e-5) of the static term
+    switched = surface_green(soil, r, f, options=GreenOptions(far_field_switch=1e-5))
+    np.testing.assert_allclose(switched[~resolved], contour[~resolved], rtol=1e-12)
+    np.testing.assert_allclose(switched[resolved], real_axis[resolved], rtol=1e-12)
+
+
+def test_default_soil_far_corner():
+    """200 m, 250 Hz on the default soil (|H| = 1.6e-11 of the static term): the real-axis
+    result is off by 3.9 %, the default call uses the contour form (converged to 1e-13)."""
+    from hsrdyna.soil.green import _lamb_far_field
+
+    top = Soil.from_config(HS).layers[0]
+    h = surface_green(HS, [200.0], [250.0])[0, 0]
+    ref = _lamb_far_field(top, np.array([200.0]), 2 * np.pi * 250.0, panels=2000)[0]
+    assert abs(h / ref - 1) < 1e-10
+    real_axis = surface_green(HS, [200.0], [250.0], options=GreenOptions(far_field_switch=0.0))
+    assert 0.01 < abs(real_axis[0, 0] / ref - 1) < 0.1  # the cancellation the switch avoids

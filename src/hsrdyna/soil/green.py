@@ -35,12 +35,17 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.special import binom, gamma, j0, kv
+from scipy.special import binom, gamma, hankel2, j0, kv
 
 from hsrdyna.soil.flexibility import surface_flexibility
 from hsrdyna.soil.layers import Layer, Soil
 
 __all__ = ["surface_green", "GreenOptions", "lamb_coefficients", "MIN_DAMPING"]
+
+
+#: A homogeneous half-space's values with ``|H|`` below this fraction of the static term
+#: ``(1 - nu)/(2 pi mu r)`` are taken from the contour-integral (far-field) form.
+FAR_FIELD_SWITCH = 1.0e-10
 
 
 @dataclass(frozen=True)
@@ -71,6 +76,9 @@ class GreenOptions:
     taper : float
         The remainder is multiplied by a smooth (Planck) window from ``taper * k_max`` to
         ``k_max``: no truncation ripple ``~ J0(k_max r)`` at large ``r``.
+    far_field_switch : float
+        Homogeneous half-space only: values with ``|H|`` below this fraction of the static term
+        are recomputed by contour deformation (``_lamb_far_field``); 0 disables it.
     """
 
     nodes: int = 12
@@ -83,6 +91,7 @@ class GreenOptions:
     interp_nodes: int = 20
     interp_panel: float = 1.0
     taper: float = 0.7
+    far_field_switch: float = FAR_FIELD_SWITCH
 
 
 #: Smallest damping ratio the quadrature accepts (the poles sit ``~beta k`` off the real axis).
@@ -377,6 +386,88 @@ def _lagrange(x: np.ndarray, bary: np.ndarray, t: np.ndarray) -> np.ndarray:
     return m
 
 
+def _hankel2_0(z: np.ndarray) -> np.ndarray:
+    """``H0^(2)(z)``: scipy below ``|z| = 30``, the asymptotic (Hankel) expansion with 8 terms
+    above (relative error < 1e-12 there, about 30 times cheaper)."""
+    z = np.asarray(z, dtype=complex)
+    big = np.abs(z) > 30.0
+    out = np.empty_like(z)
+    if np.any(~big):
+        out[~big] = hankel2(0, z[~big])
+    if np.any(big):
+        zb = z[big]
+        # H0^(2)(z) ~ sqrt(2/(pi z)) exp(-i(z - pi/4)) sum_m (-i)^m a_m / z^m ... with
+        # a_m = prod_{j=1..m} (-(2j-1)^2) / (8 j): P - iQ series of order 0
+        series = np.ones_like(zb)
+        term = np.ones_like(zb)
+        for j in range(1, 9):
+            term = term * (-((2 * j - 1) ** 2)) / (8.0 * j * zb) * (-1j)
+            series = series + term
+        out[big] = np.sqrt(2.0 / (np.pi * zb)) * np.exp(-1j * (zb - np.pi / 4.0)) * series
+    return out
+
+
+def _lamb_far_field(layer: Layer, r: np.ndarray, w: float, panels: int = 400) -> np.ndarray:
+    """Homogeneous half-space ``H(r, omega)`` by contour deformation (accurate far field).
+
+    ``J0 = (H0^(1) + H0^(2))/2``; the ``H0^(1)`` part is rotated onto the positive imaginary
+    ``k`` axis (no singularity in the first quadrant), the ``H0^(2)`` part onto the negative
+    one, where the two cancel (``Hhat`` depends on ``k^2``). What the rotation sweeps in the
+    fourth quadrant remains: the Rayleigh pole ``k_R = omega / (c_R sqrt(1 + 2 i beta))``
+    (exact: every speed carries the same factor), residue ``-k_s^2 nu_p / (mu R'(k_R))``, and
+    the integrals around the two hyperbolic branch cuts ``k^2 = k_a^2 - s`` (``s >= 0``) of
+    ``nu_p`` and ``nu_s``, with Lamb's closed form ``Hhat = -k_s^2 nu_p / (mu R)``,
+    ``R = (2k^2 - k_s^2)^2 - 4 k^2 nu_p nu_s``. Every term decays like ``exp(Im(k) r)``: no
+    cancellation at large ``r``. ``omega > 0``.
+    """
+    from hsrdyna.soil.dispersion import rayleigh_wave_speed
+
+    fac = 1.0 + 2j * layer.damping_ratio
+    mu = layer.density * layer.shear_wave_speed**2 * fac
+    m = layer.density * layer.compression_wave_speed**2 * fac
+    ks2 = layer.density * w * w / mu
+    kp2 = layer.density * w * w / m
+
+    def lamb(k, nup, nus):
+        return -ks2 * nup / (mu * ((2 * k * k - ks2) ** 2 - 4 * k * k * nup * nus))
+
+    c_r = rayleigh_wave_speed(layer.shear_wave_speed, layer.compression_wave_speed)
+    k_r = w / (c_r * np.sqrt(fac))
+    nup = np.sqrt(k_r * k_r - kp2)
+    nus = np.sqrt(k_r * k_r - ks2)
+    d_r = (
+        8 * k_r * (2 * k_r**2 - ks2)
+        - 8 * k_r * nup * nus
+        - 4 * k_r**2 * (k_r / nup * nus + nup * k_r / nus)
+    )
+    out = 0.5j * k_r * ks2 * nup / (mu * d_r) * hankel2(0, k_r * r)
+    x, wt = np.polynomial.legendre.leggauss(16)
+    for ka2, which in ((kp2, "p"), (ks2, "s")):
+        # t = sqrt(s): fine panels where k(s) runs along the real axis and turns down
+        # (t < 2 |k_a|, poles of the other sheets lie near), coarser ones further down the cut
+        ta = 2.0 * np.sqrt(abs(ka2))
+        tmax = max(np.sqrt((60.0 / float(r.min())) ** 2 + 4.0 * abs(ka2)), 1.01 * ta)
+        edges = np.concatenate(
+            [np.linspace(0.0, ta, panels + 1), np.geomspace(ta, tmax, panels // 4 + 1)[1:]]
+        )
+        a, b = edges[:-1, None], edges[1:, None]
+        t = (0.5 * (b - a) * x + 0.5 * (a + b)).ravel()
+        wts = (0.5 * (b - a) * wt).ravel()
+        s = t * t
+        k = np.sqrt(ka2 - s + 0j)
+        nu = 1j * t  # on the cut nu_a = +i sqrt(s) on its left side, -i sqrt(s) on its right
+        if which == "p":
+            other = np.sqrt(k * k - ks2)
+            jump = lamb(k, -nu, other) - lamb(k, nu, other)
+        else:
+            other = np.sqrt(k * k - kp2)
+            jump = lamb(k, other, -nu) - lamb(k, other, nu)
+        # (1/4 pi) int (right - left) H0^(2)(k r) k dk along s, with k dk = -ds/2, ds = 2 t dt
+        g = jump * (-0.5) * 2.0 * t * wts / (4.0 * np.pi)
+        out = out + _hankel2_0(np.outer(r, k)) @ g
+    return out
+
+
 def surface_green(
     layers: Any,
     distance_m: Any,
@@ -479,7 +570,16 @@ def surface_green(
             e = min(s + opt.chunk, nk)
             jm = j0(np.outer(r, grid.nodes[s:e]))
             h_num += jm @ g[s:e].real + 1j * (jm @ g[s:e].imag)
-    res = (h_an + h_num)[:, inv]
+    res = h_an + h_num
+    if h_top is None:
+        # homogeneous half-space: where the real-axis result is a deep cancellation, the
+        # contour form (no cancellation) replaces it
+        scale = (1.0 - nu0) / (2.0 * np.pi * top.density * top.shear_wave_speed**2 * r)
+        for jf in np.flatnonzero(w > 0).tolist():
+            far = np.abs(res[:, jf]) < opt.far_field_switch * scale
+            if np.any(far):
+                res[far, jf] = _lamb_far_field(top, r[far], float(w[jf]))
+    res = res[:, inv]
     neg = f < 0.0
     res[:, neg] = np.conj(res[:, neg])
     out[:] = res
