@@ -26,6 +26,9 @@ Method (details, figures and limits in docs/soil.md)
    interpolated to the panel nodes.
 4. The ``J0(k r)`` matrix is built once (in chunks of ``k``) and applied to all frequencies as
    one matrix product.
+5. Homogeneous half-space only: where the result is below ``far_field_switch`` of the static
+   term (a deep cancellation on the real axis), it is recomputed by contour deformation
+   (Rayleigh residue + the two branch-cut integrals, :func:`_lamb_far_field`).
 """
 
 from __future__ import annotations
