@@ -277,13 +277,14 @@ def test_simply_supported_beam_on_foundation_modes():
 
 def _span_frequency(n_el: int, mass: str = "consistent", n_bays: int = 1) -> float:
     """Pinned-pinned frequency [Hz] of rigid supports every 0.6 m: n_bays bays of n_el IIEs,
-    w = 0 at every support node; the eigenfrequency nearest to the closed form."""
+    w = 0 at every support node; the lowest eigenfrequency (alternate bays in anti-phase: the
+    single span's first mode, the lower edge of the first pass band)."""
     nodes = np.linspace(0.0, n_bays * SPACING, n_bays * n_el + 1)
     M, _, K = assemble(nodes, RAIL, mass=mass)
     keep = np.setdiff1d(np.arange(2 * nodes.size), 2 * n_el * np.arange(n_bays + 1))
-    w2 = eigh(_dense(K)[np.ix_(keep, keep)], _dense(M)[np.ix_(keep, keep)], eigvals_only=True)
-    f = np.sqrt(np.abs(w2)) / (2 * np.pi)
-    return float(f[np.argmin(np.abs(f - pinned_pinned_frequency(SPACING, RAIL)))])
+    w2 = eigh(_dense(K)[np.ix_(keep, keep)], _dense(M)[np.ix_(keep, keep)], eigvals_only=True,
+              subset_by_index=[0, 0])  # fmt: skip
+    return float(np.sqrt(w2[0]) / (2 * np.pi))
 
 
 def test_pinned_pinned_frequency_of_the_mesh():
@@ -293,9 +294,12 @@ def test_pinned_pinned_frequency_of_the_mesh():
     consistent mass; 6 per bay (0.1 m) or the averaged mass at 0.3 m does."""
     f0 = pinned_pinned_frequency(SPACING, RAIL)
     assert abs(_span_frequency(6) / f0 - 1) < 5e-3
-    assert abs(_span_frequency(6, n_bays=20) / f0 - 1) < 5e-3  # the periodic rail, same mode
-    assert abs(_span_frequency(2, "averaged") / f0 - 1) < 5e-3
-    assert abs(_span_frequency(2, "averaged", n_bays=20) / f0 - 1) < 5e-3
+    f6 = _span_frequency(6)
+    assert abs(f6 / f0 - 1) < 5e-3
+    assert _span_frequency(6, n_bays=20) == pytest.approx(f6, rel=1e-9)  # the periodic rail
+    fa = _span_frequency(2, "averaged")
+    assert abs(fa / f0 - 1) < 5e-3
+    assert _span_frequency(2, "averaged", n_bays=20) == pytest.approx(fa, rel=1e-9)
     e2, e4 = _span_frequency(2) / f0 - 1, _span_frequency(4) / f0 - 1
     assert 0.035 < e2 < 0.045  # the default 0.3 m mesh with consistent mass: 4 % high
     assert 3.5 < e2 / e4 < 4.5  # second order
@@ -377,3 +381,37 @@ def test_harmonic_receptance_at_the_contact_point():
     assert errs[0.25, True] < 0.012 and errs[0.25, False] > 4 * errs[0.25, True]
     assert 1.8 < errs[0.1, False] / errs[0.05, False] < 2.2
     assert 3.4 < errs[0.1, True] / errs[0.05, True] < 4.6
+
+
+def test_euler_bernoulli_limit_of_the_harmonic_receptance():
+    """The residue receptance in the EB limit against hsrdyna's Hermite track (a second code:
+    hsrdyna.receptance.point_receptance on a 120 m mesh of 0.05 m elements)."""
+    from hsrdyna.receptance import point_receptance
+    from hsrdyna.supports import rail_layout
+    from hsrdyna.track import uniform_mesh
+
+    eb = TimoshenkoRail(2.1e11, 3.055e-5, 60.34, area=7.687e15)
+    mesh = uniform_mesh(-60.0, 60.0, 0.05)
+    tr = eb_assemble(mesh, RailParams(2.1e11, 3.055e-5, 60.34), FoundationParams(KF, CF))
+    f = np.array([50.0, 500.0, 1500.0])
+    fe = point_receptance(tr, rail_layout(mesh.n_nodes), mesh, 0.0, f)
+    ex = np.array([complex(point_load_receptance(0.0, x, eb, KF, CF)) for x in f])
+    np.testing.assert_allclose(fe, ex, rtol=2e-5)
+
+
+def test_contact_force_transfer_with_the_correction():
+    """|F / eta| of a wheel (1001.5 kg) on the linearised Hertz spring (k_H = 1.0525e9 N/m)
+    on the rail, the load at mid-element. Study (docs/timoshenko.md): h = 0.1 m corrected
+    +0.34 / +0.32 / -0.39 % at 500 / 1000 / 2000 Hz, uncorrected +0.55 / +8.1 / +11.0 %."""
+    k_h, m_w = 1.0525e9, 1001.5
+    nodes = np.arange(-600, 601) * 0.1
+
+    def transfer(alpha, f):
+        return 1.0 / abs(alpha + 1.0 / k_h - 1.0 / (m_w * (2 * np.pi * f) ** 2))
+
+    for f, tol_c, min_u in ((500.0, 0.005, 0.004), (1000.0, 0.005, 0.06), (2000.0, 0.006, 0.08)):
+        ex = transfer(complex(point_load_receptance(0.0, f, RAIL, KF, CF)), f)
+        c = transfer(harmonic_point_receptance(nodes, RAIL, 0.05, f, KF, CF, True), f)
+        u = transfer(harmonic_point_receptance(nodes, RAIL, 0.05, f, KF, CF, False), f)
+        assert abs(c / ex - 1) < tol_c
+        assert u / ex - 1 > min_u
