@@ -72,6 +72,16 @@ def test_derived_values():
     assert shear_parameter(RAIL, 0.3) == pytest.approx(12 * 6.4155e6 / (2.490588e8 * 0.09))
     with pytest.raises(ValueError, match="element length"):
         shear_parameter(RAIL, 0.0)
+    with pytest.raises(ValueError, match="foundation_stiffness = -1"):
+        assemble(np.array([0.0, 0.3]), RAIL, -1.0)
+    with pytest.raises(ValueError, match="foundation_damping = nan"):
+        assemble(np.array([0.0, 0.3]), RAIL, KF, math.nan)
+    with pytest.raises(ValueError, match="strictly increasing"):
+        assemble(np.array([0.0, 0.3, 0.3]), RAIL)
+    with pytest.raises(ValueError, match="mass = 'lumped'"):
+        element_matrices(RAIL, 0.3, "lumped")
+    with pytest.raises(ValueError, match="mode"):
+        simply_supported_frequencies(0.6, RAIL, 0)
 
 
 # ------------------------------------------------------------------------------------------

@@ -129,6 +129,13 @@ def _positive(name: str, value: float) -> float:
     return v
 
 
+def _nonnegative(name: str, value: float) -> float:
+    v = float(value)
+    if not math.isfinite(v) or v < 0.0:
+        raise ValueError(f"{name} = {value!r}: must be a finite number >= 0")
+    return v
+
+
 def shear_parameter(rail: TimoshenkoRail, length: float) -> float:
     """``Phi = 12 EI / (kappa G A h^2)`` [-] of an element of length ``h`` [m]."""
     h = _positive("element length", length)
@@ -331,6 +338,8 @@ def assemble(
     mass : str
         ``"consistent"`` or ``"averaged"`` (:func:`element_matrices`).
     """
+    foundation_stiffness = _nonnegative("foundation_stiffness", foundation_stiffness)
+    foundation_damping = _nonnegative("foundation_damping", foundation_damping)
     lengths = np.diff(np.asarray(offsets, dtype=float))
     if lengths.size == 0 or np.any(lengths <= 0):
         raise ValueError("offsets: need at least two strictly increasing node positions")
@@ -464,9 +473,7 @@ def dispersion_frequencies(
         ``sqrt(kGA/rhoI)`` for k_f = 0).
     """
     k = np.asarray(wavenumber, dtype=float)
-    kf = float(foundation_stiffness)
-    if not math.isfinite(kf) or kf < 0:
-        raise ValueError(f"foundation_stiffness = {foundation_stiffness!r}: must be >= 0")
+    kf = _nonnegative("foundation_stiffness", foundation_stiffness)
     EI, a, m, rI = (
         rail.bending_stiffness,
         rail.shear_stiffness,
@@ -494,6 +501,7 @@ def bending_wavenumber(
     flexural one, is returned. The bending wavelength is ``2 pi / k``.
     """
     om = 2 * np.pi * np.asarray(frequency, dtype=float)
+    foundation_stiffness = _nonnegative("foundation_stiffness", foundation_stiffness)
     EI, a, m, rI = (
         rail.bending_stiffness,
         rail.shear_stiffness,
@@ -560,10 +568,8 @@ def point_load_receptance(
     The roots ``k_j`` must lie off the real axis: a static load (``frequency = 0``) needs
     ``k_f > 0``, a harmonic one above ``sqrt(k_f/m)`` needs ``c_f > 0``.
     """
-    kf = float(foundation_stiffness)
-    cf = float(foundation_damping)
-    if not (math.isfinite(kf) and kf >= 0 and math.isfinite(cf) and cf >= 0):
-        raise ValueError("foundation_stiffness and foundation_damping must be finite and >= 0")
+    kf = _nonnegative("foundation_stiffness", foundation_stiffness)
+    cf = _nonnegative("foundation_damping", foundation_damping)
     om = 2 * np.pi * float(frequency)
     if kf == 0 and om == 0:
         raise ValueError("a static load needs foundation_stiffness > 0")
