@@ -37,10 +37,10 @@ from hsrdyna.physics.timoshenko import (
     simply_supported_frequencies,
     timoshenko_dynamic_stiffness,
 )
+from hsrdyna.physics.track import assemble as eb_assemble
+from hsrdyna.physics.track import banded_to_dense
+from hsrdyna.physics.track import element_matrices as eb_element_matrices
 from hsrdyna.steady import winkler_deflection
-from hsrdyna.track import assemble as eb_assemble
-from hsrdyna.track import banded_to_dense
-from hsrdyna.track import element_matrices as eb_element_matrices
 
 RAIL = TimoshenkoRail(2.1e11, 3.055e-5, 60.34)
 KF, CF = 6.0e7, 6.0e4  # continuous-track foundation per rail (MODEL defaults)
@@ -150,7 +150,7 @@ def test_euler_bernoulli_limit_reproduces_the_hermite_element(h):
     np.testing.assert_allclose(K, eb.bending_stiffness * BtB, rtol=1e-12)
     np.testing.assert_allclose(M, 60.34 * HtH, rtol=1e-12, atol=1e-12 * 60.34 * h**3)
     np.testing.assert_allclose(H, HtH, rtol=1e-12, atol=1e-14)
-    # and the assembled global matrices equal hsrdyna.track's, DOF for DOF
+    # and the assembled global matrices equal hsrdyna.physics.track's, DOF for DOF
     nodes = np.array([0.0, 0.25, 0.5, 1.5, 2.0])
     Mt, Ct, Kt = assemble(nodes, eb, KF, CF)
     ref = eb_assemble(
@@ -395,10 +395,10 @@ def test_harmonic_receptance_at_the_contact_point():
 
 def test_euler_bernoulli_limit_of_the_harmonic_receptance():
     """The residue receptance in the EB limit against hsrdyna's Hermite track (a second code:
-    hsrdyna.receptance.point_receptance on a 120 m mesh of 0.05 m elements)."""
-    from hsrdyna.receptance import point_receptance
-    from hsrdyna.supports import rail_layout
-    from hsrdyna.track import uniform_mesh
+    hsrdyna.physics.receptance.point_receptance on a 120 m mesh of 0.05 m elements)."""
+    from hsrdyna.physics.receptance import point_receptance
+    from hsrdyna.physics.supports import rail_layout
+    from hsrdyna.physics.track import uniform_mesh
 
     eb = TimoshenkoRail(2.1e11, 3.055e-5, 60.34, area=7.687e15)
     mesh = uniform_mesh(-60.0, 60.0, 0.05)

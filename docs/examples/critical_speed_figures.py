@@ -18,9 +18,9 @@ from pathlib import Path
 import numpy as np
 
 from hsrdyna.config import load_config
+from hsrdyna.physics.train import train_layout
 from hsrdyna.soil import moving_load as ml
 from hsrdyna.soil.critical_speed_figure import amplification_figure, critical_speed_figure
-from hsrdyna.train import train_layout
 
 OUT = Path(__file__).resolve().parents[1] / "figures"
 

@@ -29,8 +29,8 @@ from hsrdyna.physics.timoshenko import (
     euler_bernoulli_pinned_pinned_frequency,
     pinned_pinned_frequency,
 )
-from hsrdyna.track import banded_to_dense
-from hsrdyna.track import element_matrices as eb_element_matrices
+from hsrdyna.physics.track import banded_to_dense
+from hsrdyna.physics.track import element_matrices as eb_element_matrices
 
 RAIL = TimoshenkoRail(2.1e11, 3.055e-5, 60.34)
 S = 0.6

@@ -34,7 +34,7 @@ Levels
 ``VdB = 20 log10(v_rms,max / 2.54e-8 m/s)`` (re 1 µin/s; FTA, Transit Noise and Vibration
 Impact Assessment Manual, 2018); ``KB_F,max`` [mm/s]: the maximum of the running RMS with
 ``τ = 0.125 s`` of the KB-weighted velocity (DIN 4150-2:1999); one-third-octave band levels of
-the whole record re 1e-9 m/s by :func:`hsrdyna.octave.third_octave_levels`.
+the whole record re 1e-9 m/s by :func:`hsrdyna.outputs.octave.third_octave_levels`.
 """
 
 from __future__ import annotations
@@ -43,7 +43,7 @@ import numpy as np
 import xarray as xr
 from scipy.signal import lfilter
 
-from hsrdyna.octave import third_octave_levels
+from hsrdyna.outputs.octave import third_octave_levels
 
 __all__ = [
     "VDB_REFERENCE",
@@ -232,7 +232,7 @@ def velocity_band_levels(
         Sample interval [s].
     f_min, f_max : float
         Bands fully inside ``[f_min, f_max]`` [Hz] (``f_max`` default: 0.8 × Nyquist), as
-        :func:`hsrdyna.octave.third_octave_levels` (the mean is not removed: a velocity has
+        :func:`hsrdyna.outputs.octave.third_octave_levels` (the mean is not removed: a velocity has
         no static part).
 
     Returns

@@ -13,13 +13,13 @@ moment ``M = EI theta'``, the equations of motion on a Kelvin foundation (``k_f`
 
 Finite element: the two-node interdependent interpolation element (IIE) of Friedman &
 Kosmatka (1993, Computers & Structures 47(3), 473-481). DOFs per node ``(w, theta)``, element
-DOF order ``(w1, theta1, w2, theta2)``, the order of :mod:`hsrdyna.track` (global DOF ``2 i``
-is ``w`` of node ``i``, ``2 i + 1`` its rotation). The shape functions are the exact static
-solution of the homogeneous beam (cubic ``w``, quadratic ``theta``, coupled through
+DOF order ``(w1, theta1, w2, theta2)``, the order of :mod:`hsrdyna.physics.track` (global
+DOF ``2 i`` is ``w`` of node ``i``, ``2 i + 1`` its rotation). The shape functions are the
+exact static solution of the homogeneous beam (cubic ``w``, quadratic ``theta``, coupled through
 ``Phi = 12 EI / (kappa G A h^2)``); stiffness, consistent mass (translational ``m ∫N_wᵀN_w``
 and rotary ``rhoI ∫N_thᵀN_th``) and the consistent foundation ``k_f ∫N_wᵀN_w`` follow from
 them in closed form (:func:`iie_unit_matrices`). ``Phi = 0`` gives the Hermite element of
-:mod:`hsrdyna.track` exactly.
+:mod:`hsrdyna.physics.track` exactly.
 
 Closed forms: the frequencies of a simply supported span (:func:`simply_supported_frequencies`,
 the pinned-pinned mode between rigid supports), the dispersion relation on a Winkler
@@ -63,7 +63,7 @@ __all__ = [
     "harmonic_point_receptance",
 ]
 
-BANDWIDTH = 3  #: upper half-bandwidth of the rail-only banded matrices (as hsrdyna.track)
+BANDWIDTH = 3  #: upper half-bandwidth of the rail-only banded matrices (as hsrdyna.physics.track)
 
 
 @dataclass(frozen=True)
@@ -325,7 +325,7 @@ def assemble(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Banded upper-form ``M, C, K`` (shape (4, 2 n_nodes)) of the rail on a Kelvin layer.
 
-    Storage as :func:`hsrdyna.track.assemble`: ``ab[3 + i - j, j] = A[i, j]`` for ``i <= j``
+    Storage as :func:`hsrdyna.physics.track.assemble`: ``ab[3 + i - j, j] = A[i, j]`` for ``i <= j``
     (the form of :func:`scipy.linalg.solveh_banded`); free ends.
 
     Parameters

@@ -62,7 +62,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.optimize import minimize_scalar
 
-from .strip import Flexibility, strip_nodes, strip_stiffness_on_nodes
+from hsrdyna.soil.strip import Flexibility, strip_nodes, strip_stiffness_on_nodes
 
 __all__ = [
     "DEFAULT_TRACK_MASS_PER_LENGTH",
@@ -320,7 +320,7 @@ class TrackOnSoil:
 
 
 def _as_soil(soil: Any) -> Any:
-    from .layers import Soil
+    from hsrdyna.soil.layers import Soil
 
     if soil is None:
         return Soil.from_config([dict(d) for d in DEFAULT_SOIL_LAYERS])
@@ -336,7 +336,7 @@ def _as_soil(soil: Any) -> Any:
 
 def lowest_wave_speed_of(soil: Any) -> float:
     """``c_min`` of a soil [m/s] (:func:`hsrdyna.soil.dispersion.lowest_wave_speed`)."""
-    from .dispersion import lowest_wave_speed
+    from hsrdyna.soil.dispersion import lowest_wave_speed
 
     return float(lowest_wave_speed(soil))
 
@@ -369,7 +369,7 @@ class _Solver:
         g = track.grid
         flex = track.flexibility
         if flex is None:
-            from .flexibility import surface_flexibility
+            from hsrdyna.soil.flexibility import surface_flexibility
 
             flex = surface_flexibility
         ks = g.soil_wavenumbers(layered=not _is_homogeneous(track.soil))
@@ -570,7 +570,7 @@ def kelvin_only_max_rail_displacement(
     rail on its Kelvin foundation on rigid ground (no track mass, no soil), by the residue
     solution :func:`hsrdyna.steady.moving_load_deflection`. Largest downward displacement [m],
     positive, per speed."""
-    from ..steady import moving_load_deflection
+    from hsrdyna.steady import moving_load_deflection
 
     V = _check_speeds(speeds_m_s, "speeds_m_s")
     d, P = _loads(wheel_offsets, wheel_loads)
@@ -685,7 +685,7 @@ def critical_speed_report(
         ``critical_speed_kmh`` (of one unit load), ``c_min_m_s`` (the soil's lowest wave
         speed).
     """
-    from ..train import train_layout
+    from hsrdyna.physics.train import train_layout
 
     if speeds_kmh is None:
         speeds_kmh = np.arange(50.0, 500.0 + 1e-9, 10.0)

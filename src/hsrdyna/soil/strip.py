@@ -150,7 +150,7 @@ def _check_width(width: float) -> float:
 
 
 def _default_flexibility() -> Flexibility:
-    from .flexibility import surface_flexibility
+    from hsrdyna.soil.flexibility import surface_flexibility
 
     return surface_flexibility
 
