@@ -30,13 +30,13 @@ import logging
 import sys
 from collections.abc import Sequence
 
-from hsrdyna.cli import common, docs, profile, run, steady, study, verify
+from hsrdyna.cli import common, docs, ground, profile, run, steady, study, verify
 from hsrdyna.cli.common import Parser, UsageError
 
 __all__ = ["main", "build_parser"]
 
 #: The subcommand modules, in the order of ``hsrdyna --help``.
-_GROUPS = (run, steady, study, verify, profile, docs)
+_GROUPS = (run, steady, ground, study, verify, profile, docs)
 
 
 def build_parser() -> Parser:

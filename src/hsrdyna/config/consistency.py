@@ -89,8 +89,35 @@ def _check_consistency(cfg: Config) -> None:
         )
     problems += _check_supports(cfg)
     problems += _check_train(cfg)
+    problems += _check_ground(cfg)
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
+
+
+def _check_ground(cfg: Config) -> list[str]:
+    """The soil's layers as physics (Poisson's ratio, the half-space last), the source zone,
+    and the rail's beam theory where the time-domain solver has it."""
+    from hsrdyna.soil.layers import Soil  # the soil's own validation, one implementation
+
+    problems = []
+    try:
+        Soil.from_config(cfg.soil)
+    except ValueError as exc:  # "soil.layers[i].key = value: why"
+        key, _, rest = str(exc).partition(" ")
+        problems.append(f"config key '{key}' {rest}")
+    zone = cfg.ground.source_zone
+    if zone is not None and not zone.end > zone.start:
+        problems.append(
+            f"config key 'ground.source_zone' = {{start: {zone.start}, end: {zone.end}}}: end "
+            "must be greater than start"
+        )
+    if cfg.track.rail.beam != "euler_bernoulli":
+        problems.append(
+            f"config key 'track.rail.beam' = {cfg.track.rail.beam!r}: the time-domain solver "
+            "has only the Euler-Bernoulli rail so far (the Timoshenko element and its checks "
+            "are in hsrdyna.physics.timoshenko, docs/timoshenko.md); use euler_bernoulli"
+        )
+    return problems
 
 
 def _check_supports(cfg: Config) -> list[str]:

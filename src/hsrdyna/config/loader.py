@@ -29,16 +29,21 @@ from hsrdyna.config.params import (
     DEFECT_PARAMS,
     ContactParams,
     FoundationParams,
+    GroundParams,
     IrregularityParams,
     MeshParams,
     OutputParams,
     ProfileIrregularityParams,
     RailParams,
     RandomIrregularityParams,
+    ReceiverParams,
     ScenarioParams,
     SectionParams,
     SleeperParams,
+    SoilLayerParams,
+    SoilParams,
     SolverParams,
+    SourceZoneParams,
     StudyParams,
     TrackParams,
     TrainParams,
@@ -52,6 +57,7 @@ __all__ = [
     "Config",
     "PHYSICS_SECTIONS",
     "apply_overrides",
+    "physics_dict",
     "config_from_dict",
     "default_config_dict",
     "load_config",
@@ -76,6 +82,8 @@ class Config:
     output: OutputParams
     study: StudyParams
     train: TrainParams = TrainParams()
+    soil: SoilParams = SoilParams()
+    ground: GroundParams = GroundParams()
 
     def to_dict(self) -> dict[str, Any]:
         """Plain nested dict (lists for tuples), suitable for YAML/JSON."""
@@ -111,11 +119,36 @@ _SECTION_TYPES: dict[str, type] = {
     "output": OutputParams,
     "study": StudyParams,
     "train": TrainParams,
+    "soil": SoilParams,
+    "ground": GroundParams,
 }
 #: The config sections one case depends on, in file order: every section but ``study`` (the
 #: grid does not change the physics of a case, so editing it reruns no existing case). What a
 #: case file records (``config`` attribute) and what the study compares files against.
 PHYSICS_SECTIONS: tuple[str, ...] = tuple(s for s in _SECTION_TYPES if s != "study")
+#: Sections and keys a case reads only when it uses them: the soil and the ground when it has
+#: receivers, the rail's shear keys when its beam is Timoshenko.
+_GROUND_SECTIONS = ("soil", "ground")
+_TIMOSHENKO_KEYS = ("beam", "shear_modulus", "shear_coefficient", "area")
+
+
+def physics_dict(data: Mapping[str, Any]) -> dict[str, Any]:
+    """The part of a resolved configuration dict (:meth:`Config.to_dict`) that one case
+    depends on: :data:`PHYSICS_SECTIONS` without the soil and ground sections when the case
+    has no receivers, and without the rail's Timoshenko keys when the rail is Euler-Bernoulli.
+    A value the case does not read is not recorded, so editing it reruns no case of a study
+    (and a case file of an earlier version, which had none of them, stays current)."""
+    out = {name: copy.deepcopy(data[name]) for name in PHYSICS_SECTIONS}
+    if not out["ground"]["receivers"]:
+        for name in _GROUND_SECTIONS:
+            del out[name]
+    rail = out["track"]["rail"]
+    if rail["beam"] == "euler_bernoulli":
+        for key in _TIMOSHENKO_KEYS:
+            del rail[key]
+    return out
+
+
 _NESTED_TYPES: dict[str, type] = {
     "rail": RailParams,
     "foundation": FoundationParams,
@@ -123,11 +156,14 @@ _NESTED_TYPES: dict[str, type] = {
     "random": RandomIrregularityParams,
     "profile": ProfileIrregularityParams,
     "sleepers": SleeperParams,
+    "source_zone": SourceZoneParams,
 }
 #: lists of mappings: field name -> the dataclass of one entry (from the entry)
 _LIST_ITEM_TYPES: dict[str, Any] = {
     "defects": lambda entry: DEFECT_PARAMS[entry["kind"]],
     "wheel_flats": lambda entry: WheelFlatParams,
+    "layers": lambda entry: SoilLayerParams,
+    "receivers": lambda entry: ReceiverParams,
 }
 
 
@@ -307,7 +343,7 @@ def _build(cls: type, data: Mapping[str, Any]) -> Any:
     kwargs = {}
     for f in fields(cls):
         value = data[f.name]
-        if f.name in _NESTED_TYPES:
+        if f.name in _NESTED_TYPES and value is not None:
             value = _build(_NESTED_TYPES[f.name], value)
         elif f.name in _LIST_ITEM_TYPES:
             value = tuple(_build(_LIST_ITEM_TYPES[f.name](e), e) for e in value)

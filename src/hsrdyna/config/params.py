@@ -79,11 +79,16 @@ class VehicleParams:
 
 @dataclass(frozen=True)
 class RailParams:
-    """Euler-Bernoulli rail: E [Pa], I [m^4], m [kg/m]."""
+    """The rail: E [Pa], I [m^4], m [kg/m]; its beam theory (``euler_bernoulli`` or
+    ``timoshenko``) and, for Timoshenko, G [Pa], the shear coefficient kappa [1] and A [m^2]."""
 
     youngs_modulus: float
     second_moment_of_area: float
     mass_per_length: float
+    beam: str = "euler_bernoulli"
+    shear_modulus: float = 8.1e10
+    shear_coefficient: float = 0.4
+    area: float = 7.687e-3
 
     @property
     def bending_stiffness(self) -> float:
@@ -306,6 +311,56 @@ class TrainParams:
     car_length: float = 25.0
     vehicles: tuple[VehicleParams, ...] = ()
     window_length: float | None = None
+
+
+@dataclass(frozen=True)
+class SoilLayerParams:
+    """One soil layer (``thickness`` [m], None for the half-space), its wave speeds C_s, C_p
+    [m/s], density [kg/m^3] and hysteretic damping ratio [1] (docs/soil.md)."""
+
+    thickness: float | None
+    shear_wave_speed: float
+    compression_wave_speed: float
+    density: float
+    damping_ratio: float
+
+
+@dataclass(frozen=True)
+class SoilParams:
+    """The layered soil (top first, the half-space last), the width of the strip the track
+    loads [m] and the track's mass per length above the soil, both rails [kg/m]."""
+
+    layers: tuple[SoilLayerParams, ...] = (SoilLayerParams(None, 250.0, 500.0, 1900.0, 0.03),)
+    track_width: float = 3.0
+    track_mass_per_length: float = 2190.3
+
+
+@dataclass(frozen=True)
+class ReceiverParams:
+    """A receiver on the ground surface: ``x`` along the track, ``y`` >= 0 from the
+    centreline [m]."""
+
+    x: float
+    y: float
+
+
+@dataclass(frozen=True)
+class SourceZoneParams:
+    """The stretch ``[start, end]`` [m] whose sleepers or bays are the ground's sources."""
+
+    start: float
+    end: float
+
+
+@dataclass(frozen=True)
+class GroundParams:
+    """Receivers, the source zone (None: automatic), the largest speed as a fraction of the
+    soil's lowest wave speed, and the vibration criterion [VdB] (docs/ground_vibration.md)."""
+
+    receivers: tuple[ReceiverParams, ...] = ()
+    source_zone: SourceZoneParams | None = None
+    max_speed_ratio: float = 0.4
+    criterion_vdb: float = 72.0
 
 
 class AxesMapping(dict):

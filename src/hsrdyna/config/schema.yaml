@@ -83,7 +83,7 @@ properties:
     default: {}
     properties:
       rail:
-        description: Euler-Bernoulli rail (one rail).
+        description: The rail (one rail), UIC60 by default.
         type: object
         additionalProperties: false
         default: {}
@@ -103,6 +103,33 @@ properties:
             type: number
             exclusiveMinimum: 0
             default: 60.34
+          beam:
+            description: >-
+              Beam theory of the rail: euler_bernoulli (Hermite cubic elements, the default)
+              or timoshenko (shear deformation and rotary inertia, interdependent
+              interpolation elements; docs/timoshenko.md).
+            enum: [euler_bernoulli, timoshenko]
+            default: euler_bernoulli
+          shear_modulus:
+            description: Shear modulus G of the rail steel [Pa] (Timoshenko rail only).
+            type: number
+            exclusiveMinimum: 0
+            default: 8.1e+10
+          shear_coefficient:
+            description: >-
+              Timoshenko shear coefficient kappa of the rail section [1] (Timoshenko rail
+              only; 0.4 for UIC60).
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 0.4
+          area:
+            description: >-
+              Cross-section area A of the rail [m^2] (Timoshenko rail only: shear stiffness
+              kappa G A and rotary inertia m I / A; UIC60 = 60.34 kg/m / 7850 kg/m^3).
+            type: number
+            exclusiveMinimum: 0
+            default: 7.687e-3
       foundation:
         description: Continuous Kelvin foundation under one rail.
         type: object
@@ -684,6 +711,120 @@ properties:
         items:
           type: number
         default: []
+  soil:
+    description: >-
+      The ground under the track (docs/soil.md): horizontally layered viscoelastic soil on a
+      half-space, with hysteretic damping. Used by the receivers (ground.receivers) and by
+      the critical speed (hsrdyna critical-speed); a case without receivers ignores it.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      layers:
+        description: >-
+          The layers, top first; the last entry has thickness null and is the underlying
+          half-space. Each layer's Poisson's ratio (C_p^2 - 2 C_s^2) / (2 (C_p^2 - C_s^2))
+          must lie in [0, 0.5), that is C_p >= sqrt(2) C_s.
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [thickness, shear_wave_speed, compression_wave_speed, density,
+                     damping_ratio]
+          properties:
+            thickness:
+              description: Layer thickness [m]; null for the half-space (last entry only).
+              type: [number, "null"]
+              exclusiveMinimum: 0
+            shear_wave_speed:
+              description: Shear wave speed C_s [m/s].
+              type: number
+              exclusiveMinimum: 0
+            compression_wave_speed:
+              description: Compression wave speed C_p [m/s].
+              type: number
+              exclusiveMinimum: 0
+            density:
+              description: Mass density [kg/m^3].
+              type: number
+              exclusiveMinimum: 0
+            damping_ratio:
+              description: >-
+                Hysteretic damping ratio beta [1] (moduli times 1 + 2 i beta); at least
+                0.001, which the wavenumber integration of the soil's response needs.
+              type: number
+              minimum: 0.001
+              exclusiveMaximum: 0.5
+        default:
+          - {thickness: null, shear_wave_speed: 250.0, compression_wave_speed: 500.0,
+             density: 1900.0, damping_ratio: 0.03}
+      track_width:
+        description: >-
+          Width b of the strip through which the track loads the soil [m] (critical speed).
+        type: number
+        exclusiveMinimum: 0
+        default: 3.0
+      track_mass_per_length:
+        description: >-
+          Mass of the track above the soil per unit length, both rails [kg/m] (sleepers and
+          ballast smeared: (2 x 125.5 + 2 x 531.4) / 0.6; critical speed).
+        type: number
+        minimum: 0
+        default: 2190.3
+  ground:
+    description: >-
+      Ground-borne vibration at receivers beside the line (docs/ground_vibration.md): the
+      forces into the ground, carried through the soil (one-way coupling).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      receivers:
+        description: >-
+          Surface points {x, y} [m] (x along the track, y >= 0 the distance from the
+          centreline) where the ground velocity is computed; none: no soil computation.
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [x, y]
+          properties:
+            x:
+              type: number
+            y:
+              type: number
+              minimum: 0
+        default: []
+      source_zone:
+        description: >-
+          The stretch {start, end} [m] whose sleepers (discrete track) or 0.6 m bays
+          (continuous track) act as sources; null: every one the computational window
+          reaches after t = 0.
+        type: [object, "null"]
+        additionalProperties: false
+        required: [start, end]
+        properties:
+          start:
+            type: number
+          end:
+            type: number
+        default: null
+      max_speed_ratio:
+        description: >-
+          Receivers are refused when the speed reaches this fraction of the soil's lowest
+          wave speed c_min (the one-way model's limit; docs/critical_speed.md gives the
+          evidence for 0.4), unless solver.allow_unresolved.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.4
+      criterion_vdb:
+        description: >-
+          Vibration criterion [VdB re 1 micro-inch/s] against which each receiver's level
+          is judged (72: FTA, residences, frequent events).
+        type: number
+        default: 72.0
   train:
     description: >-
       The train: identical cars (or per-car vehicle overrides) whose centres are car_length

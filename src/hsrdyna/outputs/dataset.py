@@ -23,7 +23,7 @@ import numpy as np
 import xarray as xr
 
 from hsrdyna._version import __version__
-from hsrdyna.config.loader import PHYSICS_SECTIONS
+from hsrdyna.config.loader import physics_dict
 from hsrdyna.config.params import TrackParams
 from hsrdyna.config.yamlio import dump_yaml
 from hsrdyna.fileio import atomic_write
@@ -48,10 +48,10 @@ NETCDF_ENGINE = "netcdf4"
 
 
 def case_config_yaml(cfg) -> str:
-    """The resolved configuration of one case as YAML: its
-    :data:`~hsrdyna.config.loader.PHYSICS_SECTIONS` (every section but ``study``)."""
-    data = cfg.to_dict()
-    return dump_yaml({name: data[name] for name in PHYSICS_SECTIONS})
+    """The resolved configuration of one case as YAML: what it depends on,
+    :func:`~hsrdyna.config.loader.physics_dict` (every section but ``study``; the soil and
+    ground only with receivers)."""
+    return dump_yaml(physics_dict(cfg.to_dict()))
 
 
 #: CF flag variable ``contact_loss`` (int8): its values and their meanings.

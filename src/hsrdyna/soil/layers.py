@@ -12,6 +12,7 @@ Conventions
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields
@@ -167,6 +168,8 @@ class Soil:
             return cls()
         if isinstance(layers, Soil):
             return layers
+        if dataclasses.is_dataclass(layers) and hasattr(layers, "layers"):
+            layers = layers.layers  # the config's SoilParams
         if isinstance(layers, (str, bytes, Mapping)) or not isinstance(layers, Sequence):
             raise ValueError(f"soil.layers = {layers!r}: a list of layer mappings is required")
         out = []
@@ -175,6 +178,8 @@ class Soil:
             if isinstance(item, Layer):
                 out.append(item)
                 continue
+            if dataclasses.is_dataclass(item) and not isinstance(item, type):
+                item = dataclasses.asdict(item)  # the config's SoilLayerParams
             if not isinstance(item, Mapping):
                 raise ValueError(
                     f"{where} = {item!r}: a mapping with keys {list(_KEYS)} is required"

@@ -277,8 +277,8 @@ class TrackOnSoil:
         cfg: Any,
         *,
         soil: Any = None,
-        track_mass_per_length: float = DEFAULT_TRACK_MASS_PER_LENGTH,
-        track_width: float = DEFAULT_TRACK_WIDTH,
+        track_mass_per_length: float | None = None,
+        track_width: float | None = None,
         rail_stiffness: RailStiffness | None = None,
         flexibility: Flexibility | None = None,
         grid: WavenumberGrid | None = None,
@@ -289,14 +289,23 @@ class TrackOnSoil:
         ----------
         cfg : hsrdyna.config.Config
         soil : Soil, list of layer dicts or None
-            None: the default homogeneous half-space (:data:`DEFAULT_SOIL_LAYERS`); a list of
-            dicts is passed to :meth:`hsrdyna.soil.layers.Soil.from_config`.
-        track_mass_per_length, track_width : float
-            [kg/m] (both rails) and [m].
+            None: the configuration's ``soil.layers``; a list of dicts is passed to
+            :meth:`hsrdyna.soil.layers.Soil.from_config`.
+        track_mass_per_length, track_width : float, optional
+            [kg/m] (both rails) and [m]; None: the configuration's ``soil`` values.
         rail_stiffness, flexibility, grid
             As the attributes.
         """
         rail, fnd = cfg.track.rail, cfg.track.foundation
+        own = getattr(cfg, "soil", None)
+        if soil is None and own is not None:
+            soil = own
+        if track_mass_per_length is None:
+            track_mass_per_length = (
+                DEFAULT_TRACK_MASS_PER_LENGTH if own is None else own.track_mass_per_length
+            )
+        if track_width is None:
+            track_width = DEFAULT_TRACK_WIDTH if own is None else own.track_width
         return cls(
             bending_stiffness=float(rail.bending_stiffness),
             rail_mass_per_length=float(rail.mass_per_length),
@@ -326,6 +335,8 @@ def _as_soil(soil: Any) -> Any:
         return Soil.from_config([dict(d) for d in DEFAULT_SOIL_LAYERS])
     if isinstance(soil, Soil):
         return soil
+    if hasattr(soil, "layers"):  # the config's SoilParams
+        return Soil.from_config(soil)
     if isinstance(soil, Sequence) and not isinstance(soil, str | bytes):
         return Soil.from_config([dict(d) for d in soil])
     raise ValueError(
@@ -662,8 +673,8 @@ def critical_speed_report(
     speeds_kmh: Sequence[float] | np.ndarray | None = None,
     *,
     soil: Any = None,
-    track_mass_per_length: float = DEFAULT_TRACK_MASS_PER_LENGTH,
-    track_width: float = DEFAULT_TRACK_WIDTH,
+    track_mass_per_length: float | None = None,
+    track_width: float | None = None,
     rail_stiffness: RailStiffness | None = None,
 ) -> dict[str, Any]:
     """The ``hsrdyna critical-speed --json`` object of a configuration.

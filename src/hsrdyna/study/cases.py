@@ -42,7 +42,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from hsrdyna.config.loader import PHYSICS_SECTIONS as CONFIG_PHYSICS_SECTIONS
-from hsrdyna.config.loader import Config, config_from_dict
+from hsrdyna.config.loader import Config, config_from_dict, physics_dict
 from hsrdyna.config.params import StudyParams
 from hsrdyna.errors import ConfigError
 
@@ -492,13 +492,13 @@ def chunk_cases(speed_kmh: float, chunk: Sequence[tuple[float, float]]) -> list[
 
 
 def physics_config(cfg: Config) -> dict[str, Any]:
-    """The config sections one case depends on (:data:`PHYSICS_SECTIONS`), as plain data.
+    """The config one case depends on (:func:`hsrdyna.config.loader.physics_dict`), as plain
+    data.
 
     This is what every case file records (attribute ``config``) and what a solver job
     receives as Snakemake ``params``.
     """
-    data = cfg.to_dict()
-    return {name: data[name] for name in PHYSICS_SECTIONS}
+    return physics_dict(cfg.to_dict())
 
 
 def case_physics(cfg: Config, case: Case) -> dict[str, Any]:
