@@ -27,6 +27,8 @@ SUBCOMMANDS: dict[str, list[str]] = {
     "repro-check": [],
     "verify": ["--no-time-domain"],
     "profile": ["--set", "irregularity.kind=random", "--output", "p.csv"],
+    "soil": ["--distance-m", "10", "--frequency-hz", "5"],
+    "critical-speed": ["--speeds-kmh", "100:200:50", "--figure", "cs.png"],
 }
 #: The subcommands that regenerate documentation and take no configuration (hsrdyna.cli.docs).
 DOC_SUBCOMMANDS: dict[str, list[str]] = {
