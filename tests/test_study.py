@@ -174,9 +174,29 @@ def test_batches_do_not_depend_on_the_speeds():
 def test_physics_config_excludes_the_study():
     cfg = hsrdyna.load_config()
     phys = study.physics_config(cfg)
-    assert set(phys) == set(study.PHYSICS_SECTIONS)
+    # without receivers a case does not read the soil or the ground, nor an Euler-Bernoulli
+    # rail the Timoshenko keys: they are not part of what it depends on
+    assert set(phys) == set(study.PHYSICS_SECTIONS) - {"soil", "ground"}
+    assert set(phys["track"]["rail"]) == {
+        "youngs_modulus",
+        "second_moment_of_area",
+        "mass_per_length",
+    }
     assert "study" not in phys
     assert study.config_from_physics(phys).to_dict() == {**cfg.to_dict(), "study": phys_study()}
+
+
+def test_physics_config_has_the_soil_and_ground_only_with_receivers():
+    cfg = hsrdyna.load_config(
+        overrides={"ground.receivers": [{"x": 150.0, "y": 16.0}], "soil.track_width": 2.5}
+    )
+    phys = study.physics_config(cfg)
+    assert set(phys) == set(study.PHYSICS_SECTIONS)
+    assert phys["soil"]["track_width"] == 2.5
+    assert study.config_from_physics(phys) == study.config_from_physics(study.physics_config(cfg))
+    # a soil value changes what a case without receivers depends on: not at all
+    plain = hsrdyna.load_config(overrides={"soil.track_width": 2.5})
+    assert study.physics_config(plain) == study.physics_config(hsrdyna.load_config())
 
 
 def phys_study() -> dict:
@@ -342,7 +362,7 @@ def test_table_step_records_version_config_and_grid(fake_results, tmp_path):
     meta = study.read_table_metadata(tmp_path / "t.parquet")
     assert meta["hsrdyna_version"] == hsrdyna.__version__
     physics = yaml.safe_load(meta["config"])
-    assert set(physics) == set(study.PHYSICS_SECTIONS)
+    assert set(physics) == set(study.PHYSICS_SECTIONS) - {"soil", "ground"}
     assert study.config_from_physics(physics) == study.config_from_physics(
         study.physics_config(cfg)
     )

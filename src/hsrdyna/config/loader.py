@@ -56,6 +56,7 @@ from hsrdyna.errors import ConfigError, ConfigTypeError
 __all__ = [
     "Config",
     "PHYSICS_SECTIONS",
+    "GROUND_SECTIONS",
     "apply_overrides",
     "physics_dict",
     "config_from_dict",
@@ -128,7 +129,7 @@ _SECTION_TYPES: dict[str, type] = {
 PHYSICS_SECTIONS: tuple[str, ...] = tuple(s for s in _SECTION_TYPES if s != "study")
 #: Sections and keys a case reads only when it uses them: the soil and the ground when it has
 #: receivers, the rail's shear keys when its beam is Timoshenko.
-_GROUND_SECTIONS = ("soil", "ground")
+GROUND_SECTIONS = ("soil", "ground")
 _TIMOSHENKO_KEYS = ("beam", "shear_modulus", "shear_coefficient", "area")
 
 
@@ -140,7 +141,7 @@ def physics_dict(data: Mapping[str, Any]) -> dict[str, Any]:
     (and a case file of an earlier version, which had none of them, stays current)."""
     out = {name: copy.deepcopy(data[name]) for name in PHYSICS_SECTIONS}
     if not out["ground"]["receivers"]:
-        for name in _GROUND_SECTIONS:
+        for name in GROUND_SECTIONS:
             del out[name]
     rail = out["track"]["rail"]
     if rail["beam"] == "euler_bernoulli":

@@ -41,8 +41,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from hsrdyna.config.loader import GROUND_SECTIONS, Config, config_from_dict, physics_dict
 from hsrdyna.config.loader import PHYSICS_SECTIONS as CONFIG_PHYSICS_SECTIONS
-from hsrdyna.config.loader import Config, config_from_dict, physics_dict
 from hsrdyna.config.params import StudyParams
 from hsrdyna.errors import ConfigError
 
@@ -510,14 +510,17 @@ def case_physics(cfg: Config, case: Case) -> dict[str, Any]:
 def config_from_physics(physics: Mapping[str, Any]) -> Config:
     """A validated :class:`~hsrdyna.config.loader.Config` from :func:`physics_config` data.
 
-    The ``study`` section takes its defaults (a case does not depend on it).
+    The ``study`` section takes its defaults (a case does not depend on it), and so do the
+    soil and ground sections when they are left out (a case without receivers).
 
     Raises
     ------
     hsrdyna.ConfigError
         If a section is missing or a value is invalid.
     """
-    missing = [name for name in PHYSICS_SECTIONS if name not in physics]
+    missing = [
+        name for name in PHYSICS_SECTIONS if name not in physics and name not in GROUND_SECTIONS
+    ]
     extra = sorted(set(physics) - set(PHYSICS_SECTIONS))
     if missing or extra:
         raise ConfigError(
