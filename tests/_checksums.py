@@ -73,6 +73,13 @@ CASE_VALUES = (
 #: relative round-off bound: contact forces within RTOL * P0 (static wheel load, N), DAFs within
 #: RTOL relative, displacements within RTOL * their largest magnitude in the reference record
 RTOL = 1e-9
+#: OpenBLAS core types run by ``--record-values`` to measure each case's round-off spread (the
+#: reference itself is recorded with the machine's own core type)
+CORETYPES = ("Prescott", "Core2", "Nehalem", "Sandybridge", "Haswell", "Zen", "SkylakeX")
+#: a bound is at least SAFETY x the largest difference between those core types' results
+SAFETY = 10.0
+#: the quantities that get a measured bound, per case
+SPREAD = ("contact_force", "wheel_displacement", "daf", "max_contact_force", "min_contact_force")
 
 
 def case_key(v: float, lam: float, a: float, mode: str) -> str:
@@ -266,15 +273,22 @@ def _excess(new: np.ndarray, old: np.ndarray, bound: float) -> float:
 def case_bounds(ref: dict[str, np.ndarray]) -> dict[str, float]:
     """Absolute round-off bounds of one sample case's reference values.
 
-    Contact forces (``contact_force``, ``max_contact_force``, ``min_contact_force``,
+    The floor: contact forces (``contact_force``, ``max_contact_force``, ``min_contact_force``,
     ``static_wheel_load``) within ``RTOL * P0``, P0 the static wheel load [N]; ``daf`` within
-    ``RTOL * |daf|`` (relative); ``wheel_displacement`` within ``RTOL * max|w|`` [m]: the
-    wheel's displacement is the static deflection P0/k plus the response to the force, so a
-    relative round-off of RTOL in the force is one of RTOL in the displacement's scale.
+    ``RTOL * |daf|`` (relative); ``wheel_displacement`` within ``RTOL * max|w|`` [m] (the
+    wheel's displacement is the static deflection plus the response to the force, so a relative
+    round-off of RTOL in the force is one of RTOL in the displacement's scale).
+
+    A case's time integration converges its contact forces only to the Newton tolerance
+    (``solver.newton.tolerance``, 1e-10 x P0), so another last bit in any input gives another
+    iterate within it; each loss and re-gain of contact then amplifies the difference. The
+    reference therefore stores, per case and quantity, ``bound_<name>`` = SAFETY x the largest
+    difference measured between OpenBLAS core types (``--record-values``); the bound is the
+    larger of the two.
     """
     p0 = float(np.max(np.abs(ref["static_wheel_load"])))
     force = RTOL * p0
-    return {
+    out = {
         "contact_force": force,
         "max_contact_force": force,
         "min_contact_force": force,
@@ -282,6 +296,10 @@ def case_bounds(ref: dict[str, np.ndarray]) -> dict[str, float]:
         "daf": RTOL * float(np.max(np.abs(ref["daf"]))),
         "wheel_displacement": RTOL * float(np.max(np.abs(ref["wheel_displacement"]))),
     }
+    for name in SPREAD:
+        if f"bound_{name}" in ref:
+            out[name] = max(out[name], float(ref[f"bound_{name}"]))
+    return out
 
 
 def steady_bounds(ref: dict[str, np.ndarray], p0: float) -> dict[str, float]:
@@ -337,6 +355,33 @@ def _git_head() -> str:
     return (head or "unknown") + ("+dirty" if dirty else "")
 
 
+def _values_in_subprocess(coretype: str) -> dict:
+    """The sample's case values computed with ``OPENBLAS_CORETYPE=coretype``."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "values.npz"
+        env = {**os.environ, "OPENBLAS_CORETYPE": coretype}
+        subprocess.run([sys.executable, __file__, "--values-to", str(out)], env=env, check=True)
+        return load_values(out)
+
+
+def record_values(vals: dict) -> None:
+    """Write the reference values, with each case's bounds from the core types' spread."""
+    spread: dict[str, dict[str, float]] = {k: {} for k in vals["cases"]}
+    for core in CORETYPES:
+        other = _values_in_subprocess(core)["cases"]
+        for key, ref in vals["cases"].items():
+            for name, d in max_differences(other[key], ref).items():
+                if name in SPREAD:
+                    spread[key][name] = max(spread[key].get(name, 0.0), d)
+        print(f"spread measured with OPENBLAS_CORETYPE={core}", file=sys.stderr)
+    for key, named in vals["cases"].items():
+        for name, d in spread[key].items():
+            named[f"bound_{name}"] = np.float64(SAFETY * d)
+    save_values(vals)
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     g = ap.add_mutually_exclusive_group()
@@ -345,16 +390,19 @@ def main(argv: list[str] | None = None) -> None:
     g.add_argument(
         "--record-values", action="store_true", help="rewrite the reference values (npz)"
     )
+    g.add_argument("--values-to", type=Path, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.fingerprint:
         print(fingerprint_key())
         return
-    if not (args.record or args.record_values):
+    if not (args.record or args.record_values or args.values_to):
         json.dump(compute(), sys.stdout, indent=1, sort_keys=True)
         print()
         return
     digests, vals = compute(values=True)
-    if args.record:
+    if args.values_to:
+        save_values(vals, args.values_to)
+    elif args.record:
         data = json.loads(CHECKSUMS.read_text())
         fp = fingerprint()
         data["machines"][fingerprint_key(fp)] = {
@@ -365,8 +413,8 @@ def main(argv: list[str] | None = None) -> None:
         CHECKSUMS.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
         print(f"recorded the digests of {fingerprint_key(fp)} in {CHECKSUMS}")
     else:
-        save_values(vals)
-        print(f"recorded the reference values in {VALUES}")
+        record_values(vals)
+        print(f"recorded the reference values in {VALUES} (from {_git_head()})")
 
 
 if __name__ == "__main__":

@@ -11,11 +11,16 @@ layers:
   build changes the last bits). On a machine with no recorded set these tests are skipped with
   the reason "no recorded checksums for this machine (fingerprint ...): values compared within
   round-off only".
-* **values** (``*_values_unchanged``, on every machine): contact forces within 1e-9 x P0 (the
-  static wheel load, 46.7 kN for the default vehicle), DAFs within 1e-9 relative and wheel
-  displacements within 1e-9 x their largest magnitude, against tests/data/reference_values.npz
-  (recorded from commit cda9e19). A 1e-6 relative change of the foundation stiffness is
-  caught (``test_the_value_comparison_catches_a_foundation_stiffness_change``).
+* **values** (``*_values_unchanged``, on every machine): against tests/data/reference_values.npz
+  (recorded from commit cda9e19), contact forces within max(1e-9 x P0, a case's measured bound),
+  P0 the static wheel load (46.7 kN for the default vehicle), DAFs within max(1e-9 relative,
+  the measured bound), wheel displacements likewise (1e-9 x their largest magnitude). The
+  measured bound is 10 x the largest difference between the results with the 7 OpenBLAS core
+  types (_checksums.case_bounds says why the round-off is that large: the contact forces are
+  converged to the Newton tolerance, 1e-10 x P0, and contact loss amplifies it); it is 1.2e-7
+  to 2.8e-7 x P0 for the cases that keep contact and up to 3.9e-4 x P0 for the worst one that
+  loses it. A 1e-6 relative change of the foundation stiffness is caught
+  (``test_the_value_comparison_catches_a_foundation_stiffness_change``).
 
 To record this machine's digests, on **unchanged** code (a clean checkout of a commit whose
 results are the recorded ones, e.g. ``git worktree add /tmp/base <commit>`` and
@@ -95,7 +100,8 @@ def test_steady_state_values_are_unchanged(now, case):
 
 def test_the_value_comparison_catches_a_foundation_stiffness_change():
     # the base case with k x (1 + 1e-6): the same code, a perturbed input; the comparison must
-    # see it (the contact force changes by far more than 1e-9 x P0)
+    # see it in the contact force, the wheel displacement and the DAF (measured: 7.2, 6.7 and
+    # 12.6 times their bounds)
     import hsrdyna
 
     v, lam, a, mode = _checksums.SAMPLE[0]
@@ -107,7 +113,7 @@ def test_the_value_comparison_catches_a_foundation_stiffness_change():
     ds = hsrdyna.simulate(cfg, speed_kmh=v, wavelength_m=lam, amplitude_mm=a, progress=False)
     bad = _case_out_of_bounds(_checksums.case_values(ds), CASES[0])
     assert {"contact_force", "wheel_displacement", "daf"} <= set(bad), bad
-    assert min(bad.values()) > 10.0, bad
+    assert min(bad.values()) > 3.0, bad
 
 
 def test_study_batches_give_the_recorded_numbers(tmp_path):
