@@ -18,8 +18,8 @@ layers:
   measured bound is 10 x the largest difference between the results with the 7 OpenBLAS core
   types (_checksums.case_bounds says why the round-off is that large: the contact forces are
   converged to the Newton tolerance, 1e-10 x P0, and contact loss amplifies it); it is 1.2e-7
-  to 2.8e-7 x P0 for the cases that keep contact and up to 3.9e-4 x P0 for the worst one that
-  loses it. A 1e-6 relative change of the foundation stiffness is caught
+  to 2.0e-7 x P0 for the cases where every wheel keeps contact and up to 3.9e-4 x P0 for the
+  worst one that loses it. A 1e-6 relative change of the foundation stiffness is caught
   (``test_the_value_comparison_catches_a_foundation_stiffness_change``).
 
 To record this machine's digests, on **unchanged** code (a clean checkout of a commit whose
