@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from hsrdyna.config.loader import Config
 from hsrdyna.errors import ConfigError
 from hsrdyna.model.excitation import case_excitation
+from hsrdyna.model.ground import check_receiver_size, source_positions, speed_ratio_problem
 from hsrdyna.model.limits import (
     UnresolvedInputWarning,
     case_values,
@@ -85,6 +86,9 @@ class Model:
     layout : TrackLayout or None
         Where each track DOF is (rail, sleeper, ballast); None for the rail alone (continuous
         track: node p's DOFs at 2p, 2p + 1). See :mod:`hsrdyna.physics.supports`.
+    source_x : tuple of float
+        Positions of the ground's sources [m] (empty without receivers): recorded as extra
+        observation points after ``output.observation_points`` (:mod:`hsrdyna.model.ground`).
     """
 
     config: Config
@@ -103,6 +107,7 @@ class Model:
     warnings: tuple[str, ...] = ()
     layout: TrackLayout | None = None
     train: Train | None = None
+    source_x: tuple[float, ...] = ()
 
     @property
     def track_layout(self) -> TrackLayout:
@@ -155,6 +160,7 @@ class CheckedCase:
     n_steps: int
     warnings: tuple[str, ...]
     train: Train | None = None
+    source_x: tuple[float, ...] = ()
 
 
 def case_parameters(
@@ -275,6 +281,10 @@ def check_model(
         "wavelength_m" if cfg.irregularity.kind == "sinusoidal" else "shortest excitation length"
     )
     problems = resolution_problems(cfg, speed_kmh, excitation.shortest_length, length_name)
+    ground_problem = speed_ratio_problem(cfg, speed)
+    if ground_problem:
+        problems = [*problems, ground_problem]
+    source_x = source_positions(cfg, d, end_position)
     if problems and not cfg.solver.allow_unresolved:
         raise ConfigError(
             "unresolved case (limits and the studies behind them: docs/limits.md; "
@@ -287,7 +297,9 @@ def check_model(
                 UnresolvedInputWarning,
                 stacklevel=3,
             )
-    check_run_size(cfg, estimate_run_size(cfg, speed_kmh, d, n_steps), speed_kmh, end_position)
+    size = estimate_run_size(cfg, speed_kmh, d, n_steps)
+    check_run_size(cfg, size, speed_kmh, end_position)
+    check_receiver_size(cfg, source_x.size, size.n_samples)
     return CheckedCase(
         speed_kmh=speed_kmh,
         wavelength_m=wavelength_m,
@@ -298,6 +310,7 @@ def check_model(
         n_steps=n_steps,
         warnings=tuple(problems),
         train=train,
+        source_x=tuple(float(x) for x in source_x),
     )
 
 
@@ -378,6 +391,7 @@ def build_model(
         warnings=case.warnings,
         layout=layout,
         train=train,
+        source_x=case.source_x,
     )
 
 

@@ -102,8 +102,17 @@ def history(model: Model) -> str:
 
 
 def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
-    """Build the case Dataset from a model and its integration result."""
+    """Build the case Dataset from a model and its integration result (with receivers: their
+    variables too, :mod:`hsrdyna.outputs.receivers`)."""
     cfg = model.config
+    receivers = None
+    if model.source_x:
+        from hsrdyna.outputs.receivers import receiver_dataset, split_sources
+
+        run, source_force = split_sources(
+            run, len(cfg.output.observation_points), len(model.source_x)
+        )
+        receivers = receiver_dataset(model, run.time, source_force)
     train = model.train
     P0 = model.vehicle.static_wheel_load
     nw = run.contact_force.shape[1]
@@ -256,7 +265,11 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
         "config": case_config_yaml(cfg),
         **({"warnings": "\n".join(model.warnings)} if getattr(model, "warnings", ()) else {}),
     }
-    return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+    ds = xr.Dataset(data_vars, coords=coords, attrs=attrs)
+    if receivers is not None:
+        ds = ds.merge(receivers, combine_attrs="override")
+        ds.attrs.update(receivers.attrs)
+    return ds
 
 
 def observation_coords(model: Model, n_cars: int) -> dict[str, xr.Variable]:

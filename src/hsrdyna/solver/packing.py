@@ -275,7 +275,10 @@ def pack_case(model: Model, initial: State, corrector: str = "auto") -> PackedCa
     out[abi.O_WHEEL, 0] = initial.q[wdofs]
     out[abi.O_ETA, 0] = model.irregularity(x0)
     out[abi.O_RAIL, 0] = rail_deflection_at(initial.origin + offsets, initial.u[ridx], x0)
-    points = pack_points(cfg.track, np.asarray(cfg.output.observation_points, dtype=float))
+    pts = np.asarray(cfg.output.observation_points, dtype=float)
+    if model.source_x:  # the ground's sources: extra points after the user's (model.ground)
+        pts = np.concatenate([pts, np.asarray(model.source_x, dtype=float)])
+    points = pack_points(cfg.track, pts)
     npt = points.shape[1]
     obs = np.zeros((n_out, abi.N_OBS_POINT * npt + 3 * len(cars)))
     ground = None
