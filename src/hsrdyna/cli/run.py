@@ -24,7 +24,7 @@ from hsrdyna.cli.common import (
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["register", "format_table", "case_summary"]
+__all__ = ["register", "format_table", "case_summary", "receiver_summary"]
 
 
 def _case_text(ds: xr.Dataset) -> str:
@@ -58,7 +58,52 @@ def format_table(ds: xr.Dataset) -> str:
             f"{ds.min_contact_force.values[i] / 1e3:11.2f} {ds.daf.values[i]:7.3f} "
             f"{100 * ds.contact_loss_fraction.values[i]:9.2f}"
         )
+    if "receiver_vdb" in ds:
+        lines += _receiver_lines(ds)
     return "\n".join(lines)
+
+
+def _receiver_lines(ds: xr.Dataset) -> list[str]:
+    """The receivers' table (a case with ``ground.receivers``), the one-way assumption last."""
+    crit = float(ds.attrs["ground_criterion_vdb"])
+    lines = [
+        f"receivers (criterion {crit:g} VdB; margin > 0: exceeded)",
+        f"{'x [m]':>8} {'y [m]':>7} {'rms max [mm/s]':>15} {'VdB':>7} {'margin [dB]':>12} "
+        f"{'KB_F,max':>9}",
+    ]
+    for i in range(ds.sizes["receiver"]):
+        lines.append(
+            f"{ds.receiver_x.values[i]:8.2f} {ds.receiver_y.values[i]:7.2f} "
+            f"{1e3 * ds.receiver_running_rms_max.values[i]:15.4f} "
+            f"{ds.receiver_vdb.values[i]:7.2f} {ds.receiver_vdb_margin.values[i]:12.2f} "
+            f"{ds.receiver_kb_f_max.values[i]:9.4f}"
+        )
+    lines.append(f"({ds.attrs['ground_coupling']})")
+    return lines
+
+
+def receiver_summary(ds: xr.Dataset) -> dict[str, Any]:
+    """The receivers' measures as plain data (``hsrdyna run --json``, key ``receivers``)."""
+    rows = []
+    for i in range(ds.sizes["receiver"]):
+        rows.append(
+            {
+                "x_m": float(ds.receiver_x.values[i]),
+                "y_m": float(ds.receiver_y.values[i]),
+                "running_rms_max_m_s": float(ds.receiver_running_rms_max.values[i]),
+                "vdb": float(ds.receiver_vdb.values[i]),
+                "vdb_margin": float(ds.receiver_vdb_margin.values[i]),
+                "kb_f_max_mm_s": float(ds.receiver_kb_f_max.values[i]),
+                "tail_fraction": float(ds.receiver_tail_fraction.values[i]),
+            }
+        )
+    return {
+        "criterion_vdb": float(ds.attrs["ground_criterion_vdb"]),
+        "c_min_m_s": float(ds.attrs["soil_c_min_m_per_s"]),
+        "sources": int(ds.attrs["ground_source_count"]),
+        "assumption": str(ds.attrs["ground_coupling"]),
+        "receivers": rows,
+    }
 
 
 def case_summary(ds: xr.Dataset) -> dict[str, Any]:
@@ -68,7 +113,8 @@ def case_summary(ds: xr.Dataset) -> dict[str, Any]:
     an irregularity kind other than sinusoidal), ``irregularity_kind``, ``mode``,
     ``time_step_s``, and ``wheels``: one object per wheel with ``wheel``,
     ``static_wheel_load_N``, ``max_contact_force_N``, ``min_contact_force_N``, ``daf`` and
-    ``contact_loss_fraction``.
+    ``contact_loss_fraction``. A case with receivers adds ``ground``
+    (:func:`receiver_summary`).
     """
     wheels = []
     for i, w in enumerate(ds.wheel.values):
@@ -82,13 +128,16 @@ def case_summary(ds: xr.Dataset) -> dict[str, Any]:
                 "contact_loss_fraction": float(ds.contact_loss_fraction.values[i]),
             }
         )
-    return {
+    out = {
         "case": {axis: float(ds.attrs[axis]) if axis in ds.attrs else None for axis in UNITS},
         "irregularity_kind": str(ds.attrs.get("irregularity_kind", "sinusoidal")),
         "mode": str(ds.attrs["mode"]),
         "time_step_s": float(ds.attrs["time_step_s"]),
         "wheels": wheels,
     }
+    if "receiver_vdb" in ds:
+        out["ground"] = receiver_summary(ds)
+    return out
 
 
 def _run(args: argparse.Namespace) -> int:

@@ -67,8 +67,8 @@ def split_sources(run: RunResult, n_points: int, n_sources: int) -> tuple[RunRes
     obs = run.observation
     p, s = n_points, n_sources
     t = p + s
-    user = np.concatenate([obs[:, :p], obs[:, t : t + p], obs[:, 2 * t : 2 * t + p],
-                           obs[:, 3 * t :]], axis=1)  # fmt: skip
+    blocks = [obs[:, :p], obs[:, t : t + p], obs[:, 2 * t : 2 * t + p], obs[:, 3 * t :]]
+    user = np.concatenate(blocks, axis=1)
     force = np.array(obs[:, 2 * t + p : 3 * t])
     return replace(run, observation=user), force
 
