@@ -1,0 +1,124 @@
+"""Receivers in a case: sources recorded in the kernel, the refusals, the chain to the measures
+(docs/ground_vibration.md)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import hsrdyna
+from hsrdyna.config.loader import config_from_dict
+from hsrdyna.errors import ConfigError
+from hsrdyna.model.build import build_model, check_model
+from hsrdyna.model.ground import source_positions
+from hsrdyna.outputs.receivers import split_sources
+from hsrdyna.solver.newmark import integrate
+
+SHORT = {"irregularity": {"rough_length": 60.0}, "output": {"sample_interval": 1e-3}}
+CASE = {"speed_kmh": 200.0, "wavelength_m": 2.0, "amplitude_mm": 0.5}
+
+
+def _cfg(extra: dict | None = None, receivers=((48.0, 8.0),)):
+    d = {
+        **SHORT,
+        "output": {**SHORT["output"], "observation_points": [34.5, 36.3]},
+        "ground": {"receivers": [{"x": x, "y": y} for x, y in receivers]},
+    }
+    for k, v in (extra or {}).items():
+        d.setdefault(k, {}).update(v)
+    return config_from_dict(d)
+
+
+def test_sources_are_the_bays_or_sleepers_of_the_zone():
+    cfg = _cfg({"ground": {"source_zone": {"start": 10.0, "end": 90.0}}})
+    x = source_positions(cfg, np.array([-1.0, 1.0]), 40.0)
+    assert np.allclose(x, 0.3 + 0.6 * np.arange(17, 150))  # bays [x - 0.3, x + 0.3] inside
+    cfg = _cfg(
+        {
+            "ground": {"source_zone": {"start": 10.0, "end": 90.0}},
+            "track": {"support": "discrete", "mesh": {"fine_element_size": 0.2}},
+            "solver": {"reinjection_interval": 1.2},
+        }
+    )
+    x = source_positions(cfg, np.array([-1.0, 1.0]), 40.0)
+    sl = cfg.track.sleepers
+    assert np.allclose(np.diff(x), sl.spacing)
+    assert x[0] - sl.spacing / 2 >= 10.0 - 1e-9 and x[-1] + sl.spacing / 2 <= 90.0 + 1e-9
+    assert x[0] - 1.5 * sl.spacing < 10.0 and x[-1] + 1.5 * sl.spacing > 90.0
+    # automatic zone: end_margin ahead of the leading wheel at t = 0 to behind the trailing
+    # wheel at the end
+    cfg = _cfg()
+    case = check_model(cfg, **CASE, warn=False)
+    m = cfg.track.mesh.end_margin
+    d = case.train.wheel_offsets
+    xs = np.asarray(case.source_x)
+    assert xs[0] - 0.3 >= d.max() + m - 1e-9 and xs[0] - 0.9 < d.max() + m
+    assert xs[-1] + 0.3 <= case.end_position + d.min() - m + 1e-9
+
+
+def test_no_receivers_no_sources(cfg):
+    case = check_model(cfg, 200.0, 1.0, 0.5, warn=False)
+    assert case.source_x == ()
+
+
+def test_receivers_leave_the_rest_of_the_case_bitwise_unchanged():
+    """The sources are extra observation points: the user's points, the wheels and the cars
+    are recorded exactly as without them, and each source records the ground force per rail
+    that an observation point at the same place records."""
+    plain = config_from_dict(
+        {**SHORT, "output": {**SHORT["output"], "observation_points": [34.5, 36.3]}}
+    )
+    with_r = _cfg()
+    m0, m1 = build_model(plain, **CASE), build_model(with_r, **CASE)
+    assert m0.source_x == () and len(m1.source_x) > 10
+    r0, r1 = integrate(m0), integrate(m1)
+    r1s, force = split_sources(r1, 2, len(m1.source_x))
+    assert np.array_equal(r0.contact_force, r1s.contact_force)
+    assert np.array_equal(r0.observation, r1s.observation)
+    # the point at 34.5 m = 0.3 + 0.6 * 57 is also a source
+    j = int(np.argmin(np.abs(np.asarray(m1.source_x) - 34.5)))
+    assert m1.source_x[j] == pytest.approx(34.5)
+    g = r0.observation[:, 2 * 2 + 0]
+    assert np.abs(force[:, j] - g).max() <= 1e-9 * np.abs(g).max() and np.abs(g).max() > 1e4
+    # static part included: a source far from the train at the end carries ~0, one under it
+    # at rest at t = 0 is not in the zone (automatic zone starts ahead of the train)
+    assert np.all(np.isfinite(force))
+
+
+def test_speed_ratio_refused_before_the_solve_naming_both():
+    c_min = hsrdyna.soil.lowest_wave_speed(None)
+    v_kmh = 0.4 * c_min * 3.6 * 1.01
+    cfg = _cfg({"ground": {"receivers": [{"x": 48.0, "y": 8.0}]}})
+    with pytest.raises(ConfigError) as e:
+        check_model(cfg, v_kmh, 2.0, 0.5, warn=False)
+    text = str(e.value)
+    assert "ground.max_speed_ratio = 0.4" in text and "c_min" in text and "soil.layers" in text
+    assert "solver.allow_unresolved" in text
+    ok = _cfg({"solver": {"allow_unresolved": True}})
+    case = check_model(ok, v_kmh, 2.0, 0.5, warn=False)
+    assert any("ground.max_speed_ratio" in w for w in case.warnings)
+    # just below the limit: accepted
+    check_model(cfg, 0.4 * c_min * 3.6 * 0.99, 2.0, 0.5, warn=False)
+
+
+@pytest.mark.parametrize(
+    "receivers, key",
+    [
+        (((48.0, 0.5),), "y < 1 m"),
+        (((5.0, 8.0),), "outside the valid zone"),
+        (((34.0, 60.0),), "outside the valid zone"),
+    ],
+)
+def test_receiver_outside_the_valid_zone_refused(receivers, key):
+    with pytest.raises(ConfigError) as e:
+        check_model(_cfg(receivers=receivers), **CASE, warn=False)
+    assert "ground.receivers[0]" in str(e.value) and key in str(e.value)
+
+
+def test_huge_source_count_refused_before_allocation():
+    cfg = _cfg(
+        {"ground": {"source_zone": {"start": -1e6, "end": 1e6}}, "output": {"max_memory_mb": 200}}
+    )
+    with pytest.raises(ConfigError) as e:
+        check_model(cfg, **CASE, warn=False)
+    assert "ground.source_zone" in str(e.value) and "output.max_memory_mb" in str(e.value)
