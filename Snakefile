@@ -64,3 +64,5 @@ rule all:
         PAPER_OUTPUTS,
         STATS_OUTPUTS,
         AXIS_FIGURES,
+        RECEIVER_TABLE if RECEIVER_STUDY else [],
+        RECEIVER_FIGURES,

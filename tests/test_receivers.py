@@ -14,11 +14,11 @@ from hsrdyna.model.ground import source_positions
 from hsrdyna.outputs.receivers import split_sources
 from hsrdyna.solver.newmark import integrate
 
-SHORT = {"irregularity": {"rough_length": 60.0}, "output": {"sample_interval": 1e-3}}
+SHORT = {"irregularity": {"rough_length": 100.0}, "output": {"sample_interval": 1e-3}}
 CASE = {"speed_kmh": 200.0, "wavelength_m": 2.0, "amplitude_mm": 0.5}
 
 
-def _cfg(extra: dict | None = None, receivers=((48.0, 8.0),)):
+def _cfg(extra: dict | None = None, receivers=((68.0, 8.0),)):
     d = {
         **SHORT,
         "output": {**SHORT["output"], "observation_points": [34.5, 36.3]},
@@ -30,12 +30,12 @@ def _cfg(extra: dict | None = None, receivers=((48.0, 8.0),)):
 
 
 def test_sources_are_the_bays_or_sleepers_of_the_zone():
-    cfg = _cfg({"ground": {"source_zone": {"start": 10.0, "end": 90.0}}})
+    cfg = _cfg({"ground": {"source_zone": {"start": 10.0, "end": 130.0}}})
     x = source_positions(cfg, np.array([-1.0, 1.0]), 40.0)
-    assert np.allclose(x, 0.3 + 0.6 * np.arange(17, 150))  # bays [x - 0.3, x + 0.3] inside
+    assert np.allclose(x, 0.3 + 0.6 * np.arange(17, 216))  # bays [x - 0.3, x + 0.3] inside
     cfg = _cfg(
         {
-            "ground": {"source_zone": {"start": 10.0, "end": 90.0}},
+            "ground": {"source_zone": {"start": 10.0, "end": 130.0}},
             "track": {"support": "discrete", "mesh": {"fine_element_size": 0.2}},
             "solver": {"reinjection_interval": 1.2},
         }
@@ -43,8 +43,8 @@ def test_sources_are_the_bays_or_sleepers_of_the_zone():
     x = source_positions(cfg, np.array([-1.0, 1.0]), 40.0)
     sl = cfg.track.sleepers
     assert np.allclose(np.diff(x), sl.spacing)
-    assert x[0] - sl.spacing / 2 >= 10.0 - 1e-9 and x[-1] + sl.spacing / 2 <= 90.0 + 1e-9
-    assert x[0] - 1.5 * sl.spacing < 10.0 and x[-1] + 1.5 * sl.spacing > 90.0
+    assert x[0] - sl.spacing / 2 >= 10.0 - 1e-9 and x[-1] + sl.spacing / 2 <= 130.0 + 1e-9
+    assert x[0] - 1.5 * sl.spacing < 10.0 and x[-1] + 1.5 * sl.spacing > 130.0
     # automatic zone: end_margin ahead of the leading wheel at t = 0 to behind the trailing
     # wheel at the end
     cfg = _cfg()
@@ -88,7 +88,7 @@ def test_receivers_leave_the_rest_of_the_case_bitwise_unchanged():
 def test_speed_ratio_refused_before_the_solve_naming_both():
     c_min = hsrdyna.soil.lowest_wave_speed(None)
     v_kmh = 0.4 * c_min * 3.6 * 1.01
-    cfg = _cfg({"ground": {"receivers": [{"x": 48.0, "y": 8.0}]}})
+    cfg = _cfg({"ground": {"receivers": [{"x": 68.0, "y": 8.0}]}})
     with pytest.raises(ConfigError) as e:
         check_model(cfg, v_kmh, 2.0, 0.5, warn=False)
     text = str(e.value)
@@ -104,9 +104,9 @@ def test_speed_ratio_refused_before_the_solve_naming_both():
 @pytest.mark.parametrize(
     "receivers, key",
     [
-        (((48.0, 0.5),), "y < 1 m"),
+        (((68.0, 0.5),), "y < 1 m"),
         (((5.0, 8.0),), "outside the valid zone"),
-        (((34.0, 60.0),), "outside the valid zone"),
+        (((68.0, 60.0),), "outside the valid zone"),
     ],
 )
 def test_receiver_outside_the_valid_zone_refused(receivers, key):

@@ -45,3 +45,27 @@ if PAPER_STUDY:
             "Writing the headline numbers to {output.summary}"
         script:
             "../scripts/summary.py"
+
+
+# The receivers' table beside the DAF table (a study with ground.receivers).
+RECEIVER_STUDY = bool(CFG.ground.receivers)
+RECEIVER_TABLE = [str(LAYOUT.results / "receivers.parquet"), str(LAYOUT.results / "receivers.csv")]
+
+if RECEIVER_STUDY:
+
+    rule receiver_table:
+        input:
+            cases=CASE_FILES,
+        output:
+            parquet=RECEIVER_TABLE[0],
+            csv=RECEIVER_TABLE[1],
+        log:
+            f"{LOGS}/receiver_table/receiver_table.log",
+        localrule: True
+        resources:
+            mem_mb=1000,
+            runtime=10,
+        message:
+            f"Collecting the receivers of {len(CASE_FILES)} cases into the receivers table"
+        script:
+            "../scripts/receiver_table.py"

@@ -53,3 +53,28 @@ if PAPER_STUDY:
                 FIGURE_MESSAGES[_n]
             script:
                 "../scripts/figure.py"
+
+
+# receiver_vdb against distance and speed, with the criterion (a study with receivers).
+RECEIVER_FIGURES = (
+    [str(LAYOUT.results / "figures" / "receivers.png"),
+     str(LAYOUT.results / "figures" / "receivers.pdf")]
+    if RECEIVER_STUDY
+    else []
+)
+
+if RECEIVER_STUDY:
+
+    rule receiver_figure:
+        input:
+            table=RECEIVER_TABLE[0],
+        output:
+            png=RECEIVER_FIGURES[0],
+            pdf=RECEIVER_FIGURES[1],
+        log:
+            f"{LOGS}/receiver_figure/receiver_figure.log",
+        localrule: True
+        message:
+            "Figure: receiver_vdb against distance and speed"
+        script:
+            "../scripts/receiver_figure.py"

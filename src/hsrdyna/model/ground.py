@@ -48,8 +48,8 @@ SOURCE_BAY = 0.6
 RECEIVER_MIN_DISTANCE = 1.0
 #: Clearance of a receiver from the ends of the source zone: max(ZONE_CLEARANCE_M,
 #: ZONE_CLEARANCE_PER_Y y) [m] (the convergence study of docs/ground_vibration.md).
-ZONE_CLEARANCE_M = 20.0
-ZONE_CLEARANCE_PER_Y = 1.0
+ZONE_CLEARANCE_M = 40.0
+ZONE_CLEARANCE_PER_Y = 2.0
 
 
 def has_receivers(cfg: Config) -> bool:
