@@ -122,3 +122,20 @@ def test_huge_source_count_refused_before_allocation():
     with pytest.raises(ConfigError) as e:
         check_model(cfg, **CASE, warn=False)
     assert "ground.source_zone" in str(e.value) and "output.max_memory_mb" in str(e.value)
+
+
+def test_sources_carry_the_whole_static_train_load():
+    """Static part included, both rails: at low speed on a smooth track, the source loads
+    2 F_j summed over the zone equal the weight on all wheels of both rails (2 Σ P0) while the
+    car is well inside the zone (the track's deflection has died out at the zone's ends)."""
+    cfg = _cfg()
+    model = build_model(cfg, 20.0, 2.0, 0.0)
+    run, force = split_sources(integrate(model), 2, len(model.source_x))
+    p0 = 2 * 4 * model.vehicle.static_wheel_load  # both rails, 4 wheels
+    d = model.vehicle.wheel_offsets
+    xs = np.asarray(model.source_x)
+    x_car = model.speed * run.time
+    inside = (x_car + d.min() - 15 > xs[0]) & (x_car + d.max() + 15 < xs[-1])
+    assert inside.sum() > 10
+    total = 2 * force[inside].sum(axis=1)
+    assert np.allclose(total, p0, rtol=2e-3), (total.min() / p0, total.max() / p0)
