@@ -32,6 +32,7 @@ __all__ = [
     "RECEIVER_MIN_DISTANCE",
     "ZONE_CLEARANCE_M",
     "ZONE_CLEARANCE_PER_Y",
+    "TABLE_F_MAX",
     "source_zone",
     "zone_clearance",
     "check_receivers",
@@ -50,6 +51,10 @@ RECEIVER_MIN_DISTANCE = 1.0
 #: ZONE_CLEARANCE_PER_Y y) [m] (the convergence study of docs/ground_vibration.md).
 ZONE_CLEARANCE_M = 40.0
 ZONE_CLEARANCE_PER_Y = 2.0
+#: Last frequency of the soil table [Hz]: the forces are used up to it and tapered to 0 above
+#: 0.8 of it, so their Nyquist frequency must exceed it by 25 % (``output.sample_interval <=
+#: 0.4 / TABLE_F_MAX``; at or below it the cut would be sharp and ring).
+TABLE_F_MAX = 100.0
 
 
 def has_receivers(cfg: Config) -> bool:
@@ -115,6 +120,17 @@ def check_receivers(cfg: Config, lo: float, hi: float) -> None:
     """Refuse receivers closer than :data:`RECEIVER_MIN_DISTANCE` to the centreline, or whose
     result would depend on sources outside the zone ``[lo, hi]`` (:func:`zone_clearance`)."""
     problems = []
+    dt = cfg.solver.time_step
+    si = cfg.output.sample_interval
+    step = dt if si is None else max(1, round(si / dt)) * dt
+    if step > 0.4 / TABLE_F_MAX * (1 + 1e-9):
+        problems.append(
+            f"config key 'output.sample_interval' = {si!r} s (stored every {step:.6g} s): with "
+            f"receivers the ground forces must be sampled at least every "
+            f"{0.4 / TABLE_F_MAX:g} s (a Nyquist frequency 1.25 x the soil table's last "
+            f"frequency {TABLE_F_MAX:g} Hz, so that the taper above it applies; "
+            "docs/ground_vibration.md)"
+        )
     for i, r in enumerate(cfg.ground.receivers):
         where = f"config key 'ground.receivers[{i}]' = {{x: {r.x:g}, y: {r.y:g}}}"
         if r.y < RECEIVER_MIN_DISTANCE:

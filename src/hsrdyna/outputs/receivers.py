@@ -31,6 +31,7 @@ import numpy as np
 import xarray as xr
 
 from hsrdyna.model.build import Model
+from hsrdyna.model.ground import TABLE_F_MAX
 from hsrdyna.outputs.ground_vibration import ONE_WAY_ASSUMPTION, receiver_measures_from_response
 from hsrdyna.solver.state import RunResult
 
@@ -46,7 +47,6 @@ __all__ = [
 
 TABLE_STEP_M = 1.0  #: distance step of the Green's-function table [m] (first node 1 m)
 TABLE_STEP_HZ = 0.25  #: frequency step of the table [Hz]
-TABLE_F_MAX = 100.0  #: last frequency of the table [Hz]
 BAND_F_MAX = 80.0  #: highest one-third-octave band centre of the receivers' levels [Hz]
 
 
