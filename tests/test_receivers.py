@@ -139,3 +139,54 @@ def test_sources_carry_the_whole_static_train_load():
     assert inside.sum() > 10
     total = 2 * force[inside].sum(axis=1)
     assert np.allclose(total, p0, rtol=2e-3), (total.min() / p0, total.max() / p0)
+
+
+def test_slow_train_gives_the_quasi_static_moving_boussinesq_field():
+    """The whole chain (the kernel's recorded forces -> sources x 2 -> the soil table -> the
+    receiver velocity, integrated to a displacement) against Boussinesq's static field of the
+    wheel loads moving at 18 km/h (V / c_min = 0.02), with the hysteretic soil's low-frequency
+    factor 1 / (1 + 2 i beta): measured 2.7e-3 at 8 m and 3.2e-3 at 16 m while the car is within
+    20 m of the receiver (3.4e-2 and 2.9e-2 without the factor)."""
+    import warnings
+
+    from hsrdyna.outputs.receivers import receiver_dataset
+
+    cfg = config_from_dict(
+        {
+            "irregularity": {"kind": "none", "rough_start": 20.0, "rough_length": 100.0},
+            "output": {"sample_interval": 4e-3, "snapshot_times": []},
+            "solver": {"time_step": 2e-4, "allow_unresolved": True},
+            "ground": {"receivers": [{"x": 70.0, "y": 8.0}, {"x": 70.0, "y": 16.0}]},
+        }
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        model = build_model(cfg, 18.0)
+    run, force = split_sources(integrate(model), 0, len(model.source_x))
+    ds = receiver_dataset(model, run.time, force)
+    t = ds.receiver_time.values
+    dt, n, v = t[1] - t[0], t.size, model.speed
+    layer = cfg.soil.layers[0]
+    mu = layer.density * layer.shear_wave_speed**2
+    cs2, cp2 = layer.shear_wave_speed**2, layer.compression_wave_speed**2
+    nu = (cp2 - 2 * cs2) / (2 * (cp2 - cs2))
+    d, p0 = model.vehicle.wheel_offsets, model.vehicle.static_wheel_load
+    sx = np.asarray(model.source_x)
+    f = np.fft.rfftfreq(n, dt)
+    fac = np.where(f > 0, 1 / (1 + 2j * layer.damping_ratio), 1.0)
+    xw = v * t[:, None] + d[None, :]
+    inside = (xw >= sx[0] - 0.3) & (xw <= sx[-1] + 0.3)  # the wheels over the source zone
+    near = np.abs(v * t - 70.0) < 20.0
+    for i, y in enumerate(ds.receiver_y.values):
+        r = np.hypot(xw - 70.0, y)
+        u_static = (inside * 2 * p0 * (1 - nu) / (2 * np.pi * mu * r)).sum(axis=1)
+        u_ref = np.fft.irfft(np.fft.rfft(u_static) * fac, n)
+        u = -np.cumsum(ds.receiver_velocity.values[:, i]) * dt  # positive down
+        err = np.abs(u[near] - u_ref[near]).max() / np.abs(u_ref[near]).max()
+        assert err < 1e-2, (y, err)
+
+
+def test_coarse_sample_interval_refused_with_receivers():
+    with pytest.raises(ConfigError) as e:
+        check_model(_cfg({"output": {"sample_interval": 5e-3}}), **CASE, warn=False)
+    assert "output.sample_interval" in str(e.value) and "100 Hz" in str(e.value)
