@@ -190,3 +190,28 @@ def test_coarse_sample_interval_refused_with_receivers():
     with pytest.raises(ConfigError) as e:
         check_model(_cfg({"output": {"sample_interval": 5e-3}}), **CASE, warn=False)
     assert "output.sample_interval" in str(e.value) and "100 Hz" in str(e.value)
+
+
+def test_case_file_table_and_figures(tmp_path):
+    """The receivers in the NetCDF file, the study's receivers table and both figures."""
+    import xarray as xr
+
+    from hsrdyna.cli.run import case_summary, format_table
+    from hsrdyna.outputs.dataset import write_netcdf
+    from hsrdyna.plot.receivers import receiver_study_figure, receivers_figure
+    from hsrdyna.study.receivers import receiver_table
+
+    ds = hsrdyna.simulate(_cfg(receivers=((68.0, 8.0), (68.0, 16.0))), **CASE, progress=False)
+    assert "one-way" in ds.attrs["ground_coupling"]
+    assert ds.receiver_velocity.dims == ("receiver_time", "receiver")
+    assert np.all(np.diff(ds.receiver_vdb.values) < 0)  # farther is quieter
+    assert "receivers (criterion 72 VdB" in format_table(ds)
+    assert len(case_summary(ds)["ground"]["receivers"]) == 2
+    path = write_netcdf(ds, tmp_path / "case.nc")
+    with xr.open_dataset(path) as back:
+        assert np.array_equal(back.receiver_vdb.values, ds.receiver_vdb.values)
+    tab = receiver_table([path])
+    assert list(tab.receiver_y) == [8.0, 16.0]
+    assert np.allclose(tab.receiver_vdb_margin, tab.receiver_vdb - 72.0)
+    receivers_figure(ds)
+    receiver_study_figure(tab)
