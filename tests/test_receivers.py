@@ -215,3 +215,14 @@ def test_case_file_table_and_figures(tmp_path):
     assert np.allclose(tab.receiver_vdb_margin, tab.receiver_vdb - 72.0)
     receivers_figure(ds)
     receiver_study_figure(tab)
+
+
+def test_batched_kernel_records_the_sources_bitwise_as_one_at_a_time():
+    from hsrdyna.solver.batch import batch_groups, integrate_many
+
+    cfg = _cfg()
+    models = [build_model(cfg, 200.0, 2.0, a) for a in (0.3, 0.5)]
+    assert batch_groups(models) == [[0, 1]]
+    runs = integrate_many(models)
+    for m, run in zip(models, runs, strict=True):
+        assert np.array_equal(run.observation, integrate(m).observation)
