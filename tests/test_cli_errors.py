@@ -34,6 +34,7 @@ SUBCOMMANDS: dict[str, list[str]] = {
 DOC_SUBCOMMANDS: dict[str, list[str]] = {
     "config-reference": [],
     "pass-figure": ["case.nc", "--point", "150", "--output", "pass"],
+    "receivers-figure": ["case.nc", "--output", "receivers"],
     "verify-trains": [],
 }
 

@@ -7,7 +7,7 @@
 #
 # Made the figure docs/figures/ground_vibration.png with:
 #   hsrdyna run --config config/examples/ground_vibration.yaml --speed-kmh 300 --output gv.nc
-#   python -m hsrdyna.plot.receivers gv.nc --output docs/figures/ground_vibration
+#   hsrdyna receivers-figure gv.nc --output docs/figures/ground_vibration
 vehicle:
   car_body_mass: 47800.0
   car_body_pitch_inertia: 1.957888e+6

@@ -36,6 +36,14 @@ def _pass_figure(args: argparse.Namespace) -> int:
     return 0
 
 
+def _receivers_figure(args: argparse.Namespace) -> int:
+    from hsrdyna.plot.receivers import write_receivers_figure
+
+    for path in write_receivers_figure(args.case, args.study, Path(args.output)):
+        status(f"wrote {path}")
+    return 0
+
+
 def _verify_trains(args: argparse.Namespace) -> int:
     from hsrdyna.verification.trains import trains_section, write_trains_docs
 
@@ -45,7 +53,8 @@ def _verify_trains(args: argparse.Namespace) -> int:
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add ``hsrdyna config-reference``, ``hsrdyna pass-figure`` and ``hsrdyna verify-trains``."""
+    """Add ``hsrdyna config-reference``, ``pass-figure``, ``receivers-figure`` and
+    ``verify-trains``."""
     p = subparsers.add_parser(
         "config-reference",
         help="print (or write) the reference of every config key (config/README.md)",
@@ -67,6 +76,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--point", type=float, required=True, help="observation point x [m]")
     p.add_argument("--output", required=True, help="output stem (no suffix)")
     p.set_defaults(func=_pass_figure)
+
+    p = subparsers.add_parser(
+        "receivers-figure",
+        help="draw the receivers of a case file, or a study's receivers table",
+        description=(
+            "A case file with receivers: velocity histories, band levels and receiver_vdb "
+            "against distance with the criterion. --study TABLE: receiver_vdb against distance, "
+            "one line per speed. Writes STEM.png and STEM.pdf."
+        ),
+    )
+    p.add_argument("case", nargs="?", help="case file (NetCDF) with receivers")
+    p.add_argument("--study", help="a study's receivers.csv or receivers.parquet instead")
+    p.add_argument("--output", required=True, help="output stem (no suffix)")
+    p.set_defaults(func=_receivers_figure)
 
     p = subparsers.add_parser(
         "verify-trains",

@@ -2,13 +2,13 @@
 
 Command line (one case file)::
 
-    python -m hsrdyna.plot.receivers CASE.nc --output docs/figures/ground_vibration
+    hsrdyna receivers-figure CASE.nc --output docs/figures/ground_vibration
 
 writes ``ground_vibration.png`` and ``.pdf``: the receivers' velocity histories, their
 one-third-octave band levels (dB re 1e-9 m/s) and ``receiver_vdb`` against the distance from
 the centreline with the criterion line (``ground.criterion_vdb``).
 
-``python -m hsrdyna.plot.receivers --study receivers.csv --output F`` draws a study's table
+``hsrdyna receivers-figure --study receivers.csv --output F`` draws a study's table
 (:func:`hsrdyna.study.receivers.receiver_table`): ``receiver_vdb`` against distance, one line
 per speed, with the criterion.
 """
@@ -23,7 +23,7 @@ from matplotlib.figure import Figure
 
 from hsrdyna.plot.save import save_figure
 
-__all__ = ["receivers_figure", "receiver_study_figure", "main"]
+__all__ = ["receivers_figure", "receiver_study_figure", "write_receivers_figure", "main"]
 
 
 def receivers_figure(ds: xr.Dataset) -> Figure:
@@ -89,34 +89,46 @@ def receiver_study_figure(table, criterion_vdb: float | None = None) -> Figure:
     return fig
 
 
-def main(argv: list[str] | None = None) -> int:
-    """``python -m hsrdyna.plot.receivers`` (module docstring)."""
-    p = argparse.ArgumentParser(prog="python -m hsrdyna.plot.receivers", description=__doc__)
-    p.add_argument("case", nargs="?", help="case NetCDF file with receivers")
-    p.add_argument("--study", help="a study's receivers table (.csv or .parquet)")
-    p.add_argument("--output", required=True, help="figure path without suffix")
-    args = p.parse_args(argv)
-    out = Path(args.output)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    files = [out.with_suffix(s) for s in (".png", ".pdf")]
-    if args.study:
+def write_receivers_figure(
+    case: str | Path | None, study: str | Path | None, output: Path
+) -> list[Path]:
+    """Draw a case file's receivers (``case``) or a study's receivers table (``study``) into
+    ``output`` ``.png`` and ``.pdf``; returns the files written.
+
+    Raises
+    ------
+    hsrdyna.errors.ConfigError
+        Neither or both given, or a case file without receivers.
+    """
+    from hsrdyna.errors import ConfigError
+
+    if (case is None) == (study is None):
+        raise ConfigError("give a case file with receivers or --study TABLE (one of them)")
+    output.parent.mkdir(parents=True, exist_ok=True)
+    files = [output.with_suffix(s) for s in (".png", ".pdf")]
+    if study is not None:
         import pandas as pd
 
-        path = Path(args.study)
+        path = Path(study)
+        if not path.is_file():
+            raise ConfigError(f"--study {study}: no such file (a study's receivers.csv/.parquet)")
         tab = pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
-        save_figure(receiver_study_figure(tab), files)
-    else:
-        if args.case is None:
-            p.error("give a case file or --study TABLE")
-        with xr.open_dataset(args.case) as ds:
-            ds = ds.load()
-        if "receiver_vdb" not in ds:
-            p.error(f"{args.case} has no receivers (ground.receivers)")
-        save_figure(receivers_figure(ds), files)
-    for f in files:
-        print(f)
-    return 0
+        return save_figure(receiver_study_figure(tab), files)
+    if not Path(case).is_file():
+        raise ConfigError(f"case file {case}: no such file")
+    with xr.open_dataset(case) as ds:
+        ds = ds.load()
+    if "receiver_vdb" not in ds:
+        raise ConfigError(f"case file {case} has no receivers (ground.receivers)")
+    return save_figure(receivers_figure(ds), files)
 
 
-if __name__ == "__main__":
-    raise SystemExit(main())
+def main(argv: list[str]) -> list[Path]:
+    """``[CASE] [--study TABLE] --output STEM`` as ``hsrdyna receivers-figure`` (for the
+    workflow's script)."""
+    p = argparse.ArgumentParser(prog="hsrdyna receivers-figure")
+    p.add_argument("case", nargs="?")
+    p.add_argument("--study")
+    p.add_argument("--output", required=True)
+    args = p.parse_args(argv)
+    return write_receivers_figure(args.case, args.study, Path(args.output))
