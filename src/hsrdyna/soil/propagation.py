@@ -156,8 +156,13 @@ def _green_on_grid(
     return h.T
 
 
-def _band(green: GreenGrid | GreenFunction, f_max_hz: float | None, taper: float, nyq: float,
-          above_table: str) -> tuple[float | None, float | None]:  # fmt: skip
+def _band(
+    green: GreenGrid | GreenFunction,
+    f_max_hz: float | None,
+    taper: float,
+    nyq: float,
+    above_table: str,
+) -> tuple[float | None, float | None]:
     """(taper start, taper end) or (None, None) when no low-pass is needed."""
     f_top = green.f_max if isinstance(green, GreenGrid) else f_max_hz
     if f_top is None or f_top >= nyq:
@@ -334,8 +339,9 @@ def propagate_to_receivers(
             f"got shape {sx.shape}"
         )
     if rx.shape != ry.shape or rx.ndim != 1 or rx.size == 0:
-        raise ValueError(f"receiver_x and receiver_y must be 1-D of one length, got "
-                         f"{rx.shape} and {ry.shape}")  # fmt: skip
+        raise ValueError(
+            f"receiver_x and receiver_y must be 1-D of one length, got {rx.shape} and {ry.shape}"
+        )
     if not (np.all(np.isfinite(rx)) and np.all(np.isfinite(ry))) or np.any(ry < 0):
         raise ValueError(f"receiver_y must be finite and >= 0 [m], got {ry.tolist()}")
     if above_table not in ("lowpass", "refuse"):
@@ -344,8 +350,10 @@ def propagate_to_receivers(
     dist = np.hypot(rx[:, None] - sx[None, :], ry[:, None])  # (n_receiver, n_source)
     if np.any(dist <= 0):
         r_bad = int(np.nonzero((dist <= 0).any(axis=1))[0][0])
-        raise ValueError(f"receiver {r_bad} at ({rx[r_bad]}, {ry[r_bad]}) m lies on a source "
-                         f"(distance 0: H is singular there)")  # fmt: skip
+        raise ValueError(
+            f"receiver {r_bad} at ({rx[r_bad]}, {ry[r_bad]}) m lies on a source "
+            f"(distance 0: H is singular there)"
+        )
     if isinstance(green, GreenGrid):
         lo, hi = green.distance_m[0], green.distance_m[-1]
         out = (dist < lo) | (dist > hi)
@@ -370,8 +378,15 @@ def propagate_to_receivers(
     elif isinstance(decay_time_s, str):
         if decay_time_s != "auto":
             raise ValueError(f"decay_time_s must be a time [s] or 'auto', got {decay_time_s!r}")
-        decay = automatic_decay_time(green, float(r_max.max()), c_min, dt, lowpass,
-                                     tail_tolerance, phase_speed_m_s=phase_speed_m_s)  # fmt: skip
+        decay = automatic_decay_time(
+            green,
+            float(r_max.max()),
+            c_min,
+            dt,
+            lowpass,
+            tail_tolerance,
+            phase_speed_m_s=phase_speed_m_s,
+        )
         required = record_extension(float(r_max.max()), c_min, decay)
     else:
         required = record_extension(float(r_max.max()), c_min, decay_time_s)
