@@ -783,7 +783,10 @@ properties:
       receivers:
         description: >-
           Surface points {x, y} [m] (x along the track, y >= 0 the distance from the
-          centreline) where the ground velocity is computed; none: no soil computation.
+          centreline) where the ground velocity is computed; none: no soil computation. A
+          receiver needs y >= 1 m and sources over max(40 m, 2 y) on either side of x, and
+          the forces sampled at least every 4 ms (output.sample_interval); refused otherwise
+          (docs/ground_vibration.md).
         type: array
         items:
           type: object
@@ -799,8 +802,10 @@ properties:
       source_zone:
         description: >-
           The stretch {start, end} [m] whose sleepers (discrete track) or 0.6 m bays
-          (continuous track) act as sources; null: every one the computational window
-          reaches after t = 0.
+          (continuous track, centred at 0.3 + 0.6 j) act as sources; null: every one the train
+          reaches after t = 0 and leaves before the end, from track.mesh.end_margin ahead of
+          the leading wheel at t = 0 to track.mesh.end_margin behind the trailing wheel at
+          the end.
         type: [object, "null"]
         additionalProperties: false
         required: [start, end]
