@@ -424,7 +424,9 @@ def test_report_speed_default_config(cfg):
     time (measured 1.1 s on one core)."""
     import time
 
-    ml._NODE_CACHE.clear()
+    from hsrdyna.soil.wavenumber import _NODE_CACHE
+
+    _NODE_CACHE.clear()
     t0 = time.process_time()
     r = ml.critical_speed_report(cfg)
     assert time.process_time() - t0 < 5.0

@@ -1,6 +1,10 @@
-"""Steady response of an infinite track on the layered soil to loads moving at constant speed.
+"""Steady response of an infinite track on the layered soil to loads moving at constant speed,
+and the critical speed.
 
-The model, per rail (each rail carries half of the track mass and of the soil strip):
+The track (:mod:`hsrdyna.soil.track_on_soil`: :class:`TrackOnSoil`, its
+:meth:`TrackOnSoil.from_config` and :func:`track_dynamic_stiffness`) and the wavenumber grid
+(:mod:`hsrdyna.soil.wavenumber`: :class:`WavenumberGrid`) are importable from here too. The
+model, per rail (each rail carries half of the track mass and of the soil strip):
 
 * the rail, with dynamic stiffness ``R(k, omega)`` per unit length [N/m^2]: Euler-Bernoulli
   ``EI k^4 - m omega^2`` by default, or any callable of ``(k, omega)`` (a Timoshenko rail's);
@@ -20,8 +24,8 @@ components ``exp(i k xi)`` at ``omega = -k V``; the rail's downward displacement
 ``u(xi) = (1 / pi) Re int_0^inf exp(i k xi) P / D(k) dk``. Several loads ``P_j`` at offsets
 ``d_j`` superpose in the wavenumber domain: ``P -> sum_j P_j exp(-i k d_j)``.
 
-Numerics (:class:`WavenumberGrid`; convergence in ``docs/critical_speed.md`` and
-``tests/test_critical_speed.py``):
+Numerics (:class:`hsrdyna.soil.wavenumber.WavenumberGrid`; convergence in
+``docs/critical_speed.md`` and ``tests/test_critical_speed.py``):
 
 * the static Euler-Bernoulli beam on the Kelvin spring, ``1 / (EI k^4 + k_f)``, is subtracted
   from ``1 / D`` and added back in closed form (Winkler's ``(beta / 2 k_f) exp(-beta |xi|)
@@ -52,17 +56,30 @@ number [m].
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.optimize import minimize_scalar
 
-from hsrdyna.soil.strip import Flexibility, strip_nodes, strip_stiffness_on_nodes
+from hsrdyna.soil.strip import strip_stiffness_on_nodes
+from hsrdyna.soil.track_on_soil import (
+    DEFAULT_SOIL_LAYERS,
+    DEFAULT_TRACK_MASS_PER_LENGTH,
+    DEFAULT_TRACK_WIDTH,
+    EulerBernoulliRail,
+    RailStiffness,
+    TrackOnSoil,
+    _finite_positive,
+    track_dynamic_stiffness,
+)
+from hsrdyna.soil.wavenumber import (
+    WavenumberGrid,
+    cached_strip_nodes,
+    is_homogeneous,
+)
 
 __all__ = [
     "DEFAULT_TRACK_MASS_PER_LENGTH",
@@ -81,268 +98,6 @@ __all__ = [
     "kelvin_only_max_rail_displacement",
     "lowest_wave_speed_of",
 ]
-
-#: sleepers and ballast of both rails smeared over the sleeper spacing: (2 125.5 + 2 531.4) / 0.6
-DEFAULT_TRACK_MASS_PER_LENGTH = 2190.3
-#: width of the strip through which the track loads the soil [m]
-DEFAULT_TRACK_WIDTH = 3.0
-#: the default soil: one homogeneous half-space
-DEFAULT_SOIL_LAYERS: tuple[dict[str, float | None], ...] = (
-    {
-        "thickness": None,
-        "shear_wave_speed": 250.0,
-        "compression_wave_speed": 500.0,
-        "density": 1900.0,
-        "damping_ratio": 0.03,
-    },
-)
-
-#: a rail's dynamic stiffness per unit length ``R(k, omega)`` [N/m^2] (force per length that
-#: holds the rail at a unit displacement ``exp(i (k x + omega t))``), broadcasting
-RailStiffness = Callable[[np.ndarray, np.ndarray], np.ndarray]
-
-
-@dataclass(frozen=True)
-class EulerBernoulliRail:
-    """Euler-Bernoulli rail: ``R(k, omega) = EI k^4 - m omega^2`` [N/m^2].
-
-    Attributes
-    ----------
-    bending_stiffness : float
-        EI [N m^2].
-    mass_per_length : float
-        m [kg/m].
-    """
-
-    bending_stiffness: float
-    mass_per_length: float
-
-    def __call__(self, wavenumber: np.ndarray, angular_frequency: np.ndarray) -> np.ndarray:
-        """Dynamic stiffness [N/m^2] at wavenumber [1/m] and angular frequency [rad/s]."""
-        k = np.asarray(wavenumber, dtype=float)
-        w = np.asarray(angular_frequency, dtype=float)
-        return self.bending_stiffness * k**4 - self.mass_per_length * w**2
-
-
-@dataclass(frozen=True)
-class WavenumberGrid:
-    """Discretisation of the wavenumber integrals (defaults from the convergence study).
-
-    Attributes
-    ----------
-    k_min : float
-        Lowest wavenumber of the transform [1/m]; ``int_0^{k_min}`` is dropped (about
-        ``k_min ln(1/k_min)`` of the integral, ``1e-5`` relative at the default).
-    k_fine : float
-        End of the fine uniform panels [1/m].
-    k_max : float
-        End of the transform [1/m].
-    fine_panel : float
-        Panel width below ``k_fine`` [1/m] (8 Gauss-Legendre nodes each).
-    coarse_panel : float
-        Panel width from ``k_fine`` to ``k_max`` [1/m].
-    soil_per_decade : float
-        Soil (strip-stiffness) nodes per decade of ``k`` between ``0.01`` and ``k_max`` for a
-        homogeneous half-space (no length scale: ``K / |k|`` varies with ``k b`` only).
-    soil_per_decade_layered : float
-        The same for a layered soil, whose ``K(k, -k V)`` has sharp features once ``V``
-        exceeds a layer's wave speeds (a mode's phase velocity equals ``V`` at some ``k``).
-    soil_per_decade_low : float
-        Soil nodes per decade below ``0.01 1/m``.
-    strip_refine : float
-        Passed to :func:`hsrdyna.soil.strip.strip_nodes` (1: its default rule).
-    """
-
-    k_min: float = 1e-6
-    k_fine: float = 6.0
-    k_max: float = 12.0
-    fine_panel: float = 0.05
-    coarse_panel: float = 0.5
-    soil_per_decade: float = 12.0
-    soil_per_decade_layered: float = 48.0
-    soil_per_decade_low: float = 3.0
-    strip_refine: float = 1.0
-
-    def refined(self, factor: float) -> WavenumberGrid:
-        """Every resolution multiplied by ``factor`` (ranges unchanged)."""
-        return dataclasses.replace(
-            self,
-            fine_panel=self.fine_panel / factor,
-            coarse_panel=self.coarse_panel / factor,
-            soil_per_decade=self.soil_per_decade * factor,
-            soil_per_decade_layered=self.soil_per_decade_layered * factor,
-            soil_per_decade_low=self.soil_per_decade_low * factor,
-            strip_refine=self.strip_refine * factor,
-        )
-
-    def soil_wavenumbers(self, layered: bool = True) -> np.ndarray:
-        """The log-spaced wavenumbers where the strip stiffness is computed [1/m]."""
-        per_decade = self.soil_per_decade_layered if layered else self.soil_per_decade
-        lo, mid, hi = math.log10(self.k_min), -2.0, math.log10(self.k_max * 1.001)
-        n_lo = max(2, int(math.ceil((mid - lo) * self.soil_per_decade_low)) + 1)
-        n_hi = max(2, int(math.ceil((hi - mid) * per_decade)) + 1)
-        low = np.logspace(lo - 0.01, mid, n_lo)
-        return np.concatenate([low[:-1], np.logspace(mid, hi, n_hi)])
-
-    def transform_nodes(self, xi_extent: float) -> tuple[np.ndarray, np.ndarray]:
-        """Gauss-Legendre nodes and weights of ``int_{k_min}^{k_max} dk`` [1/m].
-
-        ``xi_extent`` is the largest ``|xi|`` [m] the transform is evaluated at.
-        """
-        fine = min(self.fine_panel, 3.0 / max(xi_extent, 1e-9))
-        coarse = self.coarse_panel
-        n_geo = max(1, int(math.ceil(math.log2(fine / self.k_min))))
-        geo = self.k_min * (fine / self.k_min) ** np.linspace(0.0, 1.0, n_geo + 1)
-        n_fine = max(1, int(math.ceil((self.k_fine - fine) / fine)))
-        uni1 = np.linspace(fine, self.k_fine, n_fine + 1)
-        n_coarse = max(1, int(math.ceil((self.k_max - self.k_fine) / coarse)))
-        uni2 = np.linspace(self.k_fine, self.k_max, n_coarse + 1)
-        edges = np.concatenate([geo, uni1[1:], uni2[1:]])
-        x, w = np.polynomial.legendre.leggauss(8)
-        half = 0.5 * np.diff(edges)
-        mid = 0.5 * (edges[1:] + edges[:-1])
-        return (mid[:, None] + half[:, None] * x).ravel(), (half[:, None] * w).ravel()
-
-
-def _finite_positive(name: str, value: Any, *, allow_zero: bool = False) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        v = float("nan")
-    ok = math.isfinite(v) and (v >= 0 if allow_zero else v > 0)
-    if not ok or isinstance(value, bool):
-        what = ">= 0" if allow_zero else "> 0"
-        raise ValueError(f"{name} = {value!r}: must be a finite number {what}")
-    return v
-
-
-@dataclass(frozen=True)
-class TrackOnSoil:
-    """An infinite straight track on the soil (per rail; the track is symmetric).
-
-    Attributes
-    ----------
-    bending_stiffness : float
-        Rail EI [N m^2].
-    rail_mass_per_length : float
-        Rail m [kg/m].
-    foundation_stiffness, foundation_damping : float
-        Kelvin layer per rail, ``k_f`` [N/m^2] and ``c_f`` [N s/m^2].
-    track_mass_per_length : float
-        Smeared mass of sleepers and ballast of **both** rails [kg/m] (each rail carries half).
-    track_width : float
-        Width b of the strip that loads the soil [m].
-    soil : object
-        The soil (:class:`hsrdyna.soil.layers.Soil`, or what ``flexibility`` takes).
-    rail_stiffness : callable, optional
-        ``R(k, omega)`` [N/m^2] replacing the Euler-Bernoulli rail built from
-        ``bending_stiffness`` and ``rail_mass_per_length`` (e.g. a Timoshenko rail).
-    flexibility : callable, optional
-        The soil's surface flexibility ``H(soil, k_r, omega)``; default the package's
-        :func:`hsrdyna.soil.flexibility.surface_flexibility`.
-    grid : WavenumberGrid
-        Discretisation of the wavenumber integrals.
-    """
-
-    bending_stiffness: float
-    rail_mass_per_length: float
-    foundation_stiffness: float
-    foundation_damping: float
-    track_mass_per_length: float
-    track_width: float
-    soil: Any
-    rail_stiffness: RailStiffness | None = None
-    flexibility: Flexibility | None = None
-    grid: WavenumberGrid = WavenumberGrid()
-
-    def __post_init__(self) -> None:
-        for name in ("bending_stiffness", "rail_mass_per_length", "foundation_stiffness"):
-            _finite_positive(name, getattr(self, name))
-        for name in ("foundation_damping", "track_mass_per_length"):
-            _finite_positive(name, getattr(self, name), allow_zero=True)
-        _finite_positive("track_width", self.track_width)
-        layers = getattr(self.soil, "layers", ())
-        for i, layer in enumerate(layers if isinstance(layers, tuple | list) else ()):
-            beta = getattr(layer, "damping_ratio", None)
-            if beta is not None and not beta > 0:
-                raise ValueError(
-                    f"soil.layers[{i}].damping_ratio = {beta!r}: the moving-load solution needs "
-                    "a damped soil (> 0): an undamped layer has real poles in the wavenumber "
-                    "integrals once a load is faster than its waves"
-                )
-
-    @classmethod
-    def from_config(
-        cls,
-        cfg: Any,
-        *,
-        soil: Any = None,
-        track_mass_per_length: float | None = None,
-        track_width: float | None = None,
-        rail_stiffness: RailStiffness | None = None,
-        flexibility: Flexibility | None = None,
-        grid: WavenumberGrid | None = None,
-    ) -> TrackOnSoil:
-        """The track of a configuration (``track.rail``, ``track.foundation``) on a soil.
-
-        Parameters
-        ----------
-        cfg : hsrdyna.config.Config
-        soil : Soil, list of layer dicts or None
-            None: the configuration's ``soil.layers``; a list of dicts is passed to
-            :meth:`hsrdyna.soil.layers.Soil.from_config`.
-        track_mass_per_length, track_width : float, optional
-            [kg/m] (both rails) and [m]; None: the configuration's ``soil`` values.
-        rail_stiffness, flexibility, grid
-            As the attributes.
-        """
-        rail, fnd = cfg.track.rail, cfg.track.foundation
-        own = getattr(cfg, "soil", None)
-        if soil is None and own is not None:
-            soil = own
-        if track_mass_per_length is None:
-            track_mass_per_length = (
-                DEFAULT_TRACK_MASS_PER_LENGTH if own is None else own.track_mass_per_length
-            )
-        if track_width is None:
-            track_width = DEFAULT_TRACK_WIDTH if own is None else own.track_width
-        return cls(
-            bending_stiffness=float(rail.bending_stiffness),
-            rail_mass_per_length=float(rail.mass_per_length),
-            foundation_stiffness=float(fnd.stiffness),
-            foundation_damping=float(fnd.damping),
-            track_mass_per_length=float(track_mass_per_length),
-            track_width=float(track_width),
-            soil=_as_soil(soil) if flexibility is None else soil,
-            rail_stiffness=rail_stiffness,
-            flexibility=flexibility,
-            grid=WavenumberGrid() if grid is None else grid,
-        )
-
-    def rail(self, wavenumber: np.ndarray, angular_frequency: np.ndarray) -> np.ndarray:
-        """The rail's dynamic stiffness ``R(k, omega)`` [N/m^2]."""
-        if self.rail_stiffness is not None:
-            return np.asarray(self.rail_stiffness(wavenumber, angular_frequency))
-        return EulerBernoulliRail(self.bending_stiffness, self.rail_mass_per_length)(
-            wavenumber, angular_frequency
-        )
-
-
-def _as_soil(soil: Any) -> Any:
-    from hsrdyna.soil.layers import Soil
-
-    if soil is None:
-        return Soil.from_config([dict(d) for d in DEFAULT_SOIL_LAYERS])
-    if isinstance(soil, Soil):
-        return soil
-    if hasattr(soil, "layers"):  # the config's SoilParams
-        return Soil.from_config(soil)
-    if isinstance(soil, Sequence) and not isinstance(soil, str | bytes):
-        return Soil.from_config([dict(d) for d in soil])
-    raise ValueError(
-        f"soil = {soil!r:.80}: expected a hsrdyna.soil.layers.Soil, a list of layer dicts "
-        "(thickness, shear_wave_speed, compression_wave_speed, density, damping_ratio) or None"
-    )
 
 
 def lowest_wave_speed_of(soil: Any) -> float:
@@ -383,8 +138,8 @@ class _Solver:
             from hsrdyna.soil.flexibility import surface_flexibility
 
             flex = surface_flexibility
-        ks = g.soil_wavenumbers(layered=not _is_homogeneous(track.soil))
-        ky, wy = _cached_strip_nodes(tuple(ks), track.track_width, g.strip_refine)
+        ks = g.soil_wavenumbers(layered=not is_homogeneous(track.soil))
+        ky, wy = cached_strip_nodes(tuple(ks), track.track_width, g.strip_refine)
         K_soil = strip_stiffness_on_nodes(
             track.soil, ks, -ks * speed, track.track_width, ky, wy, flex
         )
@@ -444,44 +199,6 @@ class _Solver:
             options={"xatol": 1e-3},
         )
         return float(max(-res.fun, u[i]))
-
-
-def _is_homogeneous(soil: Any) -> bool:
-    """True for a soil that says it is one homogeneous half-space (``is_homogeneous``);
-    anything else is treated as layered (the denser wavenumber grid)."""
-    return bool(getattr(soil, "is_homogeneous", False))
-
-
-_NODE_CACHE: dict[tuple[Any, ...], tuple[np.ndarray, np.ndarray]] = {}
-
-
-def _cached_strip_nodes(
-    ks: tuple[float, ...], width: float, refine: float
-) -> tuple[np.ndarray, np.ndarray]:
-    key = (ks, width, refine)
-    if key not in _NODE_CACHE:
-        if len(_NODE_CACHE) > 8:
-            _NODE_CACHE.clear()
-        _NODE_CACHE[key] = strip_nodes(np.asarray(ks), width, refine)
-    return _NODE_CACHE[key]
-
-
-def track_dynamic_stiffness(
-    track: TrackOnSoil,
-    wavenumber: np.ndarray,
-    angular_frequency: np.ndarray,
-    strip: np.ndarray,
-) -> np.ndarray:
-    """``D(k, omega)`` [N/m^2]: the force per length on one rail per unit rail displacement.
-
-    ``D = R + k_f* Z / (k_f* + Z)`` with ``k_f* = k_f + i omega c_f`` and
-    ``Z = K / 2 - (M / 2) omega^2`` (``K`` the strip stiffness ``strip``, ``M`` the track mass
-    of both rails); downward positive, ``exp(+i omega t)``.
-    """
-    w = np.asarray(angular_frequency, dtype=float)
-    kf = track.foundation_stiffness + 1j * w * track.foundation_damping
-    Z = 0.5 * np.asarray(strip) - 0.5 * track.track_mass_per_length * w**2
-    return track.rail(wavenumber, w) + kf * Z / (kf + Z)
 
 
 def rail_deflection(
