@@ -64,3 +64,4 @@ rule all:
         PAPER_OUTPUTS,
         STATS_OUTPUTS,
         AXIS_FIGURES,
+        CRITICAL_SPEED_OUTPUTS,

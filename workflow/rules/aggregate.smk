@@ -41,6 +41,9 @@ if PAPER_STUDY:
         resources:
             mem_mb=1000,
             runtime=5,
+        params:
+            # the soil and track of the critical speed (hsrdyna.study.critical)
+            config=CFG.to_dict(),
         message:
             "Writing the headline numbers to {output.summary}"
         script:

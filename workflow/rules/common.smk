@@ -3,6 +3,7 @@
 # one place that names them); this file only wires it up. Everything here runs when
 # Snakemake plans the jobs, so a bad value stops the workflow before any job runs.
 import math
+import re
 import sys
 
 from hsrdyna import study as hs

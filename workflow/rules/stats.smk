@@ -108,7 +108,7 @@ for _key in AXIS_FIGURE_KEYS:
 
     rule:
         name:
-            f"axis_figure_{_key.replace('.', '_')}"
+            f"axis_figure_{re.sub(r'[^A-Za-z0-9]', '_', _key)}"
         input:
             table=rules.daf_table.output.parquet,
         output:

@@ -146,7 +146,8 @@ def _cmd_summary(args: argparse.Namespace) -> int:
     cfg = config_from_args(args)
     _paper_study(cfg, "the summary")
     layout = _layout(args, cfg)
-    text = write_summary(layout.table_parquet, layout.case(base_case(cfg.study)), layout.summary)
+    base = layout.case(base_case(cfg.study))
+    text = write_summary(layout.table_parquet, base, layout.summary, cfg)
     print(text, end="")
     status(f"wrote {layout.summary}")
     return 0

@@ -63,6 +63,7 @@ __all__ = [
     "load_config",
     "plain_value",
     "schema",
+    "split_key",
     "SCHEMA_PATH",
 ]
 
@@ -240,23 +241,63 @@ def apply_overrides(data: dict[str, Any], overrides: Mapping[str, Any]) -> None:
     for dotted, value in _check_overrides_type(overrides).items():
         if not isinstance(dotted, str) or not dotted:
             raise ConfigTypeError(f"override key {dotted!r}: must be a dotted config key (str)")
-        parts = str(dotted).split(".")
+        parts = split_key(dotted)
         node = data
         for i, part in enumerate(parts[:-1]):
-            if not isinstance(node, dict) or part not in node:
-                raise ConfigError(
-                    f"unknown config key '{'.'.join(parts[: i + 1])}' (in override '{dotted}')"
-                    f"; known keys here: {_known(node)}"
-                )
+            _check_step(node, part, parts[: i + 1], dotted)
             node = node[part]
-        if not isinstance(node, dict) or parts[-1] not in node:
-            raise ConfigError(f"unknown config key '{dotted}'; known keys here: {_known(node)}")
+        _check_step(node, parts[-1], parts, dotted)
         value = _parse_override_value(dotted, value)
         if isinstance(value, dict) and isinstance(node[parts[-1]], dict):
-            _validate_partial(value, parts)
+            _validate_partial(value, [p for p in parts if isinstance(p, str)])
             _merge(node[parts[-1]], value, dotted + ".")
         else:
             node[parts[-1]] = value
+
+
+def split_key(dotted: str) -> list[str | int]:
+    """A dotted config key as its path: ``"soil.layers[0].shear_wave_speed"`` ->
+    ``["soil", "layers", 0, "shear_wave_speed"]`` (a list entry by its index in brackets).
+
+    Raises
+    ------
+    hsrdyna.ConfigError
+        For an empty part or a malformed or negative index, naming the key.
+    """
+    out: list[str | int] = []
+    for part in str(dotted).split("."):
+        name, bracket, rest = part.partition("[")
+        if not name:
+            raise ConfigError(f"config key {dotted!r}: an empty part")
+        out.append(name)
+        while bracket:
+            index, closed, rest = rest.partition("]")
+            if not closed or not index.isdigit() or (rest and not rest.startswith("[")):
+                raise ConfigError(
+                    f"config key {dotted!r}: a list entry is written name[INDEX] with INDEX a "
+                    "whole number >= 0, e.g. soil.layers[0].shear_wave_speed"
+                )
+            out.append(int(index))
+            bracket, rest = ("[", rest[1:]) if rest else ("", "")
+    return out
+
+
+def _check_step(node: Any, part: str | int, path: list[str | int], dotted: str) -> None:
+    """Refuse a key part that ``node`` does not have (a dict key or a list index)."""
+    where = "" if path[-1] == part and _dotted(path) == dotted else f" (in override '{dotted}')"
+    if isinstance(part, int):
+        if not isinstance(node, list):
+            raise ConfigError(f"config key '{_dotted(path)}'{where}: not a list, no index")
+        if part >= len(node):
+            raise ConfigError(
+                f"config key '{_dotted(path)}'{where}: index {part} out of range (the list has "
+                f"{len(node)} entr{'y' if len(node) == 1 else 'ies'})"
+            )
+        return
+    if not isinstance(node, dict) or part not in node:
+        raise ConfigError(
+            f"unknown config key '{_dotted(path)}'{where}; known keys here: {_known(node)}"
+        )
 
 
 def _known(node: Any) -> str:

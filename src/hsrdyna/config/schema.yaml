@@ -937,10 +937,12 @@ properties:
           with the list of values the study sweeps (for example vehicle.wheelset_mass with the
           values 1500 and 2003, in the unit of the key, kg).
           Every case is the config with one value of every axis applied; the case path names
-          each value (key~value). Keys of the study section cannot be axes.
+          each value (key~value). Keys of the study section cannot be axes. A list entry is
+          named by its index in brackets, e.g. soil.layers[0].shear_wave_speed (the top
+          layer's shear wave speed, m/s).
         type: object
         propertyNames:
-          pattern: "^[a-z_]+(\\.[a-z_0-9]+)+$"
+          pattern: "^[a-z_]+(\\.[a-z_0-9]+(\\[[0-9]+\\])*)+$"
           not:
             pattern: "^study\\."
         additionalProperties:

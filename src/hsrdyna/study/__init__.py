@@ -58,6 +58,11 @@ from hsrdyna.study.cases import (
     study_grid,
 )
 from hsrdyna.study.configfiles import merge_config_data, read_config_files, workflow_config_data
+from hsrdyna.study.critical import (
+    critical_speed_rows,
+    soil_axis_figure_keys,
+    write_critical_speeds,
+)
 from hsrdyna.study.layout import LOGS, RESULTS, StudyLayout
 from hsrdyna.study.membership import (
     CaseFileError,
@@ -167,4 +172,7 @@ __all__ = [
     "write_daf_table",
     "write_repro_report",
     "write_summary",
+    "critical_speed_rows",
+    "soil_axis_figure_keys",
+    "write_critical_speeds",
 ]

@@ -322,8 +322,10 @@ def _axis_values(values: Sequence[float], key: str) -> list[float]:
 
 
 def _resolved(cfg: Config, key: str) -> Any:
+    from hsrdyna.config.loader import split_key
+
     node: Any = cfg.to_dict()
-    for part in key.split("."):
+    for part in split_key(key):  # a list entry by its index: soil.layers[0].shear_wave_speed
         node = node[part]
     return node
 
@@ -517,7 +519,9 @@ def config_from_physics(physics: Mapping[str, Any]) -> Config:
     hsrdyna.ConfigError
         If a section is missing or a value is invalid.
     """
-    missing = [name for name in PHYSICS_SECTIONS if name not in physics]
+    # the soil and ground sections are recorded only by a case with receivers
+    # (hsrdyna.config.loader.physics_dict): without them they take their defaults
+    missing = [n for n in PHYSICS_SECTIONS if n not in physics and n not in ("soil", "ground")]
     extra = sorted(set(physics) - set(PHYSICS_SECTIONS))
     if missing or extra:
         raise ConfigError(

@@ -126,6 +126,16 @@ class StudyLayout:
         return [self.figures / f"daf_vs_{key}.{ext}" for ext in FIGURE_FORMATS]
 
     @property
+    def critical_speeds(self) -> Path:
+        """The critical speed of each soil of a study that varies the soil (JSON)."""
+        return self.results / "critical_speeds.json"
+
+    def critical_speed_figure(self, key: str) -> list[Path]:
+        """The figure of the critical speed against the soil axis ``key`` (one file per
+        format)."""
+        return [self.figures / f"critical_speed_vs_{key}.{ext}" for ext in FIGURE_FORMATS]
+
+    @property
     def figures(self) -> Path:
         """The folder of Figures 3-6."""
         return self.results / "figures"

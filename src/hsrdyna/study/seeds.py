@@ -370,6 +370,9 @@ def write_stats_summary(stats: str | Path, summary: str | Path, cfg: Config) -> 
     str
         The Markdown written.
     """
+    from hsrdyna.study.critical import critical_speed_lines, critical_speed_rows
+
     text = stats_summary_markdown(read_stats(stats), cfg)
+    text += "\n" + "\n".join(critical_speed_lines(critical_speed_rows(cfg))) + "\n"
     atomic_write(summary, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
     return text

@@ -24,6 +24,8 @@ if TYPE_CHECKING:
     import pandas as pd
     import xarray as xr
 
+    from hsrdyna.config import Config
+
 __all__ = ["summary_markdown", "write_summary"]
 
 
@@ -147,9 +149,17 @@ def _step_note(base_ds: xr.Dataset, lams: Sequence[float], amplitude_mm: float) 
     ]
 
 
-def write_summary(table: str | Path, base: str | Path, output: str | Path) -> str:
+def write_summary(
+    table: str | Path, base: str | Path, output: str | Path, cfg: Config | None = None
+) -> str:
     """The "summary" step: write the summary of the study table ``table`` and the base case
-    file ``base`` to ``output`` (atomically); returns the text."""
+    file ``base`` to ``output`` (atomically); returns the text. With the study's ``cfg``, the
+    critical speed of each of its soils is added beside its highest speed
+    (:mod:`hsrdyna.study.critical`)."""
     text = summary_markdown(read_daf_table(table), open_case(base))
+    if cfg is not None:
+        from hsrdyna.study.critical import critical_speed_lines, critical_speed_rows
+
+        text += "\n" + "\n".join(critical_speed_lines(critical_speed_rows(cfg))) + "\n"
     atomic_write(output, lambda tmp: tmp.write_text(text, encoding="utf-8"))
     return text

@@ -89,11 +89,12 @@ _UNIT_IN_BRACKETS = re.compile(r"\[([^\]]+)\]")
 
 
 def _key_description(key: str) -> str:
-    from hsrdyna.config.loader import schema
+    from hsrdyna.config.loader import schema, split_key
 
     node: Mapping[str, Any] = schema()
-    for part in key.split("."):
-        node = node.get("properties", {}).get(part, {})
+    for part in split_key(key):
+        node = node.get("items", {}) if isinstance(part, int) else node.get("properties", {})
+        node = node if isinstance(part, int) else node.get(part, {})
     return str(node.get("description", "")).strip()
 
 
