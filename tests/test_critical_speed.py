@@ -313,6 +313,43 @@ def test_convergence_layered_soil(cfg):
         assert ml.unit_load_peak(tr, v) == pytest.approx(ml.unit_load_peak(fine, v), rel=1e-3)
 
 
+STIFF_CRUST = [
+    {
+        "thickness": 2.0,
+        "shear_wave_speed": 250.0,
+        "compression_wave_speed": 500.0,
+        "density": 1900.0,
+        "damping_ratio": 0.03,
+    },
+    {
+        "thickness": None,
+        "shear_wave_speed": 100.0,
+        "compression_wave_speed": 300.0,
+        "density": 1700.0,
+        "damping_ratio": 0.04,
+    },
+]
+
+
+@pytest.mark.slow
+def test_convergence_stiff_crust(cfg):
+    """A stiff crust over a softer half-space (c_min 95.8 m/s): the critical speed and the
+    unit-load peak at 0.6 of it with every resolution twice as fine and a finer search
+    (measured: 2.9e-4 and 3.2e-6; docs/critical_speed.md, four layered soils)."""
+    from hsrdyna.soil.layers import Soil
+
+    tr = ml.TrackOnSoil.from_config(cfg, soil=Soil.from_config(STIFF_CRUST))
+    fine = dataclasses.replace(tr, grid=tr.grid.refined(2.0))
+    c = ml.lowest_wave_speed_of(tr.soil)
+    assert c == pytest.approx(95.76, rel=1e-3)
+    v = ml.critical_speed(tr)
+    v_fine = ml.critical_speed(fine, n_scan=32, rtol=1e-4)
+    assert v == pytest.approx(v_fine, rel=1e-3)
+    assert ml.unit_load_peak(tr, 0.6 * v_fine) == pytest.approx(
+        ml.unit_load_peak(fine, 0.6 * v_fine), rel=1e-4
+    )
+
+
 def quad_rail_displacement(track: ml.TrackOnSoil, speed: float, xi: float) -> float:
     """A second method for the whole chain: ``(1/pi) Re int_0^inf exp(i k xi) / D(k) dk`` by
     adaptive quadrature (scipy ``quad``) with the strip stiffness computed at every

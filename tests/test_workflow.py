@@ -183,6 +183,9 @@ def test_summary_headline(study_dir):
     assert "Effect of the amplitude at 200 km/h, λ = 1 m" in text
     assert "relative increase" in text and "+43 %" in text
     assert "f·λ" in text
+    # the critical speed of the study's soil (the default track and soil), beside V_max
+    assert "## Critical speed of the track on the soil" in text
+    assert "| 800.8 | 233.1 | 300 | 0.375 | 0.357 |" in text
 
 
 def test_second_run_has_nothing_to_do(study_dir):

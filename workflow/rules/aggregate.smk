@@ -43,7 +43,7 @@ if PAPER_STUDY:
             runtime=5,
         params:
             # the soil and track of the critical speed (hsrdyna.study.critical)
-            config=CFG.to_dict(),
+            config=hs.critical_speed_config(CFG),
         message:
             "Writing the headline numbers to {output.summary}"
         script:

@@ -78,7 +78,7 @@ if SOIL_FIGURE_KEYS:
             mem_mb=1000,
             runtime=10,
         params:
-            config=CFG.to_dict(),
+            config=hs.critical_speed_config(CFG),
         message:
             "Critical speed of each soil of the study"
         script:

@@ -813,8 +813,10 @@ properties:
       max_speed_ratio:
         description: >-
           Receivers are refused when the speed reaches this fraction of the soil's lowest
-          wave speed c_min (the one-way model's limit; docs/critical_speed.md gives the
-          evidence for 0.4), unless solver.allow_unresolved.
+          wave speed c_min (the one-way model's limit), unless solver.allow_unresolved.
+          The default 0.4 replaced 0.5: at 0.4 the one-way model misses at most 3.9 % of the
+          track's dynamic amplification on every soil tried, at 0.5 up to 6.3 %
+          (docs/critical_speed.md).
         type: number
         exclusiveMinimum: 0
         maximum: 1

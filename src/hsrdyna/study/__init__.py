@@ -59,6 +59,7 @@ from hsrdyna.study.cases import (
 )
 from hsrdyna.study.configfiles import merge_config_data, read_config_files, workflow_config_data
 from hsrdyna.study.critical import (
+    critical_speed_config,
     critical_speed_rows,
     soil_axis_figure_keys,
     write_critical_speeds,
@@ -173,6 +174,7 @@ __all__ = [
     "write_repro_report",
     "write_summary",
     "critical_speed_rows",
+    "critical_speed_config",
     "soil_axis_figure_keys",
     "write_critical_speeds",
 ]

@@ -27,6 +27,7 @@ __all__ = [
     "CRITICAL_SPEED_PREFIXES",
     "soil_axes",
     "soil_axis_figure_keys",
+    "critical_speed_config",
     "critical_speed_rows",
     "critical_speed_lines",
     "write_critical_speeds",
@@ -54,6 +55,19 @@ def soil_axis_figure_keys(cfg: Config) -> list[str]:
         if key.startswith("soil.") and numeric and len(values) > 1:
             keys.append(key)
     return keys
+
+
+def critical_speed_config(cfg: Config) -> dict[str, Any]:
+    """What :func:`critical_speed_rows` reads of ``cfg``, as a partial config dict (the
+    ``soil`` and ``track`` sections, the study's speeds and its soil axes): the workflow's
+    params of the summary, so that a change of anything else reruns no summary."""
+    data = cfg.to_dict()
+    axes = {k: v for k, v in data["study"]["axes"].items() if k.startswith(CRITICAL_SPEED_PREFIXES)}
+    return {
+        "soil": data["soil"],
+        "track": data["track"],
+        "study": {"speeds_kmh": data["study"]["speeds_kmh"], "axes": axes},
+    }
 
 
 def critical_speed_rows(cfg: Config) -> list[dict[str, Any]]:
