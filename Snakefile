@@ -42,6 +42,7 @@ validate(config, "config/schema.yaml", set_default=False)
 include: "workflow/rules/solve.smk"
 include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/critical_speed.smk"
 include: "workflow/rules/stats.smk"
 include: "workflow/rules/repro.smk"
 include: "workflow/rules/verification.smk"
