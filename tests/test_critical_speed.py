@@ -335,7 +335,7 @@ STIFF_CRUST = [
 def test_convergence_stiff_crust(cfg):
     """A stiff crust over a softer half-space (c_min 95.8 m/s): the critical speed and the
     unit-load peak at 0.6 of it with every resolution twice as fine and a finer search
-    (measured: 2.9e-4 and 3.2e-6; docs/critical_speed.md, four layered soils)."""
+    (measured: 2.9e-4 and 3.2e-6; docs/critical_speed.md, six layered soils)."""
     from hsrdyna.soil.layers import Soil
 
     tr = ml.TrackOnSoil.from_config(cfg, soil=Soil.from_config(STIFF_CRUST))

@@ -45,6 +45,8 @@ SOILS = {
         layer(None, 350, 700, 2000, 0.02),
     ],
     "clay5_over_default": [layer(5.0, 80, 400, 1600, 0.04), layer(None, 250, 500, 1900, 0.03)],
+    "thin_soft_top": [layer(0.5, 50, 150, 1500, 0.05), layer(None, 300, 600, 2000, 0.03)],
+    "low_damping": [layer(4.0, 90, 300, 1700, 0.01), layer(None, 250, 500, 1900, 0.01)],
 }
 
 
