@@ -42,6 +42,7 @@ validate(config, "config/schema.yaml", set_default=False)
 include: "workflow/rules/solve.smk"
 include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/critical_speed.smk"
 include: "workflow/rules/stats.smk"
 include: "workflow/rules/repro.smk"
 include: "workflow/rules/verification.smk"
@@ -66,3 +67,4 @@ rule all:
         AXIS_FIGURES,
         RECEIVER_TABLE if RECEIVER_STUDY else [],
         RECEIVER_FIGURES,
+        CRITICAL_SPEED_OUTPUTS,

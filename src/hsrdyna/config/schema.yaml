@@ -818,8 +818,10 @@ properties:
       max_speed_ratio:
         description: >-
           Receivers are refused when the speed reaches this fraction of the soil's lowest
-          wave speed c_min (the one-way model's limit; docs/critical_speed.md gives the
-          evidence for 0.4), unless solver.allow_unresolved.
+          wave speed c_min (the one-way model's limit), unless solver.allow_unresolved.
+          The default 0.4 replaced 0.5: at 0.4 the one-way model misses at most 3.9 % of the
+          track's dynamic amplification on every soil tried, at 0.5 up to 6.3 %
+          (docs/critical_speed.md).
         type: number
         exclusiveMinimum: 0
         maximum: 1
@@ -942,10 +944,12 @@ properties:
           with the list of values the study sweeps (for example vehicle.wheelset_mass with the
           values 1500 and 2003, in the unit of the key, kg).
           Every case is the config with one value of every axis applied; the case path names
-          each value (key~value). Keys of the study section cannot be axes.
+          each value (key~value). Keys of the study section cannot be axes. A list entry is
+          named by its index in brackets, e.g. soil.layers[0].shear_wave_speed (the top
+          layer's shear wave speed, m/s).
         type: object
         propertyNames:
-          pattern: "^[a-z_]+(\\.[a-z_0-9]+)+$"
+          pattern: "^[a-z_]+(\\.[a-z_0-9]+(\\[[0-9]+\\])*)+$"
           not:
             pattern: "^study\\."
         additionalProperties:
