@@ -6,6 +6,7 @@ finds; :func:`hsrdyna.config.loader.config_from_dict` raises them as one ConfigE
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 from hsrdyna.errors import ConfigError
@@ -96,7 +97,7 @@ def _check_consistency(cfg: Config) -> None:
 
 def _check_ground(cfg: Config) -> list[str]:
     """The soil's layers as physics (Poisson's ratio, the half-space last), the source zone,
-    and the rail's beam theory where the time-domain solver has it."""
+    and the mesh a Timoshenko rail needs."""
     from hsrdyna.soil.layers import Soil  # the soil's own validation, one implementation
 
     problems = []
@@ -111,13 +112,36 @@ def _check_ground(cfg: Config) -> list[str]:
             f"config key 'ground.source_zone' = {{start: {zone.start}, end: {zone.end}}}: end "
             "must be greater than start"
         )
-    if cfg.track.rail.beam != "euler_bernoulli":
-        problems.append(
-            f"config key 'track.rail.beam' = {cfg.track.rail.beam!r}: the time-domain solver "
-            "has only the Euler-Bernoulli rail so far (the Timoshenko element and its checks "
-            "are in hsrdyna.physics.timoshenko, docs/timoshenko.md); use euler_bernoulli"
-        )
+    if cfg.track.rail.beam == "timoshenko":
+        problems += _check_timoshenko_mesh(cfg)
     return problems
+
+
+#: Largest rail element [m] for a Timoshenko rail (docs/timoshenko.md, element-size rule):
+#: with the in-element contact compliance 0.1 m holds the contact force per unit irregularity
+#: within 0.5 % to 2 kHz and the pinned-pinned frequency of 0.6 m bays within 0.5 %.
+TIMOSHENKO_MAX_ELEMENT = 0.1
+
+
+def _check_timoshenko_mesh(cfg: Config) -> list[str]:
+    """A mesh too coarse for the Timoshenko rail's contact (the element misses shear
+    deflection under the wheel, an error of first order in h) is refused."""
+    h = cfg.track.mesh.fine_element_size
+    if h <= TIMOSHENKO_MAX_ELEMENT * (1 + 1e-9):
+        return []
+    ok = TIMOSHENKO_MAX_ELEMENT
+    where = "continuous track"
+    if cfg.track.support == "discrete":  # a whole divisor of the sleeper spacing
+        sp = cfg.track.sleepers.spacing
+        ok = sp / math.ceil(sp / TIMOSHENKO_MAX_ELEMENT - 1e-9)
+        where = f"discrete track, {sp:g} m sleeper spacing"
+    return [
+        f"config key 'track.mesh.fine_element_size' = {h:g} m: too coarse for "
+        f"track.rail.beam = 'timoshenko' (the contact on the Timoshenko rail converges only "
+        f"with elements <= {TIMOSHENKO_MAX_ELEMENT:g} m, docs/timoshenko.md); use "
+        f"track.mesh.fine_element_size = {ok:.6g} ({where}) with "
+        "solver.reinjection_interval a whole multiple of it"
+    ]
 
 
 def _check_supports(cfg: Config) -> list[str]:

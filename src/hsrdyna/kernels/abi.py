@@ -75,7 +75,9 @@ P_FOUND_C = 19  #: foundation damping per length c [N s/m^2] (ground force at po
 P_BAY = 20  #: bay length [m]: continuous track integrates the ground force over it; a point
 #: is recorded while the bay centred on it lies inside the window
 P_DISCRETE = 21  #: 1: discrete track (ground force = the nearest sleeper's subgrade force), 0: not
-N_PAR = 22
+P_EI = 22  #: Timoshenko rail: bending stiffness EI [N m^2] (element shear parameter Phi)
+P_KGA = 23  #: Timoshenko rail: shear stiffness kappa G A [N]; 0: Euler-Bernoulli (Hermite)
+N_PAR = 24
 
 # --- wheel: float64 (N_WHEEL_F, nw) per-wheel data
 W_OFFSET = 0  #: wheel position relative to the train's reference point [m] (input)
@@ -98,7 +100,7 @@ N_WHEEL_I = 6
 #: empty); trains keep S + 1 sets per wheel, a single car S = 0 (one set, row unused)
 
 # --- carry: int64 (n,) how each track DOF is mapped when the window shifts
-CARRY_RAIL = -2  #: a rail DOF: Hermite re-injection at its node's new position
+CARRY_RAIL = -2  #: a rail DOF: Hermite (Timoshenko: IIE) re-injection at its node's new position
 CARRY_REST = -1  #: a DOF entering the window: starts at rest
 #: any k >= 0: the DOF takes the old DOF k's values (travels with its sleeper)
 

@@ -50,10 +50,13 @@ from hsrdyna.kernels.abi import (
     N_WHEEL_I,
     NON_FINITE,
     NOT_CONVERGED,
+    O_RAIL,
     OK,
     OUT_OF_MESH,
     P_DT,
+    P_EI,
     P_HERTZ,
+    P_KGA,
     P_ORIGIN,
     P_SHIFT,
     P_SPEED,
@@ -65,13 +68,19 @@ from hsrdyna.kernels.abi import (
     W_FPREV,
 )
 from hsrdyna.kernels.banded import band_solve, nonzero_diagonals
-from hsrdyna.kernels.contact import flexibility, locate_contacts, solve_contact, trial_penetration
+from hsrdyna.kernels.contact import (
+    add_in_element_compliance,
+    flexibility,
+    locate_contacts,
+    solve_contact,
+    trial_penetration,
+)
 from hsrdyna.kernels.record import observe, record_case
 from hsrdyna.kernels.step import (
     correct,
     note_failure,
     predictor_load,
-    reinject,
+    reinject_beam,
     vehicle_predictor,
     wheels_finite,
 )
@@ -266,6 +275,8 @@ def advance_batch(
     pguess = np.zeros((B, npt), dtype=np.int64)
     N1 = np.empty((1, 4))
     ncar = vmat.shape[1]
+    timoshenko = par[P_KGA] != 0.0
+    cw = np.zeros(nw)  # Timoshenko rail: the in-element compliance under each wheel [m/N]
     wheel0 = np.empty((N_WHEEL_F, nw))  # the shared wheel offsets, for the element search
     for r in range(N_WHEEL_F):
         for j in range(nw):
@@ -296,7 +307,8 @@ def advance_batch(
         ictl[I_STEP] = k
         if window and xc > par[P_ORIGIN] + shift + 1e-12:
             new_origin = par[P_ORIGIN] + shift
-            reinject(offsets, rail_dof, carry, par[P_ORIGIN], new_origin, flat, work)
+            ei, kga = par[P_EI], par[P_KGA]
+            reinject_beam(offsets, rail_dof, carry, par[P_ORIGIN], new_origin, flat, work, ei, kga)
             par[P_ORIGIN] = new_origin
             for p in range(n_nodes):
                 nodes[p] = new_origin + offsets[p]
@@ -328,6 +340,8 @@ def advance_batch(
             qstar,
         )
         flexibility(N, dofs, cols, vmat, iwheel, G)
+        if timoshenko:
+            add_in_element_compliance(par, xc, nodes, wheel0, iwheel, G, cw)
         o = ictl[I_OUT_N]
         for b in range(B):
             fb = f[b]
@@ -422,6 +436,9 @@ def advance_batch(
                 loss[b],
                 out[:, b],
             )
+            if timoshenko and k % stride == 0:  # the rail under the wheel: N u - c f
+                for j in range(nw):
+                    out[O_RAIL, b, o, j] -= cw[j] * fb[j]
         if k % stride == 0:
             ictl[I_OUT_N] = o + 1
     ictl[I_STEP] = step0 + n_steps

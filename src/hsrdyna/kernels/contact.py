@@ -16,8 +16,10 @@ from hsrdyna.kernels.abi import (
     IW_ELEM,
     IW_SLOT,
     N_WHEEL_I,
+    P_EI,
     P_FAIL_TIME,
     P_FAIL_X,
+    P_KGA,
     V_INVERSE,
     W_OFFSET,
 )
@@ -26,6 +28,11 @@ from hsrdyna.kernels.banded import band_solve
 __all__ = [
     "hermite_weights",
     "hermite_weights_dx",
+    "iie_weights",
+    "iie_rotation_weights",
+    "rail_weights",
+    "in_element_compliance",
+    "add_in_element_compliance",
     "locate",
     "element_dofs",
     "solve_contact",
@@ -55,6 +62,68 @@ def hermite_weights_dx(xi, length, dN):
     dN[1] = 1.0 - 4.0 * xi + 3.0 * x2
     dN[2] = (6.0 * xi - 6.0 * x2) / length
     dN[3] = 3.0 * x2 - 2.0 * xi
+
+
+@njit(cache=True, _nrt=False)
+def iie_weights(xi, length, phi, N, j):
+    """Deflection shape functions N_w of the Timoshenko interdependent interpolation element
+    (shear parameter ``phi = 12 EI / (kappa G A h^2)``; 0 gives Hermite's) into row j of N."""
+    u = 1.0 - xi
+    d = 1.0 / (1.0 + phi)
+    N[j, 0] = u * (1.0 + phi + xi - 2.0 * xi * xi) * d
+    N[j, 1] = length * xi * u * (2.0 - 2.0 * xi + phi) * 0.5 * d
+    N[j, 2] = xi * (phi + 3.0 * xi - 2.0 * xi * xi) * d
+    N[j, 3] = -length * xi * u * (2.0 * xi + phi) * 0.5 * d
+
+
+@njit(cache=True, _nrt=False)
+def iie_rotation_weights(xi, length, phi, dN):
+    """Rotation shape functions N_theta of the IIE (the cross-section rotation, not dw/dx)
+    into dN (4,)."""
+    u = 1.0 - xi
+    d = 1.0 / (1.0 + phi)
+    dN[0] = -6.0 * xi * u / length * d
+    dN[1] = u * (1.0 + phi - 3.0 * xi) * d
+    dN[2] = 6.0 * xi * u / length * d
+    dN[3] = xi * (3.0 * xi - 2.0 + phi) * d
+
+
+@njit(cache=True, _nrt=False)
+def rail_weights(par, xi, length, N, j):
+    """The rail's deflection weights at xi into row j of N: Hermite's (Euler-Bernoulli,
+    ``par[P_KGA] == 0``, the same operations as :func:`hermite_weights`) or the IIE's with the
+    element's own ``Phi = 12 EI / (kappa G A h^2)``."""
+    if par[P_KGA] == 0.0:
+        hermite_weights(xi, length, N, j)
+    else:
+        iie_weights(xi, length, 12.0 * par[P_EI] / (par[P_KGA] * length * length), N, j)
+
+
+@njit(cache=True, _nrt=False)
+def in_element_compliance(ei, kga, h, xi):
+    """Compliance [m/N] of a Timoshenko element clamped at its nodes under a point load at xi
+    (``hsrdyna.physics.timoshenko.in_element_compliance``): what the element's interpolation
+    misses of the deflection under the load; 0 at the nodes."""
+    p = xi * (1.0 - xi)
+    phi = 12.0 * ei / (kga * h * h)
+    return (
+        h * h * h * p * p * p / (3.0 * ei)
+        + h * p / kga
+        + h * p * p * (1.0 - 4.0 * p) / (kga * (1.0 + phi))
+    )
+
+
+@njit(cache=True, _nrt=False)
+def add_in_element_compliance(par, xc, nodes, wheel, iwheel, G, cw):
+    """Timoshenko rail: the in-element compliance ``cw[j]`` of every wheel's contact point
+    (a massless spring in series with the Hertz spring), added to the diagonal of ``G``."""
+    for j in range(iwheel.shape[1]):
+        e = iwheel[IW_ELEM, j]
+        L = nodes[e + 1] - nodes[e]
+        xi = (xc + wheel[W_OFFSET, j] - nodes[e]) / L
+        c = in_element_compliance(par[P_EI], par[P_KGA], L, min(max(xi, 0.0), 1.0))
+        cw[j] = c
+        G[j, j] += c
 
 
 @njit(cache=True, _nrt=False)
@@ -272,7 +341,7 @@ def solve_contact(f, dstar, G, k_h, tol, maxit, delta, g, gt, dt_, ft, dx, bw, J
 
 @njit(cache=True, _nrt=False)
 def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
-    """Phase 2: element, Hermite weights and DOFs under every wheel, and the cached columns
+    """Phase 2: element, Hermite (IIE) weights and DOFs under every wheel, and the cached columns
     ``cols[j, c] = A⁻¹ e_{dofs[j, c]}`` of the inverse effective track matrix (recomputed when
     the wheel enters another element or the window moved). False if a wheel left the mesh.
 
@@ -291,7 +360,7 @@ def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, co
             return False
         iwheel[IW_ELEM, j] = e
         L = nodes[e + 1] - nodes[e]
-        hermite_weights((x - nodes[e]) / L, L, N, j)
+        rail_weights(par, (x - nodes[e]) / L, L, N, j)
         element_dofs(rail_dof, e, dofs, j)
         if iwheel[IW_COLS, j] != e and nstore > 0:
             slot = -1

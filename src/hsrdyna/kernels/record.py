@@ -32,8 +32,8 @@ from hsrdyna.kernels.abi import (
     W_FORCE,
 )
 from hsrdyna.kernels.contact import (
-    hermite_weights,
     locate,
+    rail_weights,
 )
 
 __all__ = ["observe", "record", "record_case", "sleeper_force"]
@@ -125,7 +125,7 @@ def observe(o, par, points, nodes, rail_dof, u, a_, v, qdd, nq, ncar, pguess, N,
         e = locate(nodes, x, pguess[p])
         pguess[p] = e
         L = nodes[e + 1] - nodes[e]
-        hermite_weights((x - nodes[e]) / L, L, N, 0)
+        rail_weights(par, (x - nodes[e]) / L, L, N, 0)
         d0 = rail_dof[e]
         d1 = rail_dof[e + 1]
         obs[o, p] = N[0, 0] * u[d0] + N[0, 1] * u[d0 + 1] + N[0, 2] * u[d1] + N[0, 3] * u[d1 + 1]
@@ -147,7 +147,7 @@ def observe(o, par, points, nodes, rail_dof, u, a_, v, qdd, nq, ncar, pguess, N,
                 d1 = rail_dof[e + 1]
                 for gp in range(2):
                     xg = s0 + (g1 if gp == 0 else g2) * (s1 - s0)
-                    hermite_weights((xg - xl) / L, L, N, 0)
+                    rail_weights(par, (xg - xl) / L, L, N, 0)
                     w = N[0, 0] * u[d0] + N[0, 1] * u[d0 + 1] + N[0, 2] * u[d1]
                     w += N[0, 3] * u[d1 + 1]
                     wd = N[0, 0] * v[d0] + N[0, 1] * v[d0 + 1] + N[0, 2] * v[d1]

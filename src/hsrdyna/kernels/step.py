@@ -63,17 +63,20 @@ from hsrdyna.kernels.abi import (
     N_WHEEL_I,
     NON_FINITE,
     NOT_CONVERGED,
+    O_RAIL,
     OK,
     OUT_OF_MESH,
     P_A0,
     P_CM_RATIO,
     P_CORRECTOR,
     P_DT,
+    P_EI,
     P_FAIL_RESIDUAL,
     P_FAIL_TIME,
     P_FAIL_X,
     P_GAMMA,
     P_HERTZ,
+    P_KGA,
     P_ORIGIN,
     P_SHIFT,
     P_SPEED,
@@ -95,21 +98,35 @@ from hsrdyna.kernels.banded import (
     nonzero_diagonals,
 )
 from hsrdyna.kernels.contact import (
+    add_in_element_compliance,
     contact_flexibility,
     element_dofs,
     hermite_weights,
     hermite_weights_dx,
+    iie_rotation_weights,
+    iie_weights,
     locate_contacts,
     solve_contact,
 )
 from hsrdyna.kernels.record import observe, record
 
-__all__ = ["advance", "reinject"]
+__all__ = ["advance", "reinject", "reinject_beam"]
 
 
 @njit(cache=True)
 def reinject(offsets, rail_dof, carry, old_origin, new_origin, fields, work):
+    """Map track fields from the mesh at ``old_origin`` to the same pattern at ``new_origin``
+    (Euler-Bernoulli rail: :func:`reinject_beam` with Hermite's shape functions)."""
+    reinject_beam(offsets, rail_dof, carry, old_origin, new_origin, fields, work, 0.0, 0.0)
+
+
+@njit(cache=True)
+def reinject_beam(offsets, rail_dof, carry, old_origin, new_origin, fields, work, ei, kga):
     """Map track fields from the mesh at ``old_origin`` to the same pattern at ``new_origin``.
+
+    ``kga`` = 0: Euler-Bernoulli rail (Hermite value and x-derivative); else a Timoshenko rail
+    of bending stiffness ``ei`` [N m^2] and shear stiffness ``kga`` [N]: the deflection and the
+    cross-section rotation of the old element's IIE shape functions (its own Phi).
 
     ``fields`` (k, n) holds k fields (displacement, velocity, acceleration) of every track DOF.
     Rail DOFs (``carry[i] == CARRY_RAIL``; node p's deflection at ``rail_dof[p]``, its slope
@@ -156,8 +173,13 @@ def reinject(offsets, rail_dof, carry, old_origin, new_origin, fields, work):
                 work[f, dp] = fields[f, ix[0, 2]]
                 work[f, dp + 1] = fields[f, ix[0, 3]]
             continue
-        hermite_weights(xi, L, N, 0)
-        hermite_weights_dx(xi, L, dN)
+        if kga == 0.0:
+            hermite_weights(xi, L, N, 0)
+            hermite_weights_dx(xi, L, dN)
+        else:
+            phi = 12.0 * ei / (kga * L * L)
+            iie_weights(xi, L, phi, N, 0)
+            iie_rotation_weights(xi, L, phi, dN)
         for f in range(k):
             w = 0.0
             t = 0.0
@@ -182,7 +204,9 @@ def reinject(offsets, rail_dof, carry, old_origin, new_origin, fields, work):
 def shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel):
     """Phase 1: move the mesh pattern by one shift and re-inject the track state onto it."""
     new_origin = par[P_ORIGIN] + par[P_SHIFT]
-    reinject(offsets, rail_dof, carry, par[P_ORIGIN], new_origin, rail, work)
+    reinject_beam(
+        offsets, rail_dof, carry, par[P_ORIGIN], new_origin, rail, work, par[P_EI], par[P_KGA]
+    )
     par[P_ORIGIN] = new_origin
     for p in range(offsets.shape[0]):
         nodes[p] = new_origin + offsets[p]
@@ -475,6 +499,8 @@ def advance(
     pguess = np.zeros(points.shape[1], dtype=np.int64)
     N1 = np.empty((1, 4))
     ncar = vmat.shape[1]
+    timoshenko = par[P_KGA] != 0.0
+    cw = np.zeros(nw)  # Timoshenko rail: the in-element compliance under each wheel [m/N]
     # row views made once per call (a view made inside the step loop costs reference counting)
     f = wheel[W_FORCE]
     u = rail[S_DISP]
@@ -524,6 +550,8 @@ def advance(
             qstar,
         )
         contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G)
+        if timoshenko:
+            add_in_element_compliance(par, xc, nodes, wheel, iwheel, G, cw)
         if nw > 4:  # start the Newton from the forces extrapolated linearly in time
             for j in range(nw):
                 fj = f[j]
@@ -580,5 +608,8 @@ def advance(
                 ictl[I_OUT_N], par, points, nodes, rail_dof, u, a, v, qdd, nq, ncar, pguess, N1, obs
             )
         record(k, s, ictl, N, dofs, eta, u, q, nq, wheel, iwheel, out)
+        if timoshenko and k % ictl[I_STRIDE] == 0:  # the rail under the wheel: N u - c f
+            for j in range(nw):
+                out[O_RAIL, ictl[I_OUT_N] - 1, j] -= cw[j] * f[j]
     ictl[I_STEP] = step0 + n_steps
     return OK

@@ -122,10 +122,14 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
         k0 = int(np.ceil((train.window_centre - half) / spacing - 1e-9))
         k1 = int(np.floor((train.window_centre + half) / spacing + 1e-9))
         x_rel = np.arange(k0, k1 + 1) * spacing
+    cfg_rail = model.config.track.rail
     snap_t = np.array([s.time for s in run.snapshots], dtype=float)
     snap_x = np.array([model.speed * s.time + x_rel for s in run.snapshots]).reshape(-1, x_rel.size)
     snap_w = np.array(
-        [rail_deflection_at(s.nodes, s.rail, model.speed * s.time + x_rel) for s in run.snapshots]
+        [
+            rail_deflection_at(s.nodes, s.rail, model.speed * s.time + x_rel, cfg_rail)
+            for s in run.snapshots
+        ]
     ).reshape(-1, x_rel.size)
     daf = run.max_contact_force / (p0_wheel if per_car else P0)
     data_vars = {

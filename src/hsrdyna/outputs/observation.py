@@ -26,8 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hsrdyna.config.params import FoundationParams, TrackParams
-from hsrdyna.physics.track import hermite_shape
+from hsrdyna.config.params import FoundationParams, RailParams, TrackParams
+from hsrdyna.physics.track import rail_shape
 
 __all__ = [
     "GROUND_BAY",
@@ -92,9 +92,11 @@ def split_observation(obs: np.ndarray, n_points: int, n_cars: int) -> Observatio
     )
 
 
-def _interp(nodes: np.ndarray, field: np.ndarray, x: float, e: int) -> float:
+def _interp(
+    nodes: np.ndarray, field: np.ndarray, x: float, e: int, rail: RailParams | None = None
+) -> float:
     L = nodes[e + 1] - nodes[e]
-    N, _ = hermite_shape((x - nodes[e]) / L, L)
+    N, _ = rail_shape((x - nodes[e]) / L, L, rail)
     return float(N @ field[2 * e : 2 * e + 4])
 
 
@@ -109,6 +111,7 @@ def observation_row(
     foundation: FoundationParams,
     bay: float = GROUND_BAY,
     ground: np.ndarray | None = None,
+    rail: RailParams | None = None,
 ) -> np.ndarray:
     """One row of the observation block for a rail-only track state (numpy, as the kernel).
 
@@ -129,6 +132,8 @@ def observation_row(
     ground : ndarray (n_points,), optional
         Discrete track: each point's nearest-sleeper subgrade force ``-(k_f z_b + c_f ż_b)``
         [N] (downward), recorded instead of the bay integral where the point is covered.
+    rail : RailParams, optional
+        A Timoshenko rail interpolates through the IIE's weights (default: Hermite's).
     """
     npt = points.size
     row = np.zeros(3 * npt + 3 * n_cars)
@@ -137,8 +142,8 @@ def observation_row(
         if x0 < nodes[0] or x1 > nodes[-1]:
             continue
         e = min(int(np.searchsorted(nodes, x, side="right")) - 1, nodes.size - 2)
-        row[p] = _interp(nodes, u, x, e)
-        row[npt + p] = _interp(nodes, a, x, e)
+        row[p] = _interp(nodes, u, x, e, rail)
+        row[npt + p] = _interp(nodes, a, x, e, rail)
         if ground is not None:
             row[2 * npt + p] = ground[p]
             continue
@@ -152,8 +157,8 @@ def observation_row(
                 continue
             for g in _G:
                 xg = s0 + g * (s1 - s0)
-                w = _interp(nodes, u, xg, e)
-                wd = _interp(nodes, v, xg, e)
+                w = _interp(nodes, u, xg, e, rail)
+                wd = _interp(nodes, v, xg, e, rail)
                 force -= 0.5 * (s1 - s0) * (foundation.stiffness * w + foundation.damping * wd)
         row[2 * npt + p] = force
     q = np.asarray(qdd).reshape(n_cars, -1)

@@ -40,7 +40,14 @@ from hsrdyna.config.params import (
     SleeperParams,
     TrackParams,
 )
-from hsrdyna.physics.track import Mesh, TrackMatrices, assemble, element_matrices, window_mesh
+from hsrdyna.physics.track import (
+    Mesh,
+    TrackMatrices,
+    assemble,
+    element_matrices,
+    rail_element_matrices,
+    window_mesh,
+)
 
 __all__ = [
     "SUPPORT_DOFS",
@@ -285,21 +292,33 @@ def _assemble_general(
 
     lengths = np.diff(offsets)
     EI, mr = rail.bending_stiffness, rail.mass_per_length
-    unique, which = np.unique(np.round(lengths, 12), return_inverse=True)
-    mats = [element_matrices(float(L)) for L in unique]
-    HtH = np.array([m[0] for m in mats])[which]
-    BtB = np.array([m[1] for m in mats])[which]
     rd = layout.rail_dof
     edofs = np.stack([rd[:-1], rd[:-1] + 1, rd[1:], rd[1:] + 1], axis=1)
-    for a in range(4):
-        for b in range(a, 4):
-            add(
-                edofs[:, a],
-                edofs[:, b],
-                mr * HtH[:, a, b],
-                c_el * HtH[:, a, b],
-                EI * BtB[:, a, b] + k_el * HtH[:, a, b],
-            )
+    if rail.beam == "timoshenko":  # the IIE: consistent mass with rotary inertia, shear
+        Me, Ke, NN = rail_element_matrices(rail, lengths)
+        for a in range(4):
+            for b in range(a, 4):
+                add(
+                    edofs[:, a],
+                    edofs[:, b],
+                    Me[:, a, b],
+                    c_el * NN[:, a, b],
+                    Ke[:, a, b] + k_el * NN[:, a, b],
+                )
+    else:
+        unique, which = np.unique(np.round(lengths, 12), return_inverse=True)
+        mats = [element_matrices(float(L)) for L in unique]
+        HtH = np.array([m[0] for m in mats])[which]
+        BtB = np.array([m[1] for m in mats])[which]
+        for a in range(4):
+            for b in range(a, 4):
+                add(
+                    edofs[:, a],
+                    edofs[:, b],
+                    mr * HtH[:, a, b],
+                    c_el * HtH[:, a, b],
+                    EI * BtB[:, a, b] + k_el * HtH[:, a, b],
+                )
     if sleeper_nodes is not None and layout.sleeper_node.size:
         r = rd[layout.sleeper_node]
         zs, zb = layout.sleeper_dof, layout.sleeper_dof + 1

@@ -19,6 +19,7 @@ from functools import lru_cache
 import numpy as np
 
 from hsrdyna.config.params import FoundationParams, MeshParams, RailParams
+from hsrdyna.physics import timoshenko as _timo
 
 __all__ = [
     "BANDWIDTH",
@@ -26,6 +27,10 @@ __all__ = [
     "TrackMatrices",
     "element_matrices",
     "hermite_shape",
+    "rail_shape",
+    "timoshenko_rail",
+    "rail_element_matrices",
+    "in_element_deflection",
     "uniform_mesh",
     "window_mesh",
     "assemble",
@@ -68,6 +73,59 @@ def hermite_shape(xi: np.ndarray | float, length: float) -> tuple[np.ndarray, np
         axis=-1,
     )
     return N, dN
+
+
+def timoshenko_rail(rail: RailParams | None) -> _timo.TimoshenkoRail | None:
+    """The Timoshenko rail of ``rail`` when ``track.rail.beam`` is ``timoshenko``, else None."""
+    if rail is None or rail.beam != "timoshenko":
+        return None
+    return _timo.TimoshenkoRail(
+        rail.youngs_modulus,
+        rail.second_moment_of_area,
+        rail.mass_per_length,
+        rail.shear_modulus,
+        rail.shear_coefficient,
+        rail.area,
+    )
+
+
+def rail_shape(
+    xi: np.ndarray | float, length: np.ndarray | float, rail: RailParams | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """The rail element's deflection weights and rotation weights at ``xi``.
+
+    Euler-Bernoulli (``rail`` None or ``beam: euler_bernoulli``): :func:`hermite_shape`
+    (the rotation is ``dw/dx``). Timoshenko: the IIE's ``N_w`` and ``N_theta`` with the
+    element's own ``Phi = 12 EI / (kappa G A h^2)``.
+    """
+    t = timoshenko_rail(rail)
+    if t is None:
+        return hermite_shape(xi, length)
+    h = np.asarray(length, dtype=float)
+    phi = 12.0 * t.bending_stiffness / (t.shear_stiffness * h * h)
+    return _timo.iie_shape(xi, h, phi)
+
+
+def rail_element_matrices(
+    rail: RailParams, lengths: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per element of ``lengths`` [m]: the rail's mass [kg], its stiffness [N/m] and the
+    foundation's unit matrix ``∫NᵀN`` [m], each (n_el, 4, 4). Euler-Bernoulli: ``m HᵀH``,
+    ``EI BᵀB``, ``HᵀH`` (the same products as the assembly always formed); Timoshenko: the
+    IIE's consistent mass (translational + rotary), stiffness (bending + shear) and
+    ``∫N_wᵀN_w`` (:func:`hsrdyna.physics.timoshenko.element_matrices`)."""
+    unique, which = np.unique(np.round(lengths, 12), return_inverse=True)
+    t = timoshenko_rail(rail)
+    if t is None:
+        mats = [element_matrices(float(L)) for L in unique]
+        HtH = np.array([m[0] for m in mats])[which]
+        BtB = np.array([m[1] for m in mats])[which]
+        return rail.mass_per_length * HtH, rail.bending_stiffness * BtB, HtH
+    mats3 = [_timo.element_matrices(t, float(L)) for L in unique]
+    Me = np.array([m[0] for m in mats3])[which]
+    Ke = np.array([m[1] for m in mats3])[which]
+    NN = np.array([m[2] for m in mats3])[which]
+    return Me, Ke, NN
 
 
 def element_matrices(length: float) -> tuple[np.ndarray, np.ndarray]:
@@ -226,11 +284,23 @@ def _assemble(offsets: bytes, rail: RailParams, foundation: FoundationParams) ->
     C = np.zeros_like(M)
     K = np.zeros_like(M)
     EI = rail.bending_stiffness
+    first = 2 * np.arange(lengths.size)
+    if rail.beam == "timoshenko":
+        Me, Ke, NN = rail_element_matrices(rail, lengths)
+        for a in range(4):
+            for b in range(a, 4):
+                rows, cols = first + a, first + b
+                band = BANDWIDTH + rows - cols
+                np.add.at(M, (band, cols), Me[:, a, b])
+                np.add.at(C, (band, cols), foundation.damping * NN[:, a, b])
+                np.add.at(K, (band, cols), Ke[:, a, b] + foundation.stiffness * NN[:, a, b])
+        for A in (M, C, K):
+            A.setflags(write=False)
+        return TrackMatrices(M=M, C=C, K=K)
     unique, which = np.unique(np.round(lengths, 12), return_inverse=True)
     mats = [element_matrices(float(L)) for L in unique]
     HtH = np.array([m[0] for m in mats])[which]  # (n_el, 4, 4)
     BtB = np.array([m[1] for m in mats])[which]
-    first = 2 * np.arange(lengths.size)
     for a in range(4):
         for b in range(a, 4):
             rows, cols = first + a, first + b
@@ -254,10 +324,13 @@ def banded_to_dense(ab: np.ndarray) -> np.ndarray:
     return A
 
 
-def interpolation_vector(mesh: Mesh, x: float) -> tuple[np.ndarray, np.ndarray]:
+def interpolation_vector(
+    mesh: Mesh, x: float, rail: RailParams | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Global DOF indices and Hermite weights that evaluate the deflection at position x.
 
-    ``w(x) = weights @ u[dofs]``; the same weights spread a point force onto the nodes.
+    ``w(x) = weights @ u[dofs]``; the same weights spread a point force onto the nodes. A
+    Timoshenko ``rail`` gives the IIE weights (:func:`rail_shape`).
 
     Raises
     ------
@@ -269,12 +342,15 @@ def interpolation_vector(mesh: Mesh, x: float) -> tuple[np.ndarray, np.ndarray]:
         raise ValueError(f"x = {x} m is outside the mesh [{nodes[0]}, {nodes[-1]}] m")
     e = min(int(np.searchsorted(nodes, x, side="right")) - 1, nodes.size - 2)
     L = nodes[e + 1] - nodes[e]
-    N, _ = hermite_shape((x - nodes[e]) / L, L)
+    N, _ = rail_shape((x - nodes[e]) / L, L, rail)
     return 2 * e + np.arange(4), N
 
 
-def rail_deflection_at(nodes: np.ndarray, rail: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """Rail deflection [m] at positions x [m] by Hermite interpolation; NaN outside the mesh.
+def rail_deflection_at(
+    nodes: np.ndarray, rail: np.ndarray, x: np.ndarray, beam: RailParams | None = None
+) -> np.ndarray:
+    """Rail deflection [m] at positions x [m] by Hermite interpolation (the IIE's for a
+    Timoshenko ``beam``); NaN outside the mesh.
 
     Parameters
     ----------
@@ -288,7 +364,27 @@ def rail_deflection_at(nodes: np.ndarray, rail: np.ndarray, x: np.ndarray) -> np
     x = np.asarray(x, dtype=float)
     e = np.clip(np.searchsorted(nodes, x, side="right") - 1, 0, nodes.size - 2)
     L = nodes[e + 1] - nodes[e]
-    N, _ = hermite_shape((x - nodes[e]) / L, L)
+    N, _ = rail_shape((x - nodes[e]) / L, L, beam)
     dofs = 2 * e[:, None] + np.arange(4)
     w = np.einsum("pk,pk->p", N, rail[dofs])
     return np.where((x >= nodes[0]) & (x <= nodes[-1]), w, np.nan)
+
+
+def in_element_deflection(
+    nodes: np.ndarray, x: np.ndarray, rail: RailParams | None, force: np.ndarray
+) -> np.ndarray | float:
+    """What the element's interpolation misses of the rail's deflection [m] (downward
+    positive) under point forces ``force`` [N] (compressive positive) at ``x`` [m]: Timoshenko
+    ``c(h, xi) f`` (:func:`hsrdyna.physics.timoshenko.in_element_compliance`), Euler-Bernoulli
+    0. The rail under a wheel is ``N_w u - c f`` (upward positive)."""
+    t = timoshenko_rail(rail)
+    if t is None:
+        return 0.0
+    x = np.atleast_1d(np.asarray(x, dtype=float))
+    f = np.broadcast_to(np.asarray(force, dtype=float), x.shape)
+    e = np.clip(np.searchsorted(nodes, x, side="right") - 1, 0, nodes.size - 2)
+    h = nodes[e + 1] - nodes[e]
+    xi = np.clip((x - nodes[e]) / h, 0.0, 1.0)
+    pairs = zip(h, xi, strict=True)
+    c = np.array([_timo.in_element_compliance(t, float(a), float(b)) for a, b in pairs])
+    return c * f

@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from hsrdyna.config.params import RailParams
 from hsrdyna.model.build import Model
 from hsrdyna.physics.supports import TrackLayout
 from hsrdyna.physics.track import Mesh, interpolation_vector
@@ -60,16 +61,18 @@ def contact_vectors(
     wheel_dofs: np.ndarray | None = None,
     n_vehicle: int = N_DOF,
     layout: TrackLayout | None = None,
+    rail: RailParams | None = None,
 ) -> np.ndarray:
     """Dense contact vectors ``b_i`` (rows), shape (nw, n_dof + n_vehicle), for wheel
     positions [m]; ``wheel_dofs`` are the wheels' indices in the vehicle vector (default one
     car's ``WHEEL_DOFS``), ``n_vehicle`` its size (a train: 10 per car); ``layout`` places the
-    rail DOFs among the track's (default: the rail alone)."""
+    rail DOFs among the track's (default: the rail alone); a Timoshenko ``rail`` interpolates
+    through the IIE's weights."""
     n = mesh.n_dof if layout is None else layout.n_dof
     wd = WHEEL_DOFS if wheel_dofs is None else wheel_dofs
     B = np.zeros((len(positions), n + n_vehicle))
     for i, x in enumerate(positions):
-        dofs, w = interpolation_vector(mesh, float(x))
+        dofs, w = interpolation_vector(mesh, float(x), rail)
         if layout is not None:
             dofs = layout.rail_dofs[dofs]
         B[i, dofs] = w
@@ -80,9 +83,16 @@ def contact_vectors(
 def train_contact_vectors(model: Model, positions: np.ndarray) -> np.ndarray:
     """:func:`contact_vectors` of the model's train (or its single car) at wheel positions."""
     if model.train is None:
-        return contact_vectors(model.mesh, positions, layout=model.layout)
+        return contact_vectors(
+            model.mesh, positions, layout=model.layout, rail=model.config.track.rail
+        )
     return contact_vectors(
-        model.mesh, positions, model.train.global_wheel_dofs, model.train.n_dof, model.layout
+        model.mesh,
+        positions,
+        model.train.global_wheel_dofs,
+        model.train.n_dof,
+        model.layout,
+        model.config.track.rail,
     )
 
 

@@ -17,7 +17,7 @@ from scipy.sparse.linalg import spsolve
 from hsrdyna.errors import ConvergenceError
 from hsrdyna.model.build import Model
 from hsrdyna.physics.contact import hertz_force
-from hsrdyna.physics.track import interpolation_vector
+from hsrdyna.physics.track import in_element_deflection, interpolation_vector
 from hsrdyna.physics.vehicle import WHEEL_DOFS
 from hsrdyna.solver.coupling import coupled_matrices, gravity_vector, train_contact_vectors
 
@@ -55,7 +55,8 @@ def _initial_guess_train(model: Model, eta: np.ndarray) -> np.ndarray:
     tr, mesh = model.train, model.mesh
     P0, n = tr.static_wheel_load, model.track.K.shape[1]
     load = np.zeros(n)
-    weights = [interpolation_vector(mesh, float(x)) for x in tr.wheel_offsets]
+    rail = model.config.track.rail
+    weights = [interpolation_vector(mesh, float(x), rail) for x in tr.wheel_offsets]
     if model.layout is not None:  # rail DOFs among sleeper DOFs (discrete track)
         weights = [(model.layout.rail_dofs[dofs], w) for dofs, w in weights]
     for i, (dofs, w) in enumerate(weights):
@@ -84,7 +85,7 @@ def _initial_guess(model: Model, eta: np.ndarray) -> np.ndarray:
     P0, n = hv.static_wheel_load, model.track.K.shape[1]
     load = np.zeros(n)
     positions = hv.wheel_offsets
-    weights = [interpolation_vector(mesh, float(x)) for x in positions]
+    weights = [interpolation_vector(mesh, float(x), model.config.track.rail) for x in positions]
     if model.layout is not None:  # rail DOFs among sleeper DOFs (discrete track)
         weights = [(model.layout.rail_dofs[dofs], w) for dofs, w in weights]
     for dofs, w in weights:
@@ -100,6 +101,22 @@ def _initial_guess(model: Model, eta: np.ndarray) -> np.ndarray:
         K[np.ix_(up, up)], hv.gravity_load[up] - K[np.ix_(up, WHEEL_DOFS)] @ q[WHEEL_DOFS]
     )
     return np.concatenate([u, q])
+
+
+def _series_penetration(s: np.ndarray, c: np.ndarray, kh: float) -> np.ndarray:
+    """The Hertz penetration ``delta`` [m] of wheels whose contact point has the in-element
+    compliance ``c`` [m/N] in series: ``delta + c kh max(delta, 0)^1.5 = s`` (Newton, from
+    ``s``; ``delta = s`` where ``s <= 0``)."""
+    d = np.array(s, dtype=float)
+    pos = d > 0
+    for _ in range(60):
+        r = d + c * kh * np.maximum(d, 0.0) ** 1.5 - s
+        dr = 1.0 + 1.5 * c * kh * np.sqrt(np.maximum(d, 0.0))
+        step = np.where(pos, r / dr, 0.0)
+        d = np.where(pos, np.maximum(d - step, 0.5 * d), d)
+        if np.all(np.abs(step) <= 1e-15 + 1e-13 * np.abs(d)):
+            break
+    return d
 
 
 def static_equilibrium(model: Model) -> StaticState:
@@ -123,13 +140,19 @@ def static_equilibrium(model: Model) -> StaticState:
     P0 = model.vehicle.static_wheel_load
     tol = cfg.tolerance * P0
     kh = model.hertz_constant
+    comp = in_element_deflection(model.mesh.nodes, positions, model.config.track.rail, 1.0)
+    timoshenko = np.any(comp)
     for it in range(1, max(cfg.max_iterations, 20) + 1):
         delta = B @ X + eta
+        if timoshenko:  # the in-element compliance c in series: delta + c kh delta^1.5 = s
+            delta = _series_penetration(delta, comp, kh)
         f = hertz_force(delta, kh)
         R = K @ X + B.T @ f - F
         if np.max(np.abs(R)) < tol:
             return StaticState(X[:nt], X[nt:], f, delta, it - 1)
         kt = 1.5 * kh * np.sqrt(np.maximum(delta, 0.0))
+        if timoshenko:
+            kt = kt / (1.0 + comp * kt)
         if not np.all(kt > 0):
             raise ConvergenceError(
                 "static equilibrium: a wheel carries no load (penetration "

@@ -26,7 +26,13 @@ from hsrdyna.physics.supports import (
     sleeper_values,
     track_content,
 )
-from hsrdyna.physics.track import Mesh, TrackMatrices, rail_deflection_at
+from hsrdyna.physics.track import (
+    Mesh,
+    TrackMatrices,
+    in_element_deflection,
+    rail_deflection_at,
+    timoshenko_rail,
+)
 from hsrdyna.physics.vehicle import WHEEL_DOFS
 from hsrdyna.solver.state import NewmarkConstants, State
 
@@ -238,6 +244,10 @@ def pack_case(model: Model, initial: State, corrector: str = "auto") -> PackedCa
     discrete = cfg.track.support == "discrete"
     par[abi.P_BAY] = bay
     par[abi.P_DISCRETE] = 1.0 if discrete else 0.0
+    if cfg.track.rail.beam == "timoshenko":  # the IIE weights and in-element compliance
+        timo = timoshenko_rail(cfg.track.rail)
+        par[abi.P_EI] = timo.bending_stiffness
+        par[abi.P_KGA] = timo.shear_stiffness
     offsets = model.mesh.offsets
     rail_dof = layout.rail_dof
     carry = carry_map(layout, offsets, sv.reinjection_interval)
@@ -274,7 +284,9 @@ def pack_case(model: Model, initial: State, corrector: str = "auto") -> PackedCa
     out[abi.O_FORCE, 0] = initial.f
     out[abi.O_WHEEL, 0] = initial.q[wdofs]
     out[abi.O_ETA, 0] = model.irregularity(x0)
-    out[abi.O_RAIL, 0] = rail_deflection_at(initial.origin + offsets, initial.u[ridx], x0)
+    out[abi.O_RAIL, 0] = rail_deflection_at(
+        initial.origin + offsets, initial.u[ridx], x0, cfg.track.rail
+    ) - in_element_deflection(initial.origin + offsets, x0, cfg.track.rail, initial.f)
     points = pack_points(cfg.track, np.asarray(cfg.output.observation_points, dtype=float))
     npt = points.shape[1]
     obs = np.zeros((n_out, abi.N_OBS_POINT * npt + 3 * len(cars)))
@@ -294,6 +306,7 @@ def pack_case(model: Model, initial: State, corrector: str = "auto") -> PackedCa
         cfg.track.foundation,
         bay,
         ground,
+        cfg.track.rail,
     )
     return PackedCase(
         ictl,

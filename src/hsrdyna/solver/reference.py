@@ -22,10 +22,11 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
+from hsrdyna.config.params import RailParams
 from hsrdyna.errors import ConvergenceError, MeshError
 from hsrdyna.model.build import Model
 from hsrdyna.physics.contact import hertz_force
-from hsrdyna.physics.track import hermite_shape, rail_deflection_at
+from hsrdyna.physics.track import rail_deflection_at, rail_shape
 from hsrdyna.physics.vehicle import WHEEL_DOFS
 from hsrdyna.solver.coupling import coupled_matrices, gravity_vector, train_contact_vectors
 from hsrdyna.solver.equilibrium import StaticState, static_equilibrium
@@ -35,7 +36,11 @@ __all__ = ["integrate_reference", "reinject_reference"]
 
 
 def reinject_reference(
-    offsets: np.ndarray, old_origin: float, new_origin: float, fields: np.ndarray
+    offsets: np.ndarray,
+    old_origin: float,
+    new_origin: float,
+    fields: np.ndarray,
+    rail: RailParams | None = None,
 ) -> np.ndarray:
     """Map nodal fields from the mesh at ``old_origin`` to the mesh at ``new_origin``.
 
@@ -48,6 +53,9 @@ def reinject_reference(
     fields : ndarray (k, 2 n_nodes)
         Nodal (value, slope) pairs of k fields, e.g. deflection [m, rad], velocity and
         acceleration.
+    rail : RailParams, optional
+        A Timoshenko rail maps the deflection and the cross-section rotation through the old
+        element's IIE shape functions; default (or Euler-Bernoulli): Hermite value and slope.
 
     Returns
     -------
@@ -58,7 +66,7 @@ def reinject_reference(
     new = new_origin + offsets
     e = np.clip(np.searchsorted(old, new, side="right") - 1, 0, old.size - 2)
     L = old[e + 1] - old[e]
-    N, dN = hermite_shape((new - old[e]) / L, L)
+    N, dN = rail_shape((new - old[e]) / L, L, rail)
     dofs = 2 * e[:, None] + np.arange(4)
     out = np.empty_like(fields)
     for f in range(fields.shape[0]):
@@ -81,6 +89,11 @@ def integrate_reference(
     """
     if model.window:
         raise ValueError("integrate_reference works on a fixed mesh (solver.mode = 'fixed')")
+    if model.config.track.rail.beam != "euler_bernoulli":
+        raise ValueError(
+            "integrate_reference has only the Euler-Bernoulli rail (track.rail.beam = "
+            f"{model.config.track.rail.beam!r}): it lacks the in-element contact compliance"
+        )
     sv = model.config.solver
     if static is None:
         static = static_equilibrium(model)
