@@ -1,0 +1,204 @@
+"""The Timoshenko rail in the time-domain solver (``track.rail.beam: timoshenko``): the
+assembled track against the closed-form pinned-pinned frequency, the Euler-Bernoulli limit of
+a time-domain run, the IIE re-injection, the moving window against a long fixed mesh, the
+batched kernel against the one-at-a-time kernel, the mesh refusal, and the convergence of a
+wheel-flat impact under dt/2 and h/2 (figures: docs/timoshenko.md)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.linalg as sl
+
+import hsrdyna
+from hsrdyna.errors import ConfigError
+from hsrdyna.kernels.abi import CARRY_RAIL
+from hsrdyna.kernels.step import reinject_beam
+from hsrdyna.model.build import build_model
+from hsrdyna.physics import timoshenko as T
+from hsrdyna.physics.supports import assemble_track, discrete_fixed_mesh
+from hsrdyna.physics.track import banded_to_dense, timoshenko_rail
+from hsrdyna.solver.batch import integrate_batch
+from hsrdyna.solver.newmark import integrate
+from hsrdyna.solver.reference import reinject_reference
+
+#: rigid supports (stiff pads, sleepers and ballast: their own modes lie above 100 kHz)
+RIGID = {
+    "track.support": "discrete",
+    "track.mesh.fine_element_size": 0.1,
+    "solver.reinjection_interval": 1.2,
+    "track.sleepers.pad_stiffness": 1e13,
+    "track.sleepers.pad_damping": 0.0,
+    "track.sleepers.sleeper_mass": 1.0,
+    "track.sleepers.ballast_stiffness": 1e13,
+    "track.sleepers.ballast_damping": 0.0,
+    "track.sleepers.ballast_mass": 1.0,
+    "track.sleepers.subgrade_stiffness": 1e13,
+    "track.sleepers.subgrade_damping": 0.0,
+}
+SHORT = {
+    "irregularity.rough_start": 11.0,
+    "irregularity.rough_length": 3.0,
+    "track.mesh.fine_element_size": 0.1,
+}
+TIMO = {"track.rail.beam": "timoshenko"}
+
+
+def _lowest_frequency(cfg) -> float:
+    # 20 bays between sleepers at 0.3 + 0.6 j, both mesh ends on a sleeper
+    mesh = discrete_fixed_mesh(0.3, 12.3, cfg.track.mesh.fine_element_size, cfg.track.sleepers)
+    tr, _ = assemble_track(mesh, cfg.track)
+    K, M = banded_to_dense(tr.K), banded_to_dense(tr.M)
+    w2 = sl.eigh(K, M, eigvals_only=True, subset_by_index=[0, 0])[0]
+    return float(np.sqrt(w2) / (2 * np.pi))
+
+
+@pytest.mark.parametrize("beam", ["timoshenko", "euler_bernoulli"])
+def test_pinned_pinned_frequency_of_the_discrete_track_mesh(beam):
+    # issue 22: within 0.5 % with the mesh a Timoshenko discrete track takes (0.1 m, the
+    # largest the config accepts); measured +0.44 % (1073.61 Hz against 1068.89 Hz), and
+    # Euler-Bernoulli +0.004 % (1422.82 against 1422.75 Hz)
+    cfg = hsrdyna.load_config(overrides={**RIGID, "track.rail.beam": beam})
+    rail = timoshenko_rail(cfg.replace(TIMO).track.rail)
+    if beam == "timoshenko":
+        exact = T.pinned_pinned_frequency(0.6, rail)
+    else:
+        exact = T.euler_bernoulli_pinned_pinned_frequency(0.6, rail)
+    f = _lowest_frequency(cfg)
+    assert abs(f / exact - 1) < 0.005
+    if beam == "timoshenko":
+        assert f / exact - 1 > 0.004  # the consistent mass's known over-estimate, not 0
+        assert abs(f / T.euler_bernoulli_pinned_pinned_frequency(0.6, rail) - 1) > 0.2
+
+
+@pytest.mark.parametrize("support", ["continuous", "discrete"])
+def test_a_mesh_too_coarse_for_the_timoshenko_contact_is_refused(support):
+    over = {**TIMO, "track.support": support, "solver.reinjection_interval": 1.2}
+    over["track.mesh.fine_element_size"] = 0.3 if support == "discrete" else 0.25
+    with pytest.raises(ConfigError) as err:
+        hsrdyna.load_config(overrides=over)
+    msg = str(err.value)
+    assert "track.mesh.fine_element_size" in msg and "timoshenko" in msg
+    assert "fine_element_size = 0.1 " in msg
+    over["track.mesh.fine_element_size"] = 0.1
+    assert hsrdyna.load_config(overrides=over).track.rail.beam == "timoshenko"
+
+
+def test_reinjection_keeps_an_unloaded_timoshenko_field_exactly():
+    # the IIE shape functions hold every unloaded static Timoshenko field (theta quadratic,
+    # w' - theta constant): re-injected onto shifted nodes it comes back exact; the kernel
+    # equals the numpy reference
+    cfg = hsrdyna.load_config(overrides={**SHORT, **TIMO})
+    t = timoshenko_rail(cfg.track.rail)
+    offsets = np.arange(0.0, 6.0 + 1e-9, 0.1)
+    alpha, beta, delta = 1e-4, -3e-4, 2e-4
+    gamma = -2 * delta * t.bending_stiffness / t.shear_stiffness
+
+    def field(x):
+        th = alpha + beta * x + delta * x**2
+        w = 1e-3 + (alpha + gamma) * x + beta * x**2 / 2 + delta * x**3 / 3
+        out = np.empty(2 * x.size)
+        out[0::2], out[1::2] = w, th
+        return out
+
+    old, new = 0.0, 0.437
+    fields = np.stack([field(old + offsets), 2 * field(old + offsets)])
+    n = fields.shape[1]
+    got = fields.copy()
+    carry = np.full(n, CARRY_RAIL, dtype=np.int64)
+    rail_dof = 2 * np.arange(offsets.size, dtype=np.int64)
+    reinject_beam(
+        offsets,
+        rail_dof,
+        carry,
+        old,
+        new,
+        got,
+        np.empty_like(got),
+        t.bending_stiffness,
+        t.shear_stiffness,
+    )
+    inside = np.repeat(new + offsets <= offsets[-1] + 1e-9, 2)
+    want = np.stack([field(new + offsets), 2 * field(new + offsets)])
+    assert np.abs(got[:, inside] - want[:, inside]).max() < 1e-15
+    assert np.all(got[:, ~inside] == 0.0)
+    ref = reinject_reference(offsets, old, new, fields, cfg.track.rail)
+    assert np.abs(ref - got).max() < 1e-16
+    # Hermite re-injection would not keep it: the rotation is not dw/dx
+    herm = reinject_reference(offsets, old, new, fields)
+    assert np.abs(herm[:, inside] - want[:, inside]).max() > 1e-7
+
+
+def test_the_euler_bernoulli_limit_of_a_time_domain_run(cfg):
+    # G -> oo, rho I -> 0 (A = 7.687e15 m^2): the Timoshenko path gives the Euler-Bernoulli
+    # run. What remains (measured 2.5e-4 in DAF, 3.5e-4 of the peak force at h = 0.1 m,
+    # 1.0e-4 at h = 0.05 m) is the clamped element's bending compliance h^3 p^3 / (3 EI)
+    # that Hermite's contact leaves out and the IIE contact keeps; it falls with h.
+    eb = cfg.replace(SHORT)
+    lim = cfg.replace({**SHORT, **TIMO, "track.rail.area": 7.687e15})
+    a = integrate(build_model(eb, 250, 0.5, 0.5))
+    b = integrate(build_model(lim, 250, 0.5, 0.5))
+    peak = a.contact_force.max()
+    assert np.abs(b.contact_force - a.contact_force).max() < 6e-4 * peak
+    assert np.all(np.abs(b.max_contact_force / a.max_contact_force - 1) < 4e-4)
+    r = np.abs(a.rail_displacement_at_wheel).max()
+    assert np.abs(b.rail_displacement_at_wheel - a.rail_displacement_at_wheel).max() < 1e-4 * r
+    # and the real Timoshenko rail is not the Euler-Bernoulli one (-11 % to -12 % here)
+    c = integrate(build_model(cfg.replace({**SHORT, **TIMO}), 250, 0.5, 0.5))
+    assert np.all(c.max_contact_force / a.max_contact_force - 1 < -0.08)
+
+
+@pytest.mark.parametrize("support", ["continuous", "discrete"])
+def test_window_equals_long_fixed_mesh_on_the_timoshenko_rail(cfg, support):
+    over = {**SHORT, **TIMO, "track.support": support, "solver.reinjection_interval": 1.2}
+    over["output.snapshot_times"] = [0.3]
+    c = cfg.replace(over)
+    case = {"speed_kmh": 250.0, "wavelength_m": 0.3, "amplitude_mm": 0.2}
+    win = hsrdyna.simulate(c, **case, progress=False)
+    fix = hsrdyna.simulate(c.replace({"solver.mode": "fixed"}), **case, progress=False)
+    assert win.attrs["reinjections"] > 5 and fix.attrs["reinjections"] == 0
+    assert np.all(np.abs(win.daf / fix.daf - 1) < 0.005)
+    P0 = float(win.static_wheel_load[0])
+    rms = np.sqrt(((win.contact_force - fix.contact_force) ** 2).mean("time")) / P0
+    assert np.all(rms < 0.01)
+    ws, fs = win.rail_deflection_snapshot[0], fix.rail_deflection_snapshot[0]
+    assert float(np.abs(ws - fs).max()) < 0.01 * float(np.abs(fs).max())
+
+
+def test_batch_equals_one_at_a_time_on_the_timoshenko_rail(cfg):
+    from test_batch import assert_bitwise
+
+    for support in ("continuous", "discrete"):
+        over = {**SHORT, **TIMO, "track.support": support, "solver.reinjection_interval": 1.2}
+        over["output.observation_points"] = [12.5]
+        over["output.snapshot_times"] = [0.1]
+        c = cfg.replace(over)
+        models = [build_model(c, 250, wl, 0.5) for wl in (0.3, 0.9)]
+        batch = integrate_batch(models)
+        for b, m in zip(batch, models, strict=True):
+            assert_bitwise(b, integrate(m))
+
+
+@pytest.mark.slow
+def test_wheel_flat_impact_converges_under_dt_and_h_halved(cfg):
+    # 50 mm flat on wheel 4 at 100 km/h, continuous track (docs/timoshenko.md): peak force
+    # 3.3681 P0 at (h, dt) = (0.1 m, 2e-5 s); h/2: -0.13 %; dt/2: -0.002 %; both: -0.16 %;
+    # Euler-Bernoulli 4.0423 P0 (+20 %)
+    def daf4(h, dt, beam="timoshenko"):
+        over = {
+            "irregularity.kind": "none",
+            "irregularity.wheel_flats": [{"wheel": 4, "length": 0.05, "first_contact": -9.0}],
+            "track.mesh.fine_element_size": h,
+            "solver.time_step": dt,
+            "track.rail.beam": beam,
+        }
+        m = build_model(cfg.replace(over), 100.0)
+        return integrate(m).max_contact_force[3] / m.vehicle.static_wheel_load
+
+    d0 = daf4(0.1, 2e-5)
+    dh = daf4(0.05, 2e-5)
+    dt = daf4(0.1, 1e-5)
+    assert 3.0 < d0 < 3.8
+    assert abs(dh / d0 - 1) < 0.005
+    assert abs(dt / d0 - 1) < 0.001
+    assert daf4(0.1, 2e-5, "euler_bernoulli") / d0 > 1.1
