@@ -202,3 +202,55 @@ def test_wheel_flat_impact_converges_under_dt_and_h_halved(cfg):
     assert abs(dh / d0 - 1) < 0.005
     assert abs(dt / d0 - 1) < 0.001
     assert daf4(0.1, 2e-5, "euler_bernoulli") / d0 > 1.1
+
+
+@pytest.mark.parametrize("x", [0.0, 0.05])
+def test_receptance_of_the_timoshenko_track_against_the_closed_form(x):
+    # continuous track, h = 0.1 m, at a node and mid-element (the in-element compliance
+    # added): measured within 0.05 % at 100 Hz and 0.45 % at 500 Hz (docs/timoshenko.md)
+    from hsrdyna.physics.receptance import track_receptance
+
+    cfg = hsrdyna.load_config(overrides={**TIMO, "track.mesh.fine_element_size": 0.1})
+    f = np.array([100.0, 500.0])
+    fe = track_receptance(cfg, f, {"p": x})["p"]
+    t = timoshenko_rail(cfg.track.rail)
+    fnd = cfg.track.foundation
+    exact = np.array(
+        [complex(T.point_load_receptance(0.0, fi, t, fnd.stiffness, fnd.damping)) for fi in f]
+    )
+    err = np.abs(fe / exact - 1)
+    assert err[0] < 0.001 and err[1] < 0.006
+    eb = track_receptance(cfg.replace({"track.rail.beam": "euler_bernoulli"}), f, {"p": x})["p"]
+    assert np.all(np.abs(eb) < 0.97 * np.abs(exact))  # the EB rail is stiffer (4.9 %, 4.9 %)
+
+
+def test_steady_state_timoshenko_rail_against_a_fourier_integral():
+    # the residues of the moving harmonic load on the Timoshenko rail against a numerical
+    # Fourier integral of 1 / (D_T(k, Omega - V k) + k_f + i c_f (Omega - V k)) (1e-7), and
+    # its Euler-Bernoulli limit (kGA 1e4 times larger: 5e-7)
+    from hsrdyna.physics.timoshenko import TimoshenkoRail, timoshenko_dynamic_stiffness
+    from hsrdyna.steady.analytic import (
+        moving_load_deflection,
+        timoshenko_moving_load_deflection,
+    )
+
+    cfg = hsrdyna.load_config(overrides={**TIMO, "track.mesh.fine_element_size": 0.1})
+    t = timoshenko_rail(cfg.track.rail)
+    kf, cf = cfg.track.foundation.stiffness, cfg.track.foundation.damping
+    xi = np.array([-3.0, -0.5, 0.0, 0.4, 2.5])
+    V, Om = 83.0, 2 * np.pi * 300
+    K = 20000.0
+    kap = np.linspace(-K, K, 1_000_001)
+    wc = Om - V * kap
+    g = 1 / (timoshenko_dynamic_stiffness(kap, wc, t) + kf + 1j * cf * wc)
+    W = np.array([-np.trapezoid(np.exp(1j * kap * x) * g, kap) / (2 * np.pi) for x in xi])
+    W[2] -= 2 / (t.shear_stiffness * K) / (2 * np.pi)  # the tail ~ 1 / (kGA k^2) at xi = 0
+    got = timoshenko_moving_load_deflection(xi, 1.0, V, t, kf, cf, Om)
+    assert np.abs(got - W).max() < 1e-6 * np.abs(W).max()
+    stiff = TimoshenkoRail(
+        t.youngs_modulus, t.second_moment_of_area, t.mass_per_length, area=7.687e7
+    )
+    eb = moving_load_deflection(xi, 1.0, V, t.bending_stiffness, t.mass_per_length, kf, cf, Om)
+    lim = timoshenko_moving_load_deflection(xi, 1.0, V, stiff, kf, cf, Om)
+    assert np.abs(lim - eb).max() < 1e-5 * np.abs(eb).max()
+    assert np.abs(got - eb).max() > 0.02 * np.abs(eb).max()

@@ -13,8 +13,15 @@ import numpy as np
 from scipy.linalg import solve_banded
 
 from hsrdyna.config.loader import Config
+from hsrdyna.config.params import RailParams
 from hsrdyna.physics.supports import TrackLayout, assemble_track, discrete_fixed_mesh
-from hsrdyna.physics.track import Mesh, TrackMatrices, interpolation_vector, uniform_mesh
+from hsrdyna.physics.track import (
+    Mesh,
+    TrackMatrices,
+    in_element_deflection,
+    interpolation_vector,
+    uniform_mesh,
+)
 
 __all__ = ["point_receptance", "track_receptance", "pinned_pinned_frequency"]
 
@@ -26,16 +33,25 @@ def pinned_pinned_frequency(spacing: float, bending_stiffness: float, mass: floa
 
 
 def point_receptance(
-    track: TrackMatrices, layout: TrackLayout, mesh: Mesh, x: float, frequencies: np.ndarray
+    track: TrackMatrices,
+    layout: TrackLayout,
+    mesh: Mesh,
+    x: float,
+    frequencies: np.ndarray,
+    rail: RailParams | None = None,
 ) -> np.ndarray:
     """Rail deflection per unit force at x for a harmonic force at x [m/N], per frequency [Hz].
 
     Complex ``w(x) / F`` with ``F exp(i omega t)`` downward positive taken as a force on the
-    rail; the sign is that of a compliance (positive real part at low frequency).
+    rail; the sign is that of a compliance (positive real part at low frequency). A
+    Timoshenko ``rail`` (the matrices must be its IIE assembly) interpolates through the IIE
+    weights and adds the in-element compliance ``c(h, xi)`` under the load, as the kernel's
+    contact does (docs/timoshenko.md).
     """
     bw = track.K.shape[0] - 1
     n = layout.n_dof
-    dofs, w = interpolation_vector(mesh, float(x))
+    dofs, w = interpolation_vector(mesh, float(x), rail)
+    extra = float(np.sum(in_element_deflection(mesh.nodes, float(x), rail, 1.0)))
     d = layout.rail_dofs[dofs]
     F = np.zeros(n, dtype=complex)
     F[d] = w
@@ -48,7 +64,7 @@ def point_receptance(
         for k in range(1, bw + 1):  # lower diagonals from the symmetric upper ones
             ab[bw + k, : n - k] = upper[bw - k, k:]
         u = solve_banded((bw, bw), ab, F)
-        out[i] = w @ u[d]
+        out[i] = w @ u[d] + extra
     return out
 
 
@@ -67,4 +83,7 @@ def track_receptance(
     else:
         mesh = uniform_mesh(-length / 2, length / 2, h)
     tr, layout = assemble_track(mesh, cfg.track)
-    return {k: point_receptance(tr, layout, mesh, x, frequencies) for k, x in positions.items()}
+    rail = cfg.track.rail
+    return {
+        k: point_receptance(tr, layout, mesh, x, frequencies, rail) for k, x in positions.items()
+    }

@@ -36,6 +36,7 @@ __all__ = [
     "moving_load_deflection_fourier",
     "fourier_convergence",
     "fryba_undamped_deflection",
+    "timoshenko_moving_load_deflection",
 ]
 
 KMH = 1.0 / KMH_PER_M_PER_S  # m/s per km/h
@@ -344,3 +345,66 @@ def fourier_convergence(
         )
         prev = W
     return rows
+
+
+def timoshenko_moving_load_deflection(
+    xi: np.ndarray | float,
+    load: float,
+    speed: float,
+    rail: object,
+    k: float,
+    c: float,
+    omega: float = 0.0,
+) -> np.ndarray:
+    """:func:`moving_load_deflection` for a Timoshenko rail (shear and rotary inertia).
+
+    In the moving frame the Fourier transform of the deflection is
+    ``-P / (D_T(kappa, w) + k + i c w)`` with the convected frequency ``w = Omega - V kappa``
+    and ``D_T`` :func:`hsrdyna.physics.timoshenko.timoshenko_dynamic_stiffness`. Written as
+    ``N / Q`` with ``N = EI kappa^2 + kGA - rhoI w^2`` and
+    ``Q = (kGA kappa^2 + k + i c w - m w^2) N - (kGA kappa)^2`` (a quartic in kappa), the
+    integral is a sum of residues: ``W = -i P sum_{Im r > 0} N(r) exp(i r xi) / Q'(r)`` ahead
+    (``xi >= 0``) and ``+i P sum_{Im r < 0} ...`` behind.
+
+    Parameters
+    ----------
+    xi, load, speed, k, c, omega
+        As for :func:`moving_load_deflection` (xi [m], P [N] downward, V [m/s], k [N/m^2],
+        c [N s/m^2], Omega [rad/s]).
+    rail : hsrdyna.physics.timoshenko.TimoshenkoRail
+
+    Returns
+    -------
+    ndarray of complex
+        W [m], positive upward.
+
+    Raises
+    ------
+    ValueError
+        If the roots do not split 2 + 2 across the real axis (no decaying steady state).
+    """
+    P = np.polynomial.Polynomial
+    EI, kga, m, ri = (
+        rail.bending_stiffness,
+        rail.shear_stiffness,
+        rail.mass_per_length,
+        rail.rotary_inertia,
+    )
+    w = P([omega, -speed])
+    kap = P([0.0, 1.0])
+    N = EI * kap**2 + kga - ri * w**2
+    Q = (kga * kap**2 + k + 1j * c * w - m * w**2) * N - (kga * kap) ** 2
+    r = Q.roots()
+    scale = np.abs(r).max()
+    up = r.imag > 1e-9 * scale
+    if np.any(np.abs(r.imag) <= 1e-9 * scale) or up.sum() != 2:
+        raise ValueError(
+            f"no decaying steady state of the Timoshenko rail at V = {speed:.6g} m/s, "
+            f"Omega = {omega:.6g} rad/s, c = {c:.6g} N s/m^2: roots "
+            f"{np.array2string(r, precision=4)} do not split 2 + 2 across the real axis"
+        )
+    res = N(r) / Q.deriv()(r)
+    x = np.asarray(xi, dtype=float)[..., None]
+    ahead = -1j * load * np.sum(np.where(up, res * np.exp(1j * r * np.maximum(x, 0)), 0), axis=-1)
+    behind = 1j * load * np.sum(np.where(~up, res * np.exp(1j * r * np.minimum(x, 0)), 0), axis=-1)
+    return np.where(np.asarray(xi) >= 0, ahead, behind)

@@ -16,8 +16,9 @@ from hsrdyna.errors import ConfigError
 from hsrdyna.model.build import check_case
 from hsrdyna.model.limits import case_values, check_physical_case
 from hsrdyna.physics.contact import hertz_constant, linearised_stiffness
+from hsrdyna.physics.track import timoshenko_rail
 from hsrdyna.physics.vehicle import WHEEL_DOFS, HalfVehicle, half_vehicle
-from hsrdyna.steady.analytic import KMH, moving_load_deflection
+from hsrdyna.steady.analytic import KMH, moving_load_deflection, timoshenko_moving_load_deflection
 from hsrdyna.units import m_per_s_to_kmh
 
 __all__ = [
@@ -69,6 +70,17 @@ def rail_receptance_matrix(
     """``W[i, j] = W_unit(d_i - d_j; Omega)`` [m/N]: rail deflection at wheel i per unit
     downward harmonic load at wheel j, all moving at speed V [m/s], shape (n, n)."""
     d = np.asarray(offsets, dtype=float)
+    timo = timoshenko_rail(rail)
+    if timo is not None:  # the Timoshenko beam in the wavenumber domain
+        return timoshenko_moving_load_deflection(
+            d[:, None] - d[None, :],
+            1.0,
+            speed,
+            timo,
+            foundation.stiffness,
+            foundation.damping,
+            omega,
+        )
     return moving_load_deflection(
         d[:, None] - d[None, :],
         1.0,
