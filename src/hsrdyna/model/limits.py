@@ -28,6 +28,8 @@ import numpy as np
 from hsrdyna.config.loader import Config
 from hsrdyna.errors import ConfigError, ConfigTypeError
 from hsrdyna.physics.contact import hertz_constant, linearised_stiffness
+from hsrdyna.physics.timoshenko import bending_wavenumber
+from hsrdyna.physics.track import timoshenko_rail
 from hsrdyna.physics.vehicle import WHEEL_DOFS, half_vehicle
 from hsrdyna.units import KMH_PER_M_PER_S
 
@@ -201,13 +203,18 @@ def rail_wavelength(cfg: Config, speed_kmh: float, wavelength_m: float | None) -
     """``2 pi / kappa`` [m]: the rail's bending wavelength at the excitation frequency,
     ``kappa = max(beta, (m Omega^2 / EI)^(1/4))``, ``beta = (k / 4 EI)^(1/4)``,
     ``Omega = 2 pi V / lambda``; the shortest wave of the rail the fine mesh must resolve
-    (``wavelength_m`` None: no excitation wavelength, Omega = 0)."""
+    (``wavelength_m`` None: no excitation wavelength, Omega = 0). A Timoshenko rail
+    (``track.rail.beam``) takes the free Timoshenko rail's bending wavenumber at Omega
+    (:func:`hsrdyna.physics.timoshenko.bending_wavenumber`) for the second term."""
     rail, foundation = cfg.track.rail, cfg.track.foundation
     EI = rail.bending_stiffness
     if wavelength_m is None:
         return 2 * math.pi / (foundation.stiffness / (4 * EI)) ** 0.25
     omega = 2 * math.pi * speed_kmh / KMH_PER_M_PER_S / wavelength_m
     beta = (foundation.stiffness / (4 * EI)) ** 0.25
+    if rail.beam == "timoshenko":  # the free Timoshenko rail's (shorter) bending wave
+        k_t = float(bending_wavenumber(omega / (2 * math.pi), timoshenko_rail(rail), 0.0))
+        return 2 * math.pi / max(beta, k_t)
     kappa = max(beta, (rail.mass_per_length * omega**2 / EI) ** 0.25)
     return 2 * math.pi / kappa
 
