@@ -13,8 +13,9 @@ kept far enough from every wheel (``track.mesh.end_margin``) that they do not ma
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import lru_cache, partial
 
 import numpy as np
 
@@ -31,6 +32,7 @@ __all__ = [
     "timoshenko_rail",
     "rail_element_matrices",
     "in_element_deflection",
+    "rail_dynamic_stiffness",
     "uniform_mesh",
     "window_mesh",
     "assemble",
@@ -388,3 +390,19 @@ def in_element_deflection(
     pairs = zip(h, xi, strict=True)
     c = np.array([_timo.in_element_compliance(t, float(a), float(b)) for a, b in pairs])
     return c * f
+
+
+def rail_dynamic_stiffness(
+    rail: RailParams | None,
+) -> Callable[[np.ndarray, np.ndarray], np.ndarray] | None:
+    """The Timoshenko rail's wavenumber-domain dynamic stiffness ``R(k, omega)`` [N/m^2]
+    (:func:`hsrdyna.physics.timoshenko.timoshenko_dynamic_stiffness`) as a callable of
+    ``(k, omega)`` for ``beam: timoshenko``; None for Euler-Bernoulli (``EI k^4 - m w^2``)."""
+    t = timoshenko_rail(rail)
+    if t is None:
+        return None
+    return partial(_timo_stiffness, rail=t)
+
+
+def _timo_stiffness(k: np.ndarray, omega: np.ndarray, rail: _timo.TimoshenkoRail) -> np.ndarray:
+    return _timo.timoshenko_dynamic_stiffness(k, omega, rail)

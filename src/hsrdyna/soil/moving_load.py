@@ -62,6 +62,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.optimize import minimize_scalar
 
+from hsrdyna.physics.track import rail_dynamic_stiffness
 from hsrdyna.soil.strip import Flexibility, strip_nodes, strip_stiffness_on_nodes
 
 __all__ = [
@@ -314,7 +315,7 @@ class TrackOnSoil:
             track_mass_per_length=float(track_mass_per_length),
             track_width=float(track_width),
             soil=_as_soil(soil) if flexibility is None else soil,
-            rail_stiffness=rail_stiffness,
+            rail_stiffness=rail_stiffness or rail_dynamic_stiffness(rail),
             flexibility=flexibility,
             grid=WavenumberGrid() if grid is None else grid,
         )
