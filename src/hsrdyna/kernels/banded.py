@@ -15,6 +15,7 @@ __all__ = [
     "cho_solve_band",
     "band_solve",
     "band_predictor",
+    "band_predictor7",
     "band_predictor_masked",
     "band_product",
     "band_product7",
@@ -193,6 +194,38 @@ def band_product7(Md, p_pad, y):
         r += m4[i] * p_pad[i + 4]
         r += m5[i] * p_pad[i + 5]
         r += m6[i] * p_pad[i + 6]
+        y[i] = r
+
+
+@njit(cache=True, _nrt=False)
+def band_predictor7(Md, Cd, p_pad, c_pad, y):
+    """:func:`band_predictor` for bandwidth 3 in one pass (the Timoshenko rail, whose
+    damping is not a multiple of its mass): each ``y[i]`` summed from 0.0 over the diagonals
+    in ascending order, the same sums as :func:`band_predictor`, one load and store of ``y``
+    instead of seven."""
+    m0 = Md[0]
+    m1 = Md[1]
+    m2 = Md[2]
+    m3 = Md[3]
+    m4 = Md[4]
+    m5 = Md[5]
+    m6 = Md[6]
+    c0 = Cd[0]
+    c1 = Cd[1]
+    c2 = Cd[2]
+    c3 = Cd[3]
+    c4 = Cd[4]
+    c5 = Cd[5]
+    c6 = Cd[6]
+    for i in range(y.shape[0]):
+        r = 0.0
+        r += m0[i] * p_pad[i] + c0[i] * c_pad[i]
+        r += m1[i] * p_pad[i + 1] + c1[i] * c_pad[i + 1]
+        r += m2[i] * p_pad[i + 2] + c2[i] * c_pad[i + 2]
+        r += m3[i] * p_pad[i + 3] + c3[i] * c_pad[i + 3]
+        r += m4[i] * p_pad[i + 4] + c4[i] * c_pad[i + 4]
+        r += m5[i] * p_pad[i + 5] + c5[i] * c_pad[i + 5]
+        r += m6[i] * p_pad[i + 6] + c6[i] * c_pad[i + 6]
         y[i] = r
 
 

@@ -91,6 +91,7 @@ from hsrdyna.kernels.abi import (
 )
 from hsrdyna.kernels.banded import (
     band_predictor,
+    band_predictor7,
     band_predictor_masked,
     band_product,
     band_product7,
@@ -244,7 +245,9 @@ def predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs):
         for i in range(n):
             p_pad[i + bw] = a0 * u[i] + a2 * v[i] + a3 * a[i]
             c_pad[i + bw] = a1 * u[i] + a4 * v[i] + a5 * a[i]
-        if bw == 3:
+        if bw == 3 and par[P_KGA] != 0.0:  # Timoshenko rail: one pass
+            band_predictor7(Md, Cd, p_pad, c_pad, rhs)
+        elif bw == 3:
             band_predictor(Md, Cd, p_pad, c_pad, rhs)
         else:
             band_predictor_masked(Md, Cd, cmask, p_pad, c_pad, rhs)
