@@ -254,3 +254,26 @@ def test_steady_state_timoshenko_rail_against_a_fourier_integral():
     lim = timoshenko_moving_load_deflection(xi, 1.0, V, stiff, kf, cf, Om)
     assert np.abs(lim - eb).max() < 1e-5 * np.abs(eb).max()
     assert np.abs(got - eb).max() > 0.02 * np.abs(eb).max()
+
+
+def test_train_on_the_timoshenko_rail_batch_equals_one_at_a_time(cfg):
+    from test_batch import assert_bitwise
+
+    c = cfg.replace({**SHORT, **TIMO, "train.cars": 2, "irregularity.rough_start": 45.0})
+    models = [build_model(c, 300, wl, 0.3) for wl in (0.4, 0.8)]
+    for b, m in zip(integrate_batch(models), models, strict=True):
+        assert_bitwise(b, integrate(m))
+
+
+def test_critical_speed_track_takes_the_timoshenko_rail():
+    from hsrdyna.physics.timoshenko import timoshenko_dynamic_stiffness
+    from hsrdyna.soil.moving_load import TrackOnSoil
+
+    k, w = np.array([0.5, 3.0, 10.0]), np.array([50.0, 600.0, 3000.0])
+    timo = hsrdyna.load_config(overrides={**TIMO, "track.mesh.fine_element_size": 0.1})
+    t = TrackOnSoil.from_config(timo)
+    want = timoshenko_dynamic_stiffness(k, w, timoshenko_rail(timo.track.rail))
+    assert np.allclose(t.rail(k, w), want, rtol=1e-14)
+    eb = TrackOnSoil.from_config(hsrdyna.load_config())
+    assert eb.rail_stiffness is None
+    assert not np.allclose(eb.rail(k, w), want, rtol=1e-3)
