@@ -277,3 +277,16 @@ def test_critical_speed_track_takes_the_timoshenko_rail():
     eb = TrackOnSoil.from_config(hsrdyna.load_config())
     assert eb.rail_stiffness is None
     assert not np.allclose(eb.rail(k, w), want, rtol=1e-3)
+
+
+def test_critical_speed_limit_of_the_timoshenko_rail():
+    # the least phase speed of the flexural branch: 2829.4 km/h against Euler-Bernoulli's
+    # (4 k EI / m^2)^(1/4) = 2903.1 km/h, which its G -> oo limit gives back (1e-9)
+    from hsrdyna.model.limits import critical_speed_kmh
+
+    over = {**TIMO, "track.mesh.fine_element_size": 0.1}
+    eb = critical_speed_kmh(hsrdyna.load_config())
+    timo = critical_speed_kmh(hsrdyna.load_config(overrides=over))
+    lim = critical_speed_kmh(hsrdyna.load_config(overrides={**over, "track.rail.area": 7.687e9}))
+    assert abs(lim / eb - 1) < 1e-9
+    assert 0.96 < timo / eb < 0.985

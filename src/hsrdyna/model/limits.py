@@ -28,7 +28,7 @@ import numpy as np
 from hsrdyna.config.loader import Config
 from hsrdyna.errors import ConfigError, ConfigTypeError
 from hsrdyna.physics.contact import hertz_constant, linearised_stiffness
-from hsrdyna.physics.timoshenko import bending_wavenumber
+from hsrdyna.physics.timoshenko import bending_wavenumber, dispersion_frequencies
 from hsrdyna.physics.track import timoshenko_rail
 from hsrdyna.physics.vehicle import WHEEL_DOFS, half_vehicle
 from hsrdyna.units import KMH_PER_M_PER_S
@@ -115,9 +115,15 @@ def case_values(
 
 
 def critical_speed_kmh(cfg: Config) -> float:
-    """The track's critical speed ``(4 k EI / m^2)^(1/4)`` [km/h]."""
+    """The track's critical speed ``(4 k EI / m^2)^(1/4)`` [km/h]; a Timoshenko rail: the
+    least phase speed ``omega(k) / k`` of its flexural branch on the foundation."""
     rail, foundation = cfg.track.rail, cfg.track.foundation
     v_cr = (4 * foundation.stiffness * rail.bending_stiffness / rail.mass_per_length**2) ** 0.25
+    if rail.beam == "timoshenko":
+        beta = (foundation.stiffness / (4 * rail.bending_stiffness)) ** 0.25
+        k = beta * np.geomspace(0.25, 4.0, 2001)
+        w = dispersion_frequencies(k, timoshenko_rail(rail), foundation.stiffness)[0]
+        v_cr = float(np.min(w / k))
     return v_cr * KMH_PER_M_PER_S
 
 
