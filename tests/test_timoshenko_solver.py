@@ -290,3 +290,24 @@ def test_critical_speed_limit_of_the_timoshenko_rail():
     lim = critical_speed_kmh(hsrdyna.load_config(overrides={**over, "track.rail.area": 7.687e9}))
     assert abs(lim / eb - 1) < 1e-9
     assert 0.96 < timo / eb < 0.985
+
+
+@pytest.mark.parametrize("support", ["continuous", "discrete"])
+def test_assembled_track_tends_to_the_euler_bernoulli_one(support):
+    # the solver's assembly (assemble_track: rail + pads, sleepers, ballast) with G -> oo,
+    # rho I -> 0 equals the Euler-Bernoulli track DOF for DOF (1e-9), and the real rail's not
+    over = {**TIMO, "track.support": support, "track.mesh.fine_element_size": 0.1}
+    over["solver.reinjection_interval"] = 1.2
+    timo = hsrdyna.load_config(overrides=over)
+    lim = timo.replace({"track.rail.area": 7.687e15})
+    eb = timo.replace({"track.rail.beam": "euler_bernoulli"})
+    mesh = discrete_fixed_mesh(0.0, 6.0, 0.1, timo.track.sleepers)
+    a, _ = assemble_track(mesh, eb.track)
+    b, _ = assemble_track(mesh, lim.track)
+    c, _ = assemble_track(mesh, timo.track)
+    for name in ("M", "C", "K"):
+        x, y = getattr(a, name), getattr(b, name)
+        assert x.shape == y.shape
+        assert np.abs(x - y).max() <= 1e-9 * np.abs(x).max(), name
+    assert np.abs(c.K - a.K).max() > 0.01 * np.abs(a.K).max()
+    assert np.abs(c.M - a.M).max() > 1e-4 * np.abs(a.M).max()
