@@ -311,3 +311,33 @@ def test_assembled_track_tends_to_the_euler_bernoulli_one(support):
         assert np.abs(x - y).max() <= 1e-9 * np.abs(x).max(), name
     assert np.abs(c.K - a.K).max() > 0.01 * np.abs(a.K).max()
     assert np.abs(c.M - a.M).max() > 1e-4 * np.abs(a.M).max()
+
+
+def test_time_domain_against_the_wavenumber_domain_steady_state():
+    # an independent Timoshenko solution: the linear steady state (residues of the moving
+    # harmonic load, steady.analytic) against the time-domain run at a small amplitude
+    # (0.01 mm, linear contact), the force amplitude fitted at the excitation frequency over
+    # the second half of a 30 m rough zone. Measured: leading wheels -0.05 %, trailing
+    # -0.69 % (Euler-Bernoulli on the same mesh: +0.01 % and -0.89 %)
+    from hsrdyna.steady.coupled import linear_steady_state
+
+    over = {**TIMO, "track.mesh.fine_element_size": 0.1, "irregularity.rough_length": 30.0}
+    cfg = hsrdyna.load_config(overrides={**over, "solver.time_step": 2e-5})
+    v, lam, a = 200.0, 0.3, 0.01
+    steady = linear_steady_state(cfg, v, lam, a)
+    m = build_model(cfg, v, lam, a)
+    r = integrate(m)
+    x = v / 3.6 * r.time
+    z0 = cfg.irregularity.rough_start
+    z1 = z0 + cfg.irregularity.rough_length
+    om = 2 * np.pi * v / 3.6 / lam
+    amp = []
+    for j, d in enumerate(m.vehicle.wheel_offsets):
+        sel = (x + d > 0.5 * (z0 + z1)) & (x + d < z1 - 1.0)
+        t = r.time[sel]
+        basis = np.stack([np.sin(om * t), np.cos(om * t), np.ones_like(t)], axis=1)
+        c = np.linalg.lstsq(basis, r.contact_force[sel, j], rcond=None)[0]
+        amp.append(np.hypot(c[0], c[1]))
+    err = np.array(amp) / steady.force_amplitude - 1
+    assert np.all(np.abs(err[[0, 2]]) < 0.002)
+    assert np.all(np.abs(err[[1, 3]]) < 0.012)
