@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from hsrdyna.physics.track import rail_dynamic_stiffness
 from hsrdyna.soil.strip import Flexibility
 from hsrdyna.soil.wavenumber import WavenumberGrid
 
@@ -191,7 +192,7 @@ class TrackOnSoil:
             track_mass_per_length=float(track_mass_per_length),
             track_width=float(track_width),
             soil=_as_soil(soil) if flexibility is None else soil,
-            rail_stiffness=rail_stiffness,
+            rail_stiffness=rail_stiffness or rail_dynamic_stiffness(rail),
             flexibility=flexibility,
             grid=WavenumberGrid() if grid is None else grid,
         )
