@@ -1,6 +1,8 @@
 # hsrdyna parametric study: speed x wavelength x amplitude (x any config key of study.axes)
 # -> one NetCDF per case -> DAF table, summary and Figures 3-6. How to run it, rerun
 # semantics, batching and what to do after a crash: docs/workflow.md.
+import sys
+
 from snakemake.utils import min_version, validate
 
 from hsrdyna.study import workflow_config_data
@@ -20,6 +22,7 @@ _CONFIG = workflow_config_data(
     workflow.config_settings.configfiles,
     workflow.config_settings.config,
     workflow.config_settings.replace_workflow_config,
+    sys.argv,
 )
 config.clear()
 config.update(_CONFIG)

@@ -26,9 +26,12 @@ The domain modules never import this package.
 
 from __future__ import annotations
 
+import argparse
 import logging
+import os
 import sys
 from collections.abc import Sequence
+from typing import Any
 
 from hsrdyna.cli import common, docs, ground, profile, run, steady, study, verify
 from hsrdyna.cli.common import Parser, UsageError
@@ -48,6 +51,19 @@ def build_parser() -> Parser:
         description="Dynamic wheel-rail forces of a high-speed train on an irregular track.",
     )
     parser.add_argument("--version", action="version", version=f"hsrdyna {__version__}")
+    _add_verbosity(parser, default=0)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
+    sub.required = True
+    for group in _GROUPS:
+        group.register(sub)
+    for subparser in set(sub.choices.values()):  # -q and -v after the subcommand too
+        _add_verbosity(subparser, default=argparse.SUPPRESS)
+    return parser
+
+
+def _add_verbosity(parser: argparse.ArgumentParser, default: Any) -> None:
+    """``-q``/``-v`` (one of them): on the main parser with the default 0, on every subcommand
+    with no default, so that the option counts wherever it stands."""
     loud = parser.add_mutually_exclusive_group()
     loud.add_argument(
         "-q",
@@ -55,7 +71,7 @@ def build_parser() -> Parser:
         action="store_const",
         const=-1,
         dest="verbosity",
-        default=0,
+        default=default,
         help="no status lines on stderr (warnings and errors only)",
     )
     loud.add_argument(
@@ -64,13 +80,34 @@ def build_parser() -> Parser:
         action="store_const",
         const=1,
         dest="verbosity",
+        default=default,
         help="debug messages on stderr",
     )
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
-    sub.required = True
-    for group in _GROUPS:
-        group.register(sub)
-    return parser
+
+
+def _check_option_order(argv: Sequence[str], commands: Sequence[str]) -> None:
+    """An option of the subcommands given before the subcommand: say where it belongs.
+
+    Raises
+    ------
+    UsageError
+        For e.g. ``hsrdyna --config my.yaml run ...``.
+    """
+    for i, item in enumerate(argv):
+        if item in commands or item == "--":
+            return
+        name = item.split("=", 1)[0]
+        if name.startswith("--") and not any(g.startswith(name) for g in _GLOBAL_OPTIONS):
+            following = [c for c in argv[i + 1 :] if c in commands]
+            where = f"hsrdyna {following[0]} {name} ..." if following else f"hsrdyna COMMAND {name}"
+            raise UsageError(
+                f"hsrdyna: {name} belongs after the subcommand ({where}); only -q, -v, "
+                "--version and --help come before it"
+            )
+
+
+#: The options of ``hsrdyna`` itself (the others belong to a subcommand).
+_GLOBAL_OPTIONS = ("--quiet", "--verbose", "--version", "--help")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -85,9 +122,17 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     handler: logging.Handler | None = None
     try:
-        args = build_parser().parse_args(argv)
+        parser = build_parser()
+        argv = list(sys.argv[1:] if argv is None else argv)
+        _check_option_order(argv, _commands(parser))
+        args = parser.parse_args(argv)
         handler = common.configure_logging(args.verbosity)
-        return int(args.func(args) or 0)
+        code = int(args.func(args) or 0)
+        sys.stdout.flush()  # a closed pipe (``| head``) shows here, not at exit
+        return code
+    except BrokenPipeError:
+        _silence_stdout()
+        return 141  # the reader went away (``| head``): as a shell reports SIGPIPE
     except (UsageError, ConfigError) as exc:
         print(f"hsrdyna: error: {_one_line(exc)}", file=sys.stderr)
         return 2
@@ -103,6 +148,23 @@ def main(argv: Sequence[str] | None = None) -> int:
             log.removeHandler(handler)
             log.setLevel(logging.NOTSET)
             log.propagate = True
+
+
+def _commands(parser: argparse.ArgumentParser) -> list[str]:
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return list(action.choices)
+    return []
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null, so that Python's flush at exit finds no closed pipe (the
+    recipe of the Python docs' note on SIGPIPE)."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
 
 
 def _one_line(exc: BaseException) -> str:

@@ -118,7 +118,13 @@ def parse_set(items: Sequence[str] | None) -> dict[str, str]:
 
 def add_config_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the shared ``--config FILE`` and ``--set KEY=VALUE`` options."""
-    parser.add_argument("--config", metavar="FILE", help="YAML config (default: built-in)")
+    parser.add_argument(
+        "--config",
+        metavar="FILE",
+        action="append",
+        default=[],
+        help="YAML config (default: built-in); several combine in order, later keys winning",
+    )
     parser.add_argument(
         "--set",
         metavar="KEY=VALUE",
@@ -186,7 +192,10 @@ def config_from_args(args: argparse.Namespace) -> Config:
     """The validated Config named by ``--config``/``--set``."""
     from hsrdyna.config.loader import load_config
 
-    return load_config(args.config, parse_set(args.set))
+    files = args.config
+    if isinstance(files, str):  # a Namespace built by hand, with one file
+        files = [files]
+    return load_config(list(files) if files else None, parse_set(args.set))
 
 
 def output_path(path: str | Path | None, option: str) -> Path | None:

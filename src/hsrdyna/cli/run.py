@@ -24,7 +24,7 @@ from hsrdyna.cli.common import (
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["register", "format_table", "case_summary"]
+__all__ = ["register", "format_table", "case_summary", "train_header"]
 
 
 def _case_text(ds: xr.Dataset) -> str:
@@ -43,11 +43,50 @@ def _case_text(ds: xr.Dataset) -> str:
     return text
 
 
+def _vehicle_text(vehicle: dict[str, Any]) -> str:
+    """``the paper's car (car body 24 t)`` for the default vehicle, else its masses."""
+    from hsrdyna.config.loader import default_config_dict
+
+    body = f"car body {vehicle['car_body_mass'] / 1e3:g} t"
+    if vehicle == default_config_dict()["vehicle"]:
+        return f"the default vehicle, the paper's car ({body})"
+    return (
+        f"{body}, wheelset {vehicle['wheelset_mass'] / 1e3:g} t, bogie centres "
+        f"{2 * vehicle['bogie_half_distance']:g} m apart"
+    )
+
+
+def train_header(ds: xr.Dataset) -> str:
+    """The second header line of ``hsrdyna run``: the vehicle, the number of cars and the
+    track's support, from the configuration the case file records."""
+    from hsrdyna.config.yamlio import read_yaml
+
+    cfg = read_yaml(str(ds.attrs.get("config", "")) or "{}") or {}
+    if "vehicle" not in cfg or "track" not in cfg:
+        return "vehicle, support: not recorded"
+    n_cars = int(ds.attrs.get("cars", cfg.get("train", {}).get("cars", 1)))
+    vehicles = cfg.get("train", {}).get("vehicles") or []
+    cars = f"{n_cars} car" + ("s" if n_cars > 1 else "")
+    if vehicles:
+        vehicle = f"{len(vehicles)} vehicles of their own (train.vehicles)"
+    else:
+        vehicle = _vehicle_text(cfg["vehicle"])
+    track = cfg["track"]
+    support = str(track.get("support", "continuous"))
+    if support == "discrete":
+        support += f" (sleepers {track['sleepers']['spacing']:g} m apart)"
+    if track.get("sections"):
+        support += f", {len(track['sections'])} track section(s)"
+    return f"train of {cars}: {vehicle}; support {support}"
+
+
 def format_table(ds: xr.Dataset) -> str:
-    """The per-wheel table printed by ``hsrdyna run``."""
+    """The per-wheel table printed by ``hsrdyna run``: a header with the case, the mode and
+    time step, then the vehicle, the number of cars and the support; one line per wheel."""
     lines = [
         f"V = {ds.attrs['speed_kmh']:g} km/h, {_case_text(ds)}  (mode {ds.attrs['mode']}, "
         f"dt = {ds.attrs['time_step_s']:g} s)",
+        train_header(ds),
         f"{'wheel':>5} {'P0 [kN]':>9} {'max f [kN]':>11} {'min f [kN]':>11} {'DAF':>7} "
         f"{'loss [%]':>9}",
     ]

@@ -15,7 +15,7 @@ import copy
 import dataclasses
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields
 from functools import cache
 from importlib import resources
@@ -420,15 +420,18 @@ def _validate_partial(data: dict[str, Any], prefix: list[str] | None = None) -> 
 
 
 def load_config(
-    path: str | Path | None = None, overrides: Mapping[str, Any] | None = None
+    path: str | Path | Sequence[str | Path] | None = None,
+    overrides: Mapping[str, Any] | None = None,
 ) -> Config:
     """Load, validate and freeze a configuration.
 
     Parameters
     ----------
-    path : str or Path, optional
+    path : str or Path or list of them, optional
         YAML file; ``None`` gives the defaults (docs/model.md §8). Keys left out of the file
-        take their defaults.
+        take their defaults. A list of files combines them in order, as Snakemake combines
+        its ``--configfile`` files: nested sections key by key, a later file's value (lists
+        included) replacing an earlier one's.
     overrides : mapping, optional
         Dotted keys to values, applied after the file (``{"solver.mode": "fixed"}``).
 
@@ -442,8 +445,20 @@ def load_config(
         For an unknown key, a wrong type, a value out of range, NaN/inf or inconsistent values;
         the message names the dotted key, the value and what is allowed.
     """
-    data: Any = None
     overrides = _check_overrides_type(overrides)
+    if isinstance(path, list | tuple):
+        data: Any = {}
+        for one in path:  # several files combine in order, later keys winning
+            part = _read_config_file(one)
+            if part is not None:
+                _merge(data, part)
+        return config_from_dict(data, overrides)
+    return config_from_dict(_read_config_file(path), overrides)
+
+
+def _read_config_file(path: Any) -> Any:
+    """The data of one config file given to :func:`load_config` (None for no file)."""
+    data: Any = None
     if path is not None:
         if isinstance(path, Mapping):
             raise ConfigTypeError(
@@ -464,4 +479,4 @@ def load_config(
                 f"config file {path}: expected a mapping of sections (vehicle:, track:, ...) at "
                 f"the top level, got {type(data).__name__}"
             )
-    return config_from_dict(data, overrides)
+    return data

@@ -12,6 +12,7 @@ every other value (lists included) is replaced. A file then means the same in bo
 from __future__ import annotations
 
 import copy
+import os
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
@@ -19,7 +20,12 @@ from typing import Any
 from hsrdyna.config.yamlio import read_yaml
 from hsrdyna.errors import ConfigError
 
-__all__ = ["merge_config_data", "read_config_files", "workflow_config_data"]
+__all__ = [
+    "merge_config_data",
+    "read_config_files",
+    "workflow_config_data",
+    "configfiles_in_argv",
+]
 
 
 def merge_config_data(base: Mapping[str, Any], update: Mapping[str, Any]) -> dict[str, Any]:
@@ -79,6 +85,7 @@ def workflow_config_data(
     cli_configfiles: Iterable[str | Path],
     cli_config: Mapping[str, Any] | None = None,
     replace_workflow_config: bool = False,
+    argv: Iterable[str] | None = None,
 ) -> dict[str, Any]:
     """The workflow's config as the package reads it.
 
@@ -93,8 +100,13 @@ def workflow_config_data(
         The ``--config KEY=VALUE`` settings, applied last (Snakemake has parsed them).
     replace_workflow_config : bool
         Snakemake's ``--replace-workflow-config``: the Snakefile's configfile is dropped.
+    argv : iterable of str, optional
+        Snakemake's command line (``sys.argv``): a repeated ``--configfile`` option, of which
+        Snakemake keeps only the last, then counts in full (:func:`all_cli_configfiles`).
     """
     cli = [Path(p) for p in cli_configfiles]
+    if argv is not None:
+        cli = all_cli_configfiles(cli, argv)
     cli_set = {p.resolve() for p in cli}
     own = [Path(p) for p in configfiles if Path(p).resolve() not in cli_set]
     files = cli if replace_workflow_config else [*own, *cli]
@@ -102,3 +114,55 @@ def workflow_config_data(
     if cli_config:
         data = merge_config_data(data, cli_config)
     return data
+
+
+#: Snakemake's options that name config files (``nargs="+"``).
+_CONFIGFILE_OPTIONS = ("--configfile", "--configfiles")
+
+
+def configfiles_in_argv(argv: Iterable[str]) -> list[Path]:
+    """Every config file named by ``--configfile`` on a Snakemake command line, in order.
+
+    Snakemake's own parser keeps only the last ``--configfile`` option when it is repeated
+    (``--configfile a.yaml --configfile b.yaml`` drops ``a.yaml``; ``--configfile a.yaml
+    b.yaml`` keeps both); the Snakefile reads them all from the command line with this, so that
+    repeated options combine in order, later keys winning, as ``hsrdyna --config`` does.
+    """
+    files: list[Path] = []
+    taking = False
+    for item in argv:
+        name, eq, value = item.partition("=")
+        if name in _CONFIGFILE_OPTIONS:
+            taking = not eq
+            if eq:
+                files.append(Path(value))
+            continue
+        if taking and not item.startswith("-"):
+            files.append(Path(item))
+        else:
+            taking = False
+    return files
+
+
+def all_cli_configfiles(kept: Iterable[str | Path], argv: Iterable[str]) -> list[Path]:
+    """The ``--configfile`` files of the command line: ``argv``'s when Snakemake kept only the
+    last of several options (``kept`` is then their tail), else ``kept`` itself."""
+    kept = [Path(p) for p in kept]
+    given = configfiles_in_argv(argv)
+    if not kept or len(given) <= len(kept):
+        return kept
+    # Snakemake made its files absolute against the directory it was started in (before any
+    # ``-d``): find that directory from the last file, and the others' paths with it
+    last = given[-1]
+    starts = [d for d in kept[-1].parents if not last.is_absolute() and d / last == kept[-1]]
+    starts += [Path(os.environ["PWD"])] if os.environ.get("PWD") else []
+    starts.append(Path.cwd())
+    for start in starts:
+        full = [p if p.is_absolute() else start / p for p in given]
+        if full[len(full) - len(kept) :] == kept and all(p.is_file() for p in full):
+            return full
+    raise ConfigError(
+        f"--configfile given {len(given)} times: Snakemake keeps only the last, and the "
+        "earlier files could not be located from here; give them to one option, "
+        "--configfile a.yaml b.yaml (they combine in order, later keys winning)"
+    )

@@ -1,0 +1,160 @@
+"""Issue 23, a new user's first hour: several ``--config`` files combine in order, global
+options anywhere, ``| head`` without a traceback, the run header names the train and support."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from hsrdyna.cli import main
+from hsrdyna.config.loader import load_config
+from hsrdyna.study.configfiles import all_cli_configfiles, configfiles_in_argv
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = ROOT / "tests" / "data" / "tiny.yaml"
+#: a quick case: a short run on the continuous track
+QUICK = [
+    "--set",
+    "scenario.run_out=1.0",
+    "--set",
+    "irregularity.rough_length=2.0",
+    "--set",
+    "solver.time_step=2e-4",
+]
+
+
+def _env() -> dict[str, str]:
+    return {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+
+
+def _write(path: Path, text: str) -> Path:
+    path.write_text(text)
+    return path
+
+
+@pytest.fixture
+def two_files(tmp_path):
+    first = _write(
+        tmp_path / "first.yaml",
+        "train: {cars: 2}\ntrack: {foundation: {stiffness: 8.0e+7, damping: 1.0e+5}}\n",
+    )
+    second = _write(tmp_path / "second.yaml", "track: {foundation: {stiffness: 9.0e+7}}\n")
+    return first, second
+
+
+def test_load_config_combines_files_in_order_later_keys_winning(two_files):
+    first, second = two_files
+    cfg = load_config([first, second])
+    assert cfg.train.cars == 2  # only in the first file: kept
+    assert cfg.track.foundation.stiffness == 9.0e7  # in both: the later wins
+    assert cfg.track.foundation.damping == 1.0e5  # nested sections merged key by key
+    assert load_config([second, first]).track.foundation.stiffness == 8.0e7
+    assert load_config([first]) == load_config(first)
+
+
+def test_cli_two_configs_both_count(two_files, capsys):
+    first, second = two_files
+    code = main(
+        ["run", "--config", str(first), "--config", str(second), "--speed-kmh", "200"]
+        + ["--wavelength-m", "1", "--amplitude-mm", "0.5", *QUICK]
+    )
+    out = capsys.readouterr().out
+    assert code == 0
+    header = out.splitlines()[1]
+    assert "train of 2 cars" in header and "support continuous" in header, out
+    assert len([line for line in out.splitlines() if line.strip()[:1].isdigit()]) == 8
+
+
+def test_run_header_names_vehicle_support_and_cars(capsys):
+    code = main(
+        ["run", "--speed-kmh", "200", "--wavelength-m", "1", "--amplitude-mm", "0.5", *QUICK]
+        + ["--set", "vehicle.car_body_mass=30000"]
+    )
+    header = capsys.readouterr().out.splitlines()[1]
+    assert code == 0
+    assert header.startswith("train of 1 car: car body 30 t"), header
+    assert "support continuous" in header
+
+
+def test_repeated_configfile_on_a_snakemake_command_line():
+    argv = ["snakemake", "-n", "--configfile", "a.yaml", "b.yaml", "--configfile=c.yaml", "-p"]
+    assert configfiles_in_argv(argv) == [Path("a.yaml"), Path("b.yaml"), Path("c.yaml")]
+    start = Path("/somewhere")
+    kept = [start / "c.yaml"]
+    assert all_cli_configfiles(kept, ["snakemake", "--configfile", "c.yaml"]) == kept
+
+
+def test_snakemake_repeated_configfile_combines_in_order(tmp_path):
+    named = _write(tmp_path / "named.yaml", "study: {name: multi_cfg, speeds_kmh: [150]}\n")
+    speed = _write(tmp_path / "speed.yaml", "study: {speeds_kmh: [250]}\n")
+    cmd = [sys.executable, "-m", "snakemake", "-n", "-s", str(ROOT / "Snakefile")]
+    cmd += ["-d", str(tmp_path / "wd")]
+    for f in (TINY, named, speed):
+        cmd += ["--configfile", str(f)]
+    proc = subprocess.run(
+        cmd, capture_output=True, text=True, cwd=ROOT, env=_env(), timeout=300, check=False
+    )
+    text = proc.stdout + proc.stderr
+    assert proc.returncode == 0, text
+    assert "results/multi_cfg/cases/speed_kmh~250" in text  # both the name and the speed
+    assert "speed_kmh~150" not in text  # the later file won
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["-q", "run"],
+        ["run", "-q"],
+        ["run", "--quiet"],
+    ],
+)
+def test_quiet_before_or_after_the_subcommand(argv, tmp_path, capsys):
+    out = tmp_path / "case.nc"
+    code = main(
+        [*argv, "--speed-kmh", "200", "--wavelength-m", "1", "--amplitude-mm", "0.5", *QUICK]
+        + ["--output", str(out)]
+    )
+    assert code == 0 and out.is_file()
+    assert "wrote" not in capsys.readouterr().err
+
+
+def test_verbose_after_the_subcommand(capsys):
+    from hsrdyna.cli import build_parser
+
+    assert build_parser().parse_args(["critical-speed", "-v"]).verbosity == 1
+    assert build_parser().parse_args(["-v", "critical-speed"]).verbosity == 1
+    assert build_parser().parse_args(["critical-speed"]).verbosity == 0
+
+
+@pytest.mark.parametrize("option", ["--config", "--set", "--json", "--output=x.nc"])
+def test_subcommand_option_before_the_subcommand_says_where_it_belongs(option, capsys):
+    code = main([option, "value", "run", "--speed-kmh", "200"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2
+    assert len(err.splitlines()) == 1
+    name = option.split("=")[0]
+    assert f"{name} belongs after the subcommand (hsrdyna run {name} ...)" in err, err
+
+
+@pytest.mark.parametrize(
+    "args",
+    [["critical-speed", "--json"], ["config-reference"], ["-q", "critical-speed", "--json"]],
+)
+def test_head_closing_the_pipe_prints_no_traceback(args):
+    cmd = [sys.executable, "-m", "hsrdyna.cli", *args]
+    shell = " ".join(cmd) + " | head -c 10"
+    proc = subprocess.run(
+        ["bash", "-c", shell + "; exit ${PIPESTATUS[0]}"],
+        capture_output=True,
+        text=True,
+        env=_env(),
+        timeout=120,
+        check=False,
+    )
+    assert len(proc.stdout) == 10
+    assert "Traceback" not in proc.stderr and "BrokenPipe" not in proc.stderr, proc.stderr
+    assert proc.returncode in (0, 141)
