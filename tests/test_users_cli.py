@@ -158,3 +158,82 @@ def test_head_closing_the_pipe_prints_no_traceback(args):
     assert len(proc.stdout) == 10
     assert "Traceback" not in proc.stderr and "BrokenPipe" not in proc.stderr, proc.stderr
     assert proc.returncode in (0, 141)
+
+
+# ---- item 1: --set track.support=discrete alone runs ---------------------------------------
+@pytest.mark.parametrize(
+    ("spacing", "fine", "reinjection"),
+    [(0.6, 0.2, 1.2), (0.65, 0.65 / 3, 1.3), (0.5, 0.25, 1.0), (0.2, 0.2, 1.0)],
+)
+def test_discrete_support_alone_chooses_the_mesh(spacing, fine, reinjection, caplog):
+    import logging
+
+    with caplog.at_level(logging.INFO, logger="hsrdyna"):
+        cfg = load_config(
+            None, {"track.support": "discrete", "track.sleepers.spacing": str(spacing)}
+        )
+    assert cfg.track.mesh.fine_element_size == pytest.approx(fine, rel=1e-12)
+    assert cfg.track.mesh.fine_element_size <= 0.25
+    assert cfg.solver.reinjection_interval == pytest.approx(reinjection, rel=1e-12)
+    if fine != 0.25 or reinjection != 1.0:
+        assert "unset keys follow the support" in caplog.text
+
+
+def test_discrete_support_explicit_values_are_still_checked():
+    from hsrdyna.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="track.mesh.fine_element_size' = 0.25"):
+        load_config(None, {"track.support": "discrete", "track.mesh.fine_element_size": 0.25})
+    with pytest.raises(ConfigError, match="solver.reinjection_interval' = 1 m"):
+        load_config(None, {"track.support": "discrete", "solver.reinjection_interval": 1.0})
+    # explicit values that fit are kept as given
+    cfg = load_config(
+        None,
+        {
+            "track.support": "discrete",
+            "track.mesh.fine_element_size": 0.3,
+            "solver.reinjection_interval": 0.6,
+        },
+    )
+    assert (cfg.track.mesh.fine_element_size, cfg.solver.reinjection_interval) == (0.3, 0.6)
+    # the continuous track keeps its defaults
+    cfg = load_config(None, {})
+    assert (cfg.track.mesh.fine_element_size, cfg.solver.reinjection_interval) == (0.25, 1.0)
+
+
+def test_discrete_support_from_a_config_file(tmp_path):
+    f = _write(tmp_path / "d.yaml", "track:\n  support: discrete\n")
+    cfg = load_config(f)
+    assert cfg.track.mesh.fine_element_size == pytest.approx(0.2)
+
+
+def test_cli_discrete_alone_with_random_track_runs_and_says_what_was_chosen(capsys):
+    code = main(
+        ["run", "--set", "track.support=discrete", "--set", "irregularity.kind=random"]
+        + ["--set", "scenario.run_out=1", "--set", "solver.time_step=2e-4", "--speed-kmh", "300"]
+    )
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    assert "track.mesh.fine_element_size = 0.2 m" in captured.err
+    assert "solver.reinjection_interval = 1.2 m" in captured.err
+    assert "support discrete" in captured.out
+
+
+def test_snakemake_discrete_alone(tmp_path):
+    disc = _write(tmp_path / "disc.yaml", "track: {support: discrete}\nstudy: {name: d_only}\n")
+    cmd = [sys.executable, "-m", "snakemake", "-n", "-s", str(ROOT / "Snakefile")]
+    cmd += ["-d", str(tmp_path / "wd"), "--configfile", str(TINY), str(disc)]
+    proc = subprocess.run(
+        cmd, capture_output=True, text=True, cwd=ROOT, env=_env(), timeout=300, check=False
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "results/d_only/cases/" in proc.stdout + proc.stderr
+    # a value the user's file gives is checked there too
+    bad = _write(
+        tmp_path / "bad.yaml", "track: {support: discrete, mesh: {fine_element_size: 0.25}}\n"
+    )
+    proc = subprocess.run(
+        [*cmd, str(bad)], capture_output=True, text=True, cwd=ROOT, env=_env(), timeout=300
+    )
+    assert proc.returncode != 0
+    assert "track.mesh.fine_element_size" in proc.stdout + proc.stderr

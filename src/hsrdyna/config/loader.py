@@ -393,10 +393,80 @@ def config_from_dict(
     if overrides:
         apply_overrides(merged, overrides)
     _validate(merged)
+    _follow_support(merged, _given_keys(data, overrides))
     _resolve_train_vehicles(merged)
     cfg = Config(**{name: _build(cls, merged[name]) for name, cls in _SECTION_TYPES.items()})
     _check_consistency(cfg)
     return cfg
+
+
+#: The mesh keys whose default follows the support: on discrete track, left unset, they are
+#: chosen to fit the sleepers (:func:`_follow_support`).
+SUPPORT_MESH_KEYS = ("track.mesh.fine_element_size", "solver.reinjection_interval")
+
+
+def _given_keys(data: Any, overrides: Mapping[str, Any]) -> set[str]:
+    """The dotted keys the user gave: in the partial ``data`` and in ``overrides`` (a
+    section given as a mapping counts key by key; a section given whole as None, all of it)."""
+    given: set[str] = set()
+
+    def walk(node: Any, prefix: str) -> None:
+        if isinstance(node, Mapping):
+            for key, value in node.items():
+                walk(value, f"{prefix}{key}.")
+        else:
+            given.add(prefix.rstrip("."))
+
+    walk(data or {}, "")
+    for key, value in overrides.items():
+        if isinstance(value, str):
+            value = _parse_override_value(str(key), value)
+        walk(value, f"{key}.") if isinstance(value, Mapping) else given.add(str(key))
+    return given
+
+
+def _follow_support(merged: dict[str, Any], given: set[str]) -> None:
+    """On discrete track (``track.support: discrete``), the mesh keys the user left unset
+    follow the sleepers: ``track.mesh.fine_element_size`` the largest element <= its default
+    that divides ``track.sleepers.spacing`` (a rail node at every sleeper), and
+    ``solver.reinjection_interval`` the whole number of sleeper bays nearest its default
+    (at least one). A value set explicitly is kept, and checked. What was chosen is logged
+    (a status line of the command line)."""
+    if merged["track"]["support"] != "discrete":
+        return
+    defaults = default_config_dict()
+    spacing = float(merged["track"]["sleepers"]["spacing"])
+    chosen = []
+    mesh, solver = merged["track"]["mesh"], merged["solver"]
+    if "track.mesh.fine_element_size" not in given and not _divides(
+        mesh["fine_element_size"], spacing
+    ):
+        h0 = float(defaults["track"]["mesh"]["fine_element_size"])
+        n = max(1, math.ceil(spacing / h0 - 1e-9))
+        mesh["fine_element_size"] = float(f"{spacing / n:.12g}")
+        chosen.append(f"track.mesh.fine_element_size = {spacing / n:.6g} m ({n} per bay)")
+    if "solver.reinjection_interval" not in given and not _divides(
+        spacing, solver["reinjection_interval"]
+    ):
+        r0 = float(defaults["solver"]["reinjection_interval"])
+        n = max(1, round(r0 / spacing))
+        solver["reinjection_interval"] = float(f"{n * spacing:.12g}")
+        chosen.append(f"solver.reinjection_interval = {n * spacing:.6g} m ({n} sleeper bays)")
+    if chosen:
+        import logging
+
+        logging.getLogger("hsrdyna").info(
+            "track.support = 'discrete' with sleepers %.6g m apart: %s (unset keys follow the "
+            "support; set them to choose)",
+            spacing,
+            ", ".join(chosen),
+        )
+
+
+def _divides(part: float, whole: float) -> bool:
+    """``whole`` is a whole multiple (>= 1) of ``part``."""
+    ratio = whole / part
+    return round(ratio) >= 1 and abs(ratio - round(ratio)) <= 1e-9 * max(1.0, ratio)
 
 
 def _validate_partial(data: dict[str, Any], prefix: list[str] | None = None) -> None:

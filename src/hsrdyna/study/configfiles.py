@@ -113,7 +113,31 @@ def workflow_config_data(
     data = read_config_files(files)
     if cli_config:
         data = merge_config_data(data, cli_config)
+    if not replace_workflow_config:
+        user = merge_config_data(read_config_files(cli), cli_config or {})
+        _unset_shipped_defaults(data, user)
     return data
+
+
+def _unset_shipped_defaults(data: dict[str, Any], user: Mapping[str, Any]) -> None:
+    """Leave unset the keys whose default follows the support
+    (:data:`hsrdyna.config.loader.SUPPORT_MESH_KEYS`) when only the Snakefile's own config
+    file gives them, at their schema default: they then follow ``track.support`` as they do
+    for ``hsrdyna run``, and a value the user's files or ``--config`` give is kept."""
+    from hsrdyna.config.loader import SUPPORT_MESH_KEYS, default_config_dict
+
+    defaults = default_config_dict()
+    for dotted in SUPPORT_MESH_KEYS:
+        *parents, last = dotted.split(".")
+        node, mine, default = data, user, defaults
+        for part in parents:
+            node = node.get(part) if isinstance(node, dict) else None
+            mine = mine.get(part) if isinstance(mine, Mapping) else None
+            default = default[part]
+        if not isinstance(node, dict) or last not in node:
+            continue
+        if (not isinstance(mine, Mapping) or last not in mine) and node[last] == default[last]:
+            del node[last]
 
 
 #: Snakemake's options that name config files (``nargs="+"``).
