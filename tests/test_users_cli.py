@@ -4,6 +4,7 @@ options anywhere, ``| head`` without a traceback, the run header names the train
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -237,3 +238,116 @@ def test_snakemake_discrete_alone(tmp_path):
     )
     assert proc.returncode != 0
     assert "track.mesh.fine_element_size" in proc.stdout + proc.stderr
+
+
+# ---- item 11: physically impossible input refused with the reason -------------------------
+@pytest.mark.parametrize(
+    ("overrides", "fragment"),
+    [
+        (
+            {"irregularity.wheel_flats": "[{wheel: 1, length: 0.95, first_contact: 30}]"},
+            "wheel_flats[0].length' = 0.95 m: a flat is a chord",
+        ),
+        (
+            {
+                "vehicle.wheel_radius": "0.3",
+                "irregularity.wheel_flats": "[{wheel: 2, length: 0.6, first_contact: 30}]",
+            },
+            "diameter 2R = 0.6 m",
+        ),
+        (
+            {"track.support": "discrete", "track.sleepers.pad_stiffness": "0"},
+            "'track.sleepers.pad_stiffness' = 0: the rail rests on nothing",
+        ),
+        (
+            {"track.support": "discrete", "track.sleepers.ballast_stiffness": "0"},
+            "'track.sleepers.ballast_stiffness' = 0: the sleepers rest on nothing",
+        ),
+        (
+            {"track.support": "discrete", "track.sleepers.subgrade_stiffness": "0"},
+            "subgrade_stiffness' = 0: the ballast masses rest on nothing",
+        ),
+        (
+            {"irregularity.kind": "random", "irregularity.random.taper": "0"},
+            "'irregularity.random.taper' = 0: the random zone would start and end with a step",
+        ),
+        (
+            {"train.cars": "2", "train.car_length": "21.7"},
+            "not longer than the wheelbase span",
+        ),
+    ],
+)
+def test_impossible_input_is_refused_with_the_reason(overrides, fragment, capsys):
+    from hsrdyna.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=re.escape(fragment)):
+        load_config(None, overrides)
+    sets = [a for k, v in overrides.items() for a in ("--set", f"{k}={v}")]
+    code = main(["run", *sets, "--speed-kmh", "200", "--wavelength-m", "1", "--amplitude-mm", "1"])
+    err = capsys.readouterr().err
+    assert code == 2 and fragment in " ".join(err.split()), err
+    assert "Traceback" not in err
+
+
+def test_a_section_without_support_is_refused():
+    from hsrdyna.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=r"sections\[0\].sleepers.pad_stiffness' = 0"):
+        load_config(
+            None,
+            {
+                "track.support": "discrete",
+                "track.sections": "[{start: 40, end: 60, sleepers: {pad_stiffness: 0}}]",
+            },
+        )
+
+
+def test_flat_within_the_chord_still_runs():
+    cfg = load_config(
+        None, {"irregularity.wheel_flats": "[{wheel: 1, length: 0.05, first_contact: 30}]"}
+    )
+    assert cfg.irregularity.wheel_flats[0].length == 0.05
+
+
+def test_implausible_daf_is_warned_in_the_output(capsys):
+    import warnings
+
+    from hsrdyna import simulate
+    from hsrdyna.errors import ImplausibleResultWarning
+
+    args = ["--speed-kmh", "200", "--wavelength-m", "1", "--amplitude-mm", "30", *QUICK]
+    code = main(["run", *args])
+    captured = capsys.readouterr()
+    assert code == 0
+    line = [x for x in captured.err.splitlines() if "implausible" in x]
+    assert len(line) == 1 and line[0].startswith("hsrdyna: warning: implausible result: DAF =")
+    quick = {"scenario.run_out": 1.0, "irregularity.rough_length": 2.0, "solver.time_step": 2e-4}
+    cfg = load_config(None, quick)
+    with pytest.warns(ImplausibleResultWarning, match=r"DAF = .* \(> 20\)"):
+        simulate(cfg, speed_kmh=200, wavelength_m=1.0, amplitude_mm=30.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ImplausibleResultWarning)
+        simulate(cfg, speed_kmh=200, wavelength_m=1.0, amplitude_mm=0.5)  # no warning
+
+
+# ---- item 14: seeds are integers -----------------------------------------------------------
+@pytest.mark.parametrize("value", ["3.0", "1e30", "1.0e+2", 7.0])
+def test_float_seeds_are_refused(value, capsys):
+    from hsrdyna.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="irregularity.random.seed' = .*: a seed is"):
+        load_config(None, {"irregularity.random.seed": value})
+    code = main(
+        ["run", "--set", "irregularity.kind=random", "--set", f"irregularity.random.seed={value}"]
+        + ["--speed-kmh", "300"]
+    )
+    assert code == 2 and "a seed is a non-negative integer" in capsys.readouterr().err
+
+
+def test_float_seed_in_a_config_file_and_a_study_axis(tmp_path):
+    from hsrdyna.errors import ConfigError
+
+    f = _write(tmp_path / "s.yaml", "irregularity: {kind: random, random: {seed: 2.0}}\n")
+    with pytest.raises(ConfigError, match="a seed is"):
+        load_config(f)
+    assert load_config(None, {"irregularity.random.seed": "12345678901234567890"})

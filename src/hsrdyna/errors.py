@@ -18,6 +18,7 @@ __all__ = [
     "ConvergenceError",
     "MeshError",
     "NonFiniteError",
+    "ImplausibleResultWarning",
 ]
 
 
@@ -46,3 +47,8 @@ class MeshError(SolverError):
 
 class NonFiniteError(SolverError):
     """The state became NaN or infinite; the message says when and where."""
+
+
+class ImplausibleResultWarning(UserWarning):
+    """A solved case looks like an input mistake (e.g. a DAF above 20: an amplitude in the
+    wrong unit); the run's result stands, the warning says what to check."""

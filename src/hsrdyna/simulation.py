@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -10,13 +11,13 @@ from typing import Any
 import xarray as xr
 
 from hsrdyna.config.loader import Config, config_from_dict, load_config
-from hsrdyna.errors import ConfigTypeError
+from hsrdyna.errors import ConfigTypeError, ImplausibleResultWarning
 from hsrdyna.model.build import build_model
 from hsrdyna.outputs.dataset import to_dataset
 from hsrdyna.solver.newmark import integrate
 from hsrdyna.solver.progress import ProgressBar
 
-__all__ = ["simulate"]
+__all__ = ["simulate", "plausibility_warnings", "PLAUSIBLE_DAF"]
 
 
 def simulate(
@@ -77,4 +78,25 @@ def simulate(
     model = build_model(cfg, speed_kmh, wavelength_m, amplitude_mm)
     bar = ProgressBar(model.time_step, model.speed) if progress else None
     run = integrate(model, progress=bar, chunk_steps=2000 if bar and bar.enabled else 20000)
-    return to_dataset(model, run)
+    ds = to_dataset(model, run)
+    for text in plausibility_warnings(ds):
+        warnings.warn(text, ImplausibleResultWarning, stacklevel=2)
+    return ds
+
+
+#: A DAF above this is no rail vehicle's (measured DAFs stay below about 3-5; docs/model.md).
+PLAUSIBLE_DAF = 20.0
+
+
+def plausibility_warnings(ds: xr.Dataset) -> list[str]:
+    """What in a solved case looks like an input mistake (e.g. an amplitude or a profile in mm
+    given as metres): a DAF above :data:`PLAUSIBLE_DAF`. Empty when nothing does."""
+    daf = ds["daf"].values
+    if daf.size == 0 or not float(daf.max()) > PLAUSIBLE_DAF:
+        return []
+    wheel = int(ds.wheel.values[int(daf.argmax())])
+    return [
+        f"implausible result: DAF = {float(daf.max()):.3g} on wheel {wheel} (> "
+        f"{PLAUSIBLE_DAF:g}); check the units of the irregularity (amplitudes in mm, profile "
+        "files in m), a step in the rail profile, or a support without stiffness"
+    ]

@@ -30,6 +30,7 @@ import argparse
 import logging
 import os
 import sys
+import warnings
 from collections.abc import Sequence
 from typing import Any
 
@@ -127,7 +128,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         _check_option_order(argv, _commands(parser))
         args = parser.parse_args(argv)
         handler = common.configure_logging(args.verbosity)
-        code = int(args.func(args) or 0)
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning
+            code = int(args.func(args) or 0)
         sys.stdout.flush()  # a closed pipe (``| head``) shows here, not at exit
         return code
     except BrokenPipeError:
@@ -138,6 +141,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     except SolverError as exc:
         print(f"hsrdyna: solver error: {_one_line(exc)}", file=sys.stderr)
+        return 3
+    except ValueError as exc:  # numpy's LinAlgError: a singular or indefinite matrix
+        if type(exc).__name__ != "LinAlgError":
+            raise
+        print(
+            f"hsrdyna: solver error: the track-vehicle matrix is singular or not positive "
+            f"definite ({_one_line(exc)}): a part of the model without support or stiffness",
+            file=sys.stderr,
+        )
         return 3
     except KeyboardInterrupt:
         print("hsrdyna: interrupted", file=sys.stderr)
@@ -155,6 +167,19 @@ def _commands(parser: argparse.ArgumentParser) -> list[str]:
         if isinstance(action, argparse._SubParsersAction):
             return list(action.choices)
     return []
+
+
+_SHOW_WARNING = warnings.showwarning
+
+
+def _show_warning(message: Warning | str, category: type[Warning], *args: Any, **kw: Any) -> None:
+    """hsrdyna's own warnings as one line ``hsrdyna: warning: ...`` on stderr (the text says
+    what to check; where in the code it was raised does not help a user); others as Python
+    shows them."""
+    if category.__module__.startswith("hsrdyna"):
+        print(f"hsrdyna: warning: {_one_line(Exception(message))}", file=sys.stderr)
+    else:
+        _SHOW_WARNING(message, category, *args, **kw)
 
 
 def _silence_stdout() -> None:

@@ -35,11 +35,11 @@ def _check_train(cfg: Config) -> list[str]:
                 f"config key 'train.vehicles.{i}.wheelbase_half' = {v.wheelbase_half}: must be "
                 f"smaller than bogie_half_distance = {v.bogie_half_distance}"
             )
-        if cars > 1 and t.car_length < span:
+        if cars > 1 and t.car_length <= span:
             problems.append(
-                f"config key 'train.car_length' = {t.car_length}: shorter than the wheelbase "
+                f"config key 'train.car_length' = {t.car_length}: not longer than the wheelbase "
                 f"span 2 (Lc + Lt) = {span:g} m of car {i + 1} (the wheels of neighbouring cars "
-                f"would overlap); use train.car_length >= {span:g} m"
+                f"would overlap or coincide); use train.car_length > {span:g} m"
             )
             break
     if t.window_length is not None and s.mode == "window" and not problems:
@@ -88,6 +88,7 @@ def _check_consistency(cfg: Config) -> None:
             f"{2 * (half_vehicle + s.reinjection_interval + m.end_margin):.4g} m)"
         )
     problems += _check_supports(cfg)
+    problems += _check_possible(cfg)
     problems += _check_train(cfg)
     problems += _check_ground(cfg)
     if problems:
@@ -190,4 +191,60 @@ def _check_supports(cfg: Config) -> list[str]:
             f"multiple (>= 1) of track.sleepers.spacing = {sp:g} m (e.g. "
             f"{max(1, round(ratio)) * sp:.6g} m)"
         )
+    return problems
+
+
+def _check_possible(cfg: Config) -> list[str]:
+    """Input no physical case has, refused with the reason: a wheel flat longer than the
+    wheel's chord 2R, a track left without static support, a random zone that starts with a
+    step (neighbouring cars whose wheels overlap: :func:`_check_train`)."""
+    t, irr = cfg.train, cfg.irregularity
+    problems = []
+    cars = int(t.cars)
+    vehicles = t.vehicles or (cfg.vehicle,) * cars
+    for i, flat in enumerate(irr.wheel_flats):
+        wheel = int(flat.wheel)
+        v = vehicles[min(max(wheel - 1, 0) // 4, len(vehicles) - 1)]
+        if flat.length >= 2 * v.wheel_radius:
+            problems.append(
+                f"config key 'irregularity.wheel_flats[{i}].length' = {flat.length:g} m: a flat "
+                f"is a chord of the wheel, shorter than its diameter 2R = "
+                f"{2 * v.wheel_radius:g} m (wheel_radius {v.wheel_radius:g} m); real flats are "
+                f"a few centimetres long"
+            )
+    problems += _unsupported(cfg)
+    rnd = irr.random
+    if irr.kind == "random" and rnd.taper == 0:
+        problems.append(
+            "config key 'irregularity.random.taper' = 0: the random zone would start and end "
+            "with a step of the rail profile, which the point contact takes as an impact of "
+            "any size (no physical rail has it); use a taper > 0 m (default 5 m, e.g. one "
+            "longest wavelength)"
+        )
+    return problems
+
+
+def _unsupported(cfg: Config) -> list[str]:
+    """A support chain with a zero stiffness leaves the rail (or a sleeper or ballast mass)
+    without static support: the static deflection under the train has no solution."""
+    t = cfg.track
+    if t.support != "discrete":
+        return []
+    problems = []
+    sleepers = [("track.sleepers", t.sleepers)] + [
+        (f"track.sections[{i}].sleepers", sec.sleepers) for i, sec in enumerate(t.sections)
+    ]
+    for key, sp in sleepers:
+        why = None
+        if sp.pad_stiffness == 0:
+            why = ("pad_stiffness", "the rail rests on nothing")
+        elif sp.sleeper_mass > 0 and sp.ballast_stiffness == 0:
+            why = ("ballast_stiffness", "the sleepers rest on nothing")
+        elif sp.ballast_mass > 0 and sp.ballast_stiffness > 0 and sp.subgrade_stiffness == 0:
+            why = ("subgrade_stiffness", "the ballast masses rest on nothing")
+        if why is not None:
+            problems.append(
+                f"config key '{key}.{why[0]}' = 0: {why[1]}, the track has no static support "
+                f"under the train's weight (give it a stiffness > 0 N/m)"
+            )
     return problems

@@ -301,6 +301,29 @@ def _validate(data: dict[str, Any]) -> None:
             )
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(messages))
     _check_finite(data, [])
+    _check_seeds(data, [])
+
+
+#: Keys whose values name one random draw: whole numbers, never floats (3.0, 1e30).
+_SEED_KEYS = ("seed",)
+
+
+def _check_seeds(node: Any, path: list[Any]) -> None:
+    """A seed is an integer: a float, even a whole one (``3.0``, ``1e30``), is refused (JSON
+    Schema's ``integer`` admits it; ``1e30`` is not the integer 10**30 it looks like)."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            if k in _SEED_KEYS and isinstance(v, float):
+                raise ConfigError(
+                    f"invalid configuration:\n  config key '{_dotted([*path, k])}' = {v!r}: a "
+                    f"seed is a non-negative integer written without a decimal point or "
+                    f"exponent (e.g. {int(v) if v.is_integer() and abs(v) < 1e15 else 42}), "
+                    "not a float"
+                )
+            _check_seeds(v, [*path, k])
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            _check_seeds(v, [*path, i])
 
 
 def _check_finite(node: Any, path: list[Any]) -> None:
