@@ -351,3 +351,39 @@ def test_float_seed_in_a_config_file_and_a_study_axis(tmp_path):
     with pytest.raises(ConfigError, match="a seed is"):
         load_config(f)
     assert load_config(None, {"irregularity.random.seed": "12345678901234567890"})
+
+
+@pytest.mark.parametrize(
+    ("overrides", "fragment"),
+    [
+        (
+            {"irregularity.kind": "random", "irregularity.random.length": "5000"},
+            "the random zone to irregularity.random.start + length = 5020 m",
+        ),
+        (
+            {"track.sections": "[{start: 40, end: 9000, foundation: {stiffness: 1.0e+8}}]"},
+            "track.sections[0] to 9000 m",
+        ),
+        (
+            {"irregularity.defects": "[{kind: dip, position: 7000, depth: 0.001, length: 2}]"},
+            "irregularity.defects[0] (dip) to 7001 m",
+        ),
+        ({"irregularity.rough_length": "6000"}, "the sinusoidal zone to"),
+    ],
+)
+def test_run_length_refusal_names_what_set_it(overrides, fragment):
+    from hsrdyna import simulate
+    from hsrdyna.errors import ConfigError
+
+    cfg = load_config(None, overrides)
+    sinus = cfg.irregularity.kind == "sinusoidal"
+    with pytest.raises(ConfigError, match="solver.max_steps") as info:
+        simulate(
+            cfg,
+            speed_kmh=10,
+            wavelength_m=1.0 if sinus else None,
+            amplitude_mm=0.5 if sinus else None,
+        )
+    assert fragment in str(info.value)
+    if "sinusoidal" not in fragment:
+        assert "rough_length" not in str(info.value)

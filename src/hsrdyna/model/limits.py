@@ -32,6 +32,7 @@ from hsrdyna.physics.vehicle import WHEEL_DOFS, half_vehicle
 from hsrdyna.units import KMH_PER_M_PER_S
 
 __all__ = [
+    "run_end_source",
     "MIN_STEPS_PER_PERIOD",
     "MIN_ELEMENTS_PER_WAVELENGTH",
     "MIN_END_CLEARANCE",
@@ -377,10 +378,8 @@ def check_run_size(cfg: Config, size: RunSize, speed_kmh: float, distance: float
     if size.n_steps > sv.max_steps:
         raise ConfigError(
             f"the run needs {size.n_steps:,} time steps, more than solver.max_steps = "
-            f"{sv.max_steps:,}: the car centre travels {distance:.6g} m (irregularity."
-            f"rough_start = {cfg.irregularity.rough_start:g} m + rough_length = "
-            f"{cfg.irregularity.rough_length:g} m + scenario.run_out = {cfg.scenario.run_out:g}"
-            " m + half the train's length) at "
+            f"{sv.max_steps:,}: the car centre travels {distance:.6g} m ({run_end_source(cfg)}"
+            f" + scenario.run_out = {cfg.scenario.run_out:g} m + half the train's length) at "
             f"speed_kmh = {speed_kmh:g} with solver.time_step = {sv.time_step:g} s. Shorten "
             "the run, raise the speed or the time step, or raise solver.max_steps"
         )
@@ -402,6 +401,44 @@ def check_run_size(cfg: Config, size: RunSize, speed_kmh: float, distance: float
             )
             + "shorten the run, or raise solver.max_dof_steps"
         )
+
+
+def run_end_source(cfg: Config) -> str:
+    """What sets the end of a run: the excitation fixed on the track that ends last (the
+    sinusoidal or random zone, the measured profile, a defect, a track section) or a wheel
+    flat, with its key and end [m]; for the refusal messages that cite a run length."""
+    irr = cfg.irregularity
+    found: list[tuple[float, str]] = []
+    zone = irr.rough_start + irr.rough_length
+    if irr.kind == "sinusoidal":
+        found.append(
+            (zone, f"the sinusoidal zone to irregularity.rough_start + rough_length = {zone:g} m")
+        )
+    elif irr.kind == "random":
+        end = irr.random.start + irr.random.length
+        found.append((end, f"the random zone to irregularity.random.start + length = {end:g} m"))
+    for i, e in enumerate(irr.defects):
+        half = getattr(e, "half_length", None) or getattr(e, "length", 0.0) / 2
+        found.append(
+            (e.position + half, f"irregularity.defects[{i}] ({e.kind}) to {e.position + half:g} m")
+        )
+    for i, sec in enumerate(cfg.track.sections):
+        found.append((sec.end, f"track.sections[{i}] to {sec.end:g} m"))
+    for i, f in enumerate(irr.wheel_flats):
+        found.append(
+            (
+                f.first_contact,
+                f"the wheel flat irregularity.wheel_flats[{i}] "
+                f"(first_contact = {f.first_contact:g} m, then its turns)",
+            )
+        )
+    if irr.kind == "profile":
+        return "the measured profile of irregularity.profile.file" + (
+            f" or {max(found)[1]}" if found else ""
+        )
+    if not found:
+        return f"no excitation: irregularity.rough_start + rough_length = {zone:g} m"
+    return max(found)[1]
 
 
 def _memory_message(cfg: Config, size: RunSize, distance: float) -> str:
