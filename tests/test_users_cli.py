@@ -387,3 +387,84 @@ def test_run_length_refusal_names_what_set_it(overrides, fragment):
     assert fragment in str(info.value)
     if "sinusoidal" not in fragment:
         assert "rough_length" not in str(info.value)
+
+
+# ---- item 12: never lose a finished run ---------------------------------------------------
+CASE = ["--speed-kmh", "200", "--wavelength-m", "1", "--amplitude-mm", "0.5", *QUICK]
+
+
+@pytest.mark.parametrize(
+    ("target", "fragment"),
+    [
+        ("/proc/self/case.nc", "/proc"),
+        ("/proc/self/status", "/proc"),
+        ("/sys/kernel/case.nc", "/sys"),
+        ("/dev/shm_not_there/x/case.nc", "/dev"),
+    ],
+)
+def test_output_on_a_pseudo_filesystem_is_refused_before_the_run(target, fragment, capsys):
+    from hsrdyna.errors import ConfigError
+    from hsrdyna.fileio import check_output_path
+
+    with pytest.raises(ConfigError, match=re.escape(fragment)):
+        check_output_path(target, "--output")
+    code = main(["run", *CASE, "--output", target])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and fragment in err, err
+
+
+def test_output_that_is_an_input_is_refused(tmp_path, capsys):
+    cfg_file = _write(tmp_path / "in.yaml", "scenario: {run_out: 1.0}\n")
+    before = cfg_file.read_bytes()
+    code = main(["run", *CASE, "--config", str(cfg_file), "--output", str(cfg_file)])
+    err = capsys.readouterr().err
+    assert code == 2 and "is the input file" in err
+    assert cfg_file.read_bytes() == before
+    # the measured profile itself, through another spelling of its path
+    prof = tmp_path / "p.csv"
+    prof.write_text("x_m,eta_m\n" + "".join(f"{20 + i * 0.1:.1f},0.0\n" for i in range(200)))
+    before = prof.read_bytes()
+    sets = ["--set", "irregularity.kind=profile", "--set", f"irregularity.profile.file={prof}"]
+    code = main(["profile", *sets, "--output", str(tmp_path / "." / "p.csv")])
+    err = capsys.readouterr().err
+    assert code == 2 and "is the input file" in err, err
+    assert prof.read_bytes() == before
+
+
+def test_a_failed_write_after_the_run_says_so_in_one_line(tmp_path, monkeypatch, capsys):
+    import errno
+
+    import xarray as xr
+
+    def full(self, path, *a, **k):
+        with open(path, "wb") as fh:
+            fh.write(b"partial")
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", full)
+    code = main(["run", *CASE, "--output", str(tmp_path / "case.nc")])
+    err = capsys.readouterr().err.strip()
+    assert code == 2
+    assert err.splitlines()[-1].startswith("hsrdyna: error: could not write")
+    assert "No space left on device" in err and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("command", ["study-summary", "figures"])
+def test_summary_and_figures_without_results_give_one_line(command, tmp_path, capsys):
+    code = main([command, "--results", str(tmp_path / "none")])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1
+    assert "no results to read" in err and "daf.parquet does not exist" in err
+
+
+@pytest.mark.parametrize(("spacing", "fragment"), [("1000", "fewer than"), ("1e-9", "more than")])
+def test_profile_sample_count_refused_before_writing(spacing, fragment, tmp_path, capsys):
+    out = tmp_path / "p.csv"
+    code = main(
+        ["profile", "--set", "irregularity.kind=random", "--output", str(out)]
+        + ["--spacing", spacing]
+    )
+    err = capsys.readouterr().err
+    assert code == 2 and fragment in err, err
+    assert not out.exists()

@@ -11,10 +11,17 @@ from __future__ import annotations
 import os
 import stat
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 
-__all__ = ["atomic_write", "check_output_path", "remove_stale_temporaries", "TMP_SUFFIX"]
+__all__ = [
+    "atomic_write",
+    "check_output_path",
+    "check_not_an_input",
+    "OutputWriteError",
+    "remove_stale_temporaries",
+    "TMP_SUFFIX",
+]
 
 TMP_SUFFIX = ".tmp"
 
@@ -74,7 +81,72 @@ def check_output_path(path: str | os.PathLike, what: str = "output file") -> Pat
         raise ConfigError(f"{what} {p}: {probe} is not a directory")
     if not os.access(probe, os.W_OK | os.X_OK):
         raise ConfigError(f"{what} {p}: the folder {probe} is not writable")
+    kernel = _pseudo_filesystem(probe)
+    if kernel is not None:
+        raise ConfigError(
+            f"{what} {p}: {kernel} is the kernel's own file system, not a place for result "
+            "files; give a path on a disk"
+        )
+    if probe.is_dir():
+        try:  # what os.access cannot tell: a read-only or pseudo file system
+            fd, name = tempfile.mkstemp(prefix=".hsrdyna-probe.", suffix=TMP_SUFFIX, dir=probe)
+        except OSError as exc:
+            raise ConfigError(
+                f"{what} {p}: no file can be created in {probe} ({exc.strerror})"
+            ) from None
+        os.close(fd)
+        os.unlink(name)
     return p
+
+
+#: Mount points of the kernel's pseudo file systems: files there are not result files.
+_PSEUDO_ROOTS = ("/proc", "/sys", "/dev")
+
+
+def _pseudo_filesystem(folder: Path) -> str | None:
+    """The pseudo file system (``/proc``, ``/sys``, ``/dev``) ``folder`` lies in, or None."""
+    try:
+        real = folder.resolve()
+    except OSError:
+        return None
+    for root in _PSEUDO_ROOTS:
+        if real == Path(root) or Path(root) in real.parents:
+            return root
+    return None
+
+
+def check_not_an_input(
+    path: Path | None, inputs: Iterable[str | os.PathLike | None], what: str = "output file"
+) -> None:
+    """Refuse an output path that is one of the run's input files (a config file, a
+    measured profile): writing the result there would destroy the input.
+
+    Raises
+    ------
+    hsrdyna.ConfigError
+        Naming the output option and the input it would overwrite.
+    """
+    from hsrdyna.errors import ConfigError
+
+    if path is None or not path.exists():
+        return
+    for item in inputs:
+        if item is None or str(item) == "":
+            continue
+        try:
+            same = Path(item).exists() and os.path.samefile(path, item)
+        except OSError:
+            same = False
+        if same:
+            raise ConfigError(
+                f"{what} {path}: is the input file {item} of this run; writing the result "
+                "there would destroy it; give another file name"
+            )
+
+
+class OutputWriteError(OSError):
+    """Writing a result file failed (a full disk, a vanished folder); nothing was left at the
+    destination. The message names the file and the reason in one line."""
 
 
 def atomic_write(path: str | os.PathLike, write: Callable[[Path], object]) -> Path:
@@ -84,14 +156,24 @@ def atomic_write(path: str | os.PathLike, write: Callable[[Path], object]) -> Pa
     An exception while writing leaves ``path`` as it was and removes the temporary file.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=TMP_SUFFIX, dir=path.parent)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=TMP_SUFFIX, dir=path.parent)
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
+        raise OutputWriteError(f"could not write {path}: {reason}; no file was left there") from exc
     os.close(fd)
     tmp = Path(tmp_name)
     try:
         write(tmp)
         os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        if isinstance(exc, OutputWriteError):
+            raise
+        reason = exc.strerror or str(exc) or type(exc).__name__
+        raise OutputWriteError(f"could not write {path}: {reason}; no file was left there") from exc
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise

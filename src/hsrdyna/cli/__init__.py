@@ -120,6 +120,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         The arguments (default ``sys.argv[1:]``).
     """
     from hsrdyna.errors import ConfigError, SolverError
+    from hsrdyna.fileio import OutputWriteError
 
     handler: logging.Handler | None = None
     try:
@@ -136,6 +137,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:
         _silence_stdout()
         return 141  # the reader went away (``| head``): as a shell reports SIGPIPE
+    except OutputWriteError as exc:  # the run finished, its file could not be written
+        print(f"hsrdyna: error: {_one_line(exc)}", file=sys.stderr)
+        return 2
     except (UsageError, ConfigError) as exc:
         print(f"hsrdyna: error: {_one_line(exc)}", file=sys.stderr)
         return 2

@@ -32,6 +32,7 @@ __all__ = [
     "nonnegative_number",
     "positive_int",
     "output_path",
+    "check_outputs_not_inputs",
     "json_safe",
     "dumps_json",
     "status",
@@ -196,6 +197,17 @@ def config_from_args(args: argparse.Namespace) -> Config:
     if isinstance(files, str):  # a Namespace built by hand, with one file
         files = [files]
     return load_config(list(files) if files else None, parse_set(args.set))
+
+
+def check_outputs_not_inputs(cfg: Config, args: argparse.Namespace, **outputs: Any) -> None:
+    """Refuse an output (``--output``, ``--figure``: keyword = option without dashes) that is
+    one of the run's input files: a ``--config`` file or the measured profile file."""
+    from hsrdyna.fileio import check_not_an_input
+
+    files = args.config if isinstance(args.config, list) else [args.config]
+    inputs = [*files, cfg.irregularity.profile.file]
+    for option, path in outputs.items():
+        check_not_an_input(path, inputs, f"--{option}")
 
 
 def output_path(path: str | Path | None, option: str) -> Path | None:

@@ -14,10 +14,12 @@ the target spectrum of a random profile. Every output path is checked before any
 from __future__ import annotations
 
 import argparse
+import math
 
 from hsrdyna.cli.common import (
     add_config_arguments,
     add_sinusoid_arguments,
+    check_outputs_not_inputs,
     check_sinusoid_arguments,
     config_from_args,
     dumps_json,
@@ -44,6 +46,33 @@ def _number(text: str) -> float:
     return value
 
 
+#: Fewest samples a profile needs (its PSD estimate: Welch segments of 8 or more samples).
+MIN_PROFILE_POINTS = 8
+#: Most samples ``hsrdyna profile`` writes: 2e7 points are about 1.3 GB of temporaries
+#: (x, the profile and its evaluation, the PSD), checked before anything is allocated.
+MAX_PROFILE_POINTS = 20_000_000
+
+
+def _check_points(start: float, end: float, spacing: float | None) -> None:
+    """Refuse, before any allocation, a profile of too few or too many samples."""
+    from hsrdyna.errors import ConfigError
+
+    step = DEFAULT_SPACING if spacing is None else spacing
+    n = max(1, math.ceil((end - start) / step - 1e-9)) + 1  # as sample() makes them
+    if n < MIN_PROFILE_POINTS:
+        raise ConfigError(
+            f"--spacing = {step:g} m over {start:g} to {end:g} m gives {n} samples, fewer than "
+            f"the {MIN_PROFILE_POINTS} the profile's spectrum needs; use a --spacing <= "
+            f"{(end - start) / (MIN_PROFILE_POINTS - 1):.4g} m (nothing was written)"
+        )
+    if n > MAX_PROFILE_POINTS:
+        raise ConfigError(
+            f"--spacing = {step:g} m over {start:g} to {end:g} m gives {n:,} samples, more "
+            f"than {MAX_PROFILE_POINTS:,} (about 64 bytes each in memory); use a --spacing >= "
+            f"{(end - start) / (MAX_PROFILE_POINTS - 1):.4g} m or a shorter --start/--end"
+        )
+
+
 def _profile(args: argparse.Namespace) -> int:
     from hsrdyna.errors import ConfigError
 
@@ -52,6 +81,7 @@ def _profile(args: argparse.Namespace) -> int:
     if csv_path is not None and png_path is not None and csv_path.resolve() == png_path.resolve():
         raise ConfigError("--output and --figure name the same file")
     cfg = config_from_args(args)
+    check_outputs_not_inputs(cfg, args, output=csv_path, figure=png_path)
     check_sinusoid_arguments(cfg, args)
 
     import numpy as np
@@ -76,6 +106,7 @@ def _profile(args: argparse.Namespace) -> int:
         )
     if not end > start:
         raise ConfigError(f"--start = {start:g} m must be before --end = {end:g} m")
+    _check_points(start, end, args.spacing)
     x = sample(profile, start, end, args.spacing)
     eta = np.asarray(profile(x), dtype=float)
     spacing = float(x[1] - x[0])

@@ -13,6 +13,7 @@ from hsrdyna.cli.common import (
     UNITS,
     add_config_arguments,
     add_sinusoid_arguments,
+    check_outputs_not_inputs,
     check_sinusoid_arguments,
     config_from_args,
     dumps_json,
@@ -135,6 +136,7 @@ def _run(args: argparse.Namespace) -> int:
 
     out = output_path(args.output, "--output")
     cfg = config_from_args(args)
+    check_outputs_not_inputs(cfg, args, output=out)
     check_sinusoid_arguments(cfg, args)
     ds = simulate(
         cfg,

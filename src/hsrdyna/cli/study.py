@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from hsrdyna.cli.common import (
     UNITS,
@@ -140,12 +140,27 @@ def _cmd_stats(args: argparse.Namespace) -> int:
     return 0
 
 
+def _need_results(*paths_and_command: Any) -> None:
+    """Refuse in one line a step over results that are not there (no study run yet)."""
+    from hsrdyna.errors import ConfigError
+
+    *paths, command = paths_and_command
+    missing = [p for p in paths if not Path(p).is_file()]
+    if missing:
+        raise ConfigError(
+            f"hsrdyna {command}: no results to read: {missing[0]} does not exist; solve the "
+            "study first (snakemake --cores 2, or hsrdyna study-solve then study-table, with "
+            "the same --config and --results)"
+        )
+
+
 def _cmd_summary(args: argparse.Namespace) -> int:
     from hsrdyna.study import base_case, write_summary
 
     cfg = config_from_args(args)
     _paper_study(cfg, "the summary")
     layout = _layout(args, cfg)
+    _need_results(layout.table_parquet, layout.case(base_case(cfg.study)), "study-summary")
     text = write_summary(layout.table_parquet, layout.case(base_case(cfg.study)), layout.summary)
     print(text, end="")
     status(f"wrote {layout.summary}")
@@ -160,6 +175,7 @@ def _cmd_figures(args: argparse.Namespace) -> int:
     _paper_study(cfg, "Figures 3-6")
     layout = _layout(args, cfg)
     base = layout.case(base_case(cfg.study))
+    _need_results(layout.table_parquet, base, "figures")
     for path in study_figures(layout.table_parquet, base, layout.figures, cfg):
         print(path)
     return 0
