@@ -468,3 +468,94 @@ def test_profile_sample_count_refused_before_writing(spacing, fragment, tmp_path
     err = capsys.readouterr().err
     assert code == 2 and fragment in err, err
     assert not out.exists()
+
+
+# ---- item 10: a study notices changed inputs; Python strings are strings --------------------
+def _profile_study(tmp_path: Path) -> tuple[Path, Path]:
+    import numpy as np
+
+    x = np.arange(20.0, 32.0001, 0.05)
+    eta = 1e-4 * np.sin(2 * np.pi * x / 1.5)
+    prof = tmp_path / "prof.csv"
+    prof.write_text(
+        "x_m,eta_m\n" + "".join(f"{a:.17g},{b:.17g}\n" for a, b in zip(x, eta, strict=True))
+    )
+    cfg = _write(
+        tmp_path / "cfg.yaml",
+        f"irregularity: {{kind: profile, profile: {{file: {prof}}}}}\n"
+        "scenario: {run_out: 1.0}\nsolver: {time_step: 2.0e-4}\n"
+        "output: {sample_interval: 1.0e-3, snapshot_times: []}\nstudy: {speeds_kmh: [300]}\n",
+    )
+    return prof, cfg
+
+
+def test_a_study_notices_a_changed_profile_file(tmp_path, capsys):
+    from hsrdyna.study.membership import StaleCaseFileError, check_case_file
+
+    prof, cfg_file = _profile_study(tmp_path)
+    res = tmp_path / "res"
+    base = ["study-solve", "--config", str(cfg_file), "--results", str(res)]
+    assert main(base) == 0
+    case_file = res / "cases" / "speed_kmh~300.nc"
+    assert case_file.is_file()
+    assert main([*base, "--missing"]) == 0  # unchanged: kept
+    capsys.readouterr()
+    lines = prof.read_text().splitlines()
+    lines[50] = lines[50].split(",")[0] + ",0.0002"
+    prof.write_text("\n".join(lines) + "\n")
+    # the Python API
+    with pytest.raises(StaleCaseFileError, match="has changed"):
+        check_case_file(case_file, load_config(cfg_file))
+    # the CLI: --missing refuses the stale file in one line; a plain solve reruns it
+    assert main([*base, "--missing"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "was solved with the profile file" in err
+    assert main(base) == 0
+    check_case_file(case_file, load_config(cfg_file))  # current again
+    prof.unlink()
+    with pytest.raises(StaleCaseFileError, match="is gone"):
+        check_case_file(case_file, load_config(cfg_file))
+
+
+def test_the_workflow_refuses_a_stale_case_file(tmp_path):
+    prof, cfg_file = _profile_study(tmp_path)
+    res = tmp_path / "wd" / "results"
+    assert main(["study-solve", "--config", str(cfg_file), "--results", str(res)]) == 0
+    lines = prof.read_text().splitlines()
+    lines[10] = lines[10].split(",")[0] + ",0.0003"
+    prof.write_text("\n".join(lines) + "\n")
+    cmd = [sys.executable, "-m", "snakemake", "-n", "-s", str(ROOT / "Snakefile")]
+    cmd += ["-d", str(tmp_path / "wd"), "--configfile", str(cfg_file)]
+    proc = subprocess.run(
+        cmd, capture_output=True, text=True, cwd=ROOT, env=_env(), timeout=300, check=False
+    )
+    assert proc.returncode != 0
+    assert "was solved with the profile file" in proc.stdout + proc.stderr
+
+
+@pytest.mark.parametrize("name", ["null", "2024", "true", "1e3"])
+def test_python_strings_are_strings_where_a_string_is_expected(name, tmp_path, monkeypatch):
+    from hsrdyna.errors import ConfigError
+
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(ConfigError, match=f"'{re.escape(name)}'") as info:
+        from hsrdyna import simulate
+
+        simulate(
+            load_config(None, {"irregularity.kind": "profile", "irregularity.profile.file": name}),
+            speed_kmh=300,
+        )
+    assert (
+        "cannot be read" in str(info.value)
+        or "No such file" in str(info.value)
+        or ("not found" in str(info.value) or "does not exist" in str(info.value))
+    ), str(info.value)
+    prof, _ = _profile_study(tmp_path)
+    prof.rename(tmp_path / name)
+    cfg = load_config(None, {"irregularity.kind": "profile", "irregularity.profile.file": name})
+    assert cfg.irregularity.profile.file == name
+    assert load_config(None, {"study.name": name}).study.name == name
+    # on the command line the value is YAML: null there is None
+    from hsrdyna.cli.common import parse_set
+
+    assert load_config(None, parse_set(["study.name=null"])).study.name is None

@@ -12,6 +12,7 @@ import os
 import stat
 import tempfile
 from collections.abc import Callable, Iterable
+from functools import lru_cache
 from pathlib import Path
 
 __all__ = [
@@ -88,15 +89,23 @@ def check_output_path(path: str | os.PathLike, what: str = "output file") -> Pat
             "files; give a path on a disk"
         )
     if probe.is_dir():
-        try:  # what os.access cannot tell: a read-only or pseudo file system
-            fd, name = tempfile.mkstemp(prefix=".hsrdyna-probe.", suffix=TMP_SUFFIX, dir=probe)
-        except OSError as exc:
-            raise ConfigError(
-                f"{what} {p}: no file can be created in {probe} ({exc.strerror})"
-            ) from None
-        os.close(fd)
-        os.unlink(name)
+        reason = _cannot_create_in(str(probe.resolve()))
+        if reason is not None:
+            raise ConfigError(f"{what} {p}: no file can be created in {probe} ({reason})")
     return p
+
+
+@lru_cache(maxsize=256)
+def _cannot_create_in(folder: str) -> str | None:
+    """Why no file can be created in ``folder`` (None: it can): what ``os.access`` cannot
+    tell, a read-only or pseudo file system. A probe file, removed at once; once per folder."""
+    try:
+        fd, name = tempfile.mkstemp(prefix=".hsrdyna-probe.", suffix=TMP_SUFFIX, dir=folder)
+    except OSError as exc:
+        return exc.strerror or str(exc)
+    os.close(fd)
+    os.unlink(name)
+    return None
 
 
 #: Mount points of the kernel's pseudo file systems: files there are not result files.

@@ -106,6 +106,7 @@ def parse_set(items: Sequence[str] | None) -> dict[str, str]:
     hsrdyna.ConfigError
         For an item without ``=`` or without a key.
     """
+    from hsrdyna.config.loader import YamlText
     from hsrdyna.errors import ConfigError
 
     out: dict[str, str] = {}
@@ -113,7 +114,7 @@ def parse_set(items: Sequence[str] | None) -> dict[str, str]:
         key, sep, value = item.partition("=")
         if not sep or not key.strip():
             raise ConfigError(f"--set expects KEY=VALUE with a dotted config key, got {item!r}")
-        out[key.strip()] = value.strip()
+        out[key.strip()] = YamlText(value.strip())  # YAML, also for a key taking a string
     return out
 
 

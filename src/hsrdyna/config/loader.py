@@ -62,6 +62,7 @@ __all__ = [
     "default_config_dict",
     "load_config",
     "plain_value",
+    "YamlText",
     "schema",
     "SCHEMA_PATH",
 ]
@@ -194,7 +195,23 @@ def _merge(base: dict[str, Any], update: Mapping[str, Any], prefix: str = "") ->
             base[key] = copy.deepcopy(value)
 
 
+class YamlText(str):
+    """A value written as YAML text (``--set KEY=VALUE`` on the command line): parsed as YAML
+    even for a key that takes a string, so that ``null`` there means None. A plain Python
+    ``str`` given for such a key is taken as that string (a file named ``null`` or ``2024``)."""
+
+
+def _admits_string(dotted: str) -> bool:
+    """Whether the schema lets config key ``dotted`` be a string."""
+    node = _schema_at(dotted.split("."))
+    kinds = node.get("type")
+    kinds = [kinds] if isinstance(kinds, str) else list(kinds or [])
+    return "string" in kinds or any(isinstance(v, str) for v in node.get("enum", []))
+
+
 def _parse_override_value(dotted: str, value: Any) -> Any:
+    if type(value) is str and _admits_string(dotted):
+        return value  # a Python string where a string is expected: taken as it is
     if isinstance(value, str):
         try:
             return read_yaml(value, name=f"the value of config key '{dotted}'")

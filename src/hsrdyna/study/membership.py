@@ -16,7 +16,9 @@ Each refusal is a :class:`CaseFileError` naming the file and saying how to recov
 
 from __future__ import annotations
 
+import os
 from collections.abc import Iterable
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +32,7 @@ from hsrdyna.study.cases import Case, case_physics, parse_case_path
 __all__ = [
     "CaseFileError",
     "ForeignCaseFileError",
+    "StaleCaseFileError",
     "read_case_config",
     "expected_config_text",
     "check_case_file",
@@ -131,6 +134,7 @@ def check_case_file(
     if expected is None:
         expected = expected_config_text(cfg, case)
     if text == expected:
+        _check_input_files(path, text)
         return
     try:
         diff = _first_difference(read_yaml(text), case_physics(cfg, case))
@@ -147,6 +151,72 @@ def check_case_file(
         f"files then go to results/NAME/), or delete {folder}/ to recompute it with this "
         "config"
     )
+
+
+class StaleCaseFileError(CaseFileError):
+    """A case file solved with an input file (a measured profile) that has changed since."""
+
+
+def _check_input_files(path: str | Path, text: str) -> None:
+    """Refuse a case file whose measured profile file changed since it was solved: the file
+    records the profile's SHA-256 (attribute ``irregularity_file_sha256``)."""
+    if "kind: profile" not in text:
+        return
+    physics = read_yaml(text)
+    profile_file = physics.get("irregularity", {}).get("profile", {}).get("file")
+    if physics.get("irregularity", {}).get("kind") != "profile" or not profile_file:
+        return
+    recorded = _case_attribute(path, "irregularity_file_sha256")
+    if not recorded:
+        return  # a case file of a version that did not record it
+    now = _sha256(str(profile_file))
+    if now != recorded:
+        state = "is gone" if now is None else f"has changed (SHA-256 now {now[:12]}...)"
+        raise StaleCaseFileError(
+            f"case file {path} was solved with the profile file {profile_file} of SHA-256 "
+            f"{recorded[:12]}..., which {state} since; delete the case file (or the study's "
+            "cases/ folder) to solve it again with the file as it is now, or restore the file"
+        )
+
+
+def _case_attribute(path: str | Path, name: str) -> str:
+    """A string attribute of a case file ('' when it has none)."""
+    import h5py
+
+    try:
+        if h5py.is_hdf5(path):
+            with h5py.File(path, "r") as f:
+                value = f.attrs.get(name, "")
+        else:
+            import xarray as xr
+
+            with xr.open_dataset(path, decode_times=False, decode_timedelta=False) as ds:
+                value = ds.attrs.get(name, "")
+    except OSError:
+        return ""
+    if isinstance(value, bytes):
+        value = value.decode()
+    return value if isinstance(value, str) else str(np.asarray(value).reshape(-1)[0])
+
+
+def _sha256(file: str) -> str | None:
+    """SHA-256 of a file's bytes (None when it cannot be read), cached by size and time."""
+    try:
+        st = os.stat(file)
+    except OSError:
+        return None
+    return _sha256_cached(os.path.abspath(file), st.st_size, st.st_mtime_ns)
+
+
+@lru_cache(maxsize=64)
+def _sha256_cached(file: str, size: int, mtime_ns: int) -> str | None:
+    import hashlib
+
+    try:
+        with open(file, "rb") as fh:
+            return hashlib.file_digest(fh, "sha256").hexdigest()
+    except OSError:
+        return None
 
 
 def existing_case_files(
