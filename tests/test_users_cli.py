@@ -559,3 +559,128 @@ def test_python_strings_are_strings_where_a_string_is_expected(name, tmp_path, m
     from hsrdyna.cli.common import parse_set
 
     assert load_config(None, parse_set(["study.name=null"])).study.name is None
+
+
+# ---- item 9: run size counts everything, bounded allocations ------------------------------
+def _actual(cfg) -> tuple[int, int]:
+    from hsrdyna.model.build import build_model
+
+    model = build_model(cfg, 300.0, 1.0, 0.5)
+    dofs = model.layout.n_dof if model.layout is not None else model.mesh.n_dof
+    return dofs, model.n_steps
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        {},
+        {"train.cars": 3},
+        {"track.support": "discrete"},
+        {"train.cars": 2, "track.support": "discrete"},
+        {"solver.mode": "fixed", "track.support": "discrete"},
+    ],
+)
+def test_run_size_counts_the_train_window_and_discrete_dofs(overrides):
+    import numpy as np
+
+    from hsrdyna.model.limits import bytes_per_sample, estimate_run_size
+    from hsrdyna.physics.train import train_layout
+    from hsrdyna.physics.vehicle import half_vehicle
+
+    cfg = load_config(None, {**overrides, "scenario.run_out": 1.0})
+    d = np.asarray(train_layout(cfg, half_vehicle(cfg.vehicle, 9.81)).wheel_offsets)
+    actual, n_steps = _actual(cfg)
+    size = estimate_run_size(cfg, 300.0, d, n_steps)
+    assert abs(size.rail_dofs - actual) <= 0.02 * actual, (size.rail_dofs, actual)
+    cars = int(cfg.train.cars)
+    assert bytes_per_sample(cfg) == 8 * (1 + 16 * cars + 3 * cars)
+
+
+def test_history_bytes_count_every_wheel_and_observation_point():
+    from hsrdyna import simulate
+    from hsrdyna.model.limits import bytes_per_sample
+
+    cfg = load_config(
+        None,
+        {
+            "train.cars": 2,
+            "output.observation_points": "[30.0, 31.0]",
+            "scenario.run_out": 1.0,
+            "irregularity.rough_length": 2.0,
+            "solver.time_step": 2e-4,
+            "output.sample_interval": 1e-3,
+        },
+    )
+    ds = simulate(cfg, speed_kmh=300, wavelength_m=1.0, amplitude_mm=0.5)
+    per_sample = sum(
+        ds[v].size // ds.sizes["time"] for v in ds.data_vars if ds[v].dims[:1] == ("time",)
+    )
+    per_sample += 1  # the time coordinate
+    assert bytes_per_sample(cfg) == 8 * per_sample
+
+
+def test_a_train_over_the_memory_limit_is_refused_before_the_run():
+    from hsrdyna import simulate
+    from hsrdyna.errors import ConfigError
+
+    # one car fits in 3 MiB, two cars do not (6 MiB): the wheels of every car count
+    base = {"output.sample_interval": "null", "scenario.run_out": 1.0}
+    one = load_config(None, {**base, "output.max_memory_mb": 3})
+    from hsrdyna.model.build import check_model
+
+    check_model(one, 300.0, 1.0, 0.5)
+    with pytest.raises(ConfigError, match="output.max_memory_mb"):
+        simulate(
+            load_config(None, {**base, "output.max_memory_mb": 3, "train.cars": 2}),
+            speed_kmh=300,
+            wavelength_m=1.0,
+            amplitude_mm=0.5,
+        )
+
+
+def test_a_million_case_grid_is_refused_in_seconds(tmp_path, capsys):
+    import time
+
+    speeds = list(range(100, 1100))
+    lams = [round(0.1 + i * 0.001, 4) for i in range(1000)]
+    f = _write(
+        tmp_path / "big.yaml",
+        f"study:\n  speeds_kmh: {speeds}\n  wavelengths_m: {lams}\n  amplitudes_mm: [0.5]\n",
+    )
+    axes = _write(
+        tmp_path / "axes.yaml",
+        "study:\n  speeds_kmh: [100, 200]\n  axes:\n"
+        f"    track.foundation.stiffness: {[1e7 + i * 1e4 for i in range(1000)]}\n"
+        f"    vehicle.wheel_radius: {[round(0.4 + i * 1e-4, 5) for i in range(500)]}\n",
+    )
+    for cfg_file, n in ((f, "1,000,000"), (axes, "16,000,000")):
+        t0 = time.perf_counter()
+        code = main(["study-grid", "--config", str(cfg_file)])
+        elapsed = time.perf_counter() - t0
+        err = capsys.readouterr().err
+        assert code == 2 and f"the study grid has {n} cases" in err, err
+        assert elapsed < 15, elapsed
+
+
+def test_harmonics_bounded_before_allocation(capsys):
+    from hsrdyna.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="irregularity.random.harmonics' = 100,000,000"):
+        load_config(None, {"irregularity.kind": "random", "irregularity.random.harmonics": 10**8})
+    code = main(
+        ["profile", "--set", "irregularity.kind=random"]
+        + ["--set", "irregularity.random.harmonics=1000000000"]
+    )
+    assert code == 2 and "terms, more than" in capsys.readouterr().err
+
+
+def test_huge_profile_file_refused_before_reading(tmp_path):
+    from hsrdyna.errors import ConfigError
+    from hsrdyna.physics.irregularity.measured import read_profile_csv
+
+    f = tmp_path / "huge.csv"
+    with open(f, "wb") as fh:
+        fh.write(b"x_m,eta_m\n")
+        fh.truncate(300 * 2**20)  # sparse: no disk space used
+    with pytest.raises(ConfigError, match="300 MiB, more than 256 MiB"):
+        read_profile_csv(f)

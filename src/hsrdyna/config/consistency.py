@@ -213,6 +213,7 @@ def _check_possible(cfg: Config) -> list[str]:
                 f"a few centimetres long"
             )
     problems += _unsupported(cfg)
+    problems += _bounded(cfg)
     rnd = irr.random
     if irr.kind == "random" and rnd.taper == 0:
         problems.append(
@@ -248,3 +249,30 @@ def _unsupported(cfg: Config) -> list[str]:
                 f"under the train's weight (give it a stiffness > 0 N/m)"
             )
     return problems
+
+
+#: Most terms (harmonics x grid points) the random profile's exact sum may take: 2e9 terms
+#: are some 10 s and bounded memory; checked when the config is loaded, before any array.
+MAX_HARMONIC_TERMS = 2_000_000_000
+
+
+def _bounded(cfg: Config) -> list[str]:
+    """Allocations that grow with an input, bounded before anything is allocated: the
+    random profile's harmonics times its grid points (spacing wavelength_min / 32)."""
+    from hsrdyna.physics.irregularity.random_profile import GRID_POINTS_PER_MIN_WAVELENGTH
+
+    rnd = cfg.irregularity.random
+    if cfg.irregularity.kind != "random":
+        return []
+    points = rnd.length / (rnd.wavelength_min / GRID_POINTS_PER_MIN_WAVELENGTH) + 1
+    terms = float(rnd.harmonics) * points
+    if terms > MAX_HARMONIC_TERMS:
+        return [
+            f"config key 'irregularity.random.harmonics' = {rnd.harmonics:,}: with a zone of "
+            f"irregularity.random.length = {rnd.length:g} m sampled every wavelength_min / "
+            f"{GRID_POINTS_PER_MIN_WAVELENGTH:g} = "
+            f"{rnd.wavelength_min / GRID_POINTS_PER_MIN_WAVELENGTH:.3g} m the profile's sum "
+            f"has {terms:.3g} terms, more than {MAX_HARMONIC_TERMS:.3g}; use fewer harmonics "
+            f"(default 2000; <= {MAX_HARMONIC_TERMS / points:,.0f} here) or a shorter zone"
+        ]
+    return []

@@ -38,6 +38,7 @@ __all__ = [
     "MIN_END_CLEARANCE",
     "MIN_FINE_ZONE_MARGIN",
     "BYTES_PER_SAMPLE",
+    "bytes_per_sample",
     "BYTES_PER_RAIL_DOF",
     "UnresolvedInputWarning",
     "RunSize",
@@ -69,8 +70,10 @@ MIN_END_CLEARANCE = 8.0
 #: 6.2 %; at 8 m or more by at most 0.28 %; coarse elements of 1 m by at most 0.55 % even
 #: without a fine-zone margin)
 MIN_FINE_ZONE_MARGIN = 8.0
-#: stored bytes per time-history sample: time + 4 wheels x 4 variables, float64
-BYTES_PER_SAMPLE = 8 * (1 + 4 * 4)
+#: stored bytes per time-history sample of one car without observation points: time, 4 wheels
+#: x 4 variables, the car body's and the 2 bogies' accelerations, float64 (20 doubles);
+#: :func:`bytes_per_sample` counts every wheel, car and observation point
+BYTES_PER_SAMPLE = 8 * (1 + 4 * 4 + 3)
 #: bytes per rail DOF during a run: banded M, C, K (3 x 4), their factor and diagonals (12),
 #: the Newmark state and work arrays (8) and the kernel's contact columns (4 x 4)
 BYTES_PER_RAIL_DOF = 8 * (12 + 12 + 8 + 16)
@@ -326,17 +329,58 @@ class RunSize:
         return self.history_bytes + self.snapshot_bytes + self.rail_bytes
 
 
+def bytes_per_sample(cfg: Config) -> int:
+    """Stored bytes per time-history sample [B]: time, 4 variables per wheel of every car, the
+    car body's and bogies' accelerations per car, and 3 per observation point, float64."""
+    cars = int(cfg.train.cars)
+    return 8 * (1 + 4 * 4 * cars + 3 * cars + 3 * len(cfg.output.observation_points))
+
+
+def _window(cfg: Config) -> tuple[float, float]:
+    """The computational window's length [m] and centre [m, relative to car 1's centre], as
+    :func:`hsrdyna.physics.train.train_layout` sets them: a train's window holds every car."""
+    n, L = int(cfg.train.cars), cfg.train.car_length
+    if cfg.train.window_length is None:
+        return cfg.track.mesh.window_length + (n - 1) * L, -(n - 1) * L / 2
+    return float(cfg.train.window_length), -(n - 1) * L / 2
+
+
 def _rail_nodes(cfg: Config, wheel_offsets: np.ndarray, n_steps: int, speed: float) -> float:
     m = cfg.track.mesh
     d = np.asarray(wheel_offsets, dtype=float)
+    # on discrete track the elements outside the fine zone are one sleeper bay long
+    coarse = (
+        cfg.track.sleepers.spacing if cfg.track.support == "discrete" else m.coarse_element_size
+    )
     if cfg.solver.mode == "window":
-        half = m.window_length / 2
-        lo = max(d.min() - m.fine_zone_margin, -half)
-        hi = min(d.max() + m.fine_zone_margin + cfg.solver.reinjection_interval, half)
+        length, centre = _window(cfg)
+        lo = max(d.min() - m.fine_zone_margin, centre - length / 2)
+        hi = min(
+            d.max() + m.fine_zone_margin + cfg.solver.reinjection_interval, centre + length / 2
+        )
         fine = max(hi - lo, 0.0)
-        return fine / m.fine_element_size + (m.window_length - fine) / m.coarse_element_size + 3
+        return fine / m.fine_element_size + (length - fine) / coarse + 3
     length = n_steps * cfg.solver.time_step * speed + np.ptp(d) + 2 * m.end_margin
     return length / m.fine_element_size + 2
+
+
+def _support_dofs(cfg: Config, wheel_offsets: np.ndarray, n_steps: int, speed: float) -> float:
+    """The discrete supports' own DOFs (a sleeper and a ballast mass per sleeper, where they
+    have a mass) in the window, or over the whole run in mode fixed; 0 on continuous track."""
+    t = cfg.track
+    if t.support != "discrete":
+        return 0.0
+    per = int(t.sleepers.sleeper_mass > 0) + int(t.sleepers.ballast_mass > 0)
+    per = max(
+        [per]
+        + [int(s.sleepers.sleeper_mass > 0) + int(s.sleepers.ballast_mass > 0) for s in t.sections]
+    )
+    if cfg.solver.mode == "window":
+        length = _window(cfg)[0]
+    else:
+        d = np.asarray(wheel_offsets, dtype=float)
+        length = n_steps * cfg.solver.time_step * speed + np.ptp(d) + 2 * t.mesh.end_margin
+    return per * (length / t.sleepers.spacing + 1)
 
 
 def estimate_run_size(
@@ -345,10 +389,12 @@ def estimate_run_size(
     """Estimate a run's steps and memory without allocating anything (docs/limits.md).
 
     ``samples = n_steps // stride + 1`` with ``stride = round(sample_interval / dt)``;
-    histories ``samples * BYTES_PER_SAMPLE``; snapshots ``n_snap * (2 * n_x + 3 * n_nodes) * 8``
+    histories ``samples * bytes_per_sample(cfg)`` (every wheel, car and observation point);
+    snapshots ``n_snap * (2 * n_x + 3 * n_nodes) * 8``
     with ``n_x = 2 floor(window_length / 2 / snapshot_spacing) + 1``; rail
     ``n_dof * BYTES_PER_RAIL_DOF`` with ``n_dof = 2 n_nodes`` of the window (or, in mode fixed,
-    of the whole run's mesh).
+    of the whole run's mesh; a train's window holds every car), plus the discrete supports'
+    sleeper and ballast DOFs.
     """
     dt = cfg.solver.time_step
     out = cfg.output
@@ -358,15 +404,16 @@ def estimate_run_size(
     n_snap = sum(1 for k in snap_steps if 0 <= k <= n_steps)
     n_x = 2 * math.floor(cfg.track.mesh.window_length / 2 / out.snapshot_spacing + 1e-9) + 1
     nodes = _rail_nodes(cfg, wheel_offsets, n_steps, speed_kmh / KMH_PER_M_PER_S)
+    support = _support_dofs(cfg, wheel_offsets, n_steps, speed_kmh / KMH_PER_M_PER_S)
     return RunSize(
         n_steps=int(n_steps),
         n_samples=int(n_samples),
         n_snapshots=int(n_snap),
         snapshot_points=int(n_x),
-        rail_dofs=int(2 * nodes),
-        history_bytes=int(n_samples * BYTES_PER_SAMPLE),
+        rail_dofs=int(2 * nodes + support),
+        history_bytes=int(n_samples * bytes_per_sample(cfg)),
         snapshot_bytes=int(n_snap * (2 * n_x + 3 * nodes) * 8),
-        rail_bytes=int(2 * nodes * BYTES_PER_RAIL_DOF),
+        rail_bytes=int((2 * nodes + support) * BYTES_PER_RAIL_DOF),
     )
 
 

@@ -416,6 +416,7 @@ def study_grid(study: Config | StudyParams) -> list[Case]:
     params = study.study if isinstance(study, Config) else study
     if params.axes and not isinstance(study, Config):
         raise TypeError("study_grid: a study with study.axes needs the whole Config")
+    _check_grid_size(study, params, dict(params.axes or {}))  # before any axis is resolved
     axes = study_axes(study) if isinstance(study, Config) else {}
     if isinstance(study, Config):
         check_seed_axis(study, axes)
@@ -433,6 +434,35 @@ def study_grid(study: Config | StudyParams) -> list[Case]:
             for a in _axis_values(params.amplitudes_mm, "amplitudes_mm")
         )
     return out
+
+
+#: Most cases one study may hold (each is a file and a job share; at 0.1-1 s a case, 100 000
+#: cases are 3-30 hours on 2 cores): a larger grid is refused before it is planned.
+MAX_STUDY_CASES = 100_000
+
+
+def _check_grid_size(study: Config | StudyParams, params: StudyParams, axes: Mapping) -> None:
+    """Refuse, from the axis lengths alone (nothing is enumerated or resolved), a grid of
+    more than :data:`MAX_STUDY_CASES` cases (repeated values count each time here)."""
+    n = len(set(params.speeds_kmh)) * math.prod(len(v) for v in axes.values())
+    sinusoid = len(set(params.wavelengths_m)) * len(set(params.amplitudes_mm))
+    kinds = axes.get("irregularity.kind")
+    kind = study.irregularity.kind if isinstance(study, Config) else "sinusoidal"
+    if kinds is not None and "sinusoidal" in kinds or kinds is None and kind == "sinusoidal":
+        n *= max(1, sinusoid)  # an upper bound when a kind axis mixes kinds
+    if n > MAX_STUDY_CASES:
+        sizes = [f"{len(set(params.speeds_kmh))} speeds"]
+        if kinds is not None and "sinusoidal" in kinds or kinds is None and kind == "sinusoidal":
+            sizes += [
+                f"{len(set(params.wavelengths_m))} wavelengths",
+                f"{len(set(params.amplitudes_mm))} amplitudes",
+            ]
+        sizes += [f"{len(v)} values of {k}" for k, v in axes.items()]
+        raise ConfigError(
+            f"the study grid has {n:,} cases ({' x '.join(sizes)}), more than "
+            f"{MAX_STUDY_CASES:,} (one file and job share each); use fewer values, or split "
+            "it into several studies (study.name)"
+        )
 
 
 def batch_key(case: Case) -> tuple:

@@ -90,6 +90,10 @@ class MeasuredProfile:
         return np.interp(x, self.x, self.eta, left=0.0, right=0.0)
 
 
+#: Largest profile file read [B]: 256 MiB are some 6 million lines, parsed in seconds.
+MAX_PROFILE_FILE_BYTES = 256 * 2**20
+
+
 def read_profile_csv(path: str | os.PathLike) -> MeasuredProfile:
     """Read a profile CSV (header ``x_m,eta_m``; x [m] strictly increasing; eta [m]).
 
@@ -102,6 +106,13 @@ def read_profile_csv(path: str | os.PathLike) -> MeasuredProfile:
     p = Path(path)
     where = f"{KEY} = {str(p)!r}"
     try:
+        size = p.stat().st_size
+        if size > MAX_PROFILE_FILE_BYTES:
+            raise ConfigError(
+                f"{where}: the file has {size / 2**20:,.0f} MiB, more than "
+                f"{MAX_PROFILE_FILE_BYTES / 2**20:g} MiB (about 6 million lines); resample it "
+                "more coarsely or cut it to the stretch the run crosses"
+            )
         data = p.read_bytes()
     except FileNotFoundError:
         raise ConfigError(f"{where}: the file does not exist") from None
