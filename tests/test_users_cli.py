@@ -684,3 +684,55 @@ def test_huge_profile_file_refused_before_reading(tmp_path):
         fh.truncate(300 * 2**20)  # sparse: no disk space used
     with pytest.raises(ConfigError, match="300 MiB, more than 256 MiB"):
         read_profile_csv(f)
+
+
+# ---- item 4: every example config runs as its header says ---------------------------------
+EXAMPLES = sorted((ROOT / "config" / "examples").glob("*.yaml"))
+
+
+def _header(path: Path) -> str:
+    lines = []
+    for line in path.read_text().splitlines():
+        if not line.startswith("#"):
+            break
+        lines.append(line.lstrip("# "))
+    return "\n".join(lines)
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
+def test_example_header_has_no_merge_note_and_names_its_study(path):
+    text = path.read_text()
+    assert "at the merge" not in text and "Integrator" not in text
+    if "snakemake" in _header(path):
+        cfg = load_config(path)
+        assert cfg.study.name == path.stem or cfg.study.name, path
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
+def test_example_cases_pass_every_check(path):
+    from hsrdyna.model.build import check_model
+    from hsrdyna.study import study_grid
+
+    header = _header(path)
+    cfg = load_config(path)
+    if "snakemake" in header:
+        grid = study_grid(cfg)
+        for case in (grid[0], grid[-1]):
+            check_model(case.config(cfg), case.speed_kmh, case.wavelength_m, case.amplitude_mm)
+    for match in re.finditer(r"hsrdyna run --config (\S+) --speed-kmh (\S+)", header):
+        assert (ROOT / match.group(1)).resolve() == path.resolve()
+        sinus = cfg.irregularity.kind == "sinusoidal"
+        check_model(cfg, float(match.group(2)), 1.0 if sinus else None, 0.5 if sinus else None)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "path", [p for p in EXAMPLES if "snakemake" in _header(p)], ids=lambda p: p.stem
+)
+def test_example_study_plans_with_snakemake(path, tmp_path):
+    cmd = [sys.executable, "-m", "snakemake", "-n", "--cores", "2", "-s", str(ROOT / "Snakefile")]
+    cmd += ["-d", str(tmp_path), "--configfile", str(path)]
+    proc = subprocess.run(
+        cmd, capture_output=True, text=True, cwd=ROOT, env=_env(), timeout=300, check=False
+    )
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]

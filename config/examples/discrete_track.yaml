@@ -4,9 +4,8 @@
 #   snakemake --cores 2 --configfile config/examples/discrete_track.yaml
 # (or one case: hsrdyna run --config config/examples/discrete_track.yaml --speed-kmh 300
 #  --wavelength-m 1 --amplitude-mm 0.5).
-# Integrator: study.name (per-study result folders) reached main after this branch was made;
-# at the merge, uncomment the line below so that this study's files go to results/discrete_track/.
-# study: {name: discrete_track}
+# Its files go to results/discrete_track/ (study.name).
+study: {name: discrete_track}
 track:
   support: discrete
   mesh:

@@ -5,9 +5,8 @@
 #   python3 benchmarks/discrete_figures.py transition
 # A study over the default grid runs with
 #   snakemake --cores 2 --configfile config/examples/transition.yaml
-# Integrator: study.name (per-study result folders) reached main after this branch was made;
-# at the merge, uncomment the line below so that this study's files go to results/transition/.
-# study: {name: transition}
+# Its files go to results/transition/ (study.name).
+study: {name: transition}
 track:
   support: discrete
   mesh:
