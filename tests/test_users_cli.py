@@ -736,3 +736,31 @@ def test_example_study_plans_with_snakemake(path, tmp_path):
         cmd, capture_output=True, text=True, cwd=ROOT, env=_env(), timeout=300, check=False
     )
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+
+
+# ---- item 13: study names checked the same way everywhere, too long refused ---------------
+@pytest.mark.parametrize("name", ["a" * 101, "x" * 300, "bad name", "-x", "cases"])
+def test_study_name_refused_alike_from_config_and_set(name, tmp_path, capsys):
+    f = _write(tmp_path / "n.yaml", f"study: {{name: '{name}'}}\n")
+    code_file = main(["study-grid", "--config", str(f)])
+    err_file = capsys.readouterr().err
+    code_set = main(["study-grid", "--set", f"study.name={name}"])
+    err_set = capsys.readouterr().err
+    assert code_file == code_set == 2
+    assert "config key 'study.name'" in err_file and "config key 'study.name'" in err_set
+    assert err_file == err_set
+
+
+def test_study_name_of_100_characters_is_fine():
+    assert load_config(None, {"study.name": "n" * 100}).study.name == "n" * 100
+
+
+def test_snakemake_refuses_a_too_long_study_name(tmp_path):
+    f = _write(tmp_path / "n.yaml", f"study: {{name: {'z' * 200}}}\n")
+    cmd = [sys.executable, "-m", "snakemake", "-n", "-s", str(ROOT / "Snakefile")]
+    cmd += ["-d", str(tmp_path / "wd"), "--configfile", str(TINY), str(f)]
+    proc = subprocess.run(
+        cmd, capture_output=True, text=True, cwd=ROOT, env=_env(), timeout=300, check=False
+    )
+    assert proc.returncode != 0
+    assert "study.name" in proc.stdout + proc.stderr

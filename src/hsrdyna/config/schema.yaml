@@ -924,10 +924,11 @@ properties:
         description: >-
           Name of the study: its files go to results/NAME/ (and its logs to logs/NAME/), so
           that studies with other physics never overwrite each other. null is the default
-          study, in results/ itself. Letters, digits, '_' and '-'; not the name of a folder of
-          the default study.
+          study, in results/ itself. Letters, digits, '_' and '-', at most 100 (a file name
+          has at most 255 bytes); not the name of a folder of the default study.
         type: [string, "null"]
         pattern: "^[A-Za-z0-9][A-Za-z0-9_-]*$"
+        maxLength: 100
         not:
           enum: [cases, figures, repro, benchmarks, verification, report]
         default: null
