@@ -67,7 +67,8 @@ def test_cli_two_configs_both_count(two_files, capsys):
     assert code == 0
     header = out.splitlines()[1]
     assert "train of 2 cars" in header and "support continuous" in header, out
-    assert len([line for line in out.splitlines() if line.strip()[:1].isdigit()]) == 8
+    wheel_lines = [x for x in out.splitlines() if x.strip()[:1].isdigit() and len(x.split()) == 6]
+    assert len(wheel_lines) == 8
 
 
 def test_run_header_names_vehicle_support_and_cars(capsys):
@@ -764,3 +765,49 @@ def test_snakemake_refuses_a_too_long_study_name(tmp_path):
     )
     assert proc.returncode != 0
     assert "study.name" in proc.stdout + proc.stderr
+
+
+# ---- item 7: what a case has, in the CLI summary; Config's repr; progress in Jupyter --------
+def test_summary_shows_cars_and_observation_points(capsys):
+    code = main(
+        ["run", *CASE, "--set", "train.cars=2", "--set", "output.observation_points=[30, 35.5]"]
+    )
+    out = capsys.readouterr().out
+    assert code == 0
+    lines = out.splitlines()
+    car = lines.index(next(x for x in lines if x.split()[:2] == ["car", "wheels"]))
+    assert lines[car + 1].split()[:2] == ["1", "1-4"] and lines[car + 2].split()[:2] == ["2", "5-8"]
+    pts = next(i for i, x in enumerate(lines) if "peak ground force" in x)
+    assert [x.split()[0] for x in lines[pts + 1 : pts + 3]] == ["30.00", "35.50"]
+    assert all(float(v) > 0 for x in lines[pts + 1 : pts + 3] for v in x.split()[1:])
+
+
+def test_config_repr_is_one_readable_line():
+    text = repr(load_config(None, {"track.support": "discrete", "train.cars": 3}))
+    assert "\n" not in text and len(text) < 300
+    assert "train of 3 car(s)" in text and "track discrete (sleepers 0.6 m)" in text
+    assert "irregularity sinusoidal" in repr(load_config())
+
+
+def test_progress_bar_draws_in_a_notebook(monkeypatch):
+    import io
+    import types
+
+    from hsrdyna.solver.progress import ProgressBar
+
+    OutStream = type("OutStream", (io.StringIO,), {"__module__": "ipykernel.iostream"})
+    monkeypatch.setitem(sys.modules, "ipykernel", types.ModuleType("ipykernel"))
+    stream = OutStream()
+    bar = ProgressBar(1e-4, 80.0, stream=stream, delay=0.0)
+    assert bar.enabled
+    bar(50, 100)
+    bar(100, 100)
+    assert "100.0%" in stream.getvalue()
+    assert not ProgressBar(1e-4, 80.0, stream=io.StringIO()).enabled
+
+
+def test_pass_figure_is_a_subcommand():
+    from hsrdyna.cli import build_parser
+
+    sub = next(a for a in build_parser()._actions if a.dest == "command")
+    assert "pass-figure" in sub.choices

@@ -25,7 +25,7 @@ from hsrdyna.cli.common import (
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["register", "format_table", "case_summary", "train_header"]
+__all__ = ["register", "format_table", "case_summary", "train_header", "case_extras"]
 
 
 def _case_text(ds: xr.Dataset) -> str:
@@ -98,7 +98,35 @@ def format_table(ds: xr.Dataset) -> str:
             f"{ds.min_contact_force.values[i] / 1e3:11.2f} {ds.daf.values[i]:7.3f} "
             f"{100 * ds.contact_loss_fraction.values[i]:9.2f}"
         )
-    return "\n".join(lines)
+    return "\n".join(lines + case_extras(ds))
+
+
+def case_extras(ds: xr.Dataset) -> list[str]:
+    """The lines after the wheel table: per car of a train its wheels' largest DAF and force;
+    per observation point the peak ground force and rail acceleration (while recorded)."""
+    import numpy as np
+
+    lines = []
+    if "wheel_car" in ds.coords and int(ds.attrs.get("cars", 1)) > 1:
+        lines.append(f"{'car':>5} {'wheels':>9} {'max f [kN]':>11} {'max DAF':>8}")
+        cars = ds["wheel_car"].values
+        for car in np.unique(cars):
+            sel = cars == car
+            wheels = ds.wheel.values[sel]
+            lines.append(
+                f"{int(car):>5d} {f'{wheels.min()}-{wheels.max()}':>9} "
+                f"{ds.max_contact_force.values[sel].max() / 1e3:11.2f} "
+                f"{ds.daf.values[sel].max():8.3f}"
+            )
+    if "point" in ds.coords and "ground_force" in ds:
+        lines.append(f"{'x [m]':>9} {'peak ground force [kN]':>23} {'peak rail acc [m/s^2]':>22}")
+        for j, x in enumerate(ds.point.values):
+            force = ds["ground_force"].values[:, j]
+            acc = ds["rail_acceleration_at_point"].values[:, j]
+            peak_f = np.nanmax(np.abs(force)) / 1e3 if np.isfinite(force).any() else np.nan
+            peak_a = np.nanmax(np.abs(acc)) if np.isfinite(acc).any() else np.nan
+            lines.append(f"{x:9.2f} {peak_f:23.2f} {peak_a:22.3f}")
+    return lines
 
 
 def case_summary(ds: xr.Dataset) -> dict[str, Any]:

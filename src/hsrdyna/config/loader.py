@@ -86,6 +86,33 @@ class Config:
     soil: SoilParams = SoilParams()
     ground: GroundParams = GroundParams()
 
+    def __repr__(self) -> str:
+        """One readable line: what the case is (the full values: :meth:`to_yaml`)."""
+        t, irr, s, tr = self.track, self.irregularity, self.solver, self.train
+        support = (
+            f"discrete (sleepers {t.sleepers.spacing:g} m)"
+            if t.support == "discrete"
+            else f"continuous (k = {t.foundation.stiffness:g} N/m^2)"
+        )
+        kind = irr.kind
+        if kind == "random":
+            kind += f" ({irr.random.spectrum}, seed {irr.random.seed})"
+        elif kind == "profile":
+            kind += f" ({irr.profile.file})"
+        extras = [f"{len(irr.defects)} defect(s)"] * bool(irr.defects)
+        extras += [f"{len(irr.wheel_flats)} wheel flat(s)"] * bool(irr.wheel_flats)
+        extras += [f"{len(t.sections)} track section(s)"] * bool(t.sections)
+        extras += [f"{len(self.output.observation_points)} observation point(s)"] * bool(
+            self.output.observation_points
+        )
+        name = self.study.name or "default"
+        return (
+            f"Config(train of {tr.cars} car(s), car body {self.vehicle.car_body_mass:g} kg; "
+            f"track {support}; irregularity {kind}"
+            + "".join(f", {e}" for e in extras)
+            + f"; solver {s.mode}, dt = {s.time_step:g} s; study {name!r})"
+        )
+
     def to_dict(self) -> dict[str, Any]:
         """Plain nested dict (lists for tuples), suitable for YAML/JSON."""
         out = _plain(dataclasses.asdict(self))

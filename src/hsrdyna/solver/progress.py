@@ -1,4 +1,5 @@
-"""A small progress bar on stderr for long runs (only when stderr is a terminal)."""
+"""A small progress bar on stderr for long runs (when stderr is a terminal or a Jupyter
+notebook's output)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,8 @@ __all__ = ["ProgressBar"]
 class ProgressBar:
     """Callable ``(step, n_steps)`` that draws simulated time, distance, rate and ETA.
 
-    Nothing is drawn when the stream is not a terminal, nor during the first ``delay`` seconds
+    Nothing is drawn when the stream is neither a terminal nor a Jupyter notebook's output
+    (which draws the ``\r`` of the bar in place), nor during the first ``delay`` seconds
     (short runs stay silent).
     """
 
@@ -21,7 +23,9 @@ class ProgressBar:
     ) -> None:
         self.dt, self.speed = dt, speed
         self.stream = sys.stderr if stream is None else stream
-        self.enabled = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.enabled = bool(getattr(self.stream, "isatty", lambda: False)()) or _in_notebook(
+            self.stream
+        )
         self.delay = delay
         self.start = time.perf_counter()
         self.drawn = False
@@ -45,3 +49,8 @@ class ProgressBar:
         if step >= n_steps:
             self.stream.write("\n")
         self.stream.flush()
+
+
+def _in_notebook(stream: TextIO) -> bool:
+    """Whether ``stream`` is the output of a Jupyter (IPython kernel) cell."""
+    return type(stream).__module__.startswith("ipykernel") and "ipykernel" in sys.modules
