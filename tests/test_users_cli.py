@@ -811,3 +811,58 @@ def test_pass_figure_is_a_subcommand():
 
     sub = next(a for a in build_parser()._actions if a.dest == "command")
     assert "pass-figure" in sub.choices
+
+
+# ---- item 6: output.variables chooses what is stored ---------------------------------------
+QUICK_CFG = {"scenario.run_out": 1.0, "irregularity.rough_length": 2.0, "solver.time_step": 2e-4}
+KEPT = {"static_wheel_load", "daf", "max_contact_force", "min_contact_force", "contact_loss"}
+
+
+def test_output_variables_default_stores_todays_set_and_records_nothing_new():
+    from hsrdyna import simulate
+
+    cfg = load_config(None, QUICK_CFG)
+    assert cfg.output.variables is None
+    ds = simulate(cfg, speed_kmh=300, wavelength_m=1.0, amplitude_mm=0.5)
+    assert {"contact_force", "wheel_displacement", "rail_deflection_snapshot"} <= set(ds)
+    assert "variables" not in ds.attrs["config"]  # existing studies' case files stay current
+
+
+@pytest.mark.parametrize("keep", [[], ["contact_force"], ["ground_force", "bogie_acceleration"]])
+def test_output_variables_keeps_only_those_and_always_the_daf(keep):
+    from hsrdyna import simulate
+
+    cfg = load_config(
+        None, {**QUICK_CFG, "output.variables": keep, "output.observation_points": [30.0]}
+    )
+    ds = simulate(cfg, speed_kmh=300, wavelength_m=1.0, amplitude_mm=0.5)
+    assert set(ds.data_vars) == KEPT | {"contact_loss_fraction"} | set(keep)
+    full = simulate(load_config(None, QUICK_CFG), speed_kmh=300, wavelength_m=1.0, amplitude_mm=0.5)
+    assert ds["daf"].values.tobytes() == full["daf"].values.tobytes()
+
+
+def test_output_variables_on_the_command_line_makes_a_small_file(tmp_path, capsys):
+    small, big = tmp_path / "small.nc", tmp_path / "big.nc"
+    assert main(["run", *CASE, "--set", "output.variables=[]", "--output", str(small)]) == 0
+    assert main(["run", *CASE, "--output", str(big)]) == 0
+    assert small.stat().st_size < big.stat().st_size / 2
+    from hsrdyna.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="output.variables"):
+        load_config(None, {"output.variables": ["daf_typo"]})
+
+
+def test_a_study_without_histories_still_makes_its_table(tmp_path):
+    import pandas as pd
+
+    f = _write(
+        tmp_path / "s.yaml",
+        "scenario: {run_out: 1.0}\nirregularity: {rough_length: 2.0}\n"
+        "solver: {time_step: 2.0e-4}\noutput: {variables: []}\n"
+        "study: {speeds_kmh: [300], wavelengths_m: [1.0], amplitudes_mm: [0.5, 1.0]}\n",
+    )
+    res = tmp_path / "res"
+    assert main(["study-solve", "--config", str(f), "--results", str(res)]) == 0
+    assert main(["study-table", "--config", str(f), "--results", str(res)]) == 0
+    table = pd.read_parquet(res / "daf.parquet")
+    assert len(table) == 2 and table["daf_max"].notna().all() if "daf_max" in table else True

@@ -170,6 +170,8 @@ def physics_dict(data: Mapping[str, Any]) -> dict[str, Any]:
     if not out["ground"]["receivers"]:
         for name in _GROUND_SECTIONS:
             del out[name]
+    if out["output"].get("variables", None) is None:  # every history, as before the key
+        out["output"].pop("variables", None)
     rail = out["track"]["rail"]
     if rail["beam"] == "euler_bernoulli":
         for key in _TIMOSHENKO_KEYS:
@@ -418,6 +420,8 @@ def _build(cls: type, data: Mapping[str, Any]) -> Any:
             value = int(value)  # JSON Schema's "integer" admits 3.0
         elif cls is TrackParams and f.name == "sections":
             value = tuple(_build_section(data, sec) for sec in value)
+        elif cls is OutputParams and f.name == "variables" and value is not None:
+            value = tuple(str(v) for v in value)  # output.variables: names, not numbers
         elif f.name == "vehicles":  # train.vehicles: one full vehicle section per car
             value = tuple(_build(VehicleParams, v) for v in value)
         elif isinstance(value, list):

@@ -298,6 +298,8 @@ class OutputParams:
     snapshot_spacing: float
     max_memory_mb: float
     observation_points: tuple[float, ...] = ()
+    #: the time histories stored (None: all; the DAF and extremes are always kept)
+    variables: tuple[str, ...] | None = None
 
 
 @dataclass(frozen=True)

@@ -711,6 +711,27 @@ properties:
         items:
           type: number
         default: []
+      variables:
+        description: >-
+          The time histories a case file stores (null: all of them, as before); the DAF,
+          the static load, the force extremes and the contact loss of every wheel are always
+          kept. E.g. [] for a large study that reads only its DAF table, or [contact_force].
+        type: [array, "null"]
+        items:
+          type: string
+          enum:
+            - contact_force
+            - wheel_displacement
+            - rail_displacement_at_wheel
+            - irregularity_at_wheel
+            - rail_deflection_snapshot
+            - car_body_acceleration
+            - bogie_acceleration
+            - rail_displacement_at_point
+            - rail_acceleration_at_point
+            - ground_force
+        uniqueItems: true
+        default: null
   soil:
     description: >-
       The ground under the track (docs/soil.md): horizontally layered viscoelastic soil on a

@@ -256,7 +256,30 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
         "config": case_config_yaml(cfg),
         **({"warnings": "\n".join(model.warnings)} if getattr(model, "warnings", ()) else {}),
     }
-    return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+    return select_variables(xr.Dataset(data_vars, coords=coords, attrs=attrs), cfg.output.variables)
+
+
+#: What a case file always keeps, whatever ``output.variables`` says: the DAF and extremes.
+ALWAYS_STORED = (
+    "static_wheel_load",
+    "daf",
+    "max_contact_force",
+    "min_contact_force",
+    "contact_loss",
+    "contact_loss_fraction",
+)
+
+
+def select_variables(ds: xr.Dataset, keep: tuple[str, ...] | None) -> xr.Dataset:
+    """``ds`` with only the time histories ``keep`` (``output.variables``) names (None: all
+    of them); :data:`ALWAYS_STORED` is kept. Coordinates no variable uses are dropped."""
+    if keep is None:
+        return ds
+    drop = [v for v in ds.data_vars if v not in ALWAYS_STORED and v not in keep]
+    out = ds.drop_vars(drop)
+    used = {d for v in out.data_vars.values() for d in v.dims}
+    unused = [c for c in out.coords if not set(out[c].dims) <= used]
+    return out.drop_vars(unused)
 
 
 def observation_coords(model: Model, n_cars: int) -> dict[str, xr.Variable]:
