@@ -13,7 +13,6 @@ import pytest
 
 from hsrdyna.cli import main
 from hsrdyna.config.loader import load_config
-from hsrdyna.study.configfiles import all_cli_configfiles, configfiles_in_argv
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "tests" / "data" / "tiny.yaml"
@@ -83,6 +82,8 @@ def test_run_header_names_vehicle_support_and_cars(capsys):
 
 
 def test_repeated_configfile_on_a_snakemake_command_line():
+    from hsrdyna.study.configfiles import all_cli_configfiles, configfiles_in_argv
+
     argv = ["snakemake", "-n", "--configfile", "a.yaml", "b.yaml", "--configfile=c.yaml", "-p"]
     assert configfiles_in_argv(argv) == [Path("a.yaml"), Path("b.yaml"), Path("c.yaml")]
     start = Path("/somewhere")
@@ -146,9 +147,10 @@ def test_subcommand_option_before_the_subcommand_says_where_it_belongs(option, c
     "args",
     [["critical-speed", "--json"], ["config-reference"], ["-q", "critical-speed", "--json"]],
 )
-def test_head_closing_the_pipe_prints_no_traceback(args):
+@pytest.mark.parametrize("n", [0, 10])
+def test_head_closing_the_pipe_prints_no_traceback(args, n):
     cmd = [sys.executable, "-m", "hsrdyna.cli", *args]
-    shell = " ".join(cmd) + " | head -c 10"
+    shell = " ".join(cmd) + f" | head -c {n}"
     proc = subprocess.run(
         ["bash", "-c", shell + "; exit ${PIPESTATUS[0]}"],
         capture_output=True,
@@ -157,7 +159,7 @@ def test_head_closing_the_pipe_prints_no_traceback(args):
         timeout=120,
         check=False,
     )
-    assert len(proc.stdout) == 10
+    assert len(proc.stdout) == n
     assert "Traceback" not in proc.stderr and "BrokenPipe" not in proc.stderr, proc.stderr
     assert proc.returncode in (0, 141)
 
