@@ -868,3 +868,41 @@ def test_a_study_without_histories_still_makes_its_table(tmp_path):
     assert main(["study-table", "--config", str(f), "--results", str(res)]) == 0
     table = pd.read_parquet(res / "daf.parquet")
     assert len(table) == 2 and table["daf_max"].notna().all() if "daf_max" in table else True
+
+
+# ---- item 5: a named study's report describes that study -----------------------------------
+def _render_report(config: dict) -> str:
+    import jinja2
+    from docutils.core import publish_parts
+
+    class Snakemake:
+        pass
+
+    Snakemake.config = config
+    text = (ROOT / "workflow" / "report" / "workflow.rst").read_text()
+    rendered = jinja2.Environment().from_string(text).render(snakemake=Snakemake)
+    publish_parts(rendered, writer_name="html")  # valid reStructuredText, as the report needs
+    return " ".join(rendered.split())
+
+
+def test_report_describes_the_default_study():
+    from hsrdyna.study.configfiles import read_config_files
+
+    text = _render_report(read_config_files([ROOT / "config" / "config.yaml"]))
+    assert "(the default study)" in text
+    assert "31 speeds x 4 wavelengths x 4 amplitudes" in text
+    assert "results/daf.parquet" in text and "results/summary.md" in text
+
+
+def test_report_describes_a_named_axis_study_on_random_track():
+    from hsrdyna.study.configfiles import read_config_files
+
+    cfg = read_config_files(
+        [ROOT / "config" / "config.yaml", ROOT / "config" / "examples" / "random_track.yaml"]
+    )
+    text = _render_report(cfg)
+    name = cfg["study"]["name"]
+    assert f"hsrdyna study {name}:" in text
+    assert f"results/{name}/daf.parquet" in text and "summary.md" not in text
+    assert "irregularity.kind = random" in text and "wavelengths" not in text
+    assert "values of irregularity.random.seed" in text
