@@ -906,3 +906,17 @@ def test_report_describes_a_named_axis_study_on_random_track():
     assert f"results/{name}/daf.parquet" in text and "summary.md" not in text
     assert "irregularity.kind = random" in text and "wavelengths" not in text
     assert "values of irregularity.random.seed" in text
+
+
+@pytest.mark.parametrize("cars", [1, 3])
+def test_figure_captions_name_the_rear_wheel_of_car_1(cars):
+    import jinja2
+
+    class Snakemake:
+        config = {"train": {"cars": cars}}
+        params = type("P", (), {"options": {"amplitude_mm": 0.5, "wavelength_m": 1.0}})()
+
+    for fig in ("fig5", "fig6"):
+        text = (ROOT / "workflow" / "report" / f"{fig}.rst").read_text()
+        out = " ".join(jinja2.Environment().from_string(text).render(snakemake=Snakemake).split())
+        assert ("of car 1 (the leading car of the train of 3)" in out) == (cars == 3), out
