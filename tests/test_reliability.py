@@ -398,6 +398,8 @@ def test_memory_limit_can_be_raised_and_estimate_matches_a_real_run(cfg):
             "wheel_displacement",
             "rail_displacement_at_wheel",
             "irregularity_at_wheel",
+            "car_body_acceleration",  # stored too (issue 23: the estimate counts them)
+            "bogie_acceleration",
         )
     )
     assert size.history_bytes == stored
