@@ -32,6 +32,7 @@ __all__ = [
     "nonnegative_number",
     "positive_int",
     "output_path",
+    "check_outputs_not_inputs",
     "json_safe",
     "dumps_json",
     "status",
@@ -105,6 +106,7 @@ def parse_set(items: Sequence[str] | None) -> dict[str, str]:
     hsrdyna.ConfigError
         For an item without ``=`` or without a key.
     """
+    from hsrdyna.config.loader import YamlText
     from hsrdyna.errors import ConfigError
 
     out: dict[str, str] = {}
@@ -112,13 +114,19 @@ def parse_set(items: Sequence[str] | None) -> dict[str, str]:
         key, sep, value = item.partition("=")
         if not sep or not key.strip():
             raise ConfigError(f"--set expects KEY=VALUE with a dotted config key, got {item!r}")
-        out[key.strip()] = value.strip()
+        out[key.strip()] = YamlText(value.strip())  # YAML, also for a key taking a string
     return out
 
 
 def add_config_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the shared ``--config FILE`` and ``--set KEY=VALUE`` options."""
-    parser.add_argument("--config", metavar="FILE", help="YAML config (default: built-in)")
+    parser.add_argument(
+        "--config",
+        metavar="FILE",
+        action="append",
+        default=[],
+        help="YAML config (default: built-in); several combine in order, later keys winning",
+    )
     parser.add_argument(
         "--set",
         metavar="KEY=VALUE",
@@ -186,7 +194,21 @@ def config_from_args(args: argparse.Namespace) -> Config:
     """The validated Config named by ``--config``/``--set``."""
     from hsrdyna.config.loader import load_config
 
-    return load_config(args.config, parse_set(args.set))
+    files = args.config
+    if isinstance(files, str):  # a Namespace built by hand, with one file
+        files = [files]
+    return load_config(list(files) if files else None, parse_set(args.set))
+
+
+def check_outputs_not_inputs(cfg: Config, args: argparse.Namespace, **outputs: Any) -> None:
+    """Refuse an output (``--output``, ``--figure``: keyword = option without dashes) that is
+    one of the run's input files: a ``--config`` file or the measured profile file."""
+    from hsrdyna.fileio import check_not_an_input
+
+    files = args.config if isinstance(args.config, list) else [args.config]
+    inputs = [*files, cfg.irregularity.profile.file]
+    for option, path in outputs.items():
+        check_not_an_input(path, inputs, f"--{option}")
 
 
 def output_path(path: str | Path | None, option: str) -> Path | None:

@@ -13,6 +13,7 @@ from hsrdyna.cli.common import (
     UNITS,
     add_config_arguments,
     add_sinusoid_arguments,
+    check_outputs_not_inputs,
     check_sinusoid_arguments,
     config_from_args,
     dumps_json,
@@ -24,7 +25,14 @@ from hsrdyna.cli.common import (
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["register", "format_table", "case_summary", "receiver_summary"]
+__all__ = [
+    "register",
+    "format_table",
+    "case_summary",
+    "train_header",
+    "case_extras",
+    "receiver_summary",
+]
 
 
 def _case_text(ds: xr.Dataset) -> str:
@@ -43,11 +51,50 @@ def _case_text(ds: xr.Dataset) -> str:
     return text
 
 
+def _vehicle_text(vehicle: dict[str, Any]) -> str:
+    """``the paper's car (car body 24 t)`` for the default vehicle, else its masses."""
+    from hsrdyna.config.loader import default_config_dict
+
+    body = f"car body {vehicle['car_body_mass'] / 1e3:g} t"
+    if vehicle == default_config_dict()["vehicle"]:
+        return f"the default vehicle, the paper's car ({body})"
+    return (
+        f"{body}, wheelset {vehicle['wheelset_mass'] / 1e3:g} t, bogie centres "
+        f"{2 * vehicle['bogie_half_distance']:g} m apart"
+    )
+
+
+def train_header(ds: xr.Dataset) -> str:
+    """The second header line of ``hsrdyna run``: the vehicle, the number of cars and the
+    track's support, from the configuration the case file records."""
+    from hsrdyna.config.yamlio import read_yaml
+
+    cfg = read_yaml(str(ds.attrs.get("config", "")) or "{}") or {}
+    if "vehicle" not in cfg or "track" not in cfg:
+        return "vehicle, support: not recorded"
+    n_cars = int(ds.attrs.get("cars", cfg.get("train", {}).get("cars", 1)))
+    vehicles = cfg.get("train", {}).get("vehicles") or []
+    cars = f"{n_cars} car" + ("s" if n_cars > 1 else "")
+    if vehicles:
+        vehicle = f"{len(vehicles)} vehicles of their own (train.vehicles)"
+    else:
+        vehicle = _vehicle_text(cfg["vehicle"])
+    track = cfg["track"]
+    support = str(track.get("support", "continuous"))
+    if support == "discrete":
+        support += f" (sleepers {track['sleepers']['spacing']:g} m apart)"
+    if track.get("sections"):
+        support += f", {len(track['sections'])} track section(s)"
+    return f"train of {cars}: {vehicle}; support {support}"
+
+
 def format_table(ds: xr.Dataset) -> str:
-    """The per-wheel table printed by ``hsrdyna run``."""
+    """The per-wheel table printed by ``hsrdyna run``: a header with the case, the mode and
+    time step, then the vehicle, the number of cars and the support; one line per wheel."""
     lines = [
         f"V = {ds.attrs['speed_kmh']:g} km/h, {_case_text(ds)}  (mode {ds.attrs['mode']}, "
         f"dt = {ds.attrs['time_step_s']:g} s)",
+        train_header(ds),
         f"{'wheel':>5} {'P0 [kN]':>9} {'max f [kN]':>11} {'min f [kN]':>11} {'DAF':>7} "
         f"{'loss [%]':>9}",
     ]
@@ -58,9 +105,38 @@ def format_table(ds: xr.Dataset) -> str:
             f"{ds.min_contact_force.values[i] / 1e3:11.2f} {ds.daf.values[i]:7.3f} "
             f"{100 * ds.contact_loss_fraction.values[i]:9.2f}"
         )
+    lines += case_extras(ds)
     if "receiver_vdb" in ds:
         lines += _receiver_lines(ds)
     return "\n".join(lines)
+
+
+def case_extras(ds: xr.Dataset) -> list[str]:
+    """The lines after the wheel table: per car of a train its wheels' largest DAF and force;
+    per observation point the peak ground force and rail acceleration (while recorded)."""
+    import numpy as np
+
+    lines = []
+    if "wheel_car" in ds.coords and int(ds.attrs.get("cars", 1)) > 1:
+        lines.append(f"{'car':>5} {'wheels':>9} {'max f [kN]':>11} {'max DAF':>8}")
+        cars = ds["wheel_car"].values
+        for car in np.unique(cars):
+            sel = cars == car
+            wheels = ds.wheel.values[sel]
+            lines.append(
+                f"{int(car):>5d} {f'{wheels.min()}-{wheels.max()}':>9} "
+                f"{ds.max_contact_force.values[sel].max() / 1e3:11.2f} "
+                f"{ds.daf.values[sel].max():8.3f}"
+            )
+    if "point" in ds.coords and "ground_force" in ds:
+        lines.append(f"{'x [m]':>9} {'peak ground force [kN]':>23} {'peak rail acc [m/s^2]':>22}")
+        for j, x in enumerate(ds.point.values):
+            force = ds["ground_force"].values[:, j]
+            acc = ds["rail_acceleration_at_point"].values[:, j]
+            peak_f = np.nanmax(np.abs(force)) / 1e3 if np.isfinite(force).any() else np.nan
+            peak_a = np.nanmax(np.abs(acc)) if np.isfinite(acc).any() else np.nan
+            lines.append(f"{x:9.2f} {peak_f:23.2f} {peak_a:22.3f}")
+    return lines
 
 
 def _receiver_lines(ds: xr.Dataset) -> list[str]:
@@ -145,6 +221,7 @@ def _run(args: argparse.Namespace) -> int:
 
     out = output_path(args.output, "--output")
     cfg = config_from_args(args)
+    check_outputs_not_inputs(cfg, args, output=out)
     check_sinusoid_arguments(cfg, args)
     ds = simulate(
         cfg,

@@ -15,7 +15,7 @@ import copy
 import dataclasses
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields
 from functools import cache
 from importlib import resources
@@ -63,6 +63,7 @@ __all__ = [
     "default_config_dict",
     "load_config",
     "plain_value",
+    "YamlText",
     "schema",
     "split_key",
     "SCHEMA_PATH",
@@ -86,6 +87,33 @@ class Config:
     train: TrainParams = TrainParams()
     soil: SoilParams = SoilParams()
     ground: GroundParams = GroundParams()
+
+    def __repr__(self) -> str:
+        """One readable line: what the case is (the full values: :meth:`to_yaml`)."""
+        t, irr, s, tr = self.track, self.irregularity, self.solver, self.train
+        support = (
+            f"discrete (sleepers {t.sleepers.spacing:g} m)"
+            if t.support == "discrete"
+            else f"continuous (k = {t.foundation.stiffness:g} N/m^2)"
+        )
+        kind = irr.kind
+        if kind == "random":
+            kind += f" ({irr.random.spectrum}, seed {irr.random.seed})"
+        elif kind == "profile":
+            kind += f" ({irr.profile.file})"
+        extras = [f"{len(irr.defects)} defect(s)"] * bool(irr.defects)
+        extras += [f"{len(irr.wheel_flats)} wheel flat(s)"] * bool(irr.wheel_flats)
+        extras += [f"{len(t.sections)} track section(s)"] * bool(t.sections)
+        extras += [f"{len(self.output.observation_points)} observation point(s)"] * bool(
+            self.output.observation_points
+        )
+        name = self.study.name or "default"
+        return (
+            f"Config(train of {tr.cars} car(s), car body {self.vehicle.car_body_mass:g} kg; "
+            f"track {support}; irregularity {kind}"
+            + "".join(f", {e}" for e in extras)
+            + f"; solver {s.mode}, dt = {s.time_step:g} s; study {name!r})"
+        )
 
     def to_dict(self) -> dict[str, Any]:
         """Plain nested dict (lists for tuples), suitable for YAML/JSON."""
@@ -144,6 +172,8 @@ def physics_dict(data: Mapping[str, Any]) -> dict[str, Any]:
     if not out["ground"]["receivers"]:
         for name in GROUND_SECTIONS:
             del out[name]
+    if out["output"].get("variables", None) is None:  # every history, as before the key
+        out["output"].pop("variables", None)
     rail = out["track"]["rail"]
     if rail["beam"] == "euler_bernoulli":
         for key in _TIMOSHENKO_KEYS:
@@ -196,7 +226,23 @@ def _merge(base: dict[str, Any], update: Mapping[str, Any], prefix: str = "") ->
             base[key] = copy.deepcopy(value)
 
 
+class YamlText(str):
+    """A value written as YAML text (``--set KEY=VALUE`` on the command line): parsed as YAML
+    even for a key that takes a string, so that ``null`` there means None. A plain Python
+    ``str`` given for such a key is taken as that string (a file named ``null`` or ``2024``)."""
+
+
+def _admits_string(dotted: str) -> bool:
+    """Whether the schema lets config key ``dotted`` be a string."""
+    node = _schema_at(dotted.split("."))
+    kinds = node.get("type")
+    kinds = [kinds] if isinstance(kinds, str) else list(kinds or [])
+    return "string" in kinds or any(isinstance(v, str) for v in node.get("enum", []))
+
+
 def _parse_override_value(dotted: str, value: Any) -> Any:
+    if type(value) is str and _admits_string(dotted):
+        return value  # a Python string where a string is expected: taken as it is
     if isinstance(value, str):
         try:
             return read_yaml(value, name=f"the value of config key '{dotted}'")
@@ -343,6 +389,29 @@ def _validate(data: dict[str, Any]) -> None:
             )
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(messages))
     _check_finite(data, [])
+    _check_seeds(data, [])
+
+
+#: Keys whose values name one random draw: whole numbers, never floats (3.0, 1e30).
+_SEED_KEYS = ("seed",)
+
+
+def _check_seeds(node: Any, path: list[Any]) -> None:
+    """A seed is an integer: a float, even a whole one (``3.0``, ``1e30``), is refused (JSON
+    Schema's ``integer`` admits it; ``1e30`` is not the integer 10**30 it looks like)."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            if k in _SEED_KEYS and isinstance(v, float):
+                raise ConfigError(
+                    f"invalid configuration:\n  config key '{_dotted([*path, k])}' = {v!r}: a "
+                    f"seed is a non-negative integer written without a decimal point or "
+                    f"exponent (e.g. {int(v) if v.is_integer() and abs(v) < 1e15 else 42}), "
+                    "not a float"
+                )
+            _check_seeds(v, [*path, k])
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            _check_seeds(v, [*path, i])
 
 
 def _check_finite(node: Any, path: list[Any]) -> None:
@@ -393,6 +462,8 @@ def _build(cls: type, data: Mapping[str, Any]) -> Any:
             value = int(value)  # JSON Schema's "integer" admits 3.0
         elif cls is TrackParams and f.name == "sections":
             value = tuple(_build_section(data, sec) for sec in value)
+        elif cls is OutputParams and f.name == "variables" and value is not None:
+            value = tuple(str(v) for v in value)  # output.variables: names, not numbers
         elif f.name == "vehicles":  # train.vehicles: one full vehicle section per car
             value = tuple(_build(VehicleParams, v) for v in value)
         elif isinstance(value, list):
@@ -435,10 +506,80 @@ def config_from_dict(
     if overrides:
         apply_overrides(merged, overrides)
     _validate(merged)
+    _follow_support(merged, _given_keys(data, overrides))
     _resolve_train_vehicles(merged)
     cfg = Config(**{name: _build(cls, merged[name]) for name, cls in _SECTION_TYPES.items()})
     _check_consistency(cfg)
     return cfg
+
+
+#: The mesh keys whose default follows the support: on discrete track, left unset, they are
+#: chosen to fit the sleepers (:func:`_follow_support`).
+SUPPORT_MESH_KEYS = ("track.mesh.fine_element_size", "solver.reinjection_interval")
+
+
+def _given_keys(data: Any, overrides: Mapping[str, Any]) -> set[str]:
+    """The dotted keys the user gave: in the partial ``data`` and in ``overrides`` (a
+    section given as a mapping counts key by key; a section given whole as None, all of it)."""
+    given: set[str] = set()
+
+    def walk(node: Any, prefix: str) -> None:
+        if isinstance(node, Mapping):
+            for key, value in node.items():
+                walk(value, f"{prefix}{key}.")
+        else:
+            given.add(prefix.rstrip("."))
+
+    walk(data or {}, "")
+    for key, value in overrides.items():
+        if isinstance(value, str):
+            value = _parse_override_value(str(key), value)
+        walk(value, f"{key}.") if isinstance(value, Mapping) else given.add(str(key))
+    return given
+
+
+def _follow_support(merged: dict[str, Any], given: set[str]) -> None:
+    """On discrete track (``track.support: discrete``), the mesh keys the user left unset
+    follow the sleepers: ``track.mesh.fine_element_size`` the largest element <= its default
+    that divides ``track.sleepers.spacing`` (a rail node at every sleeper), and
+    ``solver.reinjection_interval`` the whole number of sleeper bays nearest its default
+    (at least one). A value set explicitly is kept, and checked. What was chosen is logged
+    (a status line of the command line)."""
+    if merged["track"]["support"] != "discrete":
+        return
+    defaults = default_config_dict()
+    spacing = float(merged["track"]["sleepers"]["spacing"])
+    chosen = []
+    mesh, solver = merged["track"]["mesh"], merged["solver"]
+    if "track.mesh.fine_element_size" not in given and not _divides(
+        mesh["fine_element_size"], spacing
+    ):
+        h0 = float(defaults["track"]["mesh"]["fine_element_size"])
+        n = max(1, math.ceil(spacing / h0 - 1e-9))
+        mesh["fine_element_size"] = float(f"{spacing / n:.12g}")
+        chosen.append(f"track.mesh.fine_element_size = {spacing / n:.6g} m ({n} per bay)")
+    if "solver.reinjection_interval" not in given and not _divides(
+        spacing, solver["reinjection_interval"]
+    ):
+        r0 = float(defaults["solver"]["reinjection_interval"])
+        n = max(1, round(r0 / spacing))
+        solver["reinjection_interval"] = float(f"{n * spacing:.12g}")
+        chosen.append(f"solver.reinjection_interval = {n * spacing:.6g} m ({n} sleeper bays)")
+    if chosen:
+        import logging
+
+        logging.getLogger("hsrdyna").info(
+            "track.support = 'discrete' with sleepers %.6g m apart: %s (unset keys follow the "
+            "support; set them to choose)",
+            spacing,
+            ", ".join(chosen),
+        )
+
+
+def _divides(part: float, whole: float) -> bool:
+    """``whole`` is a whole multiple (>= 1) of ``part``."""
+    ratio = whole / part
+    return round(ratio) >= 1 and abs(ratio - round(ratio)) <= 1e-9 * max(1.0, ratio)
 
 
 def _validate_partial(data: dict[str, Any], prefix: list[str] | None = None) -> None:
@@ -462,15 +603,18 @@ def _validate_partial(data: dict[str, Any], prefix: list[str] | None = None) -> 
 
 
 def load_config(
-    path: str | Path | None = None, overrides: Mapping[str, Any] | None = None
+    path: str | Path | Sequence[str | Path] | None = None,
+    overrides: Mapping[str, Any] | None = None,
 ) -> Config:
     """Load, validate and freeze a configuration.
 
     Parameters
     ----------
-    path : str or Path, optional
+    path : str or Path or list of them, optional
         YAML file; ``None`` gives the defaults (docs/model.md §8). Keys left out of the file
-        take their defaults.
+        take their defaults. A list of files combines them in order, as Snakemake combines
+        its ``--configfile`` files: nested sections key by key, a later file's value (lists
+        included) replacing an earlier one's.
     overrides : mapping, optional
         Dotted keys to values, applied after the file (``{"solver.mode": "fixed"}``).
 
@@ -484,8 +628,20 @@ def load_config(
         For an unknown key, a wrong type, a value out of range, NaN/inf or inconsistent values;
         the message names the dotted key, the value and what is allowed.
     """
-    data: Any = None
     overrides = _check_overrides_type(overrides)
+    if isinstance(path, list | tuple):
+        data: Any = {}
+        for one in path:  # several files combine in order, later keys winning
+            part = _read_config_file(one)
+            if part is not None:
+                _merge(data, part)
+        return config_from_dict(data, overrides)
+    return config_from_dict(_read_config_file(path), overrides)
+
+
+def _read_config_file(path: Any) -> Any:
+    """The data of one config file given to :func:`load_config` (None for no file)."""
+    data: Any = None
     if path is not None:
         if isinstance(path, Mapping):
             raise ConfigTypeError(
@@ -506,4 +662,4 @@ def load_config(
                 f"config file {path}: expected a mapping of sections (vehicle:, track:, ...) at "
                 f"the top level, got {type(data).__name__}"
             )
-    return config_from_dict(data, overrides)
+    return data
