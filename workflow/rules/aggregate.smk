@@ -52,7 +52,10 @@ if PAPER_STUDY:
 
 # The receivers' table beside the DAF table (a study with ground.receivers).
 RECEIVER_STUDY = bool(CFG.ground.receivers)
-RECEIVER_TABLE = [str(LAYOUT.results / "receivers.parquet"), str(LAYOUT.results / "receivers.csv")]
+RECEIVER_TABLE = [
+    str(LAYOUT.results / "receivers.parquet"),
+    str(LAYOUT.results / "receivers.csv"),
+]
 
 if RECEIVER_STUDY:
 

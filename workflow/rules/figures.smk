@@ -57,8 +57,10 @@ if PAPER_STUDY:
 
 # receiver_vdb against distance and speed, with the criterion (a study with receivers).
 RECEIVER_FIGURES = (
-    [str(LAYOUT.results / "figures" / "receivers.png"),
-     str(LAYOUT.results / "figures" / "receivers.pdf")]
+    [
+        str(LAYOUT.results / "figures" / "receivers.png"),
+        str(LAYOUT.results / "figures" / "receivers.pdf"),
+    ]
     if RECEIVER_STUDY
     else []
 )
