@@ -92,3 +92,10 @@ def batch_label(batch):
             f"from_wavelength_m~{rest['wavelength_m']}_amplitude_mm~{rest['amplitude_mm']}",
         ]
     )
+
+
+def figure_source(number):
+    """The input of figure ``number``: the base case file or the study table."""
+    if FIGURE_SOURCES[number] == "case":
+        return BASE_FILE
+    return rules.daf_table.output.parquet

@@ -12,13 +12,6 @@ FIGURE_MESSAGES = {
 }
 
 
-def figure_source(number):
-    """The input of figure ``number``: the base case file or the study table."""
-    if FIGURE_SOURCES[number] == "case":
-        return BASE_FILE
-    return rules.daf_table.output.parquet
-
-
 if PAPER_STUDY:
 
     for _n in FIGURE_NAMES:
