@@ -17,12 +17,12 @@ from __future__ import annotations
 
 import argparse
 import os
-import time
 import tracemalloc
 import warnings
 from pathlib import Path
 
 import numpy as np
+from _common import interleaved_integrate_times
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = (200.0, 1.0, 0.5)
@@ -37,23 +37,13 @@ def main() -> None:
     from hsrdyna.config.loader import load_config
     from hsrdyna.model.build import build_model
     from hsrdyna.simulation import simulate
-    from hsrdyna.solver.equilibrium import static_equilibrium
-    from hsrdyna.solver.newmark import integrate
 
     cfgs = {
         "continuous": load_config(None),
         "discrete": load_config(ROOT / "config" / "examples" / "discrete_track.yaml"),
     }
     models = {k: build_model(c, *CASE) for k, c in cfgs.items()}
-    statics = {k: static_equilibrium(m) for k, m in models.items()}
-    for k, m in models.items():
-        integrate(m, statics[k])  # warm: kernels loaded, assembly cached
-    times: dict[str, list[float]] = {k: [] for k in models}
-    for _ in range(args.rounds):
-        for k, m in models.items():
-            t = time.perf_counter()
-            integrate(m, statics[k])
-            times[k].append(time.perf_counter() - t)
+    times = interleaved_integrate_times(models, args.rounds)
     print(f"base case {CASE}, integrate alone, warm, one core, {args.rounds} interleaved rounds")
     for k, m in models.items():
         n, bw = m.track.K.shape[1], m.track.K.shape[0] - 1

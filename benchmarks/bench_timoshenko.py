@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import argparse
 import os
-import time
 
 import numpy as np
+from _common import interleaved_integrate_times
 
 CASE = (200.0, 1.0, 0.5)
 
@@ -31,8 +31,6 @@ def main() -> None:
     os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
     from hsrdyna.config.loader import load_config
     from hsrdyna.model.build import build_model
-    from hsrdyna.solver.equilibrium import static_equilibrium
-    from hsrdyna.solver.newmark import integrate
 
     for support in ("continuous", "discrete"):
         models = {}
@@ -44,15 +42,7 @@ def main() -> None:
                 "solver.reinjection_interval": 1.2,
             }
             models[beam] = build_model(load_config(overrides=over), *CASE)
-        statics = {k: static_equilibrium(m) for k, m in models.items()}
-        for k, m in models.items():
-            integrate(m, statics[k])  # warm: kernels loaded, assembly cached
-        times: dict[str, list[float]] = {k: [] for k in models}
-        for _ in range(args.rounds):
-            for k, m in models.items():
-                t = time.perf_counter()
-                integrate(m, statics[k])
-                times[k].append(time.perf_counter() - t)
+        times = interleaved_integrate_times(models, args.rounds)
         print(
             f"{support} track, base case {CASE}, 0.1 m mesh, integrate alone, warm, one core, "
             f"{args.rounds} interleaved rounds"
