@@ -68,6 +68,7 @@ rule all:
         PAPER_OUTPUTS,
         STATS_OUTPUTS,
         AXIS_FIGURES,
+        AXIS_SUMMARY,
         RECEIVER_TABLE if RECEIVER_STUDY else [],
         RECEIVER_FIGURES,
         CRITICAL_SPEED_OUTPUTS,

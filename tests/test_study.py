@@ -657,11 +657,73 @@ def test_cli_solve_never_overwrites_another_studys_case(tmp_path):
     assert [p.read_bytes() for p in paths] == before
 
 
-def test_cli_summary_and_figures_refuse_a_study_with_axes(tmp_path, capsys):
+def test_cli_figures_refuse_a_study_with_axes_and_its_summary_is_over_the_axes(tmp_path, capsys):
+    import pandas as pd
+
     from hsrdyna.cli import main
 
     cfg = tmp_path / "axes.yaml"
     cfg.write_text("study: {axes: {vehicle.wheelset_mass: [1500, 2500]}}\n")
-    for command in ("study-summary", "figures"):
-        assert main([command, "--config", str(cfg), "--results", str(tmp_path)]) == 2
-        assert "study.axes" in capsys.readouterr().err
+    assert main(["figures", "--config", str(cfg), "--results", str(tmp_path)]) == 2
+    assert "study.axes" in capsys.readouterr().err
+    args = ["study-summary", "--config", str(cfg), "--results", str(tmp_path)]
+    assert main(args) == 2  # no table yet: the one-line error
+    assert "no results to read" in capsys.readouterr().err
+    cols = ["vehicle.wheelset_mass_kg", "speed_kmh", "wavelength_m", "amplitude_mm", "wheel"]
+    cols += ["daf", "max_contact_force_N", "min_contact_force_N", "static_wheel_load_N"]
+    rows = [[m, 300.0, 1.0, 0.5, 1, 1.0 + m / 1e4, 9e4, 7e4, 8e4, False] for m in (1500, 2500)]
+    study.write_daf_table(
+        pd.DataFrame(rows, columns=[*cols, "contact_loss"]), tmp_path / "daf.parquet"
+    )
+    assert main(args) == 0
+    text = (tmp_path / "summary.md").read_text()
+    assert "| 2500 | 1 | 0.5 | 1.250 | 300 | 1 | 70.0 | 0 of 1 |" in text
+    assert "critical speed" in text.lower()
+
+
+def test_axis_summary_gives_the_largest_daf_of_each_combination(tmp_path):
+    """The summary of a study over other axes: per combination of the axes other than the
+    speed, the largest DAF over speeds and wheels, where, and the speeds with contact loss."""
+    import pandas as pd
+
+    rows = []
+    for mass in (1500.0, 2500.0):
+        for speed in (200.0, 300.0):
+            for wheel in (1, 2):
+                daf = 1.0 + mass / 1e4 + speed / 1e3 + wheel / 100
+                rows.append(
+                    [
+                        mass,
+                        speed,
+                        wheel,
+                        daf,
+                        9e4,
+                        3e4 if mass > 2e3 else 0.0,
+                        8e4,
+                        mass < 2e3 and speed > 250,
+                    ]
+                )
+    cols = [
+        "vehicle.wheelset_mass_kg",
+        "speed_kmh",
+        "wheel",
+        "daf",
+        "max_contact_force_N",
+        "min_contact_force_N",
+        "static_wheel_load_N",
+        "contact_loss",
+    ]
+    df = pd.DataFrame(rows, columns=cols)
+    text = study.axis_summary_markdown(df, "t")
+    assert "Grid: 2 speeds (200 to 300 km/h) x 2 values of vehicle.wheelset_mass_kg" in text
+    assert "| 1500 | 1.470 | 300 | 2 | 0.0 | 1 of 2 |" in text
+    assert "| 2500 | 1.570 | 300 | 2 | 30.0 | 0 of 2 |" in text
+    assert (
+        "Largest DAF of the study: 1.570 (wheel 2, 300 km/h, vehicle.wheelset_mass_kg = 2500)"
+        in text
+    )
+    study.write_daf_table(df, tmp_path / "t.parquet")
+    written = study.write_axis_summary(tmp_path / "t.parquet", tmp_path / "s.md")
+    assert (tmp_path / "s.md").read_text() == written
+    with pytest.raises(ValueError, match="speed_kmh and wheel"):
+        study.axis_summary_markdown(df.iloc[0:0])

@@ -903,9 +903,27 @@ def test_report_describes_a_named_axis_study_on_random_track():
     text = _render_report(cfg)
     name = cfg["study"]["name"]
     assert f"hsrdyna study {name}:" in text
-    assert f"results/{name}/daf.parquet" in text and "summary.md" not in text
+    assert f"results/{name}/daf.parquet" in text and f"results/{name}/summary.md" in text
     assert "irregularity.kind = random" in text and "wavelengths" not in text
     assert "values of irregularity.random.seed" in text
+    assert f"results/{name}/daf_stats.parquet" in text and "Eisenmann" in text
+    # the level is an axis of names: no figure against it; the seed's is the statistics
+    assert "DAF statistics against speed" in text and "against irregularity.random" not in text
+    assert "Figures 3-6" not in text
+
+
+def test_report_describes_a_named_axis_study_over_numbers():
+    from hsrdyna.study.configfiles import read_config_files
+
+    cfg = read_config_files(
+        [ROOT / "config" / "config.yaml", ROOT / "config" / "examples" / "unsprung_mass.yaml"]
+    )
+    text = _render_report(cfg)
+    name = cfg["study"]["name"]
+    (key,) = [k for k in cfg["study"]["axes"]]
+    assert f"hsrdyna study {name}:" in text
+    assert f"results/{name}/summary.md" in text and "largest DAF of each combination" in text
+    assert f"the DAF against {key}" in text and "Figures 3-6" not in text
 
 
 @pytest.mark.parametrize("cars", [1, 3])
@@ -920,3 +938,46 @@ def test_figure_captions_name_the_rear_wheel_of_car_1(cars):
         text = (ROOT / "workflow" / "report" / f"{fig}.rst").read_text()
         out = " ".join(jinja2.Environment().from_string(text).render(snakemake=Snakemake).split())
         assert ("of car 1 (the leading car of the train of 3)" in out) == (cars == 3), out
+
+
+def _caption(name: str, config: dict, params: dict | None = None, **io) -> str:
+    import jinja2
+
+    snake = type(
+        "Snakemake",
+        (),
+        {
+            "config": config,
+            "params": type("P", (), params or {})(),
+            "input": type("I", (), io.get("input", {}))(),
+            "output": type("O", (), io.get("output", {}))(),
+        },
+    )
+    text = (ROOT / "workflow" / "report" / f"{name}.rst").read_text()
+    rendered = jinja2.Environment(undefined=jinja2.StrictUndefined).from_string(text)
+    return " ".join(rendered.render(snakemake=snake).split())
+
+
+def test_each_study_figure_and_table_has_its_own_caption():
+    """Named studies' report entries: the stats figure and table, the axis and speed
+    figures each have a caption of their own (not the DAF table's), naming their axes."""
+    seeds = {"study": {"axes": {"irregularity.random.seed": [0, 1, 2]}}}
+    text = _caption("stats_figure", seeds)
+    assert "3 random tracks" in text and "Eisenmann" in text
+    text = _caption("daf_stats", seeds, output={"parquet": "x/daf_stats.parquet"})
+    assert "3 seeds" in text and "x/daf_stats.parquet" in text
+    mass = {"study": {"axes": {"vehicle.wheelset_mass": [1500, 2500]}}}
+    assert "against vehicle.wheelset_mass" in _caption(
+        "axis_figure", mass, {"key": "vehicle.wheelset_mass"}
+    )
+    assert "(vehicle.wheelset_mass)" in _caption("speed_figure", mass)
+    table = _caption(
+        "daf",
+        {**mass, "irregularity": {"kind": "random"}},
+        input={"cases": [1, 2]},
+        output={"parquet": "t.parquet"},
+    )
+    assert "vehicle.wheelset_mass (an axis of the study)" in table
+    assert "wavelength_m" not in table and "2 cases" in table
+    paper = _caption("daf", {}, input={"cases": [1]}, output={"parquet": "t.parquet"})
+    assert "wavelength_m [m], amplitude_mm [mm]" in paper

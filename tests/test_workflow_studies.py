@@ -122,7 +122,7 @@ def axes_study(tmp_path_factory) -> tuple[Path, dict]:
         "study": {**ONE, "name": "mass", "axes": {"vehicle.wheelset_mass": [1500, 2500]}},
     }
     proc = snakemake(work, "--cores", "1", configs=(config(work, "mass", data),))
-    assert "Figures 3-6 and the summary" in proc.stdout + proc.stderr  # skipped, with reason
+    assert "Figures 3-6 and the summary of headline" in proc.stdout + proc.stderr  # skipped, why
     return work, data
 
 
@@ -140,10 +140,16 @@ def test_axis_study_names_every_value_and_tabulates_one_column_per_axis(axes_stu
     direct = hsrdyna.simulate(cfg, speed_kmh=300, wavelength_m=1.0, amplitude_mm=1.0)
     row = df[df["vehicle.wheelset_mass_kg"] == 2500.0].sort_values("wheel")
     np.testing.assert_array_equal(row["daf"].to_numpy(), direct["daf"].values)
-    # no paper figures and no summary; the DAF against the mass axis and against speed
+    # no paper figures; the DAF against the mass axis and against speed
     figures = sorted(p.name for p in (results / "figures").glob("*.png"))
     assert figures == ["daf_vs_speed.png", "daf_vs_vehicle.wheelset_mass.png"]
-    assert not (results / "summary.md").exists()
+    # its own summary: the largest DAF of each mass, equal to the table's
+    text = (results / "summary.md").read_text()
+    assert text.startswith("# hsrdyna study mass: summary")
+    for mass in (1500.0, 2500.0):
+        top = df[df["vehicle.wheelset_mass_kg"] == mass]["daf"].max()
+        assert f"| {mass:g} | 1 | 1 | {top:.3f} | 300 |" in text  # mass, λ, a, DAF, speed
+    assert "critical speed" in text.lower()
 
 
 def test_adding_an_axis_value_runs_only_the_new_cases(axes_study, tmp_path):

@@ -19,6 +19,9 @@ AXIS_FIGURES = [str(p) for key in AXIS_FIGURE_KEYS for p in LAYOUT.axis_figure(k
 SPEED_STUDY = not PAPER_STUDY and not SEED_STUDY
 if SPEED_STUDY:
     AXIS_FIGURES += [str(p) for p in LAYOUT.speed_figure()]
+# every study has its summary.md: the paper's (aggregate.smk), a seed study's (below), and
+# any other study's over its axes (hsrdyna.study.write_axis_summary)
+AXIS_SUMMARY = [str(LAYOUT.summary)] if SPEED_STUDY else []
 
 
 if SPEED_STUDY:
@@ -27,7 +30,11 @@ if SPEED_STUDY:
         input:
             table=rules.daf_table.output.parquet,
         output:
-            png=str(LAYOUT.speed_figure()[0]),
+            png=report(
+                str(LAYOUT.speed_figure()[0]),
+                caption="../report/speed_figure.rst",
+                category="Figures",
+            ),
             pdf=str(LAYOUT.speed_figure()[1]),
         log:
             f"{LOGS}/speed_figure/speed_figure.log",
@@ -40,6 +47,24 @@ if SPEED_STUDY:
         script:
             "../scripts/speed_figure.py"
 
+    rule axis_summary:
+        input:
+            table=rules.daf_table.output.parquet,
+        output:
+            summary=str(LAYOUT.summary),
+        log:
+            f"{LOGS}/summary/summary.log",
+        localrule: True
+        resources:
+            mem_mb=1000,
+            runtime=5,
+        params:
+            config=CFG.to_dict(),
+        message:
+            "Writing the largest DAF of each combination of the axes to {output.summary}"
+        script:
+            "../scripts/axis_summary.py"
+
 
 if SEED_STUDY:
 
@@ -49,7 +74,9 @@ if SEED_STUDY:
         output:
             parquet=str(LAYOUT.stats_parquet),
             csv=report(
-                str(LAYOUT.stats_csv), caption="../report/daf.rst", category="Tables"
+                str(LAYOUT.stats_csv),
+                caption="../report/daf_stats.rst",
+                category="Tables",
             ),
         log:
             f"{LOGS}/daf_stats/daf_stats.log",
@@ -70,7 +97,7 @@ if SEED_STUDY:
         output:
             png=report(
                 str(LAYOUT.stats_figure()[0]),
-                caption="../report/daf.rst",
+                caption="../report/stats_figure.rst",
                 category="Figures",
             ),
             pdf=str(LAYOUT.stats_figure()[1]),
@@ -112,7 +139,11 @@ for _key in AXIS_FIGURE_KEYS:
         input:
             table=rules.daf_table.output.parquet,
         output:
-            png=str(LAYOUT.axis_figure(_key)[0]),
+            png=report(
+                str(LAYOUT.axis_figure(_key)[0]),
+                caption="../report/axis_figure.rst",
+                category="Figures",
+            ),
             pdf=str(LAYOUT.axis_figure(_key)[1]),
         log:
             f"{LOGS}/axis_figure/{_key}.log",

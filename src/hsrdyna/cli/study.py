@@ -155,14 +155,26 @@ def _need_results(*paths_and_command: Any) -> None:
 
 
 def _cmd_summary(args: argparse.Namespace) -> int:
-    from hsrdyna.study import base_case, write_summary
+    from hsrdyna.study import (
+        SEED_AXIS,
+        base_case,
+        write_axis_summary,
+        write_stats_summary,
+        write_summary,
+    )
 
     cfg = config_from_args(args)
-    _paper_study(cfg, "the summary")
     layout = _layout(args, cfg)
-    base = layout.case(base_case(cfg.study))
-    _need_results(layout.table_parquet, base, "study-summary")
-    text = write_summary(layout.table_parquet, base, layout.summary, cfg)
+    if SEED_AXIS in cfg.study.axes:  # a seed study: the statistics beside Eisenmann's factor
+        _need_results(layout.stats_parquet, "study-summary (after study-stats)")
+        text = write_stats_summary(layout.stats_parquet, layout.summary, cfg)
+    elif cfg.study.axes or cfg.irregularity.kind != "sinusoidal":  # any other axes
+        _need_results(layout.table_parquet, "study-summary")
+        text = write_axis_summary(layout.table_parquet, layout.summary, cfg)
+    else:  # the paper's study: the headline numbers
+        base = layout.case(base_case(cfg.study))
+        _need_results(layout.table_parquet, base, "study-summary")
+        text = write_summary(layout.table_parquet, base, layout.summary, cfg)
     print(text, end="")
     status(f"wrote {layout.summary}")
     return 0
@@ -236,7 +248,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "seed axis: DAF statistics over the seeds (daf_stats.parquet, .csv), their figure "
         "against speed beside Eisenmann's factor and summary.md; numeric axes: DAF vs axis",
     )
-    add("study-summary", _cmd_summary, "write results/summary.md from the study table")
+    add(
+        "study-summary",
+        _cmd_summary,
+        "write results/[NAME/]summary.md from the study table (any kind of study)",
+    )
     add("figures", _cmd_figures, "draw Figures 3-6 (PNG and PDF) under results/figures/")
     p = add(
         "repro-check",

@@ -12,6 +12,8 @@ One module per job:
 - :mod:`~hsrdyna.study.table`: the DAF table, Parquet and CSV (:func:`make_table`);
 - :mod:`~hsrdyna.study.analysis`: resonant speeds, wheel-on-track frequency, base case;
 - :mod:`~hsrdyna.study.summary`: the Markdown summary (:func:`write_summary`);
+- :mod:`~hsrdyna.study.axis_summary`: the summary of any other study, over other axes
+  (:func:`write_axis_summary`);
 - :mod:`~hsrdyna.study.seeds`: the DAF statistics over seeds and their summary beside
   Eisenmann's factor (:func:`make_stats`, :func:`write_stats_summary`);
 - :mod:`~hsrdyna.study.repro`: the reproducibility sample and the bitwise check.
@@ -31,6 +33,7 @@ from hsrdyna.study.analysis import (
     rough_zone_step_mm,
     wheel_track_frequency,
 )
+from hsrdyna.study.axis_summary import axis_summary_markdown, write_axis_summary
 from hsrdyna.study.cases import (
     AXES,
     CASE_PATTERN,
@@ -105,6 +108,8 @@ from hsrdyna.study.table import (
 )
 
 __all__ = [
+    "axis_summary_markdown",
+    "write_axis_summary",
     "AXES",
     "BASE_CASE",
     "CASE_PATTERN",

@@ -88,13 +88,14 @@ def paper_study_reason(cfg: Config) -> str:
     extra = (
         "; the seed statistics, their figure and the summary beside Eisenmann's factor are made"
         if SEED_AXIS in cfg.study.axes
-        else "; the table has one column per axis"
+        else "; the table has one column per axis, and summary.md gives the largest DAF of "
+        "each combination of the axes"
     )
     return (
         "hsrdyna: "
         + " and ".join(why)
-        + ": Figures 3-6 and the summary (drawn for the paper's speed x wavelength x "
-        "amplitude study of a sinusoid) are skipped" + extra
+        + ": Figures 3-6 and the summary of headline numbers (drawn for the paper's speed x "
+        "wavelength x amplitude study of a sinusoid) are skipped" + extra
     )
 
 
