@@ -66,7 +66,8 @@ def axis_summary_markdown(df: pd.DataFrame, title: str = "hsrdyna study summary"
     ]
     for col in axes:
         values = sorted(df[col].dropna().unique())
-        grid.append(f"{len(values)} values of {col} ({', '.join(_fmt(v) for v in values)})")
+        noun = "value" if len(values) == 1 else "values"
+        grid.append(f"{len(values)} {noun} of {col} ({', '.join(_fmt(v) for v in values)})")
     lines = [
         f"# {title}",
         "",
