@@ -210,3 +210,70 @@ def test_failed_case_keeps_its_neighbours_and_a_fix_recomputes_nothing(tmp_path)
     assert "solve_" not in proc.stdout + proc.stderr  # nothing is recomputed
     assert mtimes([good]) == kept
     assert (work / TABLE).is_file()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("moment", ["inside a batch", "after the solves"])
+def test_sigkill_at_another_moment_recovers_with_unlock_and_a_plain_rerun(tmp_path, moment):
+    """docs/workflow.md's recipe after a hard kill (``--unlock``, then a plain rerun) at two
+    more moments than tests/test_workflow.py's (after a whole batch): inside a batch, when
+    some of its case files are written and all of them are still marked incomplete; and
+    after every case, while the table, summary and figures are being made. The rerun must
+    finish, leave no temporary file, and give the cases the same bits as an unbroken run."""
+    import base64
+    import os
+    import signal
+    import time
+
+    import xarray as xr
+
+    data = {"study": {"speeds_kmh": [200, 300], "amplitudes_mm": [0.5, 1.0, 1.5, 2.0]}}
+    data["study"]["batch_size"] = 4
+    cfg = config(tmp_path, "four", data)
+    work = tmp_path / "study"
+    cmd = [sys.executable, "-m", "snakemake", "--cores", "1", "-s", str(SNAKEFILE)]
+    cmd += ["-d", str(work), "--configfile", str(TINY), str(cfg)]
+    proc = subprocess.Popen(
+        cmd,
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    results, incomplete = work / "results", work / ".snakemake" / "incomplete"
+    deadline = time.monotonic() + 240
+    state = ""
+    try:
+        while time.monotonic() < deadline and proc.poll() is None:
+            n = len(list((results / "cases").rglob("*.nc"))) if results.exists() else 0
+            marked = list(incomplete.iterdir()) if incomplete.exists() else []
+            if moment == "inside a batch" and n > 4 and marked:
+                state = f"{n} case files, {len(marked)} marked incomplete"
+                break
+            if moment == "after the solves" and n == 8 and not (results / "summary.md").exists():
+                state = f"{n} case files, no summary yet"
+                break
+            time.sleep(0.005)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    if not state:
+        pytest.skip(f"the run passed the moment '{moment}' between two polls")
+    if moment == "inside a batch":  # the killed batch's files are marked incomplete
+        names = {base64.urlsafe_b64decode(p.name).decode() for p in incomplete.iterdir()}
+        assert any(name.startswith("results/cases/") for name in names), (state, names)
+    snakemake(work, "--unlock", configs=(cfg,))
+    snakemake(work, "--cores", "2", configs=(cfg,))
+    assert not list(work.rglob("*.tmp")), state
+    assert (results / "summary.md").is_file() and (results / "daf.parquet").is_file()
+    # every case as an unbroken run gives it
+    case = study.Case(300.0, 1.0, 2.0)
+    fresh = tmp_path / "fresh.nc"
+    import hsrdyna
+
+    cfg_one = hsrdyna.load_config(TINY, {"study.batch_size": 4})
+    study.run_cases(cfg_one, [case], [fresh])
+    with xr.open_dataset(case.path(results)) as a, xr.open_dataset(fresh) as b:
+        for name in ("contact_force", "daf"):
+            assert a[name].values.tobytes() == b[name].values.tobytes(), (name, state)
