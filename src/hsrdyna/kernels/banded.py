@@ -16,6 +16,7 @@ __all__ = [
     "band_solve",
     "band_predictor",
     "band_predictor7",
+    "band_predictor7_sym",
     "band_predictor_masked",
     "band_product",
     "band_product7",
@@ -238,3 +239,48 @@ def nonzero_diagonals(Cd, cmask):
             if Cd[d, i] != 0.0:
                 cmask[d] = 1
                 break
+
+
+@njit(cache=True, _nrt=False)
+def band_predictor7_sym(Md, Cd, p_pad, c_pad, y):
+    """:func:`band_predictor7` reading only the upper diagonals of M and C (``Md[3 + d]``,
+    ``d = 0..3``): a lower diagonal of a symmetric matrix is its upper one shifted,
+    ``Md[3 - d][i] = Md[3 + d][i - d]`` (:func:`hsrdyna.solver.packing.band_diagonals` stores
+    exactly that), so the same values enter in the same order (the same result, bitwise)
+    from 8 streams of the matrices instead of 14. The first three rows, where ``i - d < 0``,
+    use the stored lower diagonals."""
+    n = y.shape[0]
+    m0 = Md[0]
+    m1 = Md[1]
+    m2 = Md[2]
+    m3 = Md[3]
+    m4 = Md[4]
+    m5 = Md[5]
+    m6 = Md[6]
+    c0 = Cd[0]
+    c1 = Cd[1]
+    c2 = Cd[2]
+    c3 = Cd[3]
+    c4 = Cd[4]
+    c5 = Cd[5]
+    c6 = Cd[6]
+    for i in range(min(3, n)):
+        r = 0.0
+        r += m0[i] * p_pad[i] + c0[i] * c_pad[i]
+        r += m1[i] * p_pad[i + 1] + c1[i] * c_pad[i + 1]
+        r += m2[i] * p_pad[i + 2] + c2[i] * c_pad[i + 2]
+        r += m3[i] * p_pad[i + 3] + c3[i] * c_pad[i + 3]
+        r += m4[i] * p_pad[i + 4] + c4[i] * c_pad[i + 4]
+        r += m5[i] * p_pad[i + 5] + c5[i] * c_pad[i + 5]
+        r += m6[i] * p_pad[i + 6] + c6[i] * c_pad[i + 6]
+        y[i] = r
+    for j in range(n - 3):  # row i = j + 3
+        r = 0.0
+        r += m6[j] * p_pad[j + 3] + c6[j] * c_pad[j + 3]
+        r += m5[j + 1] * p_pad[j + 4] + c5[j + 1] * c_pad[j + 4]
+        r += m4[j + 2] * p_pad[j + 5] + c4[j + 2] * c_pad[j + 5]
+        r += m3[j + 3] * p_pad[j + 6] + c3[j + 3] * c_pad[j + 6]
+        r += m4[j + 3] * p_pad[j + 7] + c4[j + 3] * c_pad[j + 7]
+        r += m5[j + 3] * p_pad[j + 8] + c5[j + 3] * c_pad[j + 8]
+        r += m6[j + 3] * p_pad[j + 9] + c6[j + 3] * c_pad[j + 9]
+        y[j + 3] = r

@@ -91,7 +91,7 @@ from hsrdyna.kernels.abi import (
 )
 from hsrdyna.kernels.banded import (
     band_predictor,
-    band_predictor7,
+    band_predictor7_sym,
     band_predictor_masked,
     band_product,
     band_product7,
@@ -235,18 +235,21 @@ def predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs):
         b0 = a0 + cm_ratio * a1
         b1 = a2 + cm_ratio * a4
         b2 = a3 + cm_ratio * a5
+        pv = p_pad[bw : bw + n]  # views: i + bw would be bounds-wrapped, a scatter store
         for i in range(n):
-            p_pad[i + bw] = b0 * u[i] + b1 * v[i] + b2 * a[i]
+            pv[i] = b0 * u[i] + b1 * v[i] + b2 * a[i]
         if bw == 3:
             band_product7(Md, p_pad, rhs)
         else:
             band_product(Md, p_pad, rhs)
     else:
+        pv = p_pad[bw : bw + n]
+        cv = c_pad[bw : bw + n]
         for i in range(n):
-            p_pad[i + bw] = a0 * u[i] + a2 * v[i] + a3 * a[i]
-            c_pad[i + bw] = a1 * u[i] + a4 * v[i] + a5 * a[i]
-        if bw == 3 and par[P_KGA] != 0.0:  # Timoshenko rail: one pass
-            band_predictor7(Md, Cd, p_pad, c_pad, rhs)
+            pv[i] = a0 * u[i] + a2 * v[i] + a3 * a[i]
+            cv[i] = a1 * u[i] + a4 * v[i] + a5 * a[i]
+        if bw == 3 and par[P_KGA] != 0.0:  # Timoshenko rail: one pass, upper diagonals
+            band_predictor7_sym(Md, Cd, p_pad, c_pad, rhs)
         elif bw == 3:
             band_predictor(Md, Cd, p_pad, c_pad, rhs)
         else:
