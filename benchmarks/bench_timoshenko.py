@@ -57,6 +57,13 @@ def main() -> None:
         r_min = min(times["timoshenko"]) / min(times["euler_bernoulli"])
         r_med = np.median(times["timoshenko"]) / np.median(times["euler_bernoulli"])
         print(f"  Timoshenko / Euler-Bernoulli: {r_min:.3f} (min), {r_med:.3f} (median); <= 1.15")
+        # round by round (the two runs of a round are next to each other): the spread
+        r = np.array(times["timoshenko"]) / np.array(times["euler_bernoulli"])
+        q1, q2, q3 = np.percentile(r, [25, 50, 75])
+        print(
+            f"  per round: median {q2:.3f}, quartiles {q1:.3f}-{q3:.3f}, "
+            f"range {r.min():.3f}-{r.max():.3f}"
+        )
 
 
 if __name__ == "__main__":
