@@ -1,8 +1,9 @@
 """The Timoshenko rail in the time-domain solver (``track.rail.beam: timoshenko``): the
 assembled track against the closed-form pinned-pinned frequency, the Euler-Bernoulli limit of
 a time-domain run, the IIE re-injection, the moving window against a long fixed mesh, the
-batched kernel against the one-at-a-time kernel, the mesh refusal, and the convergence of a
-wheel-flat impact under dt/2 and h/2 (figures: docs/timoshenko.md)."""
+batched kernel against the one-at-a-time kernel, the mesh refusal, the convergence of a
+wheel-flat impact under dt/2 and h/2, and the rail's deflection under moving constant loads
+against a wavenumber-domain solution built here (figures: docs/timoshenko.md)."""
 
 from __future__ import annotations
 
@@ -341,3 +342,77 @@ def test_time_domain_against_the_wavenumber_domain_steady_state():
     err = np.array(amp) / steady.force_amplitude - 1
     assert np.all(np.abs(err[[0, 2]]) < 0.002)
     assert np.all(np.abs(err[[1, 3]]) < 0.012)
+
+
+def _moving_load_deflection(xi, v, rail, k_f, c_f, timoshenko=True, kmax=2000.0, n=200_001):
+    """An independent solution, built here from the beam equations: the steady deflections
+    [m per N, down positive] at the distances ``xi`` (array; ahead of the load > 0) of a
+    unit downward load moving at ``v`` [m/s] on an infinite Timoshenko (else Euler-Bernoulli)
+    beam on a Kelvin foundation. With ``w, theta ~ exp(i k (x - v t))`` the two beam
+    equations give the load per deflection ``S(k) = kGA k^2 (EI k^2 - rhoI w^2) /
+    (EI k^2 + kGA - rhoI w^2) - m w^2 + k_f - i c_f w``, ``w = v k``; then
+    ``W(xi) = (1/pi) int_0^inf Re(exp(i k xi) / S(k)) dk`` (S(-k) = conj S(k)) by the
+    trapezoidal rule on [0, kmax], plus the shear tail ``1/(pi kGA kmax)`` at ``xi = 0``."""
+    ei = rail.youngs_modulus * rail.second_moment_of_area
+    kga = rail.shear_coefficient * rail.shear_modulus * rail.area
+    m = rail.mass_per_length
+    rho_i = m * rail.second_moment_of_area / rail.area
+    k = np.linspace(0.0, kmax, n)
+    w = v * k
+    if timoshenko:
+        d = kga * k**2 * (ei * k**2 - rho_i * w**2) / (ei * k**2 + kga - rho_i * w**2)
+    else:
+        d = ei * k**4
+    h = 1.0 / (d - m * w**2 + k_f - 1j * c_f * w)
+    trap = np.full(n, k[1] - k[0])
+    trap[[0, -1]] *= 0.5
+    xi = np.asarray(xi, dtype=float)
+    kx = np.multiply.outer(xi, k)
+    out = (np.cos(kx) @ (h.real * trap) - np.sin(kx) @ (h.imag * trap)) / np.pi
+    if timoshenko:
+        out = out + np.where(xi == 0.0, 1.0 / (np.pi * kga * kmax), 0.0)
+    return out
+
+
+@pytest.mark.parametrize(("k_f", "speed", "tol"), [(6e7, 300.0, 5e-4), (6e6, 500.0, 1e-4)])
+def test_moving_constant_load_deflection_against_the_beam_equations(k_f, speed, tol):
+    # smooth rail: the time-domain rail deflection under the four wheels (second half of the
+    # run) against the superposed steady deflections of the four wheel loads from the
+    # wavenumber-domain solution above. Measured (0.1 m mesh, dt = 5e-5 s): +2.4e-4 of the
+    # deflection on every wheel (k_f = 6e7 N/m^2, 300 km/h) and +3.7e-5 to +3.9e-5 (k_f =
+    # 6e6 N/m^2, over-damped, 500 km/h). The same solution for an Euler-Bernoulli rail is
+    # 6.3 % / 1.3-2.6 % off, the static one (v = 0) 0.26-0.33 % / 6.6-31 %.
+    c_f = 6e4
+    over = {
+        **TIMO,
+        "track.mesh.fine_element_size": 0.1,
+        "solver.reinjection_interval": 1.2,
+        "irregularity.kind": "none",
+        "track.foundation.stiffness": k_f,
+        "track.foundation.damping": c_f,
+    }
+    cfg = hsrdyna.load_config(overrides=over)
+    m = build_model(cfg, speed)
+    r = integrate(m)
+    v = speed / 3.6
+    late = v * r.time > 0.5 * v * r.time[-1]
+    force = r.contact_force[late].mean(axis=0)
+    w_run = -r.rail_displacement_at_wheel[late].mean(axis=0)
+    offsets = np.asarray(m.vehicle.wheel_offsets)
+    gap = np.unique(np.round(np.subtract.outer(offsets, offsets), 9))
+
+    def superposed(v_, timoshenko):
+        unit = _moving_load_deflection(gap, v_, cfg.track.rail, k_f, c_f, timoshenko)
+        table = dict(zip(gap, unit, strict=True))
+        return np.array(
+            [
+                sum(force[k] * table[round(offsets[j] - offsets[k], 9)] for k in range(4))
+                for j in range(4)
+            ]
+        )
+
+    err = w_run / superposed(v, True) - 1
+    assert np.all(np.abs(err) < tol), err
+    # the check can fail: the Euler-Bernoulli and the static solutions lie far outside it
+    assert np.all(np.abs(w_run / superposed(v, False) - 1) > 10 * tol)
+    assert np.all(np.abs(w_run / superposed(0.0, True) - 1) > 4 * tol)
