@@ -416,3 +416,32 @@ def test_moving_constant_load_deflection_against_the_beam_equations(k_f, speed, 
     # the check can fail: the Euler-Bernoulli and the static solutions lie far outside it
     assert np.all(np.abs(w_run / superposed(v, False) - 1) > 10 * tol)
     assert np.all(np.abs(w_run / superposed(0.0, True) - 1) > 4 * tol)
+
+
+def test_upper_diagonal_predictor_is_bitwise_the_full_one():
+    # band_predictor7_sym (the Timoshenko predictor load) reads only the upper diagonals of
+    # the symmetric M and C as band_diagonals stores them: the same sums, bitwise
+    from hsrdyna.kernels.banded import band_predictor7, band_predictor7_sym
+    from hsrdyna.solver.packing import band_diagonals
+
+    rng = np.random.default_rng(7)
+    for n in (4, 5, 9, 200):
+        md, cd = (band_diagonals(rng.standard_normal((4, n))) for _ in range(2))
+        p, c = np.zeros(n + 6), np.zeros(n + 6)
+        p[3:-3], c[3:-3] = rng.standard_normal(n), rng.standard_normal(n)
+        y, y_sym = np.empty(n), np.empty(n)
+        band_predictor7(md, cd, p, c, y)
+        band_predictor7_sym(md, cd, p, c, y_sym)
+        assert np.array_equal(y, y_sym)
+        dense = _banded_full(md) @ p[3:-3] + _banded_full(cd) @ c[3:-3]
+        assert np.allclose(y, dense, rtol=1e-12, atol=1e-12)
+
+
+def _banded_full(d: np.ndarray) -> np.ndarray:
+    """The dense matrix of the 2 bw + 1 diagonals ``D[bw + k, i] = A[i, i + k]``."""
+    bw, n = (d.shape[0] - 1) // 2, d.shape[1]
+    a = np.zeros((n, n))
+    for k in range(-bw, bw + 1):
+        for i in range(max(0, -k), min(n, n - k)):
+            a[i, i + k] = d[bw + k, i]
+    return a
