@@ -1,15 +1,19 @@
-"""Side by side: the default grid's solver work one case at a time and batched, in one process.
+"""Side by side: the default grid's solver work one case at a time, batched case by case, and
+batched as SIMD lanes, in one process.
 
-    taskset -c 1 python benchmarks/bench_batch.py            # the whole default grid
-    taskset -c 1 python benchmarks/bench_batch.py --speeds 100 250 400
+    taskset -c 1 OPENBLAS_NUM_THREADS=1 python benchmarks/bench_batch.py      # the default grid
+    taskset -c 1 python benchmarks/bench_batch.py --speeds 100 250 400 --rounds 3
 
 For every speed of the study grid (or the ones given) the 16 cases of that speed (4
-wavelengths x 4 amplitudes, the default config) are solved twice: one at a time with
-``hsrdyna.solver.newmark.integrate`` (the reference kernel) and together with
-``hsrdyna.solver.batch.integrate_batch`` (the batched kernel). Both get the same models and the same
-static equilibria, so the times are the time-stepping work alone. The script then checks
-that every output of every case is bitwise equal between the two, and prints both times and
-the throughput ratio. Pin it to one core (``taskset -c 1``) so that the ratio is per core.
+wavelengths x 4 amplitudes, the default config) are solved three ways: one at a time with
+``hsrdyna.solver.newmark.integrate`` (the reference kernel), together with
+``hsrdyna.solver.batch.integrate_batch(..., lanes=False)`` (the batched kernel's case-by-case
+path) and with ``integrate_batch`` (the lane kernel, ``hsrdyna.kernels.lanes``). All get the
+same models and the same static equilibria, so the times are the time-stepping work alone.
+With ``--rounds R`` each speed runs the three R times, interleaved, and the median of each
+counts. The script checks that every output of every case is bitwise equal between the three,
+and prints the times and the throughput ratios. Pin it to one core (``taskset -c 1``) so that
+the ratios are per core.
 """
 
 from __future__ import annotations
@@ -53,36 +57,56 @@ def differences(a, b) -> int:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--speeds", type=float, nargs="*", help="speeds [km/h]; default: the grid")
+    ap.add_argument("--rounds", type=int, default=1, help="interleaved rounds per speed")
     args = ap.parse_args()
     cfg = load_config(None)
     st = cfg.study
     speeds = args.speeds or list(st.speeds_kmh)
     print(machine())
     print(f"kernels: one at a time {load_kernels().kind}, batched {load_batch_kernels().kind}")
-    t_one = t_batch = 0.0
+    print(time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), f"rounds {args.rounds}")
+    runs = {
+        "one": lambda ms, ss: [integrate(m, static=s) for m, s in zip(ms, ss, strict=True)],
+        "cases": lambda ms, ss: integrate_batch(ms, ss, lanes=False),
+        "lanes": lambda ms, ss: integrate_batch(ms, ss),
+    }
+    total = dict.fromkeys(runs, 0.0)
     n_cases = n_steps = bad = 0
     for v in speeds:
         models = [build_model(cfg, v, wl, am) for wl in st.wavelengths_m for am in st.amplitudes_mm]
         statics = [static_equilibrium(m) for m in models]
-        t0 = time.perf_counter()
-        one = [integrate(m, static=s) for m, s in zip(models, statics, strict=True)]
-        t1 = time.perf_counter()
-        batch = integrate_batch(models, statics)
-        t2 = time.perf_counter()
-        t_one += t1 - t0
-        t_batch += t2 - t1
+        times: dict[str, list[float]] = {k: [] for k in runs}
+        results = {}
+        for _ in range(args.rounds):
+            for name, run in runs.items():
+                t0 = time.perf_counter()
+                results[name] = run(models, statics)
+                times[name].append(time.perf_counter() - t0)
+        med = {k: float(np.median(t)) for k, t in times.items()}
+        for k in runs:
+            total[k] += med[k]
         n_cases += len(models)
         n_steps += sum(m.n_steps for m in models)
-        bad += sum(differences(a, b) for a, b in zip(one, batch, strict=True))
+        for name in ("cases", "lanes"):
+            bad += sum(
+                differences(a, b) for a, b in zip(results["one"], results[name], strict=True)
+            )
         print(
-            f"  {v:5.0f} km/h: {len(models)} cases, one at a time {t1 - t0:6.3f} s, "
-            f"batched {t2 - t1:6.3f} s, ratio {(t1 - t0) / (t2 - t1):4.2f}"
+            f"  {v:5.0f} km/h: {len(models)} cases, one at a time {med['one']:6.3f} s, "
+            f"case by case {med['cases']:6.3f} s, lanes {med['lanes']:6.3f} s, "
+            f"ratios {med['one'] / med['cases']:4.2f} {med['one'] / med['lanes']:4.2f}"
         )
     print(f"{n_cases} cases, {n_steps} case-steps")
-    print(f"one at a time: {t_one:7.2f} s ({t_one / n_steps * 1e6:.2f} us per case-step)")
-    print(f"batched:       {t_batch:7.2f} s ({t_batch / n_steps * 1e6:.2f} us per case-step)")
-    print(f"throughput ratio (one at a time / batched): {t_one / t_batch:.2f}")
-    print(f"outputs not bitwise equal: {bad}")
+    for name, label in (
+        ("one", "one at a time"),
+        ("cases", "case by case "),
+        ("lanes", "lanes        "),
+    ):
+        t = total[name]
+        print(f"{label}: {t:7.2f} s ({t / n_steps * 1e6:.2f} us per case-step)")
+    for name, label in (("cases", "batched case by case"), ("lanes", "lanes")):
+        print(f"throughput ratio, one at a time / {label}: {total['one'] / total[name]:.2f}")
+    print(f"outputs not bitwise equal to one at a time: {bad}")
 
 
 if __name__ == "__main__":

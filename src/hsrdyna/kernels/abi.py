@@ -54,7 +54,9 @@ I_STEP = 8  #: out: global step reached (the failing step on an error)
 I_FAIL_ITER = 9  #: out: Newton iterations of the failing step
 N_ICTL = 10
 I_FAIL_CASE = 10  #: batched kernel, out: the case that failed (-1: all, a wheel off the mesh)
-N_ICTL_BATCH = 11
+I_NO_LANES = 11  #: batched kernel, in: 1 runs the case-by-case path even where the lane kernel
+#: applies (hsrdyna.kernels.lanes; tests and benchmarks), 0 chooses automatically
+N_ICTL_BATCH = 12
 
 # --- par: float64 parameters (SI) and the mesh origin (in/out), then failure information
 P_DT = 0  #: time step [s]

@@ -39,6 +39,7 @@ from hsrdyna.kernels.abi import (
     I_FAIL_CASE,
     I_MAXIT,
     I_N_STEPS,
+    I_NO_LANES,
     I_OUT_N,
     I_REINJECTIONS,
     I_STEP,
@@ -75,6 +76,7 @@ from hsrdyna.kernels.contact import (
     solve_contact,
     trial_penetration,
 )
+from hsrdyna.kernels.lanes import advance_lanes, lanes_apply
 from hsrdyna.kernels.record import observe, record_case
 from hsrdyna.kernels.step import (
     correct,
@@ -237,6 +239,29 @@ def advance_batch(
     B = rail.shape[1]
     n = rail.shape[2]
     nw = wheel.shape[2]
+    if ictl[I_NO_LANES] == 0 and lanes_apply(par, fac, iwheel, nw):
+        return advance_lanes(
+            ictl,
+            par,
+            offsets,
+            rail_dof,
+            carry,
+            bands,
+            fac,
+            vmat,
+            vload,
+            eta,
+            rail,
+            veh,
+            wheel,
+            iwheel,
+            loss,
+            newton,
+            cols,
+            out,
+            points,
+            obs,
+        )
     nv = veh.shape[2]
     nq = vmat.shape[2]
     bw = (bands.shape[1] - 1) // 2

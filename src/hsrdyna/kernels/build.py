@@ -40,7 +40,7 @@ FAILURE_PREFIX = "hsrdyna-build-failure: "  # the same as backend.BUILD_FAILURE_
 
 
 #: the kernel sources (modules of this package), each after the ones it imports
-SOURCES = ("banded", "contact", "record", "step", "batch")
+SOURCES = ("banded", "contact", "record", "step", "lanes", "batch")
 
 
 def _private_copy(name: str) -> types.ModuleType:
@@ -61,6 +61,9 @@ def build(output: Path, kind: str) -> None:
     file ``output``."""
     if kind not in ("single", "batch"):
         raise ValueError(f"kind = {kind!r}: must be single or batch")
+    if kind == "batch":  # the lane loops need LLVM's SLP vectoriser (hsrdyna.kernels.lanes);
+        # numba reads its configuration when it is first imported, below
+        os.environ["NUMBA_SLP_VECTORIZE"] = "1"
     # numba's deprecation warning for pycc is expected (docs/kernel.md: the JIT fallback)
     warnings.simplefilter("ignore")
     import llvmlite.binding as llvm
@@ -73,7 +76,10 @@ def build(output: Path, kind: str) -> None:
             "python -m pip install setuptools"
         ) from exc
 
-    copies = {name: _private_copy(name) for name in SOURCES if kind == "batch" or name != "batch"}
+    batch_only = ("lanes", "batch")
+    copies = {
+        name: _private_copy(name) for name in SOURCES if kind == "batch" or name not in batch_only
+    }
     name = "_hsrdyna_kernels" if kind == "single" else "_hsrdyna_batch"
     with tempfile.TemporaryDirectory(dir=output.parent) as tmp:
         cc = CC(name)

@@ -132,8 +132,12 @@ def _start_build(path: Path, kind: str) -> subprocess.Popen:
         path.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise KernelBuildError(f"cannot create the cache folder {path.parent} ({exc})") from exc
+    env = dict(os.environ)
+    if kind == "batch":  # the lane kernel's loops need LLVM's SLP vectoriser (kernels.lanes)
+        env["NUMBA_SLP_VECTORIZE"] = "1"
     return subprocess.Popen(
         [sys.executable, "-m", "hsrdyna.kernels.build", str(path), kind],
+        env=env,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,

@@ -135,6 +135,7 @@ def integrate_batch(
     models: Sequence[Model],
     statics: Sequence[StaticState | None] | None = None,
     chunk_steps: int = 20000,
+    lanes: bool = True,
 ) -> list[RunResult | SolverError]:
     """Run cases that share everything but their irregularity in one batched kernel.
 
@@ -146,6 +147,10 @@ def integrate_batch(
         Each case's initial equilibrium; solved when not given.
     chunk_steps : int
         Steps per call of the one-at-a-time kernel that this run reproduces.
+    lanes : bool
+        Let the kernel run the cases as SIMD lanes where it can
+        (:func:`hsrdyna.kernels.lanes.lanes_apply`); False forces the case-by-case path
+        (tests, benchmarks). Both give bitwise the one-at-a-time results.
 
     Returns
     -------
@@ -163,7 +168,7 @@ def integrate_batch(
             s if s is not None else static_equilibrium(m)
             for m, s in zip(models, statics, strict=True)
         ]
-        return _run_batch(models, statics, chunk_steps)
+        return _run_batch(models, statics, chunk_steps, lanes)
     except (SolverError, _BatchFailed):
         return _one_at_a_time(models, statics, chunk_steps)
 
@@ -190,7 +195,9 @@ def _one_at_a_time(models, statics, chunk_steps) -> list[RunResult | SolverError
     return out
 
 
-def _run_batch(models: list[Model], statics: list[StaticState], chunk_steps: int):
+def _run_batch(
+    models: list[Model], statics: list[StaticState], chunk_steps: int, lanes: bool = True
+):
     packs = [pack_case(m, rest_state(m, s)) for m, s in zip(models, statics, strict=True)]
     ref, model0 = packs[0], models[0]
     key = _shared_digest(ref, model0)
@@ -211,6 +218,7 @@ def _run_batch(models: list[Model], statics: list[StaticState], chunk_steps: int
     # --- the batch's arrays (layout: kernel_abi.ADVANCE_BATCH_PARAMS)
     ictl = np.zeros(abi.N_ICTL_BATCH, dtype=np.int64)
     ictl[: abi.N_ICTL] = ref.ictl
+    ictl[abi.I_NO_LANES] = 0 if lanes else 1
     par = ref.par.copy()
     bands, fac = ref.bands, ref.fac
     iwheel = ref.iwheel.copy()
