@@ -77,6 +77,8 @@ __all__ = ["LANES", "advance_lanes", "lanes_apply"]
 
 #: cases per block: one AVX-512 register of float64 (two AVX2 registers)
 LANES = 8
+#: lanes_steps' status when the window must shift before the step it returns
+SHIFT = -1
 
 
 def _generate(L: int) -> str:
@@ -262,19 +264,9 @@ def advance_lanes(
     n = rail.shape[2]
     nw = wheel.shape[2]
     nv = veh.shape[2]
-    nq = vmat.shape[2]
-    n_steps = ictl[I_N_STEPS]
-    step0 = ictl[I_STEP0]
-    maxit = ictl[I_MAXIT]
-    stride = ictl[I_STRIDE]
-    window = ictl[I_WINDOW] != 0
-    dt = par[P_DT]
-    speed = par[P_SPEED]
-    shift = par[P_SHIFT]
     a0 = par[P_A0]
     a2 = par[P_A0 + 2]
     a3 = par[P_A0 + 3]
-    gamma = par[P_GAMMA]
     cm_ratio = par[P_CM_RATIO]
     l0 = a0 + cm_ratio * par[P_A0 + 1]  # predictor_load's b0, b1, b2, the same operations
     l1 = a2 + cm_ratio * par[P_A0 + 4]
@@ -306,45 +298,168 @@ def advance_lanes(
     npt = points.shape[1]
     pguess = np.zeros((B, npt), dtype=np.int64)
     N1 = np.empty((1, 4))
-    ncar = vmat.shape[1]
     wheel0 = np.empty((N_WHEEL_F, nw))  # the shared wheel offsets, for the element search
     for r in range(N_WHEEL_F):
         for j in range(nw):
             wheel0[r, j] = wheel[r, 0, j]
+    its = np.zeros(B, dtype=np.int64)  # this step's Newton iterations and residual per case
+    ress = np.zeros(B)
+    ictl[I_FAIL_CASE] = -1
+    s = 0
+    shifted = False
+    while True:
+        status, s = lanes_steps(
+            s,
+            shifted,
+            ictl,
+            par,
+            nodes,
+            rail_dof,
+            fac,
+            bands[0],
+            vmat,
+            vload,
+            eta,
+            veh,
+            wheel,
+            iwheel,
+            loss,
+            newton,
+            cols,
+            out,
+            points,
+            obs,
+            UL,
+            VL,
+            AL,
+            SL,
+            PL,
+            WL,
+            qstar,
+            rv,
+            N,
+            dofs,
+            G,
+            dstar,
+            delta,
+            nwork,
+            nJ,
+            nA,
+            pguess,
+            N1,
+            wheel0,
+            its,
+            ress,
+            l0,
+            l1,
+            l2,
+        )
+        if status != SHIFT:
+            break
+        new_origin = par[P_ORIGIN] + par[P_SHIFT]  # the window shift, in the case layout
+        from_lanes(UL, VL, AL, B, rail)
+        reinject_beam(offsets, rail_dof, carry, par[P_ORIGIN], new_origin, flat, work, 0.0, 0.0)
+        to_lanes(rail, B, UL, VL, AL)
+        par[P_ORIGIN] = new_origin
+        for p in range(n_nodes):
+            nodes[p] = new_origin + offsets[p]
+        for j in range(nw):
+            iwheel[IW_COLS, j] = -1
+        ictl[I_REINJECTIONS] += 1
+        shifted = True
+    from_lanes(UL, VL, AL, B, rail)
+    if status == OK:
+        ictl[I_STEP] = ictl[I_STEP0] + ictl[I_N_STEPS]
+    return status
+
+
+@njit(cache=True, _nrt=False)
+def lanes_steps(
+    s0,
+    shifted,
+    ictl,
+    par,
+    nodes,
+    rail_dof,
+    fac,
+    Md,
+    vmat,
+    vload,
+    eta,
+    veh,
+    wheel,
+    iwheel,
+    loss,
+    newton,
+    cols,
+    out,
+    points,
+    obs,
+    UL,
+    VL,
+    AL,
+    SL,
+    PL,
+    WL,
+    qstar,
+    rv,
+    N,
+    dofs,
+    G,
+    dstar,
+    delta,
+    nwork,
+    nJ,
+    nA,
+    pguess,
+    N1,
+    wheel0,
+    its,
+    ress,
+    l0,
+    l1,
+    l2,
+):
+    """The steps of :func:`advance_lanes` from step ``s0`` of the call (no reference counting
+    in the step loop: the scratch arrays come from the caller). Returns ``(status, s)``:
+    ``SHIFT`` when step s needs the window shift first (``shifted``: step s0 has had it)."""
+    B = veh.shape[1]
+    nw = wheel.shape[2]
+    nq = vmat.shape[2]
+    n_steps = ictl[I_N_STEPS]
+    step0 = ictl[I_STEP0]
+    maxit = ictl[I_MAXIT]
+    stride = ictl[I_STRIDE]
+    window = ictl[I_WINDOW] != 0
+    dt = par[P_DT]
+    speed = par[P_SPEED]
+    shift = par[P_SHIFT]
+    a0 = par[P_A0]
+    a2 = par[P_A0 + 2]
+    a3 = par[P_A0 + 3]
+    gamma = par[P_GAMMA]
+    nb = UL.shape[0]
+    ncar = vmat.shape[1]
     f = wheel[W_FORCE]
     q = veh[S_DISP]
     qd = veh[S_VEL]
     qdd = veh[S_ACC]
-    Md = bands[0]
     g = nwork[0]
     gt = nwork[1]
     dtrial = nwork[2]
     ftrial = nwork[3]
     dx = nwork[4]
     bwork = nwork[5]
-    its = np.zeros(B, dtype=np.int64)  # this step's Newton iterations and residual per case
-    ress = np.zeros(B)
-    ictl[I_FAIL_CASE] = -1
     status = OK
-    for s in range(n_steps):
+    for s in range(s0, n_steps):
         k = step0 + s + 1
         t = k * dt
         xc = speed * t
         ictl[I_STEP] = k
-        if window and xc > par[P_ORIGIN] + shift + 1e-12:
-            new_origin = par[P_ORIGIN] + shift
-            from_lanes(UL, VL, AL, B, rail)
-            reinject_beam(offsets, rail_dof, carry, par[P_ORIGIN], new_origin, flat, work, 0.0, 0.0)
-            to_lanes(rail, B, UL, VL, AL)
-            par[P_ORIGIN] = new_origin
-            for p in range(n_nodes):
-                nodes[p] = new_origin + offsets[p]
-            for j in range(nw):
-                iwheel[IW_COLS, j] = -1
-            ictl[I_REINJECTIONS] += 1
+        if window and not (shifted and s == s0) and xc > par[P_ORIGIN] + shift + 1e-12:
+            return SHIFT, s
         if not locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel0, iwheel, N, dofs, cols):
-            status = OUT_OF_MESH
-            break
+            return OUT_OF_MESH, s
         for blk in range(nb):
             lanes_load(l0, l1, l2, Md, UL[blk], VL[blk], AL[blk], PL[blk], SL[blk])
             lanes_solve(fac, SL[blk], SL[blk])
@@ -429,7 +544,4 @@ def advance_lanes(
             break
         if k % stride == 0:
             ictl[I_OUT_N] = o + 1
-    from_lanes(UL, VL, AL, B, rail)
-    if status == OK:
-        ictl[I_STEP] = step0 + n_steps
-    return status
+    return status, n_steps
