@@ -24,6 +24,8 @@ Padding lanes (a batch that is not a multiple of ``LANES``) carry zeros and no N
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -64,14 +66,16 @@ from hsrdyna.kernels.abi import (
     S_ACC,
     S_DISP,
     S_VEL,
+    V_DAMPING,
     V_INVERSE,
+    V_MASS,
     W_FMAX,
     W_FMIN,
     W_FORCE,
 )
 from hsrdyna.kernels.contact import flexibility, locate_contacts, solve_contact
 from hsrdyna.kernels.record import observe
-from hsrdyna.kernels.step import note_failure, reinject_beam, vehicle_predictor, wheels_finite
+from hsrdyna.kernels.step import note_failure, reinject_beam
 
 __all__ = ["LANES", "advance_lanes", "lanes_apply"]
 
@@ -136,6 +140,42 @@ def _generate(L: int) -> str:
     src += [f"        v[i, {k}] = vn{k}" for k in ln]
     src += [f"        a[i, {k}] = an{k}" for k in ln]
     src += [f"        u[i, {k}] = un{k}" for k in ln]
+    # the vehicle (hsrdyna.kernels.step.vehicle_predictor and correct, one car)
+    src.append("def lanes_vehicle(a0, a1, a2, a3, a4, a5, M, C, Ainv, vload, q, qd, qdd, rv, qs):")
+    src.append("    nq = M.shape[0]")
+    src.append("    for i in range(nq):")
+    src += [f"        s{k} = vload[i]" for k in ln]
+    src.append("        for jj in range(nq):")
+    src.append("            m = M[i, jj]\n            c = C[i, jj]")
+    src += [
+        f"            x{k} = a0 * q[jj, {k}] + a2 * qd[jj, {k}] + a3 * qdd[jj, {k}]" for k in ln
+    ]
+    src += [
+        f"            y{k} = a1 * q[jj, {k}] + a4 * qd[jj, {k}] + a5 * qdd[jj, {k}]" for k in ln
+    ]
+    src += [f"            s{k} += m * x{k}\n            s{k} += c * y{k}" for k in ln]
+    src += [f"        rv[i, {k}] = s{k}" for k in ln]
+    src.append("    for i in range(nq):")
+    src += [f"        s{k} = 0.0" for k in ln]
+    src.append("        for jj in range(nq):")
+    src.append("            g = Ainv[i, jj]")
+    src += [f"            s{k} += g * rv[jj, {k}]" for k in ln]
+    src += [f"        qs[i, {k}] = s{k}" for k in ln]
+    src.append("def lanes_vehicle_correct(Ainv, dof, F, qs, q, qd, qdd, a0, a2, a3, dt, gamma):")
+    src.append("    for i in range(qs.shape[0]):")
+    src += [f"        s{k} = qs[i, {k}]" for k in ln]
+    src.append("        for j in range(dof.shape[0]):")
+    src.append("            g = Ainv[i, dof[j]]")
+    src += [f"            s{k} += g * F[j, {k}]" for k in ln]
+    src += [
+        f"        xu{k} = q[i, {k}]\n        xv{k} = qd[i, {k}]\n        xa{k} = qdd[i, {k}]"
+        for k in ln
+    ]
+    src += [f"        an{k} = a0 * (s{k} - xu{k}) - a2 * xv{k} - a3 * xa{k}" for k in ln]
+    src += [f"        vn{k} = xv{k} + dt * ((1.0 - gamma) * xa{k} + gamma * an{k})" for k in ln]
+    src += [f"        qd[i, {k}] = vn{k}" for k in ln]
+    src += [f"        qdd[i, {k}] = an{k}" for k in ln]
+    src += [f"        q[i, {k}] = s{k}" for k in ln]
     return "\n".join(src) + "\n"
 
 
@@ -144,6 +184,8 @@ exec(compile(_generate(LANES), f"<hsrdyna lanes L={LANES}>", "exec"), _generated
 lanes_load = njit(_nrt=False)(_generated["lanes_load"])
 lanes_solve = njit(_nrt=False)(_generated["lanes_solve"])
 lanes_correct = njit(_nrt=False)(_generated["lanes_correct"])
+lanes_vehicle = njit(_nrt=False)(_generated["lanes_vehicle"])
+lanes_vehicle_correct = njit(_nrt=False)(_generated["lanes_vehicle_correct"])
 
 
 @njit(cache=True, _nrt=False)
@@ -151,6 +193,9 @@ def lanes_apply(par, fac, iwheel, nw):
     """True when :func:`advance_lanes` covers the batch: one car (four wheels, the corrector
     from the cached columns, no column store), bandwidth 3, mass-proportional track damping,
     Euler-Bernoulli rail. Everything else runs the case-by-case batched kernel."""
+    for j in range(iwheel.shape[1]):
+        if iwheel[IW_CAR, j] != 0:
+            return False
     return (
         nw == 4
         and fac.shape[1] == 7
@@ -188,31 +233,19 @@ def from_lanes(UL, VL, AL, B, rail):
 
 
 @njit(cache=True, _nrt=False)
-def correct_vehicle(par, vmat, iwheel, f, qstar, q, qd, qdd):
-    """The vehicle part of :func:`hsrdyna.kernels.step.correct` for one case (the same
-    operations in the same order)."""
-    nw = iwheel.shape[1]
-    dt = par[P_DT]
-    gamma = par[P_GAMMA]
-    a0 = par[P_A0]
-    a2 = par[P_A0 + 2]
-    a3 = par[P_A0 + 3]
-    nq = vmat.shape[2]
-    for car in range(vmat.shape[1]):
-        o = car * nq
-        for i in range(nq):
-            qnew = qstar[o + i]
-            for j in range(nw):
-                if iwheel[IW_CAR, j] == car:
-                    qnew += vmat[V_INVERSE, car, i, iwheel[IW_DOF, j]] * f[j]
-            anew = a0 * (qnew - q[o + i]) - a2 * qd[o + i] - a3 * qdd[o + i]
-            qd[o + i] = qd[o + i] + dt * ((1.0 - gamma) * qdd[o + i] + gamma * anew)
-            qdd[o + i] = anew
-            q[o + i] = qnew
+def lane_finite(f, iwheel, QL, ln):
+    """:func:`hsrdyna.kernels.step.wheels_finite` for lane ``ln`` (one car): False if a contact
+    force or a wheel displacement is NaN or infinite."""
+    for j in range(f.shape[0]):
+        if not math.isfinite(f[j]):
+            return False
+        if not math.isfinite(QL[iwheel[IW_DOF, j], ln]):
+            return False
+    return True
 
 
 @njit(cache=True, _nrt=False)
-def record_lane(k, o, stride, N, dofs, eta_s, UL, blk, ln, q, nq, wheel, b, iwheel, loss, out):
+def record_lane(k, o, stride, N, dofs, eta_s, UL, blk, ln, QL, wheel, b, iwheel, loss, out):
     """:func:`hsrdyna.kernels.record.record_case` for lane ``ln`` of block ``blk`` (case b)."""
     nw = iwheel.shape[1]
     for j in range(nw):
@@ -229,7 +262,7 @@ def record_lane(k, o, stride, N, dofs, eta_s, UL, blk, ln, q, nq, wheel, b, iwhe
             for c in range(4):
                 r += N[j, c] * UL[blk, dofs[j, c], ln]
             out[O_FORCE, b, o, j] = wheel[W_FORCE, b, j]
-            out[O_WHEEL, b, o, j] = q[iwheel[IW_CAR, j] * nq + iwheel[IW_DOF, j]]
+            out[O_WHEEL, b, o, j] = QL[iwheel[IW_DOF, j], ln]
             out[O_RAIL, b, o, j] = r
             out[O_ETA, b, o, j] = eta_s[j]
 
@@ -282,11 +315,12 @@ def advance_lanes(
     SL = np.zeros((nb, n, LANES))  # u* (the right-hand side, solved in place)
     PL = np.zeros((nb, n + 6, LANES))  # the predictor p, 3 rows of zeros at each end
     WL = np.zeros((nb, 16, LANES))  # f_j N_jc of every lane
+    FL = np.zeros((nb, nw, LANES))  # the contact forces of every lane
+    VX = np.zeros((5, nb, nv, LANES))  # the vehicles: q, q', q'', q* and the predictor load
     to_lanes(rail, B, UL, VL, AL)
+    to_lanes(veh, B, VX[0], VX[1], VX[2])
     flat = rail.reshape((rail.shape[0] * B, n))
     work = np.empty((rail.shape[0] * B, n))
-    rv = np.empty(nv)
-    qstar = np.empty((B, nv))
     N = np.empty((nw, 4))
     dofs = np.empty((nw, 4), dtype=np.int64)
     G = np.empty((nw, nw))
@@ -335,8 +369,8 @@ def advance_lanes(
             SL,
             PL,
             WL,
-            qstar,
-            rv,
+            VX,
+            FL,
             N,
             dofs,
             G,
@@ -368,6 +402,7 @@ def advance_lanes(
         ictl[I_REINJECTIONS] += 1
         shifted = True
     from_lanes(UL, VL, AL, B, rail)
+    from_lanes(VX[0], VX[1], VX[2], B, veh)
     if status == OK:
         ictl[I_STEP] = ictl[I_STEP0] + ictl[I_N_STEPS]
     return status
@@ -401,8 +436,8 @@ def lanes_steps(
     SL,
     PL,
     WL,
-    qstar,
-    rv,
+    VX,
+    FL,
     N,
     dofs,
     G,
@@ -435,15 +470,16 @@ def lanes_steps(
     speed = par[P_SPEED]
     shift = par[P_SHIFT]
     a0 = par[P_A0]
+    pa1 = par[P_A0 + 1]
     a2 = par[P_A0 + 2]
     a3 = par[P_A0 + 3]
+    pa4 = par[P_A0 + 4]
+    pa5 = par[P_A0 + 5]
+    pa0 = a0
     gamma = par[P_GAMMA]
     nb = UL.shape[0]
     ncar = vmat.shape[1]
     f = wheel[W_FORCE]
-    q = veh[S_DISP]
-    qd = veh[S_VEL]
-    qdd = veh[S_ACC]
     g = nwork[0]
     gt = nwork[1]
     dtrial = nwork[2]
@@ -463,20 +499,35 @@ def lanes_steps(
         for blk in range(nb):
             lanes_load(l0, l1, l2, Md, UL[blk], VL[blk], AL[blk], PL[blk], SL[blk])
             lanes_solve(fac, SL[blk], SL[blk])
-        for b in range(B):
-            vehicle_predictor(par, vmat, vload, q[b], qd[b], qdd[b], rv, qstar[b])
+        for blk in range(nb):
+            lanes_vehicle(
+                pa0,
+                pa1,
+                a2,
+                a3,
+                pa4,
+                pa5,
+                vmat[V_MASS, 0],
+                vmat[V_DAMPING, 0],
+                vmat[V_INVERSE, 0],
+                vload,
+                VX[0, blk],
+                VX[1, blk],
+                VX[2, blk],
+                VX[4, blk],
+                VX[3, blk],
+            )
         flexibility(N, dofs, cols, vmat, iwheel, G)
         for b in range(B):
             blk = b // LANES
             ln = b % LANES
             fb = f[b]
             es = eta[s, b]
-            qs = qstar[b]
             for i in range(nw):  # hsrdyna.kernels.contact.trial_penetration
                 r = 0.0
                 for c in range(4):
                     r += N[i, c] * SL[blk, dofs[i, c], ln]
-                dstar[i] = r + es[i] - qs[iwheel[IW_CAR, i] * nq + iwheel[IW_DOF, i]]
+                dstar[i] = r + es[i] - VX[3, blk, iwheel[IW_DOF, i], ln]
             it, res = solve_contact(
                 fb,
                 dstar,
@@ -503,18 +554,32 @@ def lanes_steps(
                 status = NON_FINITE if res != res else NOT_CONVERGED
                 break
             for j in range(nw):
+                FL[blk, j, ln] = fb[j]
                 for c in range(4):
                     WL[blk, 4 * j + c, ln] = fb[j] * N[j, c]
         if status != OK:
             break
         for blk in range(nb):
             lanes_correct(WL[blk], cols, SL[blk], UL[blk], VL[blk], AL[blk], a0, a2, a3, dt, gamma)
+            lanes_vehicle_correct(
+                vmat[V_INVERSE, 0],
+                iwheel[IW_DOF],
+                FL[blk],
+                VX[3, blk],
+                VX[0, blk],
+                VX[1, blk],
+                VX[2, blk],
+                a0,
+                a2,
+                a3,
+                dt,
+                gamma,
+            )
         o = ictl[I_OUT_N]
         for b in range(B):
             blk = b // LANES
             ln = b % LANES
-            correct_vehicle(par, vmat, iwheel, f[b], qstar[b], q[b], qd[b], qdd[b])
-            if not wheels_finite(f[b], iwheel, q[b], nq):
+            if not lane_finite(f[b], iwheel, VX[0, blk], ln):
                 note_failure(par, ictl, t, ress[b], xc, its[b])
                 ictl[I_FAIL_CASE] = b
                 status = NON_FINITE
@@ -530,7 +595,7 @@ def lanes_steps(
                     ub,
                     AL[blk, :, ln],
                     VL[blk, :, ln],
-                    qdd[b],
+                    VX[2, blk, :, ln],
                     nq,
                     ncar,
                     pguess[b],
@@ -538,7 +603,21 @@ def lanes_steps(
                     obs[b],
                 )
             record_lane(
-                k, o, stride, N, dofs, eta[s, b], UL, blk, ln, q[b], nq, wheel, b, iwheel, loss, out
+                k,
+                o,
+                stride,
+                N,
+                dofs,
+                eta[s, b],
+                UL,
+                blk,
+                ln,
+                VX[0, blk],
+                wheel,
+                b,
+                iwheel,
+                loss,
+                out,
             )
         if status != OK:
             break

@@ -24,6 +24,7 @@ time, so that each case raises, or succeeds, exactly as on its own.
 from __future__ import annotations
 
 import hashlib
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -195,6 +196,13 @@ def _one_at_a_time(models, statics, chunk_steps) -> list[RunResult | SolverError
     return out
 
 
+def _lanes_vectorised(kind: str) -> bool:
+    """Whether the lane kernel runs as SIMD code: always in the ahead-of-time build (built with
+    LLVM's SLP vectoriser), under numba's JIT only with ``NUMBA_SLP_VECTORIZE=1`` (numba's
+    default is off; the lane loops then run scalar, slower than the case-by-case path)."""
+    return kind == "aot" or os.environ.get("NUMBA_SLP_VECTORIZE", "0") not in ("", "0")
+
+
 def _run_batch(
     models: list[Model], statics: list[StaticState], chunk_steps: int, lanes: bool = True
 ):
@@ -218,7 +226,7 @@ def _run_batch(
     # --- the batch's arrays (layout: kernel_abi.ADVANCE_BATCH_PARAMS)
     ictl = np.zeros(abi.N_ICTL_BATCH, dtype=np.int64)
     ictl[: abi.N_ICTL] = ref.ictl
-    ictl[abi.I_NO_LANES] = 0 if lanes else 1
+    ictl[abi.I_NO_LANES] = 0 if lanes and _lanes_vectorised(kern.kind) else 1
     par = ref.par.copy()
     bands, fac = ref.bands, ref.fac
     iwheel = ref.iwheel.copy()
