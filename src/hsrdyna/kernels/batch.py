@@ -26,6 +26,11 @@ Every case sees exactly the floating-point operations of the one-at-a-time kerne
 independent lanes, and no fastmath is used. The results are bitwise those of the
 one-at-a-time kernel, which stays the reference (``tests/test_batch.py``).
 
+Where it applies (:func:`hsrdyna.kernels.lanes.lanes_apply`: a single car on continuous
+Euler-Bernoulli track, the default study) the call goes to the lane kernel
+(:func:`hsrdyna.kernels.lanes.advance_lanes`), which runs the cases as SIMD lanes with the
+same per-case operations; ``ictl[I_NO_LANES] = 1`` keeps the case-by-case path below.
+
 The packed arguments are those of the one-at-a-time kernel with a case axis (the
 parameter table :data:`hsrdyna.kernels.abi.ADVANCE_BATCH_PARAMS`, ``docs/kernel.md``).
 """

@@ -10,6 +10,9 @@ machine's CPU, with the C-contiguous array signatures derived from the parameter
 :mod:`hsrdyna.kernels.abi` (what the integrator passes; contiguous layouts let LLVM vectorise
 as the JIT does), and moves the result into place atomically.
 
+The batched module is compiled with LLVM's SLP vectoriser on (``NUMBA_SLP_VECTORIZE=1``,
+off in numba by default): the lane kernel's loops (:mod:`hsrdyna.kernels.lanes`) need it.
+
 ``numba.pycc`` needs setuptools (its ``distutils``) and a C compiler. On failure the build
 prints one line starting with ``hsrdyna-build-failure:`` that says why, which the caller
 reports before it falls back to the JIT.
