@@ -5,9 +5,10 @@ is a single car on continuous Euler-Bernoulli track with mass-proportional dampi
 (:func:`lanes_apply`): the default study. The track states are kept lane-major for the call,
 blocks of ``LANES`` cases with the case index innermost (``(n_blocks, n, LANES)``), so that
 one vector register holds one DOF of ``LANES`` cases (the vehicles alike, ``(n_blocks, nv,
-LANES)``). The loops that carry the work of a step -- the predictor's load and banded product,
-the banded Cholesky solve, the corrector with the Newmark update, and the vehicle's predictor
-and corrector -- are written out once per lane (generated below, :func:`_generate`): every lane runs exactly the floating-point operations of the
+LANES)``). The loops that carry the work of a step -- the predictor's load and banded
+product, the banded Cholesky solve, the corrector with the Newmark update, and the vehicle's
+predictor and corrector -- are written out once per lane (generated below,
+:func:`_generate`): every lane runs exactly the floating-point operations of the
 one-at-a-time kernel (:func:`hsrdyna.kernels.step.advance`) in the same order, and LLVM's
 SLP vectoriser packs the ``LANES`` isomorphic chains into vector instructions (the
 ahead-of-time build of the batched module enables it: ``NUMBA_SLP_VECTORIZE=1``,
@@ -17,9 +18,10 @@ batch's size (lane independence, ``tests/test_lanes.py``).
 
 The rest of a step stays per case: the trial penetrations, the contact Newton
 (:func:`hsrdyna.kernels.contact.solve_contact` on the case's own rows, its own iterations: a
-converged case does not move, whatever its neighbours do), the finite check, the records. The window shift maps the states back to the
-case-by-case layout, re-injects there (:func:`hsrdyna.kernels.step.reinject_beam`) and back.
-Padding lanes (a batch that is not a multiple of ``LANES``) carry zeros and no Newton.
+converged case does not move, whatever its neighbours do), the finite check, the records.
+The window shift maps the states back to the case-by-case layout, re-injects there
+(:func:`hsrdyna.kernels.step.reinject_beam`) and back. Padding lanes (a batch that is not a
+multiple of ``LANES``) carry zeros and no Newton.
 """
 
 from __future__ import annotations
