@@ -26,6 +26,11 @@ Every case sees exactly the floating-point operations of the one-at-a-time kerne
 independent lanes, and no fastmath is used. The results are bitwise those of the
 one-at-a-time kernel, which stays the reference (``tests/test_batch.py``).
 
+Where it applies (:func:`hsrdyna.kernels.lanes.lanes_apply`: a single car on continuous
+Euler-Bernoulli track, the default study) the call goes to the lane kernel
+(:func:`hsrdyna.kernels.lanes.advance_lanes`), which runs the cases as SIMD lanes with the
+same per-case operations; ``ictl[I_NO_LANES] = 1`` keeps the case-by-case path below.
+
 The packed arguments are those of the one-at-a-time kernel with a case axis (the
 parameter table :data:`hsrdyna.kernels.abi.ADVANCE_BATCH_PARAMS`, ``docs/kernel.md``).
 """
@@ -39,6 +44,7 @@ from hsrdyna.kernels.abi import (
     I_FAIL_CASE,
     I_MAXIT,
     I_N_STEPS,
+    I_NO_LANES,
     I_OUT_N,
     I_REINJECTIONS,
     I_STEP,
@@ -75,6 +81,7 @@ from hsrdyna.kernels.contact import (
     solve_contact,
     trial_penetration,
 )
+from hsrdyna.kernels.lanes import advance_lanes, lanes_apply
 from hsrdyna.kernels.record import observe, record_case
 from hsrdyna.kernels.step import (
     correct,
@@ -237,6 +244,29 @@ def advance_batch(
     B = rail.shape[1]
     n = rail.shape[2]
     nw = wheel.shape[2]
+    if ictl[I_NO_LANES] == 0 and lanes_apply(par, fac, iwheel, nw):
+        return advance_lanes(
+            ictl,
+            par,
+            offsets,
+            rail_dof,
+            carry,
+            bands,
+            fac,
+            vmat,
+            vload,
+            eta,
+            rail,
+            veh,
+            wheel,
+            iwheel,
+            loss,
+            newton,
+            cols,
+            out,
+            points,
+            obs,
+        )
     nv = veh.shape[2]
     nq = vmat.shape[2]
     bw = (bands.shape[1] - 1) // 2

@@ -10,6 +10,9 @@ machine's CPU, with the C-contiguous array signatures derived from the parameter
 :mod:`hsrdyna.kernels.abi` (what the integrator passes; contiguous layouts let LLVM vectorise
 as the JIT does), and moves the result into place atomically.
 
+The batched module is compiled with LLVM's SLP vectoriser on (``NUMBA_SLP_VECTORIZE=1``,
+off in numba by default): the lane kernel's loops (:mod:`hsrdyna.kernels.lanes`) need it.
+
 ``numba.pycc`` needs setuptools (its ``distutils``) and a C compiler. On failure the build
 prints one line starting with ``hsrdyna-build-failure:`` that says why, which the caller
 reports before it falls back to the JIT.
@@ -40,7 +43,7 @@ FAILURE_PREFIX = "hsrdyna-build-failure: "  # the same as backend.BUILD_FAILURE_
 
 
 #: the kernel sources (modules of this package), each after the ones it imports
-SOURCES = ("banded", "contact", "record", "step", "batch")
+SOURCES = ("banded", "contact", "record", "step", "lanes", "batch")
 
 
 def _private_copy(name: str) -> types.ModuleType:
@@ -61,6 +64,9 @@ def build(output: Path, kind: str) -> None:
     file ``output``."""
     if kind not in ("single", "batch"):
         raise ValueError(f"kind = {kind!r}: must be single or batch")
+    if kind == "batch":  # the lane loops need LLVM's SLP vectoriser (hsrdyna.kernels.lanes);
+        # numba reads its configuration when it is first imported, below
+        os.environ["NUMBA_SLP_VECTORIZE"] = "1"
     # numba's deprecation warning for pycc is expected (docs/kernel.md: the JIT fallback)
     warnings.simplefilter("ignore")
     import llvmlite.binding as llvm
@@ -73,7 +79,10 @@ def build(output: Path, kind: str) -> None:
             "python -m pip install setuptools"
         ) from exc
 
-    copies = {name: _private_copy(name) for name in SOURCES if kind == "batch" or name != "batch"}
+    batch_only = ("lanes", "batch")
+    copies = {
+        name: _private_copy(name) for name in SOURCES if kind == "batch" or name not in batch_only
+    }
     name = "_hsrdyna_kernels" if kind == "single" else "_hsrdyna_batch"
     with tempfile.TemporaryDirectory(dir=output.parent) as tmp:
         cc = CC(name)

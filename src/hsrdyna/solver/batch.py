@@ -24,6 +24,7 @@ time, so that each case raises, or succeeds, exactly as on its own.
 from __future__ import annotations
 
 import hashlib
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -135,6 +136,7 @@ def integrate_batch(
     models: Sequence[Model],
     statics: Sequence[StaticState | None] | None = None,
     chunk_steps: int = 20000,
+    lanes: bool = True,
 ) -> list[RunResult | SolverError]:
     """Run cases that share everything but their irregularity in one batched kernel.
 
@@ -146,6 +148,10 @@ def integrate_batch(
         Each case's initial equilibrium; solved when not given.
     chunk_steps : int
         Steps per call of the one-at-a-time kernel that this run reproduces.
+    lanes : bool
+        Let the kernel run the cases as SIMD lanes where it can
+        (:func:`hsrdyna.kernels.lanes.lanes_apply`); False forces the case-by-case path
+        (tests, benchmarks). Both give bitwise the one-at-a-time results.
 
     Returns
     -------
@@ -163,7 +169,7 @@ def integrate_batch(
             s if s is not None else static_equilibrium(m)
             for m, s in zip(models, statics, strict=True)
         ]
-        return _run_batch(models, statics, chunk_steps)
+        return _run_batch(models, statics, chunk_steps, lanes)
     except (SolverError, _BatchFailed):
         return _one_at_a_time(models, statics, chunk_steps)
 
@@ -190,7 +196,16 @@ def _one_at_a_time(models, statics, chunk_steps) -> list[RunResult | SolverError
     return out
 
 
-def _run_batch(models: list[Model], statics: list[StaticState], chunk_steps: int):
+def _lanes_vectorised(kind: str) -> bool:
+    """Whether the lane kernel runs as SIMD code: always in the ahead-of-time build (built with
+    LLVM's SLP vectoriser), under numba's JIT only with ``NUMBA_SLP_VECTORIZE=1`` (numba's
+    default is off; the lane loops then run scalar, slower than the case-by-case path)."""
+    return kind == "aot" or os.environ.get("NUMBA_SLP_VECTORIZE", "0") not in ("", "0")
+
+
+def _run_batch(
+    models: list[Model], statics: list[StaticState], chunk_steps: int, lanes: bool = True
+):
     packs = [pack_case(m, rest_state(m, s)) for m, s in zip(models, statics, strict=True)]
     ref, model0 = packs[0], models[0]
     key = _shared_digest(ref, model0)
@@ -211,6 +226,7 @@ def _run_batch(models: list[Model], statics: list[StaticState], chunk_steps: int
     # --- the batch's arrays (layout: kernel_abi.ADVANCE_BATCH_PARAMS)
     ictl = np.zeros(abi.N_ICTL_BATCH, dtype=np.int64)
     ictl[: abi.N_ICTL] = ref.ictl
+    ictl[abi.I_NO_LANES] = 0 if lanes and _lanes_vectorised(kern.kind) else 1
     par = ref.par.copy()
     bands, fac = ref.bands, ref.fac
     iwheel = ref.iwheel.copy()
