@@ -95,7 +95,7 @@ def test_daf_against_the_independent_timoshenko_reference(wave):
     # until wheel 4 is 0.6 m past the flat's first contact). Short wave: 0.2 m, 0.1 mm,
     # 200 km/h, leading wheel over a 2 m zone. The reference at h = 0.01 m, the solver's dt.
     # Measured hsrdyna / reference - 1 (docs/timoshenko.md, with h = 0.005 m and dt / 2):
-    # flat +0.78 % (+0.39 % at 0.005 m); wave: see the doc's table.
+    # flat +0.78 % (+0.39 % at 0.005 m); wave -0.59 %.
     speed = 200.0 if wave else 100.0
     irr = WAVE if wave else FLAT
     m = _model(irr, speed, wave=wave)
@@ -105,7 +105,7 @@ def test_daf_against_the_independent_timoshenko_reference(wave):
     want = ref.contact_force[:, wheel].max() / ref.static_wheel_load
     got = _peak(m, t_end, wheel)
     assert abs(got / want - 1) < 0.015, (got, want)
-    # it can fail: the Euler-Bernoulli rail (measured +21 % flat, +7.3 % wave) and a
-    # 1.5 x shear modulus (+6.7 % flat, +2.2 % wave) lie outside
-    for extra in ({"track.rail.beam": "euler_bernoulli"}, {"track.rail.shear_modulus": 1.215e11}):
+    # it can fail: the Euler-Bernoulli rail (measured +21 % flat, +6.7 % wave) and half the
+    # shear modulus (-12 % flat, -5.5 % wave) lie outside (1.5 x G: +6.7 %, +1.6 %)
+    for extra in ({"track.rail.beam": "euler_bernoulli"}, {"track.rail.shear_modulus": 4.05e10}):
         assert abs(_peak(_model(irr, speed, extra, wave), t_end, wheel) / want - 1) > 0.015
