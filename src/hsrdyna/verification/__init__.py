@@ -14,6 +14,9 @@ Modules, in the order data flows through them:
   dataclasses of tables, tolerances and pass flags: Winkler vs FE, moving load vs Frýba,
   receptance, vehicle eigenfrequencies, time vs frequency domain, the study tables.
 - :mod:`~hsrdyna.verification.figures` - the report's figures (matplotlib only here).
+- :mod:`~hsrdyna.verification.timoshenko_reference` - an independent time-domain solution of
+  the vehicle on a Timoshenko rail (linear elements, fixed mesh, its own Newmark and contact),
+  to check the solver's Timoshenko path (tests/test_timoshenko_reference.py).
 - :mod:`~hsrdyna.verification.report` - Markdown sections from the named check results, and
   the report file (:func:`write_report`).
 
