@@ -89,15 +89,22 @@ def _peak(m, t_end: float, wheel: int) -> float:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("wave", [False, True], ids=["wheel_flat_100kmh", "wave_0.2m_200kmh"])
-def test_daf_against_the_independent_timoshenko_reference(wave):
-    # continuous track. Wheel flat: 50 mm on wheel 4, 100 km/h, its first impact (the run
-    # until wheel 4 is 0.6 m past the flat's first contact). Short wave: 0.2 m, 0.1 mm,
-    # 200 km/h, leading wheel over a 2 m zone. The reference at h = 0.01 m, the solver's dt.
-    # Measured hsrdyna / reference - 1 (docs/timoshenko.md, with h = 0.005 m and dt / 2):
-    # flat +0.78 % (+0.39 % at 0.005 m); wave -0.59 %.
+@pytest.mark.parametrize(
+    ("support", "wave"),
+    [("continuous", False), ("continuous", True), ("discrete", False)],
+    ids=["flat_100kmh_continuous", "wave_0.2m_200kmh_continuous", "flat_100kmh_discrete"],
+)
+def test_daf_against_the_independent_timoshenko_reference(support, wave):
+    # Wheel flat: 50 mm on wheel 4, 100 km/h, its first impact (the run until wheel 4 is
+    # 0.6 m past the flat's first contact). Short wave: 0.2 m, 0.1 mm, 200 km/h, leading
+    # wheel over a 2 m zone. The reference at h = 0.01 m, the solver's dt. Measured hsrdyna /
+    # reference - 1 (docs/timoshenko.md, down to h = 0.0025 m): continuous flat +0.78 %
+    # (+0.21 % at 0.0025 m), wave -0.59 % (-0.47 % at 0.005 m); discrete flat +1.06 %
+    # (+0.54 % at 0.0025 m)
     speed = 200.0 if wave else 100.0
-    irr = WAVE if wave else FLAT
+    irr = {**(WAVE if wave else FLAT), "track.support": support}
+    if support == "discrete":
+        irr["solver.reinjection_interval"] = 1.2
     m = _model(irr, speed, wave=wave)
     v = m.speed
     t_end, wheel = ((15.2 - 10.85) / v, 0) if wave else ((-8.4 + 10.85) / v, 3)
@@ -105,7 +112,8 @@ def test_daf_against_the_independent_timoshenko_reference(wave):
     want = ref.contact_force[:, wheel].max() / ref.static_wheel_load
     got = _peak(m, t_end, wheel)
     assert abs(got / want - 1) < 0.015, (got, want)
-    # it can fail: the Euler-Bernoulli rail (measured +21 % flat, +6.7 % wave) and half the
-    # shear modulus (-12 % flat, -5.5 % wave) lie outside (1.5 x G: +6.7 %, +1.6 %)
+    # it can fail: the Euler-Bernoulli rail (measured +21 % continuous flat, +6.7 % wave,
+    # +21 % discrete flat) and half the shear modulus (-12 %, -5.5 %, -15 %) lie outside
+    # (1.5 x G: +6.7 %, +1.6 %, +6.8 %)
     for extra in ({"track.rail.beam": "euler_bernoulli"}, {"track.rail.shear_modulus": 4.05e10}):
         assert abs(_peak(_model(irr, speed, extra, wave), t_end, wheel) / want - 1) > 0.015
