@@ -241,8 +241,6 @@ def advance_batch(
     status : int
         OK, NOT_CONVERGED, OUT_OF_MESH or NON_FINITE (:mod:`hsrdyna.kernels.abi`).
     """
-    B = rail.shape[1]
-    n = rail.shape[2]
     nw = wheel.shape[2]
     if ictl[I_NO_LANES] == 0 and lanes_apply(par, fac, iwheel, nw):
         return advance_lanes(
@@ -267,6 +265,59 @@ def advance_batch(
             points,
             obs,
         )
+    return advance_cases(
+        ictl,
+        par,
+        offsets,
+        rail_dof,
+        carry,
+        bands,
+        fac,
+        vmat,
+        vload,
+        eta,
+        rail,
+        veh,
+        wheel,
+        iwheel,
+        loss,
+        newton,
+        cols,
+        out,
+        points,
+        obs,
+    )
+
+
+@njit(cache=True)
+def advance_cases(
+    ictl,
+    par,
+    offsets,
+    rail_dof,
+    carry,
+    bands,
+    fac,
+    vmat,
+    vload,
+    eta,
+    rail,
+    veh,
+    wheel,
+    iwheel,
+    loss,
+    newton,
+    cols,
+    out,
+    points,
+    obs,
+):
+    """The case-by-case path of :func:`advance_batch`: every case through the one-at-a-time
+    kernel's scalar functions on its own rows (trains, discrete track, the Timoshenko rail,
+    and under numba's JIT without LLVM's SLP vectoriser). Same arguments and return."""
+    B = rail.shape[1]
+    n = rail.shape[2]
+    nw = wheel.shape[2]
     nv = veh.shape[2]
     nq = vmat.shape[2]
     bw = (bands.shape[1] - 1) // 2

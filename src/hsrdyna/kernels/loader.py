@@ -268,4 +268,8 @@ def load_batch_kernels() -> BatchKernels:
             print(_fallback_message(exc), file=sys.stderr)
     from hsrdyna.kernels import batch as kernels_batch
 
+    # without LLVM's SLP vectoriser (numba's default) the lane loops run scalar and slower
+    # than the case-by-case path: do not make the JIT compile them at all
+    if os.environ.get("NUMBA_SLP_VECTORIZE", "0") in ("", "0"):
+        return BatchKernels(kernels_batch.advance_cases, "jit")
     return BatchKernels(kernels_batch.advance_batch, "jit")
