@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from numba import njit
 
+from hsrdyna.kernels.abi import P_A0, P_DT, P_GAMMA
+
 __all__ = [
     "cho_solve",
     "cho_solve5",
@@ -20,6 +22,9 @@ __all__ = [
     "band_product",
     "band_product7",
     "nonzero_diagonals",
+    "is_band5_pad_mask",
+    "band_predictor11",
+    "correct_solve5",
 ]
 
 
@@ -238,3 +243,108 @@ def nonzero_diagonals(Cd, cmask):
             if Cd[d, i] != 0.0:
                 cmask[d] = 1
                 break
+
+
+@njit(cache=True, _nrt=False)
+def is_band5_pad_mask(Md, cmask):
+    """True if the fused discrete-track predictor :func:`predict_solve5` applies: bandwidth 5
+    and C non-zero on exactly its five central diagonals (the pads, sleepers and ballast)."""
+    if Md.shape[0] != 11:
+        return False
+    for d in range(11):
+        if cmask[d] != (1 if 3 <= d <= 7 else 0):
+            return False
+    return True
+
+
+@njit(cache=True, _nrt=False)
+def band_predictor11(Md, Cd, p_pad, c_pad, y):
+    """:func:`band_predictor_masked` for bandwidth 5 with C on its five central diagonals
+    (:func:`is_band5_pad_mask`: the discrete track) in one pass: each ``y[i]`` summed from 0.0
+    over the diagonals in ascending order, the same sums as there; one load and store of
+    ``y`` instead of eleven, and a loop that vectorises (about four times faster)."""
+    m0 = Md[0]
+    m1 = Md[1]
+    m2 = Md[2]
+    m3 = Md[3]
+    m4 = Md[4]
+    m5 = Md[5]
+    m6 = Md[6]
+    m7 = Md[7]
+    m8 = Md[8]
+    m9 = Md[9]
+    m10 = Md[10]
+    c3 = Cd[3]
+    c4 = Cd[4]
+    c5 = Cd[5]
+    c6 = Cd[6]
+    c7 = Cd[7]
+    for i in range(y.shape[0]):
+        r = 0.0
+        r += m0[i] * p_pad[i]
+        r += m1[i] * p_pad[i + 1]
+        r += m2[i] * p_pad[i + 2]
+        r += m3[i] * p_pad[i + 3] + c3[i] * c_pad[i + 3]
+        r += m4[i] * p_pad[i + 4] + c4[i] * c_pad[i + 4]
+        r += m5[i] * p_pad[i + 5] + c5[i] * c_pad[i + 5]
+        r += m6[i] * p_pad[i + 6] + c6[i] * c_pad[i + 6]
+        r += m7[i] * p_pad[i + 7] + c7[i] * c_pad[i + 7]
+        r += m8[i] * p_pad[i + 8]
+        r += m9[i] * p_pad[i + 9]
+        r += m10[i] * p_pad[i + 10]
+        y[i] = r
+
+
+@njit(cache=True, _nrt=False)
+def correct_solve5(par, fac, b, j0, ustar, u, v, a, x):
+    """The rail's Newmark correction of the discrete track: ``x = A⁻¹ b`` (``b``: the
+    assembled contact load, zero before row ``j0``) by :func:`cho_solve5`, with the state
+    update ``u = u* - x``, ``a = a0 (u - u_old) - a2 v - a3 a``, ``v = v + dt ((1 - γ) a_old
+    + γ a)`` done row by row inside the backward sweep (``par``: the kernel's parameters).
+
+    The forward sweep starts at row ``j0``: above it b is zero and so is every ``y`` of the
+    full sweep (``+0.0 · f - f · (+0.0)`` is ``+0.0``). The same operations in the same order
+    as ``band_solve`` and then the update loop of ``correct``: bitwise the same state."""
+    n = u.shape[0]
+    dt = par[P_DT]
+    gamma = par[P_GAMMA]
+    a0 = par[P_A0]
+    a2 = par[P_A0 + 2]
+    a3 = par[P_A0 + 3]
+    for j in range(min(j0, n)):
+        x[j] = 0.0
+    y1 = 0.0
+    y2 = 0.0
+    y3 = 0.0
+    y4 = 0.0
+    y5 = 0.0
+    for j in range(j0, n):  # forward: Uᵀ y = b
+        y = b[j] * fac[j, 0] - fac[j, 5] * y5 - fac[j, 4] * y4 - fac[j, 3] * y3
+        y -= fac[j, 2] * y2
+        y -= fac[j, 1] * y1
+        x[j] = y
+        y5 = y4
+        y4 = y3
+        y3 = y2
+        y2 = y1
+        y1 = y
+    x1 = 0.0
+    x2 = 0.0
+    x3 = 0.0
+    x4 = 0.0
+    x5 = 0.0
+    for i in range(n - 1, -1, -1):  # backward: U x = y, and the update of row i
+        xi = x[i] * fac[i, 0] - fac[i, 10] * x5 - fac[i, 9] * x4 - fac[i, 8] * x3
+        xi -= fac[i, 7] * x2
+        xi -= fac[i, 6] * x1
+        x[i] = xi
+        x5 = x4
+        x4 = x3
+        x3 = x2
+        x2 = x1
+        x1 = xi
+        unew = ustar[i] - xi
+        anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
+        v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
+        a[i] = anew
+        u[i] = unew

@@ -38,6 +38,7 @@ __all__ = [
     "solve_contact",
     "locate_contacts",
     "flexibility",
+    "flexibility_cached",
     "trial_penetration",
     "contact_flexibility",
 ]
@@ -181,6 +182,147 @@ def _solve_dense(J, g, dx, A, b):
 
 
 @njit(cache=True, _nrt=False)
+def _cholesky_element(S, i, j):
+    """Element (i, j <= i) of the Cholesky factor L (S = L Lᵀ, row by row in place) from the
+    elements of rows i and j left of column j: ``S[i, j] - Σ_k L[i, k] L[j, k]`` (four partial
+    sums by k mod 4: the dot product is latency-bound with one accumulator) divided by
+    ``L[j, j]``, or its square root on the diagonal; False if that pivot is not positive."""
+    p0 = 0.0
+    p1 = 0.0
+    p2 = 0.0
+    p3 = 0.0
+    k4 = j - j % 4
+    for k in range(0, k4, 4):
+        p0 += S[i, k] * S[j, k]
+        p1 += S[i, k + 1] * S[j, k + 1]
+        p2 += S[i, k + 2] * S[j, k + 2]
+        p3 += S[i, k + 3] * S[j, k + 3]
+    for k in range(k4, j):
+        p0 += S[i, k] * S[j, k]
+    v = S[i, j] - ((p0 + p1) + (p2 + p3))
+    if j < i:
+        S[i, j] = v / S[j, j]
+    elif v > 0.0:
+        S[i, i] = math.sqrt(v)
+    else:
+        return False
+    return True
+
+
+@njit(cache=True, _nrt=False)
+def _cholesky_rows(S, m):
+    """Cholesky ``S = L Lᵀ`` of the leading m x m block (lower triangle, in place), every
+    element as :func:`_cholesky_element` computes it, so bitwise the row-by-row result; False
+    at the first pivot that is not positive.
+
+    Four rows go together: their elements left of the four rows' diagonal block depend on
+    rows above only, so the four dot products (and their divisions) run side by side, four
+    independent dependency chains instead of one; the block's own triangle follows element
+    by element."""
+    m4 = m - m % 4
+    for i0 in range(0, m4, 4):
+        i1 = i0 + 1
+        i2 = i0 + 2
+        i3 = i0 + 3
+        for j in range(i0):
+            a0 = 0.0
+            a1 = 0.0
+            a2 = 0.0
+            a3 = 0.0
+            b0 = 0.0
+            b1 = 0.0
+            b2 = 0.0
+            b3 = 0.0
+            c0 = 0.0
+            c1 = 0.0
+            c2 = 0.0
+            c3 = 0.0
+            d0 = 0.0
+            d1 = 0.0
+            d2 = 0.0
+            d3 = 0.0
+            k4 = j - j % 4
+            for k in range(0, k4, 4):
+                s0 = S[j, k]
+                s1 = S[j, k + 1]
+                s2 = S[j, k + 2]
+                s3 = S[j, k + 3]
+                a0 += S[i0, k] * s0
+                a1 += S[i0, k + 1] * s1
+                a2 += S[i0, k + 2] * s2
+                a3 += S[i0, k + 3] * s3
+                b0 += S[i1, k] * s0
+                b1 += S[i1, k + 1] * s1
+                b2 += S[i1, k + 2] * s2
+                b3 += S[i1, k + 3] * s3
+                c0 += S[i2, k] * s0
+                c1 += S[i2, k + 1] * s1
+                c2 += S[i2, k + 2] * s2
+                c3 += S[i2, k + 3] * s3
+                d0 += S[i3, k] * s0
+                d1 += S[i3, k + 1] * s1
+                d2 += S[i3, k + 2] * s2
+                d3 += S[i3, k + 3] * s3
+            for k in range(k4, j):
+                a0 += S[i0, k] * S[j, k]
+                b0 += S[i1, k] * S[j, k]
+                c0 += S[i2, k] * S[j, k]
+                d0 += S[i3, k] * S[j, k]
+            sjj = S[j, j]
+            S[i0, j] = (S[i0, j] - ((a0 + a1) + (a2 + a3))) / sjj
+            S[i1, j] = (S[i1, j] - ((b0 + b1) + (b2 + b3))) / sjj
+            S[i2, j] = (S[i2, j] - ((c0 + c1) + (c2 + c3))) / sjj
+            S[i3, j] = (S[i3, j] - ((d0 + d1) + (d2 + d3))) / sjj
+        for i in range(i0, i0 + 4):
+            for j in range(i0, i + 1):
+                if not _cholesky_element(S, i, j):
+                    return False
+    for i in range(m4, m):
+        for j in range(i + 1):
+            if not _cholesky_element(S, i, j):
+                return False
+    return True
+
+
+@njit(cache=True, _nrt=False)
+def _forward_rows(S, r, m):
+    """Forward substitution ``L y = r`` in place (L: the lower triangle of S), row i as
+    ``(r[i] - S[i, 0] y[0] - ... - S[i, i-1] y[i-1]) / S[i, i]`` (subtracted in that order),
+    four rows side by side over the columns left of their block (independent chains): bitwise
+    the row-by-row result."""
+    m4 = m - m % 4
+    for i0 in range(0, m4, 4):
+        v0 = r[i0]
+        v1 = r[i0 + 1]
+        v2 = r[i0 + 2]
+        v3 = r[i0 + 3]
+        for k in range(i0):
+            rk = r[k]
+            v0 -= S[i0, k] * rk
+            v1 -= S[i0 + 1, k] * rk
+            v2 -= S[i0 + 2, k] * rk
+            v3 -= S[i0 + 3, k] * rk
+        v0 = v0 / S[i0, i0]
+        r[i0] = v0
+        v1 -= S[i0 + 1, i0] * v0
+        v1 = v1 / S[i0 + 1, i0 + 1]
+        r[i0 + 1] = v1
+        v2 -= S[i0 + 2, i0] * v0
+        v2 -= S[i0 + 2, i0 + 1] * v1
+        v2 = v2 / S[i0 + 2, i0 + 2]
+        r[i0 + 2] = v2
+        v3 -= S[i0 + 3, i0] * v0
+        v3 -= S[i0 + 3, i0 + 1] * v1
+        v3 -= S[i0 + 3, i0 + 2] * v2
+        r[i0 + 3] = v3 / S[i0 + 3, i0 + 3]
+    for i in range(m4, m):
+        v = r[i]
+        for k in range(i):
+            v -= S[i, k] * r[k]
+        r[i] = v / S[i, i]
+
+
+@njit(cache=True, _nrt=False)
 def _solve_spd(kt, G, g, dx, S, r):
     """dx = -J⁻¹ g for J = I + diag(kt) G with G symmetric positive definite (the trains'
     Newton step): wheels out of contact (kt = 0) take dx = -g; the others solve the SPD
@@ -215,33 +357,9 @@ def _solve_spd(kt, G, g, dx, S, r):
                     S[ia, ja] += 1.0 / kt[i]
             ja += 1
         ia += 1
-    for i in range(m):  # Cholesky S = L Lᵀ row by row (contiguous inner loops)
-        for j in range(i + 1):
-            # four partial sums: the dot product is latency-bound with one accumulator
-            p0 = 0.0
-            p1 = 0.0
-            p2 = 0.0
-            p3 = 0.0
-            k4 = j - j % 4
-            for k in range(0, k4, 4):
-                p0 += S[i, k] * S[j, k]
-                p1 += S[i, k + 1] * S[j, k + 1]
-                p2 += S[i, k + 2] * S[j, k + 2]
-                p3 += S[i, k + 3] * S[j, k + 3]
-            for k in range(k4, j):
-                p0 += S[i, k] * S[j, k]
-            v = S[i, j] - ((p0 + p1) + (p2 + p3))
-            if j < i:
-                S[i, j] = v / S[j, j]
-            elif v > 0.0:
-                S[i, i] = math.sqrt(v)
-            else:
-                return False
-    for i in range(m):  # forward: L y = r
-        v = r[i]
-        for k in range(i):
-            v -= S[i, k] * r[k]
-        r[i] = v / S[i, i]
+    if not _cholesky_rows(S, m):  # S = L Lᵀ
+        return False
+    _forward_rows(S, r, m)  # L y = r
     for i in range(m - 1, -1, -1):  # backward: Lᵀ x = y
         v = r[i]
         for k in range(i + 1, m):
@@ -427,6 +545,58 @@ def flexibility(N, dofs, cols, vmat, iwheel, G):
                 G[i, j] = g_ + vmat[V_INVERSE, ci, li, iwheel[IW_DOF, j]]
             else:
                 G[i, j] = g_
+
+
+@njit(cache=True, _nrt=False)
+def _flexibility_block(dofs, cols, iwheel, i, j, Q, qzero):
+    """Fill ``Q[i, j, 4 c + cc] = cols[j, 4 s_j + cc, dofs[i, c]]`` (the track's inverse at
+    wheel i's element DOFs for wheel j's unit loads) and ``qzero[i, j]`` (1: all sixteen are
+    zero: wheels far apart, the columns underflowed)."""
+    o4 = 4 * iwheel[IW_SLOT, j]
+    z = 1
+    for c in range(4):
+        for cc in range(4):
+            x = cols[j, o4 + cc, dofs[i, c]]
+            Q[i, j, 4 * c + cc] = x
+            if x != 0.0:
+                z = 0
+    qzero[i, j] = z
+
+
+@njit(cache=True, _nrt=False)
+def flexibility_cached(N, dofs, cols, vmat, iwheel, Q, qzero, qkey, G):
+    """:func:`flexibility` of a train (nw > 4) from a cache ``Q`` (nw, nw, 16) of the column
+    entries each pair needs, bitwise the same ``G``.
+
+    ``qkey`` (2, nw) holds the element and column slot (``IW_COLS``, ``IW_SLOT``) each wheel's
+    row and column of ``Q`` were gathered with (-1: not yet): a wheel that moved to another
+    element has its pairs gathered anew from ``cols`` (a few per step, instead of all 16 nw
+    (nw + 1) / 2 scattered reads of a 30 MB store), the others are read contiguously. A pair
+    whose sixteen entries are all zero (wheels of cars far apart, the columns underflowed)
+    gets ``G = 0`` at once: the sum of its zero products is +0.0. The caller starts ``qkey``
+    at -1 whenever ``cols`` may have changed otherwise (a new kernel call)."""
+    nw = iwheel.shape[1]
+    for w in range(nw):
+        if qkey[0, w] != iwheel[IW_COLS, w] or qkey[1, w] != iwheel[IW_SLOT, w]:
+            qkey[0, w] = iwheel[IW_COLS, w]
+            qkey[1, w] = iwheel[IW_SLOT, w]
+            for j in range(w, nw):
+                _flexibility_block(dofs, cols, iwheel, w, j, Q, qzero)
+            for i in range(w):
+                _flexibility_block(dofs, cols, iwheel, i, w, Q, qzero)
+    for i in range(nw):
+        ci = iwheel[IW_CAR, i]
+        li = iwheel[IW_DOF, i]
+        for j in range(i, nw):
+            g_ = 0.0
+            if qzero[i, j] == 0:
+                for c in range(4):
+                    for cc in range(4):
+                        g_ += N[i, c] * Q[i, j, 4 * c + cc] * N[j, cc]
+            if iwheel[IW_CAR, j] == ci:
+                g_ += vmat[V_INVERSE, ci, li, iwheel[IW_DOF, j]]
+            G[i, j] = g_
+            G[j, i] = g_
 
 
 @njit(cache=True, _nrt=False)

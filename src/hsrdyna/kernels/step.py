@@ -92,22 +92,27 @@ from hsrdyna.kernels.abi import (
 from hsrdyna.kernels.banded import (
     band_predictor,
     band_predictor7,
+    band_predictor11,
     band_predictor_masked,
     band_product,
     band_product7,
     band_solve,
+    correct_solve5,
+    is_band5_pad_mask,
     nonzero_diagonals,
 )
 from hsrdyna.kernels.contact import (
     add_in_element_compliance,
     contact_flexibility,
     element_dofs,
+    flexibility_cached,
     hermite_weights,
     hermite_weights_dx,
     iie_rotation_weights,
     iie_weights,
     locate_contacts,
     solve_contact,
+    trial_penetration,
 )
 from hsrdyna.kernels.record import observe, record
 
@@ -249,6 +254,8 @@ def predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs):
             band_predictor7(Md, Cd, p_pad, c_pad, rhs)
         elif bw == 3:
             band_predictor(Md, Cd, p_pad, c_pad, rhs)
+        elif is_band5_pad_mask(Md, cmask):  # discrete track: one pass, the same sums
+            band_predictor11(Md, Cd, p_pad, c_pad, rhs)
         else:
             band_predictor_masked(Md, Cd, cmask, p_pad, c_pad, rhs)
 
@@ -322,7 +329,8 @@ def correct(
     The rail correction ``A⁻¹ Σ_j f_j b_j`` comes from the cached columns (``P_CORRECTOR``
     0: 16 n multiply-adds per wheel, the single car's order) or from one banded solve of the
     assembled contact load (``P_CORRECTOR`` 1: O(n) whatever the number of wheels, the
-    train's form; the same value to round-off)."""
+    train's form; the same value to round-off; on discrete track the solve and the rail's
+    update fused, :func:`hsrdyna.kernels.banded.correct_solve5`, the same result)."""
     n = u.shape[0]
     nw = iwheel.shape[1]
     dt = par[P_DT]
@@ -333,7 +341,18 @@ def correct(
     for j in range(nw):
         for c in range(4):
             W[j, c] = f[j] * N[j, c]
-    if par[P_CORRECTOR] != 0.0:  # one banded solve of the assembled contact load
+    if par[P_CORRECTOR] != 0.0 and fac.shape[1] == 11:  # discrete track: solve and update
+        j0 = n  # fused (banded.correct_solve5), the forward sweep from the first loaded row
+        for j in range(nw):
+            for c in range(4):
+                j0 = min(j0, dofs[j, c])
+        for i in range(j0, n):
+            b[i] = 0.0
+        for j in range(nw):
+            for c in range(4):
+                b[dofs[j, c]] += W[j, c]
+        correct_solve5(par, fac, b, j0, ustar, u, v, a, corr)
+    elif par[P_CORRECTOR] != 0.0:  # one banded solve of the assembled contact load
         for i in range(n):
             b[i] = 0.0
         for j in range(nw):
@@ -500,6 +519,9 @@ def advance(
     for j in range(nw):
         fprev[j] = wheel[W_FORCE, j]
     pguess = np.zeros(points.shape[1], dtype=np.int64)
+    Q = np.empty((nw, nw, 16))  # trains: the column entries of each wheel pair
+    qzero = np.empty((nw, nw), dtype=np.int64)
+    qkey = np.full((2, nw), -1, dtype=np.int64)  # gathered anew in every call
     N1 = np.empty((1, 4))
     ncar = vmat.shape[1]
     timoshenko = par[P_KGA] != 0.0
@@ -552,7 +574,11 @@ def advance(
             rv,
             qstar,
         )
-        contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G)
+        if nw > 4:  # a train: the flexibility from the cache of its column entries
+            trial_penetration(eta[s], N, dofs, ustar, qstar, nq, iwheel, dstar)
+            flexibility_cached(N, dofs, cols, vmat, iwheel, Q, qzero, qkey, G)
+        else:
+            contact_flexibility(s, eta, N, dofs, cols, ustar, qstar, vmat, iwheel, dstar, G)
         if timoshenko:
             add_in_element_compliance(par, xc, nodes, wheel, iwheel, G, cw)
         if nw > 4:  # start the Newton from the forces extrapolated linearly in time
