@@ -32,7 +32,7 @@ from hsrdyna.kernels import loader as backend
 from hsrdyna.model.build import Model
 from hsrdyna.solver.chunks import call_starts, irregularity_chunk, snapshot, swap_track
 from hsrdyna.solver.equilibrium import StaticState, static_equilibrium
-from hsrdyna.solver.packing import pack_case, snapshot_steps
+from hsrdyna.solver.packing import pack_case, sample_stride, snapshot_steps
 from hsrdyna.solver.state import RunResult, Snapshot, State, rest_state
 
 __all__ = ["integrate", "failure"]
@@ -45,6 +45,7 @@ def integrate(
     chunk_steps: int = 20000,
     initial: State | None = None,
     corrector: str = "auto",
+    sink: Callable[[int, np.ndarray, np.ndarray], None] | None = None,
 ) -> RunResult:
     """Run the case with the fast split Newton solver (mode window or fixed).
 
@@ -65,6 +66,17 @@ def integrate(
         cached inverse columns (16 n multiply-adds per wheel: the single car's bitwise
         reference), ``"solve"`` with one banded solve of the assembled contact load (O(n)
         whatever the number of wheels), ``"auto"``: columns for up to 4 wheels, else solve.
+    sink : callable(first, out, obs), optional
+        Hand the recorded samples on call by call instead of holding them (the process's
+        memory then does not grow with the run's length): after each call of the kernel,
+        ``sink(first, out, obs)`` receives the samples ``first, first + 1, ...`` of the run
+        as ``out`` (``abi.N_OUT``, k, wheels) (rows ``abi.O_FORCE``, ``O_WHEEL``, ``O_RAIL``,
+        ``O_ETA``: contact force [N], wheel displacement [m], rail displacement under the
+        wheel [m], irregularity [m]) and ``obs`` (k, observation columns); both are views of
+        a buffer reused by the next call (copy or write them out). The samples are the
+        same numbers as without a sink; the returned histories (``time``,
+        ``contact_force``, ..., ``observation``) are then empty (0 samples), the extremes,
+        counts and final state are as without.
 
     Raises
     ------
@@ -88,7 +100,10 @@ def integrate(
         if static is None:
             static = static_equilibrium(model)
         initial = rest_state(model, static)
-    pk = pack_case(model, initial, corrector)
+    stride = sample_stride(model)
+    rows = None if sink is None else chunk_steps // stride + 2  # a call's samples (+ row 0)
+    pk = pack_case(model, initial, corrector, out_rows=rows)
+    first = 0  # with a sink: the run's index of the buffer's row 0
     kern = backend.load_kernels()
     ictl, par, offsets, rail_dof, carry = pk.ictl, pk.par, pk.offsets, pk.rail_dof, pk.carry
     bands, fac, vmat, vload, rail, veh = pk.bands, pk.fac, pk.vmat, pk.vload, pk.rail, pk.veh
@@ -108,6 +123,11 @@ def integrate(
         )
         if status != abi.OK:
             raise failure(status, ictl, par, model)
+        if sink is not None:
+            k = int(ictl[abi.I_OUT_N])
+            sink(first, out[:, :k], obs[:k])
+            first += k
+            ictl[abi.I_OUT_N] = 0
         step = int(ictl[abi.I_STEP])
         if progress is not None:
             progress(step, model.n_steps)
@@ -115,8 +135,12 @@ def integrate(
             snapshots.append(snapshot(model, step, par[abi.P_ORIGIN], offsets, rail[0], ridx))
         if step in repack:  # the window's track changes at the next step's shift
             bands, fac = swap_track(model, repack[step], a, iwheel)
-    k_out = int(ictl[abi.I_OUT_N])
+    k_out = int(ictl[abi.I_OUT_N]) + first
     assert k_out == n_out, (k_out, n_out)
+    if sink is not None:  # the histories went to the sink
+        n_out = 0
+        out = out[:, :0]
+        obs = obs[:0]
     u, v, acc = rail
     q, qd, qdd = veh
     return RunResult(

@@ -202,8 +202,15 @@ class PackedCase:
     a: np.ndarray
 
 
-def pack_case(model: Model, initial: State, corrector: str = "auto") -> PackedCase:
-    """Pack a case and its initial state into the kernel's arrays (docs/kernel.md)."""
+def pack_case(
+    model: Model, initial: State, corrector: str = "auto", out_rows: int | None = None
+) -> PackedCase:
+    """Pack a case and its initial state into the kernel's arrays (docs/kernel.md).
+
+    ``out_rows``: rows of the output blocks ``out`` and ``obs`` (the recorded samples), all
+    ``n_out`` of the run when None; fewer for a driver that hands them on call by call
+    (:func:`hsrdyna.solver.newmark.integrate` with a ``sink``). Row 0 holds the initial
+    state either way."""
     train = model.train
     cfg = model.config
     sv = cfg.solver
@@ -280,7 +287,8 @@ def pack_case(model: Model, initial: State, corrector: str = "auto") -> PackedCa
     iwheel[abi.IW_DOF] = WHEEL_DOFS if train is None else train.wheel_dof
     iwheel[abi.IW_COLS] = -1
     cols = np.zeros((nw, 4 * (1 + nstore), n))
-    out = np.empty((abi.N_OUT, n_out, nw))
+    rows = n_out if out_rows is None else min(out_rows, n_out)
+    out = np.empty((abi.N_OUT, rows, nw))
     out[abi.O_FORCE, 0] = initial.f
     out[abi.O_WHEEL, 0] = initial.q[wdofs]
     out[abi.O_ETA, 0] = model.irregularity(x0)
@@ -292,7 +300,7 @@ def pack_case(model: Model, initial: State, corrector: str = "auto") -> PackedCa
         pts = np.concatenate([pts, np.asarray(model.source_x, dtype=float)])
     points = pack_points(cfg.track, pts)
     npt = points.shape[1]
-    obs = np.zeros((n_out, abi.N_OBS_POINT * npt + 3 * len(cars)))
+    obs = np.zeros((rows, abi.N_OBS_POINT * npt + 3 * len(cars)))
     ground = None
     if discrete and npt:
         ground = sleeper_ground_force(
