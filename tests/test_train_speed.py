@@ -127,12 +127,12 @@ def test_blocked_cholesky_is_row_by_row_bitwise(m):
             s -= ref[i][k] * y[k]
         y[i] = s / ref[i][i]
     got = S.copy()
-    assert kc._cholesky_rows(got, m)
+    assert kc._cholesky_rows(got, m, np.zeros(m))
     assert np.array_equal(np.tril(got), np.tril(np.array(ref)))
     kc._forward_rows(got, r, m)
     assert np.array_equal(r, np.array(y))
     S[m // 2, m // 2] = -1.0  # not positive definite: refused, as before
-    assert _cholesky_reference(S, m) is None and not kc._cholesky_rows(S, m)
+    assert _cholesky_reference(S, m) is None and not kc._cholesky_rows(S, m, np.zeros(m))
 
 
 def test_cached_flexibility_is_the_gathered_one_bitwise(packed):
@@ -203,3 +203,29 @@ def test_history_file_holds_the_streamed_samples(tmp_path):
         assert np.array_equal(ds["contact_force"][:].data, held.contact_force)
         assert np.array_equal(ds["observation"][:].data, held.observation)
         np.testing.assert_allclose(ds["time"][:].data, held.time, rtol=1e-15, atol=0.0)
+
+
+@pytest.mark.parametrize("m", [9, 32])
+def test_profile_cholesky_is_row_by_row_bitwise(m):
+    """A banded profile (wheels far apart do not couple): the zeros left of each row's first
+    non-zero are set and the dot products start there, with the row-by-row factor's bits."""
+    rng = np.random.default_rng(10 + m)
+    x = np.cumsum(rng.uniform(0.5, 3.0, m))
+    S = np.exp(-np.abs(x[:, None] - x[None, :])) * (np.abs(x[:, None] - x[None, :]) < 6.0)
+    S += np.eye(m)
+    S[np.triu_indices(m, 1)] = 0.0
+    first = np.array([np.flatnonzero(S[i])[0] for i in range(m)], dtype=float)
+    assert first.max() > 4  # a profile with zeros to skip
+    ref = _cholesky_reference(S, m)
+    got = S.copy()
+    assert kc._cholesky_rows(got, m, first)
+    assert np.array_equal(np.tril(got), np.tril(np.array(ref)))
+    kt = rng.uniform(1.0, 2.0, m)
+    G = np.tril(S) + np.tril(S, -1).T - np.diag(1.0 / kt)
+    g = rng.standard_normal(m)
+    dx0 = np.empty(m)
+    dx1 = np.empty(m)
+    assert kc._solve_spd(kt, G, g, dx0, np.empty((m, m)), np.empty(m), np.zeros(m))
+    J = np.empty((m, m))
+    kc._solve_dense(np.eye(m) + kt[:, None] * G, g, dx1, J, np.empty(m))
+    np.testing.assert_allclose(dx0, dx1, rtol=1e-12, atol=1e-14)

@@ -182,17 +182,21 @@ def _solve_dense(J, g, dx, A, b):
 
 
 @njit(cache=True, _nrt=False)
-def _cholesky_element(S, i, j):
+def _cholesky_element(S, i, j, k0=0):
     """Element (i, j <= i) of the Cholesky factor L (S = L Lᵀ, row by row in place) from the
     elements of rows i and j left of column j: ``S[i, j] - Σ_k L[i, k] L[j, k]`` (four partial
     sums by k mod 4: the dot product is latency-bound with one accumulator) divided by
-    ``L[j, j]``, or its square root on the diagonal; False if that pivot is not positive."""
+    ``L[j, j]``, or its square root on the diagonal; False if that pivot is not positive.
+
+    The products for k < ``k0`` (a multiple of 4) are left out: the caller knows them to be
+    zero (row i or j starts with zeros), and zeros added to partial sums that start at +0.0
+    change no bit."""
     p0 = 0.0
     p1 = 0.0
     p2 = 0.0
     p3 = 0.0
     k4 = j - j % 4
-    for k in range(0, k4, 4):
+    for k in range(min(k0, k4), k4, 4):
         p0 += S[i, k] * S[j, k]
         p1 += S[i, k + 1] * S[j, k + 1]
         p2 += S[i, k + 2] * S[j, k + 2]
@@ -210,7 +214,7 @@ def _cholesky_element(S, i, j):
 
 
 @njit(cache=True, _nrt=False)
-def _cholesky_rows(S, m):
+def _cholesky_rows(S, m, first):
     """Cholesky ``S = L Lᵀ`` of the leading m x m block (lower triangle, in place), every
     element as :func:`_cholesky_element` computes it, so bitwise the row-by-row result; False
     at the first pivot that is not positive.
@@ -218,13 +222,29 @@ def _cholesky_rows(S, m):
     Four rows go together: their elements left of the four rows' diagonal block depend on
     rows above only, so the four dot products (and their divisions) run side by side, four
     independent dependency chains instead of one; the block's own triangle follows element
-    by element."""
+    by element.
+
+    ``first[i]`` (a float array of whole numbers): the column of row i's first non-zero
+    (wheels of cars far apart do not couple: the track's inverse columns underflow to
+    zero). L keeps that profile: left of
+    ``first[i]`` every element of the row-by-row factor is +0.0 (+0.0 minus sums of zero
+    products, divided by a positive pivot), so those are set, not computed, and each dot
+    product starts at the first column, rounded down to a multiple of 4, where both rows can
+    hold a non-zero (the products left of it are zeros: no bit changes; S finite)."""
     m4 = m - m % 4
     for i0 in range(0, m4, 4):
         i1 = i0 + 1
         i2 = i0 + 2
         i3 = i0 + 3
-        for j in range(i0):
+        f0 = int(min(min(first[i0], first[i1]), min(first[i2], first[i3])))
+        for j in range(min(f0, i0)):
+            S[i0, j] = 0.0
+            S[i1, j] = 0.0
+            S[i2, j] = 0.0
+            S[i3, j] = 0.0
+        for j in range(min(f0, i0), i0):
+            ks = max(f0, int(first[j]))
+            ks -= ks % 4
             a0 = 0.0
             a1 = 0.0
             a2 = 0.0
@@ -242,7 +262,7 @@ def _cholesky_rows(S, m):
             d2 = 0.0
             d3 = 0.0
             k4 = j - j % 4
-            for k in range(0, k4, 4):
+            for k in range(min(ks, k4), k4, 4):
                 s0 = S[j, k]
                 s1 = S[j, k + 1]
                 s2 = S[j, k + 2]
@@ -275,11 +295,16 @@ def _cholesky_rows(S, m):
             S[i3, j] = (S[i3, j] - ((d0 + d1) + (d2 + d3))) / sjj
         for i in range(i0, i0 + 4):
             for j in range(i0, i + 1):
-                if not _cholesky_element(S, i, j):
+                ks = int(max(first[i], first[j]))
+                if not _cholesky_element(S, i, j, ks - ks % 4):
                     return False
     for i in range(m4, m):
-        for j in range(i + 1):
-            if not _cholesky_element(S, i, j):
+        fi = int(first[i])
+        for j in range(min(fi, i)):
+            S[i, j] = 0.0
+        for j in range(min(fi, i), i + 1):
+            ks = max(fi, int(first[j]))
+            if not _cholesky_element(S, i, j, ks - ks % 4):
                 return False
     return True
 
@@ -323,13 +348,14 @@ def _forward_rows(S, r, m):
 
 
 @njit(cache=True, _nrt=False)
-def _solve_spd(kt, G, g, dx, S, r):
+def _solve_spd(kt, G, g, dx, S, r, first):
     """dx = -J⁻¹ g for J = I + diag(kt) G with G symmetric positive definite (the trains'
     Newton step): wheels out of contact (kt = 0) take dx = -g; the others solve the SPD
     system ``(diag(1/kt) + G) dx = -g/kt - G dx_out`` by Cholesky on the in-contact set, half
     the work of an LU with pivoting (G is symmetric: :func:`contact_flexibility` builds it
     so for trains). False if a pivot is not positive (the caller then falls back to
-    :func:`_solve_dense`); S (nw, nw) and r (nw,) are scratch."""
+    :func:`_solve_dense`); S (nw, nw), r (nw,) and ``first`` (nw,) are scratch (``first``:
+    each compact row's first non-zero column, :func:`_cholesky_rows`)."""
     n = g.shape[0]
     m = 0
     for i in range(n):
@@ -357,7 +383,12 @@ def _solve_spd(kt, G, g, dx, S, r):
                     S[ia, ja] += 1.0 / kt[i]
             ja += 1
         ia += 1
-    if not _cholesky_rows(S, m):  # S = L Lᵀ
+    for ia in range(m):  # each row's first non-zero (the diagonal is positive)
+        fa = 0
+        while fa < ia and S[ia, fa] == 0.0:
+            fa += 1
+        first[ia] = fa
+    if not _cholesky_rows(S, m, first):  # S = L Lᵀ
         return False
     _forward_rows(S, r, m)  # L y = r
     for i in range(m - 1, -1, -1):  # backward: Lᵀ x = y
@@ -422,7 +453,7 @@ def solve_contact(f, dstar, G, k_h, tol, maxit, delta, g, gt, dt_, ft, dx, bw, J
         if n > 4:  # a train: the symmetric positive definite form, half the work
             for i in range(n):
                 gt[i] = 1.5 * k_h * math.sqrt(delta[i]) if delta[i] > 0.0 else 0.0
-            if not _solve_spd(gt, G, g, dx, A, bw):
+            if not _solve_spd(gt, G, g, dx, A, bw, J[0]):  # J: scratch until the fallback
                 for i in range(n):
                     for j in range(n):
                         J[i, j] = gt[i] * G[i, j]
