@@ -1,7 +1,18 @@
 """Large work: an 8-car ICE3 over 1 km of German-low random track at 300 km/h, continuous and
-discrete track, on one core; against the single-car base case and this core's measured peak.
+discrete track, on one core; against the single-car base case and this core's measured peak,
+and side by side with another checkout (``--base``, e.g. main) in the same run.
 
     OPENBLAS_NUM_THREADS=1 taskset -c 1 python benchmarks/bench_large.py
+    git worktree add /tmp/base f42ba21   # the code to compare with
+    OPENBLAS_NUM_THREADS=1 taskset -c 1 python benchmarks/bench_large.py --base /tmp/base/src \
+        --base-cache /tmp/cache-base --rounds 3 --lengths 500,1000,2000
+
+With ``--base`` every case runs in both checkouts, the two interleaved round by round (each
+run a fresh subprocess, ``PYTHONPATH`` set to the checkout's ``src``; ``--base-cache``: the
+base's own kernel cache folder), and the medians and their ratio are printed. ``--lengths``
+measures the peak memory of the discrete ICE3 case over those track lengths [m]: in both
+checkouts with the histories held, and in this one with them streamed to a NetCDF file
+(``integrate(sink=...)``, :class:`hsrdyna.outputs.stream.HistoryFile`).
 
 Each run is a fresh subprocess (its peak resident memory is its own); the integration alone is
 timed after a short warm-up run. The floating-point operations and the bytes moved per step are
@@ -15,6 +26,7 @@ bandwidth.
 
 from __future__ import annotations
 
+import argparse
 import json
 import subprocess
 import sys
@@ -48,9 +60,11 @@ def flops_and_bytes(
     return float(flops), float(8 * (bytes_pred + bytes_solve + bytes_corr))
 
 
-def one(kind: str) -> dict:
-    """Run one case in this process and report its cost."""
+def one(kind: str, length: float = 1000.0, stream: bool = False) -> dict:
+    """Run one case in this process and report its cost (``stream``: the histories to a
+    temporary NetCDF file instead of memory)."""
     import resource
+    import tempfile
 
     import hsrdyna
     from hsrdyna.model.build import build_model
@@ -60,7 +74,10 @@ def one(kind: str) -> dict:
         cfg = hsrdyna.load_config()
         args = (200.0, 1.0, 0.5)
     else:
-        over = {"irregularity.random.length": 1000.0, "output.observation_points": [500.0]}
+        over = {
+            "irregularity.random.length": length,
+            "output.observation_points": [length / 2],
+        }
         if kind == "continuous":
             over.update(
                 {
@@ -72,18 +89,34 @@ def one(kind: str) -> dict:
         cfg = hsrdyna.load_config(ICE3, overrides=over)
         args = (300.0,)
     model = build_model(cfg, *args)
-    t0 = time.perf_counter()
-    run = integrate(model)
-    seconds = time.perf_counter() - t0
+    if stream:
+        from hsrdyna.kernels import abi
+        from hsrdyna.outputs.stream import HistoryFile
+        from hsrdyna.solver.packing import sample_stride
+
+        nw = model.train.n_wheels
+        nobs = abi.N_OBS_POINT * len(cfg.output.observation_points) + 3 * model.train.n_cars
+        dt_s = sample_stride(model) * model.time_step
+        with tempfile.TemporaryDirectory() as tmp:
+            with HistoryFile(f"{tmp}/h.nc", nw, nobs, dt_s) as sink:
+                t0 = time.perf_counter()
+                run = integrate(model, sink=sink)
+                seconds = time.perf_counter() - t0
+    else:
+        t0 = time.perf_counter()
+        run = integrate(model)
+        seconds = time.perf_counter() - t0
     n = model.track_layout.n_dof
     bw = 5 if cfg.track.support == "discrete" else 3
-    nw = run.contact_force.shape[1]
+    nw = run.max_contact_force.shape[0]
     ncar = 1 if model.train is None else len(model.train.cars)
     fl, by = flops_and_bytes(
         n, bw, nw, ncar, run.newton_iterations / run.n_steps, cfg.track.support == "discrete"
     )
     return {
         "kind": kind,
+        "length": length,
+        "stream": stream,
         "seconds": seconds,
         "steps": run.n_steps,
         "dofs": n,
@@ -121,17 +154,73 @@ def peaks() -> dict:
     return out
 
 
+def _run(kind: str, src: str | None, cache: str | None, length: float, stream: bool) -> dict:
+    """One case in a fresh subprocess, with the hsrdyna at ``src`` (None: this checkout)."""
+    import os
+
+    env = dict(os.environ)
+    env["PYTHONPATH"] = src if src is not None else str(ROOT / "src")
+    if cache is not None:
+        env["HSRDYNA_CACHE_DIR"] = cache
+    cmd = [sys.executable, __file__, "--one", kind, str(length), "1" if stream else "0"]
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True, env=env)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def side_by_side(args: argparse.Namespace) -> None:
+    """This checkout against ``--base``, interleaved round by round: medians and ratios."""
+    import numpy as np
+
+    print(f"side by side with {args.base} ({args.rounds} rounds, interleaved)")
+    runs: dict[tuple[str, str], list[dict]] = {}
+    for r in range(args.rounds):
+        for kind in ("continuous", "discrete"):
+            order = (("base", args.base), ("this", None))
+            for who, src in order if r % 2 == 0 else order[::-1]:
+                row = _run(kind, src, args.base_cache if src else None, 1000.0, False)
+                runs.setdefault((kind, who), []).append(row)
+    for kind in ("continuous", "discrete"):
+        tb = np.median([x["seconds"] for x in runs[(kind, "base")]])
+        tt = np.median([x["seconds"] for x in runs[(kind, "this")]])
+        mb = max(x["peak_mb"] for x in runs[(kind, "base")])
+        mt = max(x["peak_mb"] for x in runs[(kind, "this")])
+        print(
+            f"{kind:10s}: base {tb:6.2f} s, this {tt:6.2f} s: {tt / tb:.3f}x the time; "
+            f"peak {mb:.0f} MB -> {mt:.0f} MB"
+        )
+    if args.lengths:
+        print("peak memory of the discrete case by track length (held; this checkout streamed):")
+        for length in (float(x) for x in args.lengths.split(",")):
+            b = _run("discrete", args.base, args.base_cache, length, False)
+            t = _run("discrete", None, None, length, False)
+            s = _run("discrete", None, None, length, True)
+            print(
+                f"{length:6.0f} m, {t['steps']} steps: base {b['peak_mb']:.0f} MB "
+                f"({b['seconds']:.1f} s), this {t['peak_mb']:.0f} MB ({t['seconds']:.1f} s), "
+                f"this streamed {s['peak_mb']:.0f} MB ({s['seconds']:.1f} s)"
+            )
+    print(json.dumps({f"{k}:{w}": v for (k, w), v in runs.items()}))
+
+
 def main() -> None:
     if len(sys.argv) > 2 and sys.argv[1] == "--one":
-        print(json.dumps(one(sys.argv[2])))
+        length = float(sys.argv[3]) if len(sys.argv) > 3 else 1000.0
+        stream = len(sys.argv) > 4 and sys.argv[4] == "1"
+        print(json.dumps(one(sys.argv[2], length, stream)))
         return
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--base", help="src folder of the checkout to compare with")
+    ap.add_argument("--base-cache", help="HSRDYNA_CACHE_DIR for the base's kernel")
+    ap.add_argument("--rounds", type=int, default=1)
+    ap.add_argument("--lengths", default="", help="track lengths [m] for the memory check")
+    args = ap.parse_args()
     print(machine())
+    if args.base:
+        side_by_side(args)
+        return
     rows = {}
     for kind in ("base", "continuous", "discrete"):
-        out = subprocess.run(
-            [sys.executable, __file__, "--one", kind], capture_output=True, text=True, check=True
-        )
-        rows[kind] = json.loads(out.stdout.strip().splitlines()[-1])
+        rows[kind] = _run(kind, None, None, 1000.0, False)
     pk = peaks()
     print(
         f"core peak: dgemm {pk['dgemm_gflops']:.1f} GFLOP/s; triad {pk['triad_l2_gbytes']:.1f}"

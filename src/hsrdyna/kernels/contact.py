@@ -365,7 +365,7 @@ def _solve_spd(kt, G, g, dx, S, r, first):
             dx[i] = -g[i]
     # the in-contact wheels in order form the compact system (ia-th of them: wheel i)
     ia = 0
-    for i in range(n):
+    for i in range(n if m < n else 0):
         if kt[i] <= 0.0:
             continue
         s_ = -g[i] / kt[i]
@@ -383,6 +383,11 @@ def _solve_spd(kt, G, g, dx, S, r, first):
                     S[ia, ja] += 1.0 / kt[i]
             ja += 1
         ia += 1
+    for i in range(n if m == n else 0):  # all in contact: the same values, without the tests
+        r[i] = -g[i] / kt[i]
+        for j in range(i + 1):
+            S[i, j] = G[i, j]
+        S[i, i] += 1.0 / kt[i]
     for ia in range(m):  # each row's first non-zero (the diagonal is positive)
         fa = 0
         while fa < ia and S[ia, fa] == 0.0:
