@@ -179,7 +179,7 @@ def side_by_side(args: argparse.Namespace) -> None:
             for who, src in order if r % 2 == 0 else order[::-1]:
                 row = _run(kind, src, args.base_cache if src else None, 1000.0, False)
                 runs.setdefault((kind, who), []).append(row)
-    for kind in ("continuous", "discrete"):
+    for kind in ("continuous", "discrete") if args.rounds > 0 else ():
         tb = np.median([x["seconds"] for x in runs[(kind, "base")]])
         tt = np.median([x["seconds"] for x in runs[(kind, "this")]])
         mb = max(x["peak_mb"] for x in runs[(kind, "base")])

@@ -191,7 +191,7 @@ def test_streamed_histories_are_the_held_ones_and_bounded():
 
 def test_history_file_holds_the_streamed_samples(tmp_path):
     netCDF4 = pytest.importorskip("netCDF4")
-    from hsrdyna.outputs.stream import HistoryFile
+    from hsrdyna.outputs.stream import CHUNK_CACHE_BYTES, HistoryFile
 
     model = _train(length=10.0)
     held = integrate(model, chunk_steps=2000)
@@ -199,7 +199,11 @@ def test_history_file_holds_the_streamed_samples(tmp_path):
     path = tmp_path / "h.nc"
     with HistoryFile(path, held.contact_force.shape[1], nobs, held.stride * model.time_step) as s:
         integrate(model, chunk_steps=2000, sink=s)
+        # a small chunk cache: netCDF's default keeps tens of MB of written chunks per variable
+        for name in ("time", "contact_force", "observation"):
+            assert s._ds[name].get_var_chunk_cache()[0] == CHUNK_CACHE_BYTES
     with netCDF4.Dataset(path) as ds:
+        assert s.n == len(held.time)
         assert np.array_equal(ds["contact_force"][:].data, held.contact_force)
         assert np.array_equal(ds["observation"][:].data, held.observation)
         np.testing.assert_allclose(ds["time"][:].data, held.time, rtol=1e-15, atol=0.0)

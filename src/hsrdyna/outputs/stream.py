@@ -17,7 +17,12 @@ import numpy as np
 
 from hsrdyna.kernels import abi
 
-__all__ = ["HISTORY_VARIABLES", "HistoryFile"]
+__all__ = ["CHUNK_CACHE_BYTES", "HISTORY_VARIABLES", "HistoryFile"]
+
+#: HDF5's chunk cache per variable [bytes]: a few chunks of 1024 samples. netCDF's default
+#: (tens of MB per variable) keeps the written chunks in memory until it is full, so that
+#: the process would grow with the run up to that size
+CHUNK_CACHE_BYTES = 1 << 20
 
 #: the wheel histories: kernel output row, variable name, units, long name
 HISTORY_VARIABLES = (
@@ -62,16 +67,26 @@ class HistoryFile:
         ds.createDimension("time", None)
         ds.createDimension("wheel", n_wheels)
         ds.createDimension("observation_column", n_observation)
-        t = ds.createVariable("time", "f8", ("time",))
+        # chunks of 1024 samples: netCDF's default along an unlimited dimension is one sample
+        # per chunk, whose index (held in memory by HDF5) would grow with the run
+        t = ds.createVariable("time", "f8", ("time",), chunksizes=(1024,))
+        t.set_var_chunk_cache(size=CHUNK_CACHE_BYTES)
         t.units = "s"
         t.long_name = "time since the start of the run"
         for _, name, units, long_name in HISTORY_VARIABLES:
             v = ds.createVariable(name, "f8", ("time", "wheel"), chunksizes=(1024, n_wheels))
+            v.set_var_chunk_cache(size=CHUNK_CACHE_BYTES)
             v.units = units
             v.long_name = long_name
             if name != "contact_force":
                 v.positive = "up"
-        v = ds.createVariable("observation", "f8", ("time", "observation_column"))
+        v = ds.createVariable(
+            "observation",
+            "f8",
+            ("time", "observation_column"),
+            chunksizes=(1024, max(n_observation, 1)),
+        )
+        v.set_var_chunk_cache(size=CHUNK_CACHE_BYTES)
         v.long_name = "observation histories (hsrdyna.kernels.abi OBS_* blocks)"
         self._ds = ds
 
