@@ -9,10 +9,11 @@ and side by side with another checkout (``--base``, e.g. main) in the same run.
 
 With ``--base`` every case runs in both checkouts, the two interleaved round by round (each
 run a fresh subprocess, ``PYTHONPATH`` set to the checkout's ``src``; ``--base-cache``: the
-base's own kernel cache folder), and the medians and their ratio are printed. ``--lengths``
-measures the peak memory of the discrete ICE3 case over those track lengths [m]: in both
-checkouts with the histories held, and in this one with them streamed to a NetCDF file
-(``integrate(sink=...)``, :class:`hsrdyna.outputs.stream.HistoryFile`).
+base's own kernel cache folder), and the medians and their ratios are printed, of the wall
+time and of the process's CPU time (on a shared machine the CPU time is the steadier one).
+``--lengths`` measures the peak memory of the discrete ICE3 case over those track lengths [m]:
+in both checkouts with the histories held, and in this one with them streamed to a NetCDF
+file (``integrate(sink=...)``, :class:`hsrdyna.outputs.stream.HistoryFile`).
 
 Each run is a fresh subprocess (its peak resident memory is its own); the integration alone is
 timed after a short warm-up run. The floating-point operations and the bytes moved per step are
@@ -99,13 +100,13 @@ def one(kind: str, length: float = 1000.0, stream: bool = False) -> dict:
         dt_s = sample_stride(model) * model.time_step
         with tempfile.TemporaryDirectory() as tmp:
             with HistoryFile(f"{tmp}/h.nc", nw, nobs, dt_s) as sink:
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 run = integrate(model, sink=sink)
-                seconds = time.perf_counter() - t0
+                seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
     else:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         run = integrate(model)
-        seconds = time.perf_counter() - t0
+        seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
     n = model.track_layout.n_dof
     bw = 5 if cfg.track.support == "discrete" else 3
     nw = run.max_contact_force.shape[0]
@@ -118,6 +119,7 @@ def one(kind: str, length: float = 1000.0, stream: bool = False) -> dict:
         "length": length,
         "stream": stream,
         "seconds": seconds,
+        "cpu_seconds": cpu,
         "steps": run.n_steps,
         "dofs": n,
         "wheels": nw,
@@ -182,10 +184,13 @@ def side_by_side(args: argparse.Namespace) -> None:
     for kind in ("continuous", "discrete") if args.rounds > 0 else ():
         tb = np.median([x["seconds"] for x in runs[(kind, "base")]])
         tt = np.median([x["seconds"] for x in runs[(kind, "this")]])
+        cb = np.median([x["cpu_seconds"] for x in runs[(kind, "base")]])
+        ct = np.median([x["cpu_seconds"] for x in runs[(kind, "this")]])
         mb = max(x["peak_mb"] for x in runs[(kind, "base")])
         mt = max(x["peak_mb"] for x in runs[(kind, "this")])
         print(
-            f"{kind:10s}: base {tb:6.2f} s, this {tt:6.2f} s: {tt / tb:.3f}x the time; "
+            f"{kind:10s}: base {tb:6.2f} s ({cb:6.2f} s CPU), this {tt:6.2f} s ({ct:6.2f} s CPU):"
+            f" {tt / tb:.3f}x the wall time, {ct / cb:.3f}x the CPU time (the medians); "
             f"peak {mb:.0f} MB -> {mt:.0f} MB"
         )
     if args.lengths:
