@@ -5,7 +5,7 @@ and side by side with another checkout (``--base``, e.g. main) in the same run.
     OPENBLAS_NUM_THREADS=1 taskset -c 1 python benchmarks/bench_large.py
     git worktree add /tmp/base f42ba21   # the code to compare with
     OPENBLAS_NUM_THREADS=1 taskset -c 1 python benchmarks/bench_large.py --base /tmp/base/src \
-        --base-cache /tmp/cache-base --rounds 3 --lengths 500,1000,2000
+        --base-cache /tmp/cache-base --rounds 3 --lengths 500,1000,2000 --kernel-rounds 20
 
 With ``--base`` every case runs in both checkouts, the two interleaved round by round (each
 run a fresh subprocess, ``PYTHONPATH`` set to the checkout's ``src``; ``--base-cache``: the
@@ -14,6 +14,8 @@ time and of the process's CPU time (on a shared machine the CPU time is the stea
 ``--lengths`` measures the peak memory of the discrete ICE3 case over those track lengths [m]:
 in both checkouts with the histories held, and in this one with them streamed to a NetCDF
 file (``integrate(sink=...)``, :class:`hsrdyna.outputs.stream.HistoryFile`).
+``--kernel-rounds`` times the kernel alone against the base's build, in one process, and
+checks that both give bitwise the same state (:func:`kernel_side_by_side`).
 
 Each run is a fresh subprocess (its peak resident memory is its own); the integration alone is
 timed after a short warm-up run. The floating-point operations and the bytes moved per step are
@@ -169,11 +171,76 @@ def _run(kind: str, src: str | None, cache: str | None, length: float, stream: b
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
+def kernel_side_by_side(base_cache: str, steps: int, rounds: int) -> None:
+    """The one-at-a-time kernel alone, this checkout's against the base's ahead-of-time build
+    (the ``_hsrdyna_kernels-*.so`` in ``base_cache``), in this process on the same packed
+    discrete ICE3 case: ``rounds`` calls of ``steps`` steps each, alternating, after a warm-up
+    of 3000 steps; the CPU time per step, the median of the per-round ratios, and whether the
+    two states and output blocks are bitwise equal at the end."""
+    import glob
+    import importlib.machinery
+    import importlib.util
+
+    import numpy as np
+
+    import hsrdyna
+    from hsrdyna.kernels import abi
+    from hsrdyna.kernels import loader as backend
+    from hsrdyna.model.build import build_model
+    from hsrdyna.solver.chunks import irregularity_chunk
+    from hsrdyna.solver.equilibrium import static_equilibrium
+    from hsrdyna.solver.packing import pack_case
+    from hsrdyna.solver.state import rest_state
+
+    (path,) = glob.glob(f"{base_cache}/_hsrdyna_kernels-*.so")
+    ld = importlib.machinery.ExtensionFileLoader("_hsrdyna_kernels", path)
+    mod = importlib.util.module_from_spec(
+        importlib.util.spec_from_file_location("_hsrdyna_kernels", path, loader=ld)
+    )
+    ld.exec_module(mod)
+    kernels = {"base": mod.advance, "this": backend.load_kernels().advance}
+    over = {"irregularity.random.length": 1000.0, "output.observation_points": [500.0]}
+    model = build_model(hsrdyna.load_config(ICE3, overrides=over), 300.0)
+    static = static_equilibrium(model)
+    packs = {k: pack_case(model, rest_state(model, static)) for k in kernels}
+    fields = ("rail", "veh", "wheel", "iwheel", "out", "obs", "par", "ictl")
+
+    def call(who: str, step: int, m: int, eta: np.ndarray) -> float:
+        pk = packs[who]
+        pk.ictl[abi.I_N_STEPS] = m
+        pk.ictl[abi.I_STEP0] = step
+        args = (pk.ictl, pk.par, pk.offsets, pk.rail_dof, pk.carry, pk.bands, pk.fac, pk.vmat)
+        rest = (pk.vload, eta, pk.rail, pk.veh, pk.wheel, pk.iwheel, pk.cols, pk.out)
+        t = time.process_time()
+        assert kernels[who](*args, *rest, pk.points, pk.obs) == abi.OK
+        return time.process_time() - t
+
+    eta = irregularity_chunk(model, 0, 3000, packs["base"].x0)
+    for who in kernels:
+        call(who, 0, 3000, eta)
+    times: dict[str, list[float]] = {k: [] for k in kernels}
+    step = 3000
+    for r in range(rounds):
+        eta = irregularity_chunk(model, step, steps, packs["base"].x0)
+        for who in ("base", "this") if r % 2 == 0 else ("this", "base"):
+            times[who].append(call(who, step, steps, eta) / steps * 1e6)
+        step += steps
+    tb, tt = np.array(times["base"]), np.array(times["this"])
+    same = all(np.array_equal(getattr(packs["base"], f), getattr(packs["this"], f)) for f in fields)
+    print(
+        f"kernel alone (discrete ICE3, {rounds} x {steps} steps from step 3000): base "
+        f"{np.median(tb):.1f} us/step, this {np.median(tt):.1f} us/step (CPU): "
+        f"{np.median(tt / tb):.3f}x (median of the per-round ratios); bitwise equal: {same}"
+    )
+
+
 def side_by_side(args: argparse.Namespace) -> None:
     """This checkout against ``--base``, interleaved round by round: medians and ratios."""
     import numpy as np
 
     print(f"side by side with {args.base} ({args.rounds} rounds, interleaved)")
+    if args.kernel_rounds:
+        kernel_side_by_side(args.base_cache, 2000, args.kernel_rounds)
     runs: dict[tuple[str, str], list[dict]] = {}
     for r in range(args.rounds):
         for kind in ("continuous", "discrete"):
@@ -217,6 +284,9 @@ def main() -> None:
     ap.add_argument("--base", help="src folder of the checkout to compare with")
     ap.add_argument("--base-cache", help="HSRDYNA_CACHE_DIR for the base's kernel")
     ap.add_argument("--rounds", type=int, default=1)
+    ap.add_argument(
+        "--kernel-rounds", type=int, default=0, help="rounds of the kernel-alone comparison"
+    )
     ap.add_argument("--lengths", default="", help="track lengths [m] for the memory check")
     args = ap.parse_args()
     print(machine())
