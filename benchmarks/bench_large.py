@@ -1,7 +1,21 @@
 """Large work: an 8-car ICE3 over 1 km of German-low random track at 300 km/h, continuous and
-discrete track, on one core; against the single-car base case and this core's measured peak.
+discrete track, on one core; against the single-car base case and this core's measured peak,
+and side by side with another checkout (``--base``, e.g. main) in the same run.
 
     OPENBLAS_NUM_THREADS=1 taskset -c 1 python benchmarks/bench_large.py
+    git worktree add /tmp/base f42ba21   # the code to compare with
+    OPENBLAS_NUM_THREADS=1 taskset -c 1 python benchmarks/bench_large.py --base /tmp/base/src \
+        --base-cache /tmp/cache-base --rounds 3 --lengths 500,1000,2000 --kernel-rounds 20
+
+With ``--base`` every case runs in both checkouts, the two interleaved round by round (each
+run a fresh subprocess, ``PYTHONPATH`` set to the checkout's ``src``; ``--base-cache``: the
+base's own kernel cache folder), and the medians and their ratios are printed, of the wall
+time and of the process's CPU time (on a shared machine the CPU time is the steadier one).
+``--lengths`` measures the peak memory of the discrete ICE3 case over those track lengths [m]:
+in both checkouts with the histories held, and in this one with them streamed to a NetCDF
+file (``integrate(sink=...)``, :class:`hsrdyna.outputs.stream.HistoryFile`).
+``--kernel-rounds`` times the kernel alone against the base's build, in one process, and
+checks that both give bitwise the same state (:func:`kernel_side_by_side`).
 
 Each run is a fresh subprocess (its peak resident memory is its own); the integration alone is
 timed after a short warm-up run. The floating-point operations and the bytes moved per step are
@@ -15,6 +29,7 @@ bandwidth.
 
 from __future__ import annotations
 
+import argparse
 import json
 import subprocess
 import sys
@@ -48,9 +63,11 @@ def flops_and_bytes(
     return float(flops), float(8 * (bytes_pred + bytes_solve + bytes_corr))
 
 
-def one(kind: str) -> dict:
-    """Run one case in this process and report its cost."""
+def one(kind: str, length: float = 1000.0, stream: bool = False) -> dict:
+    """Run one case in this process and report its cost (``stream``: the histories to a
+    temporary NetCDF file instead of memory)."""
     import resource
+    import tempfile
 
     import hsrdyna
     from hsrdyna.model.build import build_model
@@ -60,7 +77,10 @@ def one(kind: str) -> dict:
         cfg = hsrdyna.load_config()
         args = (200.0, 1.0, 0.5)
     else:
-        over = {"irregularity.random.length": 1000.0, "output.observation_points": [500.0]}
+        over = {
+            "irregularity.random.length": length,
+            "output.observation_points": [length / 2],
+        }
         if kind == "continuous":
             over.update(
                 {
@@ -72,19 +92,36 @@ def one(kind: str) -> dict:
         cfg = hsrdyna.load_config(ICE3, overrides=over)
         args = (300.0,)
     model = build_model(cfg, *args)
-    t0 = time.perf_counter()
-    run = integrate(model)
-    seconds = time.perf_counter() - t0
+    if stream:
+        from hsrdyna.kernels import abi
+        from hsrdyna.outputs.stream import HistoryFile
+        from hsrdyna.solver.packing import sample_stride
+
+        nw = model.train.n_wheels
+        nobs = abi.N_OBS_POINT * len(cfg.output.observation_points) + 3 * model.train.n_cars
+        dt_s = sample_stride(model) * model.time_step
+        with tempfile.TemporaryDirectory() as tmp:
+            with HistoryFile(f"{tmp}/h.nc", nw, nobs, dt_s) as sink:
+                t0, c0 = time.perf_counter(), time.process_time()
+                run = integrate(model, sink=sink)
+                seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
+    else:
+        t0, c0 = time.perf_counter(), time.process_time()
+        run = integrate(model)
+        seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
     n = model.track_layout.n_dof
     bw = 5 if cfg.track.support == "discrete" else 3
-    nw = run.contact_force.shape[1]
+    nw = run.max_contact_force.shape[0]
     ncar = 1 if model.train is None else len(model.train.cars)
     fl, by = flops_and_bytes(
         n, bw, nw, ncar, run.newton_iterations / run.n_steps, cfg.track.support == "discrete"
     )
     return {
         "kind": kind,
+        "length": length,
+        "stream": stream,
         "seconds": seconds,
+        "cpu_seconds": cpu,
         "steps": run.n_steps,
         "dofs": n,
         "wheels": nw,
@@ -121,17 +158,144 @@ def peaks() -> dict:
     return out
 
 
+def _run(kind: str, src: str | None, cache: str | None, length: float, stream: bool) -> dict:
+    """One case in a fresh subprocess, with the hsrdyna at ``src`` (None: this checkout)."""
+    import os
+
+    env = dict(os.environ)
+    env["PYTHONPATH"] = src if src is not None else str(ROOT / "src")
+    if cache is not None:
+        env["HSRDYNA_CACHE_DIR"] = cache
+    cmd = [sys.executable, __file__, "--one", kind, str(length), "1" if stream else "0"]
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True, env=env)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def kernel_side_by_side(base_cache: str, steps: int, rounds: int) -> None:
+    """The one-at-a-time kernel alone, this checkout's against the base's ahead-of-time build
+    (the ``_hsrdyna_kernels-*.so`` in ``base_cache``), in this process on the same packed
+    discrete ICE3 case: ``rounds`` calls of ``steps`` steps each, alternating, after a warm-up
+    of 3000 steps; the CPU time per step, the median of the per-round ratios, and whether the
+    two states and output blocks are bitwise equal at the end."""
+    import glob
+    import importlib.machinery
+    import importlib.util
+
+    import numpy as np
+
+    import hsrdyna
+    from hsrdyna.kernels import abi
+    from hsrdyna.kernels import loader as backend
+    from hsrdyna.model.build import build_model
+    from hsrdyna.solver.chunks import irregularity_chunk
+    from hsrdyna.solver.equilibrium import static_equilibrium
+    from hsrdyna.solver.packing import pack_case
+    from hsrdyna.solver.state import rest_state
+
+    (path,) = glob.glob(f"{base_cache}/_hsrdyna_kernels-*.so")
+    ld = importlib.machinery.ExtensionFileLoader("_hsrdyna_kernels", path)
+    mod = importlib.util.module_from_spec(
+        importlib.util.spec_from_file_location("_hsrdyna_kernels", path, loader=ld)
+    )
+    ld.exec_module(mod)
+    kernels = {"base": mod.advance, "this": backend.load_kernels().advance}
+    over = {"irregularity.random.length": 1000.0, "output.observation_points": [500.0]}
+    model = build_model(hsrdyna.load_config(ICE3, overrides=over), 300.0)
+    static = static_equilibrium(model)
+    packs = {k: pack_case(model, rest_state(model, static)) for k in kernels}
+    fields = ("rail", "veh", "wheel", "iwheel", "out", "obs", "par", "ictl")
+
+    def call(who: str, step: int, m: int, eta: np.ndarray) -> float:
+        pk = packs[who]
+        pk.ictl[abi.I_N_STEPS] = m
+        pk.ictl[abi.I_STEP0] = step
+        args = (pk.ictl, pk.par, pk.offsets, pk.rail_dof, pk.carry, pk.bands, pk.fac, pk.vmat)
+        rest = (pk.vload, eta, pk.rail, pk.veh, pk.wheel, pk.iwheel, pk.cols, pk.out)
+        t = time.process_time()
+        assert kernels[who](*args, *rest, pk.points, pk.obs) == abi.OK
+        return time.process_time() - t
+
+    eta = irregularity_chunk(model, 0, 3000, packs["base"].x0)
+    for who in kernels:
+        call(who, 0, 3000, eta)
+    times: dict[str, list[float]] = {k: [] for k in kernels}
+    step = 3000
+    for r in range(rounds):
+        eta = irregularity_chunk(model, step, steps, packs["base"].x0)
+        for who in ("base", "this") if r % 2 == 0 else ("this", "base"):
+            times[who].append(call(who, step, steps, eta) / steps * 1e6)
+        step += steps
+    tb, tt = np.array(times["base"]), np.array(times["this"])
+    same = all(np.array_equal(getattr(packs["base"], f), getattr(packs["this"], f)) for f in fields)
+    print(
+        f"kernel alone (discrete ICE3, {rounds} x {steps} steps from step 3000): base "
+        f"{np.median(tb):.1f} us/step, this {np.median(tt):.1f} us/step (CPU): "
+        f"{np.median(tt / tb):.3f}x (median of the per-round ratios); bitwise equal: {same}"
+    )
+
+
+def side_by_side(args: argparse.Namespace) -> None:
+    """This checkout against ``--base``, interleaved round by round: medians and ratios."""
+    import numpy as np
+
+    print(f"side by side with {args.base} ({args.rounds} rounds, interleaved)")
+    if args.kernel_rounds:
+        kernel_side_by_side(args.base_cache, 2000, args.kernel_rounds)
+    runs: dict[tuple[str, str], list[dict]] = {}
+    for r in range(args.rounds):
+        for kind in ("continuous", "discrete"):
+            order = (("base", args.base), ("this", None))
+            for who, src in order if r % 2 == 0 else order[::-1]:
+                row = _run(kind, src, args.base_cache if src else None, 1000.0, False)
+                runs.setdefault((kind, who), []).append(row)
+    for kind in ("continuous", "discrete") if args.rounds > 0 else ():
+        tb = np.median([x["seconds"] for x in runs[(kind, "base")]])
+        tt = np.median([x["seconds"] for x in runs[(kind, "this")]])
+        cb = np.median([x["cpu_seconds"] for x in runs[(kind, "base")]])
+        ct = np.median([x["cpu_seconds"] for x in runs[(kind, "this")]])
+        mb = max(x["peak_mb"] for x in runs[(kind, "base")])
+        mt = max(x["peak_mb"] for x in runs[(kind, "this")])
+        print(
+            f"{kind:10s}: base {tb:6.2f} s ({cb:6.2f} s CPU), this {tt:6.2f} s ({ct:6.2f} s CPU):"
+            f" {tt / tb:.3f}x the wall time, {ct / cb:.3f}x the CPU time (the medians); "
+            f"peak {mb:.0f} MB -> {mt:.0f} MB"
+        )
+    if args.lengths:
+        print("peak memory of the discrete case by track length (held; this checkout streamed):")
+        for length in (float(x) for x in args.lengths.split(",")):
+            b = _run("discrete", args.base, args.base_cache, length, False)
+            t = _run("discrete", None, None, length, False)
+            s = _run("discrete", None, None, length, True)
+            print(
+                f"{length:6.0f} m, {t['steps']} steps: base {b['peak_mb']:.0f} MB "
+                f"({b['seconds']:.1f} s), this {t['peak_mb']:.0f} MB ({t['seconds']:.1f} s), "
+                f"this streamed {s['peak_mb']:.0f} MB ({s['seconds']:.1f} s)"
+            )
+    print(json.dumps({f"{k}:{w}": v for (k, w), v in runs.items()}))
+
+
 def main() -> None:
     if len(sys.argv) > 2 and sys.argv[1] == "--one":
-        print(json.dumps(one(sys.argv[2])))
+        length = float(sys.argv[3]) if len(sys.argv) > 3 else 1000.0
+        stream = len(sys.argv) > 4 and sys.argv[4] == "1"
+        print(json.dumps(one(sys.argv[2], length, stream)))
         return
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--base", help="src folder of the checkout to compare with")
+    ap.add_argument("--base-cache", help="HSRDYNA_CACHE_DIR for the base's kernel")
+    ap.add_argument("--rounds", type=int, default=1)
+    ap.add_argument(
+        "--kernel-rounds", type=int, default=0, help="rounds of the kernel-alone comparison"
+    )
+    ap.add_argument("--lengths", default="", help="track lengths [m] for the memory check")
+    args = ap.parse_args()
     print(machine())
+    if args.base:
+        side_by_side(args)
+        return
     rows = {}
     for kind in ("base", "continuous", "discrete"):
-        out = subprocess.run(
-            [sys.executable, __file__, "--one", kind], capture_output=True, text=True, check=True
-        )
-        rows[kind] = json.loads(out.stdout.strip().splitlines()[-1])
+        rows[kind] = _run(kind, None, None, 1000.0, False)
     pk = peaks()
     print(
         f"core peak: dgemm {pk['dgemm_gflops']:.1f} GFLOP/s; triad {pk['triad_l2_gbytes']:.1f}"
