@@ -416,8 +416,10 @@ def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
     file in the same folder, then a rename). An error while writing leaves no file at
     ``path``.
     """
-    # CF: no _FillValue on coordinates, even for a Dataset rebuilt from a case
-    encoding = {name: {"_FillValue": None} for name in ds.coords if ds[name].dtype.kind == "f"}
-    return atomic_write(
-        path, lambda tmp: ds.to_netcdf(tmp, engine=NETCDF_ENGINE, encoding=encoding)
-    )
+    # CF: no _FillValue on coordinates, even for a Dataset rebuilt from a case. The file is
+    # what ds.to_netcdf(engine=NETCDF_ENGINE) writes, written by the netCDF4 library directly
+    # (hsrdyna.outputs.ncfile: about 5x faster for a case)
+    from hsrdyna.outputs.ncfile import write_dataset
+
+    no_fill = [name for name in ds.coords if ds.variables[name].dtype.kind == "f"]
+    return atomic_write(path, lambda tmp: write_dataset(ds, tmp, no_fill=no_fill))
