@@ -25,7 +25,9 @@ TINY = Path(__file__).parent / "data" / "tiny.yaml"
 @pytest.fixture(scope="module")
 def case() -> xr.Dataset:
     cfg = hsrdyna.load_config(TINY)
-    return hsrdyna.simulate(cfg, speed_kmh=200.0, wavelength_m=1.0, amplitude_mm=0.5, progress=False)
+    return hsrdyna.simulate(
+        cfg, speed_kmh=200.0, wavelength_m=1.0, amplitude_mm=0.5, progress=False
+    )
 
 
 def _xarray_file(ds: xr.Dataset, path: Path) -> Path:
