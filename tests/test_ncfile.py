@@ -107,3 +107,21 @@ def test_what_the_direct_writer_leaves_to_xarray(case, tmp_path):
         write_dataset(ds, path)
         with xr.open_dataset(path) as back:
             xr.testing.assert_identical(back.load(), ds)
+
+
+def test_study_path_writes_the_same_file_without_xarray(tmp_path):
+    """write_case (the study's solver jobs: no Dataset built) writes write_netcdf's file."""
+    from hsrdyna.model.build import build_model
+    from hsrdyna.outputs.dataset import to_dataset, write_case
+    from hsrdyna.solver.batch import integrate_batch
+
+    cfg = hsrdyna.load_config(TINY)
+    for variables in (None, ("contact_force",)):
+        c = cfg.replace({"output.variables": variables}) if variables else cfg
+        model = build_model(c, speed_kmh=300.0, wavelength_m=0.5, amplitude_mm=1.0)
+        (run,) = integrate_batch([model])
+        ds = to_dataset(model, run)
+        daf = write_case(model, run, tmp_path / "direct.nc")
+        old = _xarray_file(ds, tmp_path / f"old{len(variables or ())}.nc")
+        assert _describe(tmp_path / "direct.nc") == _describe(old)
+        assert daf.tobytes() == ds["daf"].values.tobytes()

@@ -18,9 +18,9 @@ dimension ``time`` and asks for that standard name anyway (docs/model.md §6).
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from hsrdyna._version import __version__
 from hsrdyna.config.loader import physics_dict
@@ -28,17 +28,23 @@ from hsrdyna.config.params import TrackParams
 from hsrdyna.config.yamlio import dump_yaml
 from hsrdyna.fileio import atomic_write
 from hsrdyna.model.build import Model
+from hsrdyna.outputs.ncfile import NcContents, NcVar, write_contents
 from hsrdyna.outputs.observation import GROUND_BAY, ground_bay, split_observation
 from hsrdyna.physics.irregularity import profile_attributes
 from hsrdyna.physics.track import rail_deflection_at
 from hsrdyna.solver.state import RunResult
 
+if TYPE_CHECKING:
+    import xarray as xr
+
 __all__ = [
     "CONTACT_LOSS_FLAGS",
     "NETCDF_ENGINE",
     "case_config_yaml",
+    "case_contents",
     "history",
     "to_dataset",
+    "write_case",
     "write_netcdf",
 ]
 
@@ -58,28 +64,28 @@ def case_config_yaml(cfg) -> str:
 CONTACT_LOSS_FLAGS: dict[str, int] = {"in_contact": 0, "lost_contact": 1}
 
 
-def _var(dims, data, units: str, long_name: str, **extra) -> xr.Variable:
-    return xr.Variable(dims, data, attrs={"units": units, "long_name": long_name, **extra})
+def _var(dims, data, units: str, long_name: str, **extra) -> NcVar:
+    return NcVar(dims, data, {"units": units, "long_name": long_name, **extra})
 
 
-def _coord(dims, data, units: str, long_name: str, **extra) -> xr.Variable:
+def _coord(dims, data, units: str, long_name: str, **extra) -> NcVar:
     """A coordinate variable: CF forbids a ``_FillValue`` on coordinates, so none is written."""
     var = _var(dims, data, units, long_name, **extra)
-    var.encoding["_FillValue"] = None
+    var.no_fill = True
     return var
 
 
-def _flag(dims, flags, long_name: str) -> xr.Variable:
+def _flag(dims, flags, long_name: str) -> NcVar:
     """A CF flag variable: int8 values with ``flag_values`` and ``flag_meanings``.
 
     Stored as int8 in memory too, so that a file read back gives the same values and dtype
     (xarray would otherwise write a bool with a non-CF ``dtype`` attribute).
     """
     values = np.asarray(flags, dtype=bool).astype(np.int8)
-    return xr.Variable(
+    return NcVar(
         dims,
         values,
-        attrs={
+        {
             "units": "1",
             "long_name": long_name,
             "flag_values": np.array(list(CONTACT_LOSS_FLAGS.values()), dtype=np.int8),
@@ -113,6 +119,32 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
             run, len(cfg.output.observation_points), len(model.source_x)
         )
         receivers = receiver_dataset(model, run.time, source_force)
+    ds = case_contents(model, run).to_dataset()
+    if receivers is not None:
+        ds = ds.merge(receivers, combine_attrs="override")
+        ds.attrs.update(receivers.attrs)
+    return select_variables(ds, cfg.output.variables)
+
+
+def write_case(model: Model, run: RunResult, path: str | Path) -> np.ndarray:
+    """``write_netcdf(to_dataset(model, run), path)``, the same file, and the case's DAF per
+    wheel [1]; without receivers without building the Dataset (:func:`case_contents`,
+    :func:`hsrdyna.outputs.ncfile.write_contents`: no xarray import in a study's solver job).
+    """
+    if model.source_x:
+        ds = to_dataset(model, run)
+        write_netcdf(ds, path)
+        return np.asarray(ds["daf"].values)
+    contents = case_contents(model, run).select(model.config.output.variables, ALWAYS_STORED)
+    atomic_write(path, lambda tmp: write_contents(contents, tmp))
+    return contents.data_vars["daf"].data
+
+
+def case_contents(model: Model, run: RunResult) -> NcContents:
+    """The variables, coordinates and attributes of a case without receivers, every
+    time history included (:func:`to_dataset` adds the receivers and applies
+    ``output.variables``); ``run`` without the receivers' source rows."""
+    cfg = model.config
     train = model.train
     P0 = model.vehicle.static_wheel_load
     nw = run.contact_force.shape[1]
@@ -201,10 +233,10 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
     coords = {
         # model time, not a calendar instant: no axis "T" or standard_name (module docstring)
         "time": _coord(("time",), run.time, "s", "time since the start of the run"),
-        "wheel": xr.Variable(
+        "wheel": NcVar(
             ("wheel",),
             wheel,
-            attrs={"units": "1", "long_name": f"wheelset number (1 leads, {nw} trails)"},
+            {"units": "1", "long_name": f"wheelset number (1 leads, {nw} trails)"},
         ),
         "wheel_offset": _coord(
             ("wheel",),
@@ -269,11 +301,7 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
         "config": case_config_yaml(cfg),
         **({"warnings": "\n".join(model.warnings)} if getattr(model, "warnings", ()) else {}),
     }
-    ds = xr.Dataset(data_vars, coords=coords, attrs=attrs)
-    if receivers is not None:
-        ds = ds.merge(receivers, combine_attrs="override")
-        ds.attrs.update(receivers.attrs)
-    return select_variables(ds, cfg.output.variables)
+    return NcContents(data_vars, coords, attrs)
 
 
 #: What a case file always keeps, whatever ``output.variables`` says: the DAF and extremes.
@@ -305,23 +333,23 @@ def select_variables(ds: xr.Dataset, keep: tuple[str, ...] | None) -> xr.Dataset
     return out.drop_vars(unused)
 
 
-def observation_coords(model: Model, n_cars: int) -> dict[str, xr.Variable]:
+def observation_coords(model: Model, n_cars: int) -> dict[str, NcVar]:
     """Coordinates ``car``, ``bogie``, ``wheel_car`` and (with observation points) ``point``."""
     coords = {
-        "car": xr.Variable(
+        "car": NcVar(
             ("car",),
             np.arange(1, n_cars + 1),
-            attrs={"units": "1", "long_name": "car number (1 leads)"},
+            {"units": "1", "long_name": "car number (1 leads)"},
         ),
-        "bogie": xr.Variable(
+        "bogie": NcVar(
             ("bogie",),
             np.arange(1, 2 * n_cars + 1),
-            attrs={"units": "1", "long_name": "bogie number (1 leads)"},
+            {"units": "1", "long_name": "bogie number (1 leads)"},
         ),
-        "wheel_car": xr.Variable(
+        "wheel_car": NcVar(
             ("wheel",),
             np.repeat(np.arange(1, n_cars + 1), 4),
-            attrs={"units": "1", "long_name": "car of the wheelset"},
+            {"units": "1", "long_name": "car of the wheelset"},
         ),
     }
     pts = model.config.output.observation_points
@@ -335,7 +363,7 @@ def observation_coords(model: Model, n_cars: int) -> dict[str, xr.Variable]:
     return coords
 
 
-def observation_variables(model: Model, run: RunResult, n_cars: int) -> dict[str, xr.Variable]:
+def observation_variables(model: Model, run: RunResult, n_cars: int) -> dict[str, NcVar]:
     """The observation outputs: at points (when any) and the car-body and bogie accelerations."""
     pts = model.config.output.observation_points
     obs = run.observation

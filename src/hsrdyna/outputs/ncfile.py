@@ -12,6 +12,12 @@ and the default ``_FillValue`` NaN of a floating-point data variable), NetCDF-4/
 contiguous and uncompressed — which ``tests/test_ncfile.py`` checks against xarray's own
 writer, attribute by attribute and bit by bit.
 
+A study job need not build the ``xarray.Dataset`` at all: :class:`NcContents` holds a case's
+variables and attributes as numpy arrays and dicts (:func:`hsrdyna.outputs.dataset.
+case_contents`), :meth:`NcContents.to_dataset` makes the Dataset of them, and
+:func:`write_contents` writes the same file from them directly, so that a solver job imports
+neither xarray nor pandas nor dask (about 1 s a job).
+
 A Dataset this writer does not cover (an encoding other than ``_FillValue``, compression,
 strings, dates, booleans, a coordinate no variable names) is written by xarray, as before:
 :func:`fast_path_reason` says why.
@@ -20,11 +26,72 @@ strings, dates, booleans, a coordinate no variable names) is written by xarray, 
 from __future__ import annotations
 
 from collections.abc import Iterable
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-__all__ = ["fast_path_reason", "write_dataset"]
+if TYPE_CHECKING:
+    import xarray as xr
+
+__all__ = ["NcContents", "NcVar", "fast_path_reason", "write_contents", "write_dataset"]
+
+
+@dataclass
+class NcVar:
+    """One variable: its dimensions, values and attributes; ``no_fill``: written without a
+    ``_FillValue`` (a coordinate: CF forbids one there; xarray's encoding ``_FillValue: None``).
+    """
+
+    dims: tuple[str, ...]
+    data: np.ndarray
+    attrs: dict = field(default_factory=dict)
+    no_fill: bool = False
+
+    def __post_init__(self) -> None:
+        self.dims = (self.dims,) if isinstance(self.dims, str) else tuple(self.dims)
+        self.data = np.asarray(self.data)
+
+    def to_variable(self) -> xr.Variable:
+        import xarray as xr
+
+        var = xr.Variable(self.dims, self.data, attrs=self.attrs)
+        if self.no_fill:
+            var.encoding["_FillValue"] = None
+        return var
+
+
+@dataclass
+class NcContents:
+    """A case file's contents without xarray: data variables, coordinates (each in the order
+    ``xarray.Dataset(data_vars, coords=coords, attrs=attrs)`` keeps) and global attributes."""
+
+    data_vars: dict[str, NcVar]
+    coords: dict[str, NcVar]
+    attrs: dict
+
+    def to_dataset(self) -> xr.Dataset:
+        """The ``xarray.Dataset`` of these contents."""
+        import xarray as xr
+
+        return xr.Dataset(
+            {k: v.to_variable() for k, v in self.data_vars.items()},
+            coords={k: v.to_variable() for k, v in self.coords.items()},
+            attrs=self.attrs,
+        )
+
+    def select(self, keep: Iterable[str] | None, always: Iterable[str]) -> NcContents:
+        """Only the data variables ``keep`` names (None: all) and ``always``; coordinates no
+        kept variable uses are dropped (:func:`hsrdyna.outputs.dataset.select_variables`)."""
+        if keep is None:
+            return self
+        wanted = set(keep) | set(always)
+        data_vars = {k: v for k, v in self.data_vars.items() if k in wanted}
+        used = {d for v in data_vars.values() for d in v.dims}
+        coords = {k: v for k, v in self.coords.items() if set(v.dims) <= used}
+        return NcContents(data_vars, coords, self.attrs)
+
 
 #: dtypes the direct writer handles (numbers only; xarray encodes the others)
 _KINDS = frozenset("fiu")
@@ -60,33 +127,28 @@ def fast_path_reason(ds) -> str | None:
         return "a global attribute of a type xarray encodes"
     if "coordinates" in ds.attrs:
         return "a global coordinates attribute"
-    named = {c for v in _coordinates(ds, coords).values() for c in v.split()}
+    dims_of = {name: var.dims for name, var in ds.variables.items()}
+    named = {c for v in _coordinates(dims_of, coords).values() for c in v.split()}
     if (coords - set(ds.dims)) - named:
         return "a coordinate no variable names (xarray writes a global attribute)"
     return None
 
 
-def _coordinates(ds, coords: set) -> dict[str, str]:
-    """The ``coordinates`` attribute of each variable, as xarray derives it: the non-dimension
-    coordinates whose dimensions are among the variable's, sorted, for every variable that is
-    not itself a non-dimension coordinate (``xarray.conventions._encode_coordinates``)."""
-    non_dim = [c for c in coords if c not in ds.dims]
+def _coordinates(dims_of: dict[str, tuple[str, ...]], coords: Iterable[str]) -> dict[str, str]:
+    """The ``coordinates`` attribute of each variable (``dims_of``: the dimensions of every
+    variable by name), as xarray derives it (``xarray.conventions._encode_coordinates``): for
+    every variable that is not a coordinate itself, the non-dimension coordinates whose
+    dimensions are among the variable's, sorted."""
+    dims = {d for v in dims_of.values() for d in v}
+    non_dim = sorted(c for c in coords if c not in dims)
     out = {}
-    for name, var in ds.variables.items():
-        if name in non_dim or name in var.dims:  # a coordinate itself
+    for name, var_dims in dims_of.items():
+        if name in non_dim or name in var_dims:
             continue
-        own = sorted(c for c in non_dim if set(ds.variables[c].dims) <= set(var.dims))
+        own = [c for c in non_dim if set(dims_of[c]) <= set(var_dims)]
         if own:
             out[name] = " ".join(own)
     return out
-
-
-def _fill_value(name: str, var, no_fill: frozenset):
-    """The ``_FillValue`` xarray writes: NaN for a floating-point variable unless its
-    encoding (or ``no_fill``) says None (the coordinates: CF forbids one there)."""
-    if var.dtype.kind != "f" or name in no_fill or "_FillValue" in var.encoding:
-        return None  # fast_path_reason refuses any _FillValue encoding but None
-    return var.dtype.type(np.nan)
 
 
 def _set_attribute(obj, key: str, value) -> None:
@@ -117,26 +179,60 @@ def write_dataset(ds, path: str | Path, no_fill: Iterable[str] = ()) -> None:
         encoding = {name: {"_FillValue": None} for name in no_fill}
         ds.to_netcdf(path, engine="netcdf4", encoding=encoding)
         return
+    coords = set(ds.coords)
+    variables = [
+        (
+            name,
+            NcVar(
+                var.dims,
+                var.values,
+                var.attrs,
+                no_fill=name in no_fill or "_FillValue" in var.encoding,
+            ),
+        )
+        for name, var in ds.variables.items()
+    ]
+    _write(variables, coords, ds.attrs, path)
+
+
+def write_contents(contents: NcContents, path: str | Path) -> None:
+    """Write a case's contents to a new NetCDF-4 file ``path``: the file
+    ``write_dataset(contents.to_dataset(), path)`` writes, without building the Dataset (not
+    atomic: see :func:`hsrdyna.outputs.dataset.write_case`)."""
+    # no _FillValue on any coordinate, as write_netcdf
+    coords = [(k, NcVar(v.dims, v.data, v.attrs, no_fill=True)) for k, v in contents.coords.items()]
+    variables = [*contents.data_vars.items(), *coords]
+    _write(variables, set(contents.coords), contents.attrs, path)
+
+
+def _write(variables: list[tuple[str, NcVar]], coords: set, attrs: dict, path) -> None:
+    """The writer: dimensions (in their order of first use), every variable and attribute,
+    then the values."""
     import netCDF4
 
-    coordinates = _coordinates(ds, set(ds.coords))
+    sizes: dict[str, int] = {}
+    for _, var in variables:
+        for dim, n in zip(var.dims, var.data.shape, strict=True):
+            sizes.setdefault(dim, n)
+    coordinates = _coordinates({name: var.dims for name, var in variables}, coords)
     nc = netCDF4.Dataset(str(path), "w", format="NETCDF4")
     try:
         nc.set_fill_off()  # every value is written below
-        for dim, size in ds.sizes.items():
+        for dim, size in sizes.items():
             nc.createDimension(dim, size)
         targets = []
-        for name, var in ds.variables.items():
-            nc_var = nc.createVariable(
-                name, var.dtype, var.dims, fill_value=_fill_value(name, var, no_fill)
-            )
-            attrs = dict(var.attrs)
+        for name, var in variables:
+            fill = None
+            if var.data.dtype.kind == "f" and not var.no_fill:
+                fill = var.data.dtype.type(np.nan)  # xarray's default for a float variable
+            nc_var = nc.createVariable(name, var.data.dtype, var.dims, fill_value=fill)
+            var_attrs = dict(var.attrs)
             if name in coordinates:
-                attrs["coordinates"] = coordinates[name]
-            nc_var.setncatts(attrs)
+                var_attrs["coordinates"] = coordinates[name]
+            nc_var.setncatts(var_attrs)
             nc_var.set_auto_maskandscale(False)
-            targets.append((nc_var, var.values))
-        for key, value in ds.attrs.items():
+            targets.append((nc_var, var.data))
+        for key, value in attrs.items():
             _set_attribute(nc, key, value)
         for nc_var, values in targets:
             nc_var[...] = values

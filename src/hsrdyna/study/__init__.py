@@ -19,90 +19,114 @@ One module per job:
 Each study step is one function here, called by both the Snakemake scripts and the
 ``hsrdyna`` subcommands: :func:`solve_case_files`, :func:`make_table`, :func:`write_summary`,
 :func:`hsrdyna.plot.paper.draw_figure`, :func:`repro_solve`, :func:`write_repro_report`.
+
+The names are imported on first use (PEP 562): a solver job that only solves cases does not
+import the table's, the summary's and the statistics' dependencies (pandas, pyarrow).
 """
 
 from __future__ import annotations
 
-from hsrdyna.study.analysis import (
-    BASE_CASE,
-    base_case,
-    nearest,
-    resonant_speeds,
-    rough_zone_step_mm,
-    wheel_track_frequency,
-)
-from hsrdyna.study.cases import (
-    AXES,
-    CASE_PATTERN,
-    PHYSICS_SECTIONS,
-    SEED_AXIS,
-    SPEED_PATTERN,
-    WILDCARD_CONSTRAINTS,
-    Case,
-    batch_key,
-    batches,
-    case_path,
-    case_physics,
-    case_steps,
-    check_cases,
-    check_seed_axis,
-    chunk_cases,
-    config_from_physics,
-    format_value,
-    open_case,
-    pair_chunks,
-    parse_case_path,
-    parse_value,
-    physics_config,
-    study_axes,
-    study_grid,
-)
-from hsrdyna.study.configfiles import merge_config_data, read_config_files, workflow_config_data
-from hsrdyna.study.critical import (
-    critical_speed_config,
-    critical_speed_rows,
-    soil_axis_figure_keys,
-    write_critical_speeds,
-)
-from hsrdyna.study.layout import LOGS, RESULTS, StudyLayout
-from hsrdyna.study.membership import (
-    CaseFileError,
-    ForeignCaseFileError,
-    check_case_file,
-    existing_case_files,
-    read_case_config,
-)
-from hsrdyna.study.repro import (
-    ReproError,
-    compare_datasets,
-    repro_cases,
-    repro_check,
-    repro_solve,
-    write_repro_report,
-)
-from hsrdyna.study.runner import run_cases, solve_case_files
-from hsrdyna.study.seeds import (
-    axis_figure_keys,
-    eisenmann_quality,
-    make_stats,
-    paper_study_reason,
-    read_stats,
-    seed_statistics,
-    stats_summary_markdown,
-    write_stats,
-    write_stats_summary,
-)
-from hsrdyna.study.summary import summary_markdown, write_summary
-from hsrdyna.study.table import (
-    DAF_COLUMNS,
-    axis_column,
-    case_coordinates,
-    daf_table,
-    make_table,
-    read_daf_table,
-    read_table_metadata,
-    write_daf_table,
-)
+import importlib
+from typing import TYPE_CHECKING
+
+#: where each public name lives
+_EXPORTS: dict[str, tuple[str, ...]] = {
+    "hsrdyna.study.analysis": (
+        "BASE_CASE",
+        "base_case",
+        "nearest",
+        "resonant_speeds",
+        "rough_zone_step_mm",
+        "wheel_track_frequency",
+    ),
+    "hsrdyna.study.cases": (
+        "AXES",
+        "CASE_PATTERN",
+        "PHYSICS_SECTIONS",
+        "SEED_AXIS",
+        "SPEED_PATTERN",
+        "WILDCARD_CONSTRAINTS",
+        "Case",
+        "batch_key",
+        "batches",
+        "case_path",
+        "case_physics",
+        "case_steps",
+        "check_cases",
+        "check_seed_axis",
+        "chunk_cases",
+        "config_from_physics",
+        "format_value",
+        "open_case",
+        "pair_chunks",
+        "parse_case_path",
+        "parse_value",
+        "physics_config",
+        "study_axes",
+        "study_grid",
+    ),
+    "hsrdyna.study.configfiles": (
+        "merge_config_data",
+        "read_config_files",
+        "workflow_config_data",
+    ),
+    "hsrdyna.study.critical": (
+        "critical_speed_config",
+        "critical_speed_rows",
+        "soil_axis_figure_keys",
+        "write_critical_speeds",
+    ),
+    "hsrdyna.study.layout": (
+        "LOGS",
+        "RESULTS",
+        "StudyLayout",
+    ),
+    "hsrdyna.study.membership": (
+        "CaseFileError",
+        "ForeignCaseFileError",
+        "check_case_file",
+        "existing_case_files",
+        "read_case_config",
+    ),
+    "hsrdyna.study.repro": (
+        "ReproError",
+        "compare_datasets",
+        "repro_cases",
+        "repro_check",
+        "repro_solve",
+        "write_repro_report",
+    ),
+    "hsrdyna.study.runner": (
+        "run_cases",
+        "solve_case_files",
+    ),
+    "hsrdyna.study.seeds": (
+        "axis_figure_keys",
+        "eisenmann_quality",
+        "make_stats",
+        "paper_study_reason",
+        "read_stats",
+        "seed_statistics",
+        "stats_summary_markdown",
+        "write_stats",
+        "write_stats_summary",
+    ),
+    "hsrdyna.study.summary": (
+        "summary_markdown",
+        "write_summary",
+    ),
+    "hsrdyna.study.table": (
+        "DAF_COLUMNS",
+        "axis_column",
+        "case_coordinates",
+        "daf_table",
+        "make_table",
+        "read_daf_table",
+        "read_table_metadata",
+        "write_daf_table",
+    ),
+}
+_MODULE_OF = {name: module for module, names in _EXPORTS.items() for name in names}
 
 __all__ = [
     "AXES",
@@ -178,3 +202,100 @@ __all__ = [
     "soil_axis_figure_keys",
     "write_critical_speeds",
 ]
+
+if TYPE_CHECKING:  # the names for static tools; at run time: __getattr__
+    from hsrdyna.study.analysis import (
+        BASE_CASE,
+        base_case,
+        nearest,
+        resonant_speeds,
+        rough_zone_step_mm,
+        wheel_track_frequency,
+    )  # noqa: F401
+    from hsrdyna.study.cases import (
+        AXES,
+        CASE_PATTERN,
+        PHYSICS_SECTIONS,
+        SEED_AXIS,
+        SPEED_PATTERN,
+        WILDCARD_CONSTRAINTS,
+        Case,
+        batch_key,
+        batches,
+        case_path,
+        case_physics,
+        case_steps,
+        check_cases,
+        check_seed_axis,
+        chunk_cases,
+        config_from_physics,
+        format_value,
+        open_case,
+        pair_chunks,
+        parse_case_path,
+        parse_value,
+        physics_config,
+        study_axes,
+        study_grid,
+    )  # noqa: F401
+    from hsrdyna.study.configfiles import merge_config_data, read_config_files, workflow_config_data  # noqa: F401
+    from hsrdyna.study.critical import (
+        critical_speed_config,
+        critical_speed_rows,
+        soil_axis_figure_keys,
+        write_critical_speeds,
+    )  # noqa: F401
+    from hsrdyna.study.layout import LOGS, RESULTS, StudyLayout  # noqa: F401
+    from hsrdyna.study.membership import (
+        CaseFileError,
+        ForeignCaseFileError,
+        check_case_file,
+        existing_case_files,
+        read_case_config,
+    )  # noqa: F401
+    from hsrdyna.study.repro import (
+        ReproError,
+        compare_datasets,
+        repro_cases,
+        repro_check,
+        repro_solve,
+        write_repro_report,
+    )  # noqa: F401
+    from hsrdyna.study.runner import run_cases, solve_case_files  # noqa: F401
+    from hsrdyna.study.seeds import (
+        axis_figure_keys,
+        eisenmann_quality,
+        make_stats,
+        paper_study_reason,
+        read_stats,
+        seed_statistics,
+        stats_summary_markdown,
+        write_stats,
+        write_stats_summary,
+    )  # noqa: F401
+    from hsrdyna.study.summary import summary_markdown, write_summary  # noqa: F401
+    from hsrdyna.study.table import (
+        DAF_COLUMNS,
+        axis_column,
+        case_coordinates,
+        daf_table,
+        make_table,
+        read_daf_table,
+        read_table_metadata,
+        write_daf_table,
+    )  # noqa: F401
+
+
+def __getattr__(name: str):
+    """Import the module of a public name when the name is first used."""
+    try:
+        module = _MODULE_OF[name]
+    except KeyError:
+        raise AttributeError(f"module 'hsrdyna.study' has no attribute {name!r}") from None
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})

@@ -7,8 +7,6 @@ import time
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
-import numpy as np
-
 from hsrdyna.config.loader import Config
 from hsrdyna.errors import SolverError
 from hsrdyna.fileio import TMP_SUFFIX, check_output_path
@@ -37,7 +35,7 @@ def run_cases(
 
     Every output path is checked before the first case is solved
     (:func:`hsrdyna.fileio.check_output_path`). Each file is written atomically
-    (:func:`hsrdyna.outputs.dataset.write_netcdf`), so an interrupted batch leaves only complete
+    (:func:`hsrdyna.outputs.dataset.write_case`), so an interrupted batch leaves only complete
     files;
     the temporary files a killed earlier write of these same outputs left behind are removed
     first. Each case is solved with its own config (:meth:`Case.config`: the extra-axis
@@ -78,7 +76,7 @@ def run_cases(
         overwritten by a different one), before anything runs.
     """
     from hsrdyna.model.build import build_model
-    from hsrdyna.outputs.dataset import to_dataset, write_netcdf
+    from hsrdyna.outputs.dataset import write_case
     from hsrdyna.solver.batch import batch_groups, integrate_batch
 
     cases = list(cases)
@@ -128,9 +126,8 @@ def run_cases(
                 log.error("[%d/%d] %s: FAILED: %s", i, len(cases), case.label(), run)
                 failures.append(run)
                 continue
-            ds = to_dataset(models[k], run)
-            write_netcdf(ds, path)
-            daf = ", ".join(f"{float(x):.4f}" for x in np.asarray(ds["daf"].values))
+            # write_netcdf(to_dataset(...)), without building the Dataset (no xarray import)
+            daf = ", ".join(f"{float(x):.4f}" for x in write_case(models[k], run, path))
             log.info(
                 "[%d/%d] %s: DAF %s, %.2f s -> %s", i, len(cases), case.label(), daf, share, path
             )
