@@ -109,7 +109,11 @@ def _first_difference(a: Any, b: Any, prefix: str = "") -> str | None:
 
 
 def check_case_file(
-    path: str | Path, cfg: Config, case: Case | None = None, expected: str | None = None
+    path: str | Path,
+    cfg: Config,
+    case: Case | None = None,
+    expected: str | None = None,
+    text: str | None = None,
 ) -> None:
     """Refuse a case file that is damaged or was computed with other physics than ``cfg``.
 
@@ -123,6 +127,8 @@ def check_case_file(
         The case the file stands for; default: read from the path.
     expected : str, optional
         :func:`expected_config_text` of the case, if already known (saves the YAML dump).
+    text : str, optional
+        The file's ``config`` attribute, if already read (saves opening the file again).
 
     Raises
     ------
@@ -130,7 +136,7 @@ def check_case_file(
         Naming the file, the first config key that differs, and what to do.
     """
     case = parse_case_path(path) if case is None else case
-    text = read_case_config(path)
+    text = read_case_config(path) if text is None else text
     if expected is None:
         expected = expected_config_text(cfg, case)
     if text == expected:

@@ -26,7 +26,7 @@ import numpy as np
 
 from hsrdyna.fileio import atomic_write, remove_stale_temporaries
 from hsrdyna.study.cases import AXES, Case, parse_case_path
-from hsrdyna.study.membership import CaseFileError, check_case_file
+from hsrdyna.study.membership import CaseFileError, check_case_file, expected_config_text
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -154,8 +154,11 @@ def case_coordinates(ds: xr.Dataset) -> xr.Dataset:
     return ds.assign_coords(coords)
 
 
-def _read_variables(path: str | Path, names: Sequence[str]) -> tuple[dict, dict]:
-    """Values of a few (small) variables and the global attributes of a case file.
+def _read_variables(
+    path: str | Path, names: Sequence[str], config: bool = False
+) -> tuple[dict, dict, str | None]:
+    """Values of a few (small) variables and the global attributes of a case file; with
+    ``config`` also its ``config`` attribute (None: not read, or not NetCDF-4).
 
     A case file is NetCDF-4, i.e. HDF5 with each variable a dataset at the root. Reading those
     few datasets with h5py takes about 2 ms, ten times less than opening the file with
@@ -166,11 +169,17 @@ def _read_variables(path: str | Path, names: Sequence[str]) -> tuple[dict, dict]
         import h5py
 
         with h5py.File(path, "r") as f:
-            if all(n in f for n in names) and not any(_needs_decoding(f[n].attrs) for n in names):
+            datasets = [f.get(n) for n in names]
+            if all(d is not None for d in datasets) and not any(
+                _needs_decoding(d.attrs) for d in datasets
+            ):
+                text = f.attrs.get("config") if config and "daf" in f else None
+                text = text.decode() if isinstance(text, bytes) else text
                 return (
-                    {n: np.asarray(f[n][()]) for n in names},
+                    {n: np.asarray(d[()]) for n, d in zip(names, datasets, strict=True)},
                     # netCDF4 stores a number attribute as a 1-element array
                     {k: np.asarray(f.attrs[k]).reshape(-1)[0] for k in AXES if k in f.attrs},
+                    text if isinstance(text, str) else None,  # else: read by the check
                 )
     except (ImportError, OSError):
         pass
@@ -180,6 +189,7 @@ def _read_variables(path: str | Path, names: Sequence[str]) -> tuple[dict, dict]
         return (
             {n: np.asarray(ds[n].values) for n in names},
             {k: ds.attrs[k] for k in AXES if k in ds.attrs},
+            None,
         )
 
 
@@ -219,39 +229,76 @@ def daf_table(paths: Iterable[str | Path]) -> pd.DataFrame:
     """
     import pandas as pd
 
-    per_wheel = ["daf", "max_contact_force", "min_contact_force", "static_wheel_load"]
-    frames = []
+    return _table(pd, [(path, _read_case(path)) for path in paths])
+
+
+#: the per-wheel variables of the table
+_PER_WHEEL = ("daf", "max_contact_force", "min_contact_force", "static_wheel_load")
+
+
+def _read_case(path: str | Path, config: bool = False) -> tuple[dict, dict, str | None]:
+    """:func:`_read_variables` of the table's variables; an unreadable file is a
+    :class:`CaseFileError` naming it."""
+    try:
+        return _read_variables(path, [*_PER_WHEEL, "contact_loss", "wheel"], config)
+    except CaseFileError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - any reader error means a damaged file
+        raise CaseFileError(
+            f"case file {path} cannot be read ({type(exc).__name__}: {str(exc)[:120]}); "
+            "delete it and run again to recompute it"
+        ) from None
+
+
+def _table(pd, read: list[tuple[str | Path, tuple[dict, dict, str | None]]]) -> pd.DataFrame:
+    """:func:`daf_table` of the files read: one DataFrame built from whole columns."""
+    columns: dict[str, list] = {}
     extra: dict[str, tuple[str, str]] = {}
-    for path in paths:
-        try:
-            values, attrs = _read_variables(path, [*per_wheel, "contact_loss", "wheel"])
-        except CaseFileError:
-            raise
-        except Exception as exc:  # noqa: BLE001 - any reader error means a damaged file
-            raise CaseFileError(
-                f"case file {path} cannot be read ({type(exc).__name__}: {str(exc)[:120]}); "
-                "delete it and run again to recompute it"
-            ) from None
+    cases = []
+    for path, (_values, attrs, _) in read:
         case = _case_of(path, attrs)
+        cases.append(case)
         for key, _ in case.settings:
             extra.setdefault(key, axis_column(key))
-        columns = {
-            f"{name}_N" if name != "daf" else name: values[name].astype(np.float64)
-            for name in per_wheel
+    same_axes = len({tuple(k for k, _ in c.settings) for c in cases}) <= 1
+    frames = []
+    for case, (_, (values, _, _)) in zip(cases, read, strict=True):
+        n = values["wheel"].size
+        frame = {
+            **{extra[key][0]: [value] * n for key, value in case.settings},
+            "speed_kmh": np.full(n, case.speed_kmh, dtype=np.float64),
+            "wavelength_m": np.full(
+                n, np.nan if case.wavelength_m is None else case.wavelength_m, dtype=np.float64
+            ),
+            "amplitude_mm": np.full(
+                n, np.nan if case.amplitude_mm is None else case.amplitude_mm, dtype=np.float64
+            ),
+            "wheel": values["wheel"].astype(np.int64),
+            **{
+                f"{name}_N" if name != "daf" else name: values[name].astype(np.float64)
+                for name in _PER_WHEEL
+            },
+            "contact_loss": values["contact_loss"].astype(bool),
         }
-        frames.append(
+        if same_axes:
+            for name, value in frame.items():
+                columns.setdefault(name, []).append(value)
+        else:  # files of different axes: pandas aligns the columns (NaN where one is missing)
+            frames.append(pd.DataFrame(frame))
+    if same_axes and columns:
+        axis_names = [column for column, _ in extra.values()]
+        frames = [
             pd.DataFrame(
                 {
-                    **{extra[key][0]: value for key, value in case.settings},
-                    "speed_kmh": case.speed_kmh,
-                    "wavelength_m": np.nan if case.wavelength_m is None else case.wavelength_m,
-                    "amplitude_mm": np.nan if case.amplitude_mm is None else case.amplitude_mm,
-                    "wheel": values["wheel"].astype(np.int64),
-                    **columns,
-                    "contact_loss": values["contact_loss"].astype(bool),
+                    name: (
+                        [x for part in parts for x in part]
+                        if name in axis_names
+                        else np.concatenate(parts)
+                    )
+                    for name, parts in columns.items()
                 }
             )
-        )
+        ]
     axis_cols = [column for column, _ in extra.values()]
     order = [*axis_cols, *DAF_COLUMNS]
     if frames:
@@ -397,12 +444,24 @@ def make_table(
     hsrdyna.study.CaseFileError
         Naming the first bad file and how to recover.
     """
+    import pandas as pd
+
+    read = []
+    expected: dict[tuple, str] = {}
+    for path in case_paths:
+        # one open of each file for the check and the table (about 2 ms)
+        values, attrs, text = _read_case(path, config=cfg is not None)
+        if cfg is not None:
+            case = parse_case_path(path)
+            want = expected.get(case.settings)
+            if want is None:
+                want = expected[case.settings] = expected_config_text(cfg, case)
+            check_case_file(path, cfg, case, want, text=text)
+        read.append((path, (values, attrs, text)))
     if cfg is not None:
-        for path in case_paths:
-            check_case_file(path, cfg)
         for folder in {_cases_folder(Path(p)) for p in case_paths}:
             remove_stale_temporaries(folder)
-    df = daf_table(case_paths)
+    df = _table(pd, read)
     write_daf_table(df, parquet, csv, cfg)
     return df
 
