@@ -36,6 +36,7 @@ DOC_SUBCOMMANDS: dict[str, list[str]] = {
     "pass-figure": ["case.nc", "--point", "150", "--output", "pass"],
     "receivers-figure": ["case.nc", "--output", "receivers"],
     "verify-trains": [],
+    "build-kernels": [],  # the install step: no configuration
 }
 
 #: A one-case study on a short rough zone whose Newton iteration cannot converge.

@@ -33,6 +33,9 @@ if PAPER_STUDY:
         input:
             table=rules.daf_table.output.parquet,
             base=BASE_FILE,
+            # the critical speed of the soil (rule critical_speeds, hsrdyna.study.critical):
+            # computed beside the solver jobs, not after the table
+            critical=str(LAYOUT.critical_speeds),
         output:
             summary=str(LAYOUT.summary),
         log:
@@ -41,9 +44,6 @@ if PAPER_STUDY:
         resources:
             mem_mb=1000,
             runtime=5,
-        params:
-            # the soil and track of the critical speed (hsrdyna.study.critical)
-            config=hs.critical_speed_config(CFG),
         message:
             "Writing the headline numbers to {output.summary}"
         script:

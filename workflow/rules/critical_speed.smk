@@ -9,13 +9,16 @@ CRITICAL_SPEED_OUTPUTS = (
     else []
 )
 
-if SOIL_FIGURE_KEYS:
+# The paper's summary reads the critical speed from the same file (rule summary): the job has
+# no input, so it runs beside the first solver jobs rather than after the table.
+if SOIL_FIGURE_KEYS or PAPER_STUDY:
 
     rule critical_speeds:
         output:
             json=str(LAYOUT.critical_speeds),
         log:
             f"{LOGS}/critical_speeds/critical_speeds.log",
+        priority: 1000
         localrule: True
         resources:
             mem_mb=1000,

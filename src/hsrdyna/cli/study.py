@@ -250,3 +250,32 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         metavar="N",
         help="number of cases (default: study.repro_sample)",
     )
+    p = subparsers.add_parser(
+        "build-kernels",
+        help="compile the time-stepping kernels for this machine now (the install step)",
+        description=(
+            "Compile the ahead-of-time kernels for this machine into the cache folder "
+            "(HSRDYNA_CACHE_DIR or the user's cache), if they are not built yet: about 20 s "
+            "once, so that the first study does not wait for it (docs/kernel.md)."
+        ),
+    )
+    p.set_defaults(func=_cmd_build_kernels)
+
+
+def _cmd_build_kernels(args: argparse.Namespace) -> int:
+    """``hsrdyna build-kernels``: :func:`hsrdyna.kernels.loader.prepare_kernels`; 0 when the
+    kernels are built (or ``HSRDYNA_KERNEL=jit``), 1 when the build failed (the JIT is used)."""
+    import os
+    import sys
+
+    from hsrdyna.kernels.loader import AOT_MODULES, aot_path, prepare_kernels
+
+    prepare_kernels()
+    if os.environ.get("HSRDYNA_KERNEL", "auto") == "jit":
+        return 0
+    missing = [kind for kind in AOT_MODULES if not aot_path(kind).is_file()]
+    for kind in missing:
+        print(f"hsrdyna: the {kind} kernel is not built", file=sys.stderr)
+    if not missing:
+        print(f"hsrdyna: kernels built in {aot_path().parent}", file=sys.stderr)
+    return 1 if missing else 0

@@ -150,16 +150,27 @@ def _step_note(base_ds: xr.Dataset, lams: Sequence[float], amplitude_mm: float) 
 
 
 def write_summary(
-    table: str | Path, base: str | Path, output: str | Path, cfg: Config | None = None
+    table: str | Path,
+    base: str | Path,
+    output: str | Path,
+    cfg: Config | None = None,
+    critical: str | Path | None = None,
 ) -> str:
     """The "summary" step: write the summary of the study table ``table`` and the base case
     file ``base`` to ``output`` (atomically); returns the text. With the study's ``cfg``, the
     critical speed of each of its soils is added beside its highest speed
-    (:mod:`hsrdyna.study.critical`)."""
+    (:mod:`hsrdyna.study.critical`); ``critical``: those rows as
+    :func:`~hsrdyna.study.critical.write_critical_speeds` wrote them, instead of computing
+    them (the workflow computes them in a job of their own, beside the solver jobs)."""
     text = summary_markdown(read_daf_table(table), open_case(base))
-    if cfg is not None:
-        from hsrdyna.study.critical import critical_speed_lines, critical_speed_rows
+    if cfg is not None or critical is not None:
+        from hsrdyna.study.critical import (
+            critical_speed_lines,
+            critical_speed_rows,
+            read_critical_speeds,
+        )
 
-        text += "\n" + "\n".join(critical_speed_lines(critical_speed_rows(cfg))) + "\n"
+        rows = read_critical_speeds(critical) if critical is not None else critical_speed_rows(cfg)
+        text += "\n" + "\n".join(critical_speed_lines(rows)) + "\n"
     atomic_write(output, lambda tmp: tmp.write_text(text, encoding="utf-8"))
     return text
