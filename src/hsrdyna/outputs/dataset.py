@@ -17,6 +17,7 @@ dimension ``time`` and asks for that standard name anyway (docs/model.md §6).
 
 from __future__ import annotations
 
+from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -56,7 +57,17 @@ NETCDF_ENGINE = "netcdf4"
 def case_config_yaml(cfg) -> str:
     """The resolved configuration of one case as YAML: what it depends on,
     :func:`~hsrdyna.config.loader.physics_dict` (every section but ``study``; the soil and
-    ground only with receivers)."""
+    ground only with receivers). Remembered per configuration (a frozen, hashable
+    :class:`~hsrdyna.config.loader.Config`): the cases of a study batch share it, and the
+    YAML dump is most of the cost of a case's contents (about 5 ms)."""
+    try:
+        return _case_config_yaml(cfg)
+    except TypeError:  # not hashable
+        return dump_yaml(physics_dict(cfg.to_dict()))
+
+
+@lru_cache(maxsize=256)
+def _case_config_yaml(cfg) -> str:
     return dump_yaml(physics_dict(cfg.to_dict()))
 
 

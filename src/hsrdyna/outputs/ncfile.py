@@ -235,6 +235,25 @@ def _write(variables: list[tuple[str, NcVar]], coords: set, attrs: dict, path) -
         for key, value in attrs.items():
             _set_attribute(nc, key, value)
         for nc_var, values in targets:
-            nc_var[...] = values
+            _put(nc_var, values)
     finally:
         nc.close()
+
+
+def _put(nc_var, values: np.ndarray) -> None:
+    """``nc_var[...] = values``, the whole variable at once. netCDF4's ``__setitem__`` first
+    works out the hyperslab in Python (``_StartCountStride``, about 0.1 ms a variable, a
+    quarter of a case file's write); for the whole array that is start 0, count = shape,
+    stride 1, which ``Variable._put`` takes directly. Falls back to ``__setitem__`` for an
+    empty or 0-d array, or a netCDF4 without ``_put``."""
+    put = getattr(nc_var, "_put", None)
+    if put is None or values.ndim == 0 or values.size == 0:
+        nc_var[...] = values
+        return
+    n = values.ndim
+    put(
+        np.ascontiguousarray(values, dtype=nc_var.dtype),
+        np.zeros(n, dtype=np.intp),
+        np.array(values.shape, dtype=np.intp),
+        np.ones(n, dtype=np.intp),
+    )
