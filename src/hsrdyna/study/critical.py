@@ -60,13 +60,15 @@ def soil_axis_figure_keys(cfg: Config) -> list[str]:
 def critical_speed_config(cfg: Config) -> dict[str, Any]:
     """What :func:`critical_speed_rows` reads of ``cfg``, as a partial config dict (the
     ``soil`` and ``track`` sections, the study's speeds and its soil axes): the workflow's
-    params of the summary, so that a change of anything else reruns no summary."""
+    params of rule ``critical_speeds``, so that a change of anything else reruns nothing there.
+    Of the speeds only the highest is kept (``V_max``, all the rows use): adding a lower
+    speed to the study does not recompute the critical speed."""
     data = cfg.to_dict()
     axes = {k: v for k, v in data["study"]["axes"].items() if k.startswith(CRITICAL_SPEED_PREFIXES)}
     return {
         "soil": data["soil"],
         "track": data["track"],
-        "study": {"speeds_kmh": data["study"]["speeds_kmh"], "axes": axes},
+        "study": {"speeds_kmh": [max(data["study"]["speeds_kmh"])], "axes": axes},
     }
 
 
