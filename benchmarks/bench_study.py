@@ -1,7 +1,7 @@
 """The default study, a fresh copy of a baseline revision beside a fresh copy of this code.
 
     python3 benchmarks/bench_study.py [--base f42ba21] [--new HEAD] [--rounds 1]
-        [--skip-study] [--skip-write] [--skip-others] [--keep DIR]
+        [--skip-study | --built-only] [--skip-write] [--skip-others] [--keep DIR]
 
 Study (``snakemake --cores 2`` with the shipped config/config.yaml, 496 cases): each revision is
 exported with ``git archive`` into a folder of its own (a clean clone without ``.git``), run
@@ -68,12 +68,24 @@ def _clean(copy: Path) -> None:
         shutil.rmtree(copy / name, ignore_errors=True)
 
 
+#: CPU time [s] (user + system, every process of the run) of each run, by its log's name:
+#: less affected by other work on a shared machine than the wall time
+CPU: dict[str, float] = {}
+
+
 def _timed(args: list[str], copy: Path, cache: Path, log: Path) -> float:
-    """Wall time [s] of ``args`` run in ``copy``; its output goes to ``log``."""
+    """Wall time [s] of ``args`` run in ``copy``; its output goes to ``log``, its CPU time to
+    :data:`CPU`."""
+    import resource
+
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
     with open(log, "w") as fh:
         subprocess.run(args, cwd=copy, env=_env(copy, cache), stdout=fh, stderr=fh, check=True)
-    return time.perf_counter() - t
+    wall = time.perf_counter() - t
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    CPU[log.stem] = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+    return wall
 
 
 def _study(copy: Path, cache: Path, log: Path) -> float:
@@ -101,6 +113,35 @@ def _same(base: Path, new: Path) -> str:
 
 def _load() -> str:
     return f"load {os.getloadavg()[0]:.1f}"
+
+
+def built_only(base_rev: str, new_rev: str, rounds: int, keep: Path | None) -> None:
+    """Only the built runs (each copy's kernels built first, untimed), interleaved, with
+    their CPU time."""
+    work = Path(tempfile.mkdtemp(prefix="bench_study_", dir=keep))
+    copies = {"base": _export(base_rev, work / "base"), "new": _export(new_rev, work / "new")}
+    logs = work / "logs"
+    logs.mkdir()
+    cache = {k: work / f"cache-{k}" for k in copies}
+    _install(copies["new"], cache["new"], logs / "new_install.log")
+    _study(copies["base"], cache["base"], logs / "base_warm.log")  # builds in onstart
+    wall: dict[str, list[float]] = {"base": [], "new": []}
+    cpu: dict[str, list[float]] = {"base": [], "new": []}
+    for r in range(rounds):
+        for k, copy in copies.items():
+            wall[k].append(_study(copy, cache[k], logs / f"{k}_built_{r}.log"))
+            cpu[k].append(CPU[f"{k}_built_{r}"])
+            print(
+                f"round {r}: {k} built {wall[k][-1]:.1f} s wall, {cpu[k][-1]:.1f} s CPU "
+                f"({_load()})",
+                flush=True,
+            )
+    print(f"cases: {_same(copies['base'], copies['new'])}")
+    w = {k: statistics.median(v) for k, v in wall.items()}
+    c = {k: statistics.median(v) for k, v in cpu.items()}
+    print(f"ratio built, wall: {w['new'] / w['base']:.3f}; CPU: {c['new'] / c['base']:.3f}")
+    if keep is None:
+        shutil.rmtree(work, ignore_errors=True)
 
 
 def study(base_rev: str, new_rev: str, rounds: int, keep: Path | None) -> None:
@@ -151,6 +192,7 @@ def study(base_rev: str, new_rev: str, rounds: int, keep: Path | None) -> None:
             f"cases: {_same(base, new)}",
             flush=True,
         )
+    print("CPU time of each run [s]: " + ", ".join(f"{k} {v:.1f}" for k, v in CPU.items()))
     med = {k: statistics.median(v) for k, v in times.items()}
     print("study medians [s]: " + ", ".join(f"{k} {v:.1f}" for k, v in med.items()))
     print(
@@ -243,6 +285,9 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--rounds", type=int, default=1, help="study rounds (default 1)")
     p.add_argument("--write-rounds", type=int, default=40)
     p.add_argument("--skip-study", action="store_true")
+    p.add_argument(
+        "--built-only", action="store_true", help="the study's built runs only, with CPU times"
+    )
     p.add_argument("--skip-write", action="store_true")
     p.add_argument("--skip-others", action="store_true")
     p.add_argument("--keep", type=Path, help="keep the copies and logs under this folder")
@@ -254,7 +299,9 @@ def main(argv: list[str] | None = None) -> None:
     )
     if not a.skip_write:
         write(a.write_rounds)
-    if not a.skip_study:
+    if a.built_only:
+        built_only(a.base, a.new, a.rounds, a.keep)
+    elif not a.skip_study:
         study(a.base, a.new, a.rounds, a.keep)
     if not a.skip_others:
         others()
