@@ -115,16 +115,19 @@ def _load() -> str:
     return f"load {os.getloadavg()[0]:.1f}"
 
 
-def built_only(base_rev: str, new_rev: str, rounds: int, keep: Path | None) -> None:
-    """Only the built runs (each copy's kernels built first, untimed), interleaved, with
-    their CPU time."""
+def built_only(
+    base_rev: str, new_rev: str, rounds: int, keep: Path | None, cache_dir: Path | None
+) -> None:
+    """Only the built runs (each copy's kernels built first, untimed, unless ``cache_dir``
+    holds them already), interleaved, with their CPU time."""
     work = Path(tempfile.mkdtemp(prefix="bench_study_", dir=keep))
     copies = {"base": _export(base_rev, work / "base"), "new": _export(new_rev, work / "new")}
     logs = work / "logs"
     logs.mkdir()
-    cache = {k: work / f"cache-{k}" for k in copies}
-    _install(copies["new"], cache["new"], logs / "new_install.log")
-    _study(copies["base"], cache["base"], logs / "base_warm.log")  # builds in onstart
+    cache = {k: cache_dir or work / f"cache-{k}" for k in copies}
+    for k, copy in copies.items():  # the build (the kernel sources may differ)
+        build = "from hsrdyna.kernels.loader import prepare_kernels; prepare_kernels()"
+        _timed([sys.executable, "-c", build], copy, cache[k], logs / f"{k}_build.log")
     wall: dict[str, list[float]] = {"base": [], "new": []}
     cpu: dict[str, list[float]] = {"base": [], "new": []}
     for r in range(rounds):
@@ -291,6 +294,7 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--skip-write", action="store_true")
     p.add_argument("--skip-others", action="store_true")
     p.add_argument("--keep", type=Path, help="keep the copies and logs under this folder")
+    p.add_argument("--cache", type=Path, help="--built-only: a kernel cache to use for both")
     a = p.parse_args(argv)
     print(
         f"bench_study {time.strftime('%Y-%m-%d %H:%M:%S UTC', time.gmtime())}, "
@@ -300,7 +304,7 @@ def main(argv: list[str] | None = None) -> None:
     if not a.skip_write:
         write(a.write_rounds)
     if a.built_only:
-        built_only(a.base, a.new, a.rounds, a.keep)
+        built_only(a.base, a.new, a.rounds, a.keep, a.cache)
     elif not a.skip_study:
         study(a.base, a.new, a.rounds, a.keep)
     if not a.skip_others:
