@@ -125,3 +125,23 @@ def test_study_path_writes_the_same_file_without_xarray(tmp_path):
         old = _xarray_file(ds, tmp_path / f"old{len(variables or ())}.nc")
         assert _describe(tmp_path / "direct.nc") == _describe(old)
         assert daf.tobytes() == ds["daf"].values.tobytes()
+
+
+def test_study_path_other_irregularity_kinds_and_fallback(tmp_path):
+    """A random track's case (other profile attributes) through write_case is write_netcdf's
+    file too; contents with an attribute only xarray encodes go through xarray."""
+    from hsrdyna.model.build import build_model
+    from hsrdyna.outputs.dataset import case_contents, to_dataset, write_case
+    from hsrdyna.outputs.ncfile import contents_reason
+    from hsrdyna.solver.batch import integrate_batch
+
+    cfg = hsrdyna.load_config(TINY).replace({"irregularity.kind": "random"})
+    model = build_model(cfg, speed_kmh=300.0)
+    (run,) = integrate_batch([model])
+    ds = to_dataset(model, run)
+    write_case(model, run, tmp_path / "direct.nc")
+    assert _describe(tmp_path / "direct.nc") == _describe(_xarray_file(ds, tmp_path / "old.nc"))
+    contents = case_contents(model, run)
+    assert contents_reason(contents) is None
+    contents.attrs["flag"] = True
+    assert "global attribute" in contents_reason(contents)

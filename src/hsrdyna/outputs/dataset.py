@@ -29,7 +29,7 @@ from hsrdyna.config.params import TrackParams
 from hsrdyna.config.yamlio import dump_yaml
 from hsrdyna.fileio import atomic_write
 from hsrdyna.model.build import Model
-from hsrdyna.outputs.ncfile import NcContents, NcVar, write_contents
+from hsrdyna.outputs.ncfile import NcContents, NcVar, contents_reason, write_contents
 from hsrdyna.outputs.observation import GROUND_BAY, ground_bay, split_observation
 from hsrdyna.physics.irregularity import profile_attributes
 from hsrdyna.physics.track import rail_deflection_at
@@ -142,11 +142,13 @@ def write_case(model: Model, run: RunResult, path: str | Path) -> np.ndarray:
     wheel [1]; without receivers without building the Dataset (:func:`case_contents`,
     :func:`hsrdyna.outputs.ncfile.write_contents`: no xarray import in a study's solver job).
     """
-    if model.source_x:
-        ds = to_dataset(model, run)
+    contents = None
+    if not model.source_x:
+        contents = case_contents(model, run).select(model.config.output.variables, ALWAYS_STORED)
+    if contents is None or contents_reason(contents) is not None:
+        ds = to_dataset(model, run)  # receivers, or what only xarray writes
         write_netcdf(ds, path)
         return np.asarray(ds["daf"].values)
-    contents = case_contents(model, run).select(model.config.output.variables, ALWAYS_STORED)
     atomic_write(path, lambda tmp: write_contents(contents, tmp))
     return contents.data_vars["daf"].data
 

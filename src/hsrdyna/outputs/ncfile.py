@@ -35,7 +35,14 @@ import numpy as np
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["NcContents", "NcVar", "fast_path_reason", "write_contents", "write_dataset"]
+__all__ = [
+    "NcContents",
+    "NcVar",
+    "contents_reason",
+    "fast_path_reason",
+    "write_contents",
+    "write_dataset",
+]
 
 
 @dataclass
@@ -153,10 +160,35 @@ def _coordinates(dims_of: dict[str, tuple[str, ...]], coords: Iterable[str]) -> 
 
 def _set_attribute(obj, key: str, value) -> None:
     # as xarray's netCDF4 backend (_set_nc_attribute): a list of strings is NC_STRING
-    if isinstance(value, np.ndarray) and value.dtype.kind in "US" and value.size > 1:
+    arr = np.asarray(value)
+    if arr.dtype.kind in "US" and arr.size > 1:
         obj.setncattr_string(key, value)
     else:
         obj.setncattr(key, value)
+
+
+def contents_reason(contents: NcContents) -> str | None:
+    """Why :func:`write_contents` would not write ``contents`` as xarray does (None: it
+    does): the rules of :func:`fast_path_reason`, for contents."""
+    for name, var in [*contents.data_vars.items(), *contents.coords.items()]:
+        if " " in name or "/" in name:
+            return f"variable name {name!r}"
+        if var.data.dtype.kind not in _KINDS or var.data.dtype.byteorder not in "=|<":
+            return f"variable {name}: dtype {var.data.dtype}"
+        if {"_FillValue", "coordinates", "missing_value"} & set(var.attrs):
+            return f"variable {name}: an encoding attribute"
+        if not all(isinstance(k, str) and _attr_ok(v) for k, v in var.attrs.items()):
+            return f"variable {name}: an attribute of a type xarray encodes"
+    if not all(isinstance(k, str) and _attr_ok(v) for k, v in contents.attrs.items()):
+        return "a global attribute of a type xarray encodes"
+    if "coordinates" in contents.attrs:
+        return "a global coordinates attribute"
+    dims_of = {k: v.dims for k, v in [*contents.data_vars.items(), *contents.coords.items()]}
+    dims = {d for v in dims_of.values() for d in v}
+    named = {c for v in _coordinates(dims_of, contents.coords).values() for c in v.split()}
+    if (set(contents.coords) - dims) - named:
+        return "a coordinate no variable names (xarray writes a global attribute)"
+    return None
 
 
 def write_dataset(ds, path: str | Path, no_fill: Iterable[str] = ()) -> None:
