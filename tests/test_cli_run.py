@@ -127,7 +127,11 @@ def test_failed_write_leaves_no_partial_file(tmp_path, monkeypatch):
             fh.write(b"partial")
         raise OSError("disk full")
 
+    def boom_direct(variables, coords, attrs, path):  # hsrdyna.outputs.ncfile's writer
+        boom(None, path)
+
     monkeypatch.setattr(xr.Dataset, "to_netcdf", boom)
+    monkeypatch.setattr("hsrdyna.outputs.ncfile._write", boom_direct)
     with pytest.raises(OSError, match="disk full"):
         write_netcdf(ds, tmp_path / "x.nc")
     assert list(tmp_path.iterdir()) == []

@@ -444,7 +444,11 @@ def test_a_failed_write_after_the_run_says_so_in_one_line(tmp_path, monkeypatch,
             fh.write(b"partial")
         raise OSError(errno.ENOSPC, "No space left on device")
 
+    def full_direct(variables, coords, attrs, path):  # hsrdyna.outputs.ncfile's writer
+        full(None, path)
+
     monkeypatch.setattr(xr.Dataset, "to_netcdf", full)
+    monkeypatch.setattr("hsrdyna.outputs.ncfile._write", full_direct)
     code = main(["run", *CASE, "--output", str(tmp_path / "case.nc")])
     err = capsys.readouterr().err.strip()
     assert code == 2
