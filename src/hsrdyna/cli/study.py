@@ -271,8 +271,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="compile the time-stepping kernels for this machine now (the install step)",
         description=(
             "Compile the ahead-of-time kernels for this machine into the cache folder "
-            "(HSRDYNA_CACHE_DIR or the user's cache), if they are not built yet: about 20 s "
-            "once, so that the first study does not wait for it (docs/kernel.md)."
+            "(HSRDYNA_CACHE_DIR or the user's cache), if they are not built yet: about 80 s on "
+            "2 cores, once, so that the first study does not wait for it (docs/kernel.md)."
         ),
     )
     p.set_defaults(func=_cmd_build_kernels)

@@ -6,8 +6,9 @@ defined in :mod:`hsrdyna.kernels.abi`. They run
 * **ahead of time** (default): compiled once per machine with ``numba.pycc`` into an
   extension module in the user's cache folder (``HSRDYNA_CACHE_DIR`` if set, else
   ``platformdirs.user_cache_dir("hsrdyna")``, e.g. ``~/.cache/hsrdyna`` on Linux), then loaded
-  without importing numba. The first run on a machine builds it (about 20 s, in a subprocess);
-  a changed kernel source or interface, numba, Python or CPU gets a build of its own. This
+  without importing numba. The first run on a machine builds it (about 80 s on 2 cores, in
+  subprocesses; docs/kernel.md); a changed kernel source or interface, numba, Python or CPU
+  gets a build of its own. This
   keeps numba's compiler and JIT (≈ 115 MB) out of every process that only runs cases;
 * **just in time** (fallback, or ``HSRDYNA_KERNEL=jit``): numba's JIT with its on-disk cache,
   used when the ahead-of-time build is not possible (no C compiler, no setuptools, a
@@ -176,7 +177,8 @@ def build_all(paths: dict[str, Path]) -> None:
     each (the two modules take about the same time: on two cores the build costs the time
     of one)."""
     print(
-        "hsrdyna: compiling the time-stepping kernels for this machine (once, about 20 s)",
+        "hsrdyna: compiling the time-stepping kernels for this machine "
+        "(once, about 80 s on 2 cores)",
         file=sys.stderr,
     )
     procs = {kind: _start_build(path, kind) for kind, path in paths.items()}
