@@ -51,6 +51,36 @@ SLOW: dict[str, str] = {
     "tests/test_workflow_studies.py::test_adding_an_axis_value_runs_only_the_new_cases": (
         "a real Snakemake run"
     ),
+    # more Snakemake starts (each one about 7 s of CPU: Snakemake and the workflow's imports);
+    # the in-process tests named check the same rules
+    "tests/test_workflow.py::test_lint_and_format": "snakemake --lint and snakefmt",
+    "tests/test_workflow_recovery.py::test_bad_grid_value_is_refused_before_any_job[changes0-"
+    "\\u03bb = 100.0 m.*irregularity.rough_length = 2.0 m]": "a Snakemake dry run",
+    "tests/test_workflow_recovery.py::test_bad_grid_value_is_refused_before_any_job[changes1-"
+    "V = 600 km/h.*critical speed]": "a Snakemake dry run",
+    # (above: [changes2] kept; below: test_other_physics_under_the_same_name_is_refused... kept)
+    "tests/test_workflow_studies.py::test_a_finished_study_is_never_overwritten_by_another": (
+        "two Snakemake dry runs"
+    ),
+    # (test_config.py, test_users_cli.py read YAML 1.2 in-process)
+    "tests/test_workflow_studies.py::test_configfile_read_as_the_command_line_reads_it": (
+        "three Snakemake dry runs"
+    ),
+    # (test_seed_axis_on_a_sinusoidal_config_is_refused_by_the_grid kept)
+    "tests/test_workflow_seed_studies.py::test_seed_axis_on_a_sinusoidal_study_is_refused_"
+    "before_any_job": "a Snakemake dry run",
+    # (test_seed_statistics_match_numpy_on_the_table kept)
+    "tests/test_workflow_seed_studies.py::test_study_stats_cli_writes_the_statistics": (
+        "a subprocess recomputing the statistics"
+    ),
+    # (test_cli_discrete_alone_with_random_track_runs_and_says_what_was_chosen kept)
+    "tests/test_users_cli.py::test_snakemake_discrete_alone": "two Snakemake dry runs",
+    # (test_study_name_refused_alike_from_config_and_set kept)
+    "tests/test_users_cli.py::test_snakemake_refuses_a_too_long_study_name": "a Snakemake dry run",
+    # the tutorial: a case and a real Snakemake study of 4 cases with figures, in a subprocess
+    "tests/test_workflow_tutorial.py::test_tutorial_runs_and_draws_its_figures": (
+        "a real Snakemake study in a subprocess"
+    ),
     # a real study through sbatch on the local SLURM, and locally, compared bitwise (minutes);
     # the default run keeps the profile's check (test_profile_groups_every_solver_rule...)
     "tests/test_slurm.py::test_toy_workflow_through_sbatch_equals_local": (
@@ -59,7 +89,10 @@ SLOW: dict[str, str] = {
     "tests/test_slurm.py::test_study_through_sbatch_equals_local": (
         "two real Snakemake studies, one through SLURM"
     ),
-    # the same pipe as [0-args0] and [10-args0], with -q: a process and a critical speed each
+    # the same pipe as [0-args0] and [10-args1], with -q: a process and a critical speed each
+    "tests/test_users_cli.py::test_head_closing_the_pipe_prints_no_traceback[10-args0]": (
+        "a subprocess computing the critical speed"
+    ),
     "tests/test_users_cli.py::test_head_closing_the_pipe_prints_no_traceback[0-args2]": (
         "a subprocess computing the critical speed"
     ),
@@ -78,15 +111,23 @@ def pytest_configure(config: pytest.Config) -> None:
 def pytest_sessionstart(session: pytest.Session) -> None:
     """Build the ahead-of-time kernels once, in the controller, before the xdist workers
     start (they would otherwise build them side by side on a cold cache)."""
-    if os.environ.get("PYTEST_XDIST_WORKER"):
+    if os.environ.get("PYTEST_XDIST_WORKER") or not getattr(
+        session.config.option, "numprocesses", 0
+    ):
         return
     from hsrdyna.kernels.loader import prepare_kernels
 
     prepare_kernels()
 
 
+#: test files whose tests start processes (Snakemake, the CLI): run first, so that the two
+#: workers do not end on a long tail of them
+_FIRST = ("test_workflow", "test_users_cli", "test_study_critical", "test_slurm", "test_train")
+
+
 @pytest.hookimpl(tryfirst=True)
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    items.sort(key=lambda item: not item.path.name.startswith(_FIRST))  # stable: else unchanged
     for item in items:
         if item.nodeid in SLOW:
             item.add_marker(pytest.mark.slow)
