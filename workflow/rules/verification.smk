@@ -8,7 +8,6 @@
 # already hold the outputs, `snakemake --cores 2 verification --forceall` reruns everything.
 from pathlib import Path
 
-from hsrdyna.verification import report as vr
 from hsrdyna.verification import settings as vs
 from hsrdyna.verification import tables as vt
 from hsrdyna.verification.time_domain import td_fd_discretisations, td_fd_label
@@ -197,8 +196,8 @@ rule verification_report:
         tracks_dipped_joint=rules.verification_tracks.output.dipped_joint,
         tracks_wheel_flat=rules.verification_tracks.output.wheel_flat,
     output:
-        report=f"{DOCS}/{vr.REPORT_NAME}",
-        figures=[f"{DOCS}/figures/{name}" for name in vr.FIGURE_FILES.values()],
+        report=f"{DOCS}/{vt.REPORT_NAME}",
+        figures=[f"{DOCS}/figures/{name}" for name in vt.FIGURE_FILES.values()],
     log:
         f"{VER_LOGS}/report.log",
     localrule: True

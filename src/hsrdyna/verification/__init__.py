@@ -28,17 +28,49 @@ report from existing tables.
 
 from __future__ import annotations
 
+import importlib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from hsrdyna.verification.beam_checks import fe_static_deflection
-from hsrdyna.verification.settings import VerificationCase, VerificationSettings, read_settings
-from hsrdyna.verification.tables import COMPARISON_COLUMNS
-from hsrdyna.verification.time_domain import fit_harmonic, td_fd_comparison, time_domain_amplitudes
-from hsrdyna.verification.vehicle_checks import hand_eigenfrequencies
-
 if TYPE_CHECKING:
     from hsrdyna.config.loader import Config
+    from hsrdyna.verification.beam_checks import fe_static_deflection  # noqa: F401
+    from hsrdyna.verification.settings import (  # noqa: F401
+        VerificationCase,
+        VerificationSettings,
+        read_settings,
+    )
+    from hsrdyna.verification.tables import COMPARISON_COLUMNS  # noqa: F401
+    from hsrdyna.verification.time_domain import (  # noqa: F401
+        fit_harmonic,
+        td_fd_comparison,
+        time_domain_amplitudes,
+    )
+    from hsrdyna.verification.vehicle_checks import hand_eigenfrequencies  # noqa: F401
+
+#: where each public name lives; imported on first use (PEP 562), so that the workflow, which
+#: reads only the settings and the file names, does not import the checks (scipy.signal, ...)
+_MODULE_OF = {
+    "fe_static_deflection": "hsrdyna.verification.beam_checks",
+    "VerificationCase": "hsrdyna.verification.settings",
+    "VerificationSettings": "hsrdyna.verification.settings",
+    "read_settings": "hsrdyna.verification.settings",
+    "COMPARISON_COLUMNS": "hsrdyna.verification.tables",
+    "fit_harmonic": "hsrdyna.verification.time_domain",
+    "td_fd_comparison": "hsrdyna.verification.time_domain",
+    "time_domain_amplitudes": "hsrdyna.verification.time_domain",
+    "hand_eigenfrequencies": "hsrdyna.verification.vehicle_checks",
+}
+
+
+def __getattr__(name: str) -> object:
+    module = _MODULE_OF.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
 
 __all__ = [
     "COMPARISON_COLUMNS",

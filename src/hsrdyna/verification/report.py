@@ -80,16 +80,10 @@ __all__ = [
     "number",
 ]
 
-#: file name of the report in the documentation folder
-REPORT_NAME = "verification.md"
-#: section -> file name of its figure under ``<docs>/figures/``
-FIGURE_FILES: dict[str, str] = {
-    "winkler": "verification_winkler_fe.png",
-    "moving_load": "verification_moving_load.png",
-    "td_fd": "verification_td_vs_fd.png",
-    "tracks_p2": "verification_dipped_joint_p2.png",
-    "tracks_flat": "verification_wheel_flat_speed.png",
-}
+#: file names of the report and its figures (in :mod:`hsrdyna.verification.tables`, a light
+#: module the workflow reads without importing the checks)
+REPORT_NAME = tables.REPORT_NAME
+FIGURE_FILES = tables.FIGURE_FILES
 
 
 @dataclass(frozen=True, eq=False)

@@ -21,6 +21,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "COMPARISON_COLUMNS",
+    "FIGURE_FILES",
+    "REPORT_NAME",
     "CONVERGENCE_DAF",
     "CONVERGENCE_LADDER",
     "WINDOW_VS_FIXED",
@@ -49,6 +51,16 @@ COMPARISON_COLUMNS: tuple[str, ...] = (
 )
 
 #: DAF at the default dt and mesh vs a refined run (comparison table)
+#: file name of the report in the documentation folder
+REPORT_NAME = "verification.md"
+#: section -> file name of its figure under ``<docs>/figures/``
+FIGURE_FILES: dict[str, str] = {
+    "winkler": "verification_winkler_fe.png",
+    "moving_load": "verification_moving_load.png",
+    "td_fd": "verification_td_vs_fd.png",
+    "tracks_p2": "verification_dipped_joint_p2.png",
+    "tracks_flat": "verification_wheel_flat_speed.png",
+}
 CONVERGENCE_DAF = "convergence_daf.csv"
 #: DAF of wheels 1 and 4 for each (dt, fine element size) of the refinement ladder
 CONVERGENCE_LADDER = "convergence_ladder.csv"
