@@ -189,7 +189,7 @@ def kernel_side_by_side(base_cache: str, steps: int, rounds: int) -> None:
     from hsrdyna.model.build import build_model
     from hsrdyna.solver.chunks import irregularity_chunk
     from hsrdyna.solver.equilibrium import static_equilibrium
-    from hsrdyna.solver.packing import pack_case
+    from hsrdyna.solver.packing import pack_case, pack_track
     from hsrdyna.solver.state import rest_state
 
     (path,) = glob.glob(f"{base_cache}/_hsrdyna_kernels-*.so")
@@ -203,6 +203,8 @@ def kernel_side_by_side(base_cache: str, steps: int, rounds: int) -> None:
     model = build_model(hsrdyna.load_config(ICE3, overrides=over), 300.0)
     static = static_equilibrium(model)
     packs = {k: pack_case(model, rest_state(model, static)) for k in kernels}
+    # the base packs the one-sided factor (it has no two-chain solve): the same matrix
+    packs["base"].fac = pack_track(model.track, packs["base"].a, twisted=False)[1]
     fields = ("rail", "veh", "wheel", "iwheel", "out", "obs", "par", "ictl")
 
     def call(who: str, step: int, m: int, eta: np.ndarray) -> float:

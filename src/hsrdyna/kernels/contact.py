@@ -548,6 +548,29 @@ def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, co
     return True
 
 
+#: a train's wheel pair whose track coupling is below this fraction of a wheel's own
+#: flexibility counts as uncoupled through the track (about 9 m apart on the default discrete
+#: track at dt = 5e-5 s; the coupling through the car's suspension stays)
+FAR_PAIR = 1e-30
+
+
+@njit(cache=True, _nrt=False)
+def _far_pair(dofs, cols, o4, i, j):
+    """True if the sixteen track entries of wheel pair (i, j) (wheel j's columns, set
+    ``o4 // 4``, at wheel i's element DOFs) are all at most :data:`FAR_PAIR` times the
+    largest of wheel j's own four: the pair's track coupling is then dropped, a change far
+    below round-off (the inverse decays exponentially along the rail)."""
+    scale = 0.0
+    for cc in range(4):
+        scale = max(scale, abs(cols[j, o4 + cc, dofs[j, cc]]))
+    small = FAR_PAIR * scale
+    for c in range(4):
+        for cc in range(4):
+            if abs(cols[j, o4 + cc, dofs[i, c]]) > small:
+                return False
+    return True
+
+
 @njit(cache=True, _nrt=False)
 def flexibility(N, dofs, cols, vmat, iwheel, G):
     """Phase 4a (:func:`contact_flexibility`; shared by the cases of a batch): the
@@ -561,9 +584,10 @@ def flexibility(N, dofs, cols, vmat, iwheel, G):
             for j in range(i, nw):
                 o4 = 4 * iwheel[IW_SLOT, j]
                 g_ = 0.0
-                for c in range(4):
-                    for cc in range(4):
-                        g_ += N[i, c] * cols[j, o4 + cc, dofs[i, c]] * N[j, cc]
+                if not _far_pair(dofs, cols, o4, i, j):
+                    for c in range(4):
+                        for cc in range(4):
+                            g_ += N[i, c] * cols[j, o4 + cc, dofs[i, c]] * N[j, cc]
                 if iwheel[IW_CAR, j] == ci:
                     g_ += vmat[V_INVERSE, ci, li, iwheel[IW_DOF, j]]
                 G[i, j] = g_
@@ -587,16 +611,14 @@ def flexibility(N, dofs, cols, vmat, iwheel, G):
 def _flexibility_block(dofs, cols, iwheel, i, j, Q, qzero):
     """Fill ``Q[i, j, 4 c + cc] = cols[j, 4 s_j + cc, dofs[i, c]]`` (the track's inverse at
     wheel i's element DOFs for wheel j's unit loads) and ``qzero[i, j]`` (1: all sixteen are
-    zero: wheels far apart, the columns underflowed)."""
+    below :data:`FAR_PAIR` times the largest of wheel j's own entries: wheels far apart,
+    where the inverse has decayed by 30 orders of magnitude; their track coupling is dropped,
+    a change far below round-off)."""
     o4 = 4 * iwheel[IW_SLOT, j]
-    z = 1
     for c in range(4):
         for cc in range(4):
-            x = cols[j, o4 + cc, dofs[i, c]]
-            Q[i, j, 4 * c + cc] = x
-            if x != 0.0:
-                z = 0
-    qzero[i, j] = z
+            Q[i, j, 4 * c + cc] = cols[j, o4 + cc, dofs[i, c]]
+    qzero[i, j] = 1 if _far_pair(dofs, cols, o4, i, j) else 0
 
 
 @njit(cache=True, _nrt=False)

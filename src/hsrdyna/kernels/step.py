@@ -115,6 +115,7 @@ from hsrdyna.kernels.contact import (
     trial_penetration,
 )
 from hsrdyna.kernels.record import observe, record
+from hsrdyna.kernels.twisted import correct_twisted5
 
 __all__ = ["advance", "reinject", "reinject_beam"]
 
@@ -344,7 +345,14 @@ def correct(
     for j in range(nw):
         for c in range(4):
             W[j, c] = f[j] * N[j, c]
-    if par[P_CORRECTOR] != 0.0 and fac.shape[1] == 11:  # discrete track: solve and update
+    if par[P_CORRECTOR] != 0.0 and fac.shape[1] == 12:  # the twisted factor: two chains
+        for i in range(n):
+            b[i] = 0.0
+        for j in range(nw):
+            for c in range(4):
+                b[dofs[j, c]] += W[j, c]
+        correct_twisted5(par, fac, b, ustar, u, v, a, corr)
+    elif par[P_CORRECTOR] != 0.0 and fac.shape[1] == 11:  # discrete track: solve and update
         j0 = n  # fused (banded.correct_solve5), the forward sweep from the first loaded row
         for j in range(nw):
             for c in range(4):

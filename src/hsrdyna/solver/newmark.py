@@ -134,7 +134,7 @@ def integrate(
         if step in snaps:
             snapshots.append(snapshot(model, step, par[abi.P_ORIGIN], offsets, rail[0], ridx))
         if step in repack:  # the window's track changes at the next step's shift
-            bands, fac = swap_track(model, repack[step], a, iwheel)
+            bands, fac = swap_track(model, repack[step], a, iwheel, fac.shape[1] == 12)
     k_out = int(ictl[abi.I_OUT_N]) + first
     assert k_out == n_out, (k_out, n_out)
     if sink is not None:  # the histories went to the sink

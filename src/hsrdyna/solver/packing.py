@@ -35,6 +35,7 @@ from hsrdyna.physics.track import (
 )
 from hsrdyna.physics.vehicle import WHEEL_DOFS
 from hsrdyna.solver.state import NewmarkConstants, State
+from hsrdyna.solver.twisted import TWIST_BW, twisted_factor
 
 __all__ = [
     "PackedCase",
@@ -258,7 +259,8 @@ def pack_case(
     offsets = model.mesh.offsets
     rail_dof = layout.rail_dof
     carry = carry_map(layout, offsets, sv.reinjection_interval)
-    bands, fac = pack_track(tr, a)
+    # a train on discrete track: the two-chain solve (the window is long, the solve its cost)
+    bands, fac = pack_track(tr, a, twisted=use_solve)
     repack = track_segments(model, initial.origin) if model.layout is not None else {}
     vmat = np.ascontiguousarray(
         np.stack(
@@ -346,10 +348,17 @@ def pack_case(
     )
 
 
-def pack_track(tr: TrackMatrices, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The kernel's ``bands`` (M, C by diagonals) and ``fac`` of one set of track matrices."""
+def pack_track(
+    tr: TrackMatrices, a: np.ndarray, twisted: bool = False
+) -> tuple[np.ndarray, np.ndarray]:
+    """The kernel's ``bands`` (M, C by diagonals) and ``fac`` of one set of track matrices;
+    ``twisted``: the two-chain factor (:func:`hsrdyna.solver.twisted.twisted_factor`) where
+    the matrix has half-bandwidth 5 (discrete track), else the one-sided Cholesky factor."""
     bands = np.stack([band_diagonals(tr.M), band_diagonals(tr.C)])
-    return bands, _factor(tr.K + a[0] * tr.M + a[1] * tr.C)
+    ab = tr.K + a[0] * tr.M + a[1] * tr.C
+    if twisted and ab.shape[0] - 1 == TWIST_BW:
+        return bands, twisted_factor(ab)
+    return bands, _factor(ab)
 
 
 def track_segments(model: Model, origin: float) -> dict[int, float]:
