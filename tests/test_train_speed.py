@@ -24,7 +24,7 @@ from hsrdyna.model.build import build_model
 from hsrdyna.model.limits import UnresolvedInputWarning
 from hsrdyna.solver.equilibrium import static_equilibrium
 from hsrdyna.solver.newmark import integrate
-from hsrdyna.solver.packing import pack_case
+from hsrdyna.solver.packing import pack_case, pack_track
 from hsrdyna.solver.state import rest_state
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -70,8 +70,9 @@ def test_one_pass_predictor_is_the_masked_one_bitwise(packed):
 
 
 def test_fused_correction_is_solve_then_update_bitwise(packed):
-    _, pk = packed
-    fac, par = pk.fac, pk.par
+    model, pk = packed
+    par = pk.par
+    fac = pack_track(model.track, pk.a)[1]  # the one-sided factor (a single car's solve)
     n = fac.shape[0]
     rng = np.random.default_rng(2)
     b = np.zeros(n)

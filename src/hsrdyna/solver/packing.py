@@ -204,14 +204,19 @@ class PackedCase:
 
 
 def pack_case(
-    model: Model, initial: State, corrector: str = "auto", out_rows: int | None = None
+    model: Model,
+    initial: State,
+    corrector: str = "auto",
+    out_rows: int | None = None,
+    twisted: bool | None = None,
 ) -> PackedCase:
     """Pack a case and its initial state into the kernel's arrays (docs/kernel.md).
 
     ``out_rows``: rows of the output blocks ``out`` and ``obs`` (the recorded samples), all
     ``n_out`` of the run when None; fewer for a driver that hands them on call by call
     (:func:`hsrdyna.solver.newmark.integrate` with a ``sink``). Row 0 holds the initial
-    state either way."""
+    state either way. ``twisted``: the track factor's form (:func:`pack_track`; None: the
+    two-chain one with the corrector ``"solve"``, i.e. a train, on discrete track)."""
     train = model.train
     cfg = model.config
     sv = cfg.solver
@@ -260,7 +265,7 @@ def pack_case(
     rail_dof = layout.rail_dof
     carry = carry_map(layout, offsets, sv.reinjection_interval)
     # a train on discrete track: the two-chain solve (the window is long, the solve its cost)
-    bands, fac = pack_track(tr, a, twisted=use_solve)
+    bands, fac = pack_track(tr, a, twisted=use_solve if twisted is None else twisted)
     repack = track_segments(model, initial.origin) if model.layout is not None else {}
     vmat = np.ascontiguousarray(
         np.stack(
