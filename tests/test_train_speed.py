@@ -65,6 +65,9 @@ def test_one_pass_predictor_is_the_masked_one_bitwise(packed):
     kb.band_predictor_masked(Md, Cd, cmask, p_pad, c_pad, old)
     kb.band_predictor11(Md, Cd, p_pad, c_pad, new)
     assert np.array_equal(old, new)
+    sym = np.empty(n)
+    kb.band_predictor11_sym(Md, Cd, p_pad, c_pad, sym)  # the upper diagonals only
+    assert np.array_equal(old, sym)
     cmask[0] = 1  # another pattern: not this path
     assert not kb.is_band5_pad_mask(Md, cmask)
 

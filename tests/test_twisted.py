@@ -119,6 +119,6 @@ def test_run_differs_from_the_one_sided_solve_by_round_off():
     a, b = (integrate(model, twisted=twisted) for twisted in (True, False))
     P0 = model.vehicle.static_wheel_load
     assert np.max(np.abs(a.contact_force - b.contact_force)) < 1e-9 * P0
-    scale = np.max(np.abs(b.rail_displacement_at_wheel))
-    assert np.max(np.abs(a.rail_displacement_at_wheel - b.rail_displacement_at_wheel)) < 1e-9 * scale
+    ra, rb = a.rail_displacement_at_wheel, b.rail_displacement_at_wheel
+    assert np.max(np.abs(ra - rb)) < 1e-9 * np.max(np.abs(rb))
     assert not np.array_equal(a.contact_force, b.contact_force)  # the two solves did differ

@@ -26,6 +26,7 @@ __all__ = [
     "band_predictor7_sym",
     "is_band5_pad_mask",
     "band_predictor11",
+    "band_predictor11_sym",
     "correct_solve5",
 ]
 
@@ -298,6 +299,54 @@ def band_predictor11(Md, Cd, p_pad, c_pad, y):
         r += m9[i] * p_pad[i + 9]
         r += m10[i] * p_pad[i + 10]
         y[i] = r
+
+
+@njit(cache=True, _nrt=False)
+def band_predictor11_sym(Md, Cd, p_pad, c_pad, y):
+    """:func:`band_predictor11` reading only the upper diagonals of M and C (``Md[5 + d]``,
+    ``d = 0..5``; C on ``Cd[5..7]``): a lower diagonal of a symmetric matrix is its upper one
+    shifted, ``Md[5 - d][i] = Md[5 + d][i - d]`` (:func:`hsrdyna.solver.packing.band_diagonals`
+    stores exactly that), so the same values enter in the same order (the same result,
+    bitwise) from 9 streams of the matrices instead of 16. The first five rows, where
+    ``i - d < 0``, keep the plain form."""
+    n = y.shape[0]
+    m5 = Md[5]
+    m6 = Md[6]
+    m7 = Md[7]
+    m8 = Md[8]
+    m9 = Md[9]
+    m10 = Md[10]
+    c5 = Cd[5]
+    c6 = Cd[6]
+    c7 = Cd[7]
+    for i in range(min(5, n)):
+        r = 0.0
+        r += Md[0, i] * p_pad[i]
+        r += Md[1, i] * p_pad[i + 1]
+        r += Md[2, i] * p_pad[i + 2]
+        r += Md[3, i] * p_pad[i + 3] + Cd[3, i] * c_pad[i + 3]
+        r += Md[4, i] * p_pad[i + 4] + Cd[4, i] * c_pad[i + 4]
+        r += m5[i] * p_pad[i + 5] + c5[i] * c_pad[i + 5]
+        r += m6[i] * p_pad[i + 6] + c6[i] * c_pad[i + 6]
+        r += m7[i] * p_pad[i + 7] + c7[i] * c_pad[i + 7]
+        r += m8[i] * p_pad[i + 8]
+        r += m9[i] * p_pad[i + 9]
+        r += m10[i] * p_pad[i + 10]
+        y[i] = r
+    for j in range(n - 5):  # row i = j + 5
+        r = 0.0
+        r += m10[j] * p_pad[j + 5]
+        r += m9[j + 1] * p_pad[j + 6]
+        r += m8[j + 2] * p_pad[j + 7]
+        r += m7[j + 3] * p_pad[j + 8] + c7[j + 3] * c_pad[j + 8]
+        r += m6[j + 4] * p_pad[j + 9] + c6[j + 4] * c_pad[j + 9]
+        r += m5[j + 5] * p_pad[j + 10] + c5[j + 5] * c_pad[j + 10]
+        r += m6[j + 5] * p_pad[j + 11] + c6[j + 5] * c_pad[j + 11]
+        r += m7[j + 5] * p_pad[j + 12] + c7[j + 5] * c_pad[j + 12]
+        r += m8[j + 5] * p_pad[j + 13]
+        r += m9[j + 5] * p_pad[j + 14]
+        r += m10[j + 5] * p_pad[j + 15]
+        y[j + 5] = r
 
 
 @njit(cache=True, _nrt=False)

@@ -555,15 +555,15 @@ FAR_PAIR = 1e-30
 
 
 @njit(cache=True, _nrt=False)
-def _far_pair(dofs, cols, o4, i, j):
+def _far_pair(dofs, cols, o4, i, j, ratio=FAR_PAIR):
     """True if the sixteen track entries of wheel pair (i, j) (wheel j's columns, set
-    ``o4 // 4``, at wheel i's element DOFs) are all at most :data:`FAR_PAIR` times the
-    largest of wheel j's own four: the pair's track coupling is then dropped, a change far
+    ``o4 // 4``, at wheel i's element DOFs) are all at most ``ratio`` (:data:`FAR_PAIR`) times
+    the largest of wheel j's own four: the pair's track coupling is then dropped, a change far
     below round-off (the inverse decays exponentially along the rail)."""
     scale = 0.0
     for cc in range(4):
         scale = max(scale, abs(cols[j, o4 + cc, dofs[j, cc]]))
-    small = FAR_PAIR * scale
+    small = ratio * scale
     for c in range(4):
         for cc in range(4):
             if abs(cols[j, o4 + cc, dofs[i, c]]) > small:
@@ -619,6 +619,8 @@ def _flexibility_block(dofs, cols, iwheel, i, j, Q, qzero):
         for cc in range(4):
             Q[i, j, 4 * c + cc] = cols[j, o4 + cc, dofs[i, c]]
     qzero[i, j] = 1 if _far_pair(dofs, cols, o4, i, j) else 0
+    if qzero[i, j] == 1 and _far_pair(dofs, cols, o4, i, j, FAR_PAIR * FAR_PAIR):
+        qzero[i, j] = 2  # so far apart that one element more cannot bring it near
 
 
 @njit(cache=True, _nrt=False)
@@ -632,16 +634,19 @@ def flexibility_cached(N, dofs, cols, vmat, iwheel, Q, qzero, qkey, G):
     (nw + 1) / 2 scattered reads of a 30 MB store), the others are read contiguously. A pair
     whose sixteen entries are all zero (wheels of cars far apart, the columns underflowed)
     gets ``G = 0`` at once: the sum of its zero products is +0.0. The caller starts ``qkey``
-    at -1 whenever ``cols`` may have changed otherwise (a new kernel call)."""
+    at -1 and ``qzero`` at 0 whenever ``cols`` may have changed otherwise (a new kernel
+    call)."""
     nw = iwheel.shape[1]
     for w in range(nw):
         if qkey[0, w] != iwheel[IW_COLS, w] or qkey[1, w] != iwheel[IW_SLOT, w]:
             qkey[0, w] = iwheel[IW_COLS, w]
             qkey[1, w] = iwheel[IW_SLOT, w]
-            for j in range(w, nw):
-                _flexibility_block(dofs, cols, iwheel, w, j, Q, qzero)
+            for j in range(w, nw):  # pairs 1e-60 apart (qzero 2) stay apart: the wheels
+                if qzero[w, j] != 2:  # keep their distances
+                    _flexibility_block(dofs, cols, iwheel, w, j, Q, qzero)
             for i in range(w):
-                _flexibility_block(dofs, cols, iwheel, i, w, Q, qzero)
+                if qzero[i, w] != 2:
+                    _flexibility_block(dofs, cols, iwheel, i, w, Q, qzero)
     for i in range(nw):
         ci = iwheel[IW_CAR, i]
         li = iwheel[IW_DOF, i]

@@ -92,7 +92,7 @@ from hsrdyna.kernels.abi import (
 from hsrdyna.kernels.banded import (
     band_predictor,
     band_predictor7_sym,
-    band_predictor11,
+    band_predictor11_sym,
     band_predictor_masked,
     band_product,
     band_product7,
@@ -258,8 +258,8 @@ def predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs):
             band_predictor7_sym(Md, Cd, p_pad, c_pad, rhs)
         elif bw == 3:
             band_predictor(Md, Cd, p_pad, c_pad, rhs)
-        elif is_band5_pad_mask(Md, cmask):  # discrete track: one pass, the same sums
-            band_predictor11(Md, Cd, p_pad, c_pad, rhs)
+        elif is_band5_pad_mask(Md, cmask):  # discrete track: one pass, upper diagonals
+            band_predictor11_sym(Md, Cd, p_pad, c_pad, rhs)
         else:
             band_predictor_masked(Md, Cd, cmask, p_pad, c_pad, rhs)
 
@@ -531,7 +531,7 @@ def advance(
         fprev[j] = wheel[W_FORCE, j]
     pguess = np.zeros(points.shape[1], dtype=np.int64)
     Q = np.empty((nw, nw, 16))  # trains: the column entries of each wheel pair
-    qzero = np.empty((nw, nw), dtype=np.int64)
+    qzero = np.zeros((nw, nw), dtype=np.int64)
     qkey = np.full((2, nw), -1, dtype=np.int64)  # gathered anew in every call
     N1 = np.empty((1, 4))
     ncar = vmat.shape[1]

@@ -125,7 +125,8 @@ def twisted_solve5(fac, b, x):
         w2 = w1
         w1 = xk
         k += 1
-    for k in range(k, n):  # the bottom block's extra row
+    for kk in range(2 * p + 5, n):  # the bottom block's extra row
+        k = kk
         xk = x[k] * fac[k, 0] - fac[k, 10] * w5 - fac[k, 9] * w4 - fac[k, 8] * w3
         xk -= fac[k, 7] * w2
         xk -= fac[k, 6] * w1
@@ -197,7 +198,8 @@ def correct_twisted5(par, fac, b, ustar, u, v, a, x):
         w2 = w1
         w1 = xk
         k += 1
-    for k in range(k, n):
+    for kk in range(2 * p + 5, n):
+        k = kk
         xk = x[k] * fac[k, 0] - fac[k, 10] * w5 - fac[k, 9] * w4 - fac[k, 8] * w3
         xk -= fac[k, 7] * w2
         xk -= fac[k, 6] * w1

@@ -123,9 +123,11 @@ def twisted_solve(tw: np.ndarray, b: np.ndarray) -> np.ndarray:
         x[j] = b[j] * tw[j, 0] - sum(tw[j, k] * x[j - k] for k in range(1, m + 1) if j >= k)
     for i in range(n - 1, p + m - 1, -1):  # bottom, upwards
         x[i] = b[i] * tw[i, 0] - sum(tw[i, k] * x[i + k] for k in range(1, m + 1) if i + k < n)
-    g = b[p : p + m] - tw[n : n + m, :m].T @ x[p - m : p] - tw[n + m : n + 2 * m, :m].T @ x[
-        p + m : p + 2 * m
-    ]
+    g = (
+        b[p : p + m]
+        - tw[n : n + m, :m].T @ x[p - m : p]
+        - tw[n + m : n + 2 * m, :m].T @ x[p + m : p + 2 * m]
+    )
     x[p : p + m] = tw[n + 2 * m : n + 3 * m, :m] @ g
     for i in range(p - 1, -1, -1):
         x[i] = x[i] * tw[i, 0] - sum(tw[i, m + k] * x[i + k] for k in range(1, m + 1))
