@@ -59,6 +59,7 @@ from hsrdyna.kernels.abi import (
     O_RAIL,
     OK,
     OUT_OF_MESH,
+    P_CORRECTOR,
     P_DT,
     P_EI,
     P_HERTZ,
@@ -76,6 +77,7 @@ from hsrdyna.kernels.abi import (
 from hsrdyna.kernels.banded import band_solve, nonzero_diagonals
 from hsrdyna.kernels.contact import (
     add_in_element_compliance,
+    column_supports,
     flexibility,
     locate_contacts,
     solve_contact,
@@ -352,6 +354,9 @@ def advance_cases(
     nwork = np.empty((6, nw))
     nJ = np.empty((nw, nw))
     nA = np.empty((nw, nw))
+    supp = np.zeros((2, nw, cols.shape[1] // 4), dtype=np.int64)  # trains: column supports
+    stag = np.full((nw, cols.shape[1] // 4), -2, dtype=np.int64)
+    supported = par[P_CORRECTOR] != 0.0 and fac.shape[1] == 12
     npt = points.shape[1]
     pguess = np.zeros((B, npt), dtype=np.int64)
     N1 = np.empty((1, 4))
@@ -399,6 +404,8 @@ def advance_cases(
             ictl[I_REINJECTIONS] += 1
         if not locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel0, iwheel, N, dofs, cols):
             return OUT_OF_MESH
+        if supported:
+            column_supports(iwheel, cols, supp, stag)
         predict_all(
             par,
             Md,
@@ -480,6 +487,7 @@ def advance_cases(
                 fac,
                 dofs,
                 bload,
+                supp,
             )
             if not wheels_finite(fb, iwheel, qb, nq):
                 note_failure(par, ictl, t, res, xc, it)

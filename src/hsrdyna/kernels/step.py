@@ -103,6 +103,7 @@ from hsrdyna.kernels.banded import (
 )
 from hsrdyna.kernels.contact import (
     add_in_element_compliance,
+    column_supports,
     contact_flexibility,
     element_dofs,
     flexibility_cached,
@@ -115,7 +116,6 @@ from hsrdyna.kernels.contact import (
     trial_penetration,
 )
 from hsrdyna.kernels.record import observe, record
-from hsrdyna.kernels.twisted import correct_twisted5
 
 __all__ = ["advance", "reinject", "reinject_beam"]
 
@@ -325,7 +325,7 @@ def predict(
 
 @njit(cache=True, _nrt=False)
 def correct(
-    par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr, fac, dofs, b
+    par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr, fac, dofs, b, supp
 ):
     """Phase 5: the states at t + dt with the contact forces ``f``, then the Newmark
     velocities and accelerations.
@@ -345,13 +345,30 @@ def correct(
     for j in range(nw):
         for c in range(4):
             W[j, c] = f[j] * N[j, c]
-    if par[P_CORRECTOR] != 0.0 and fac.shape[1] == 12:  # the twisted factor: two chains
-        for i in range(n):
-            b[i] = 0.0
+    if par[P_CORRECTOR] != 0.0 and fac.shape[1] == 12:  # a train on discrete track:
+        for i in range(n):  # the cached columns over their support (supp), wheel by wheel
+            corr[i] = 0.0
         for j in range(nw):
-            for c in range(4):
-                b[dofs[j, c]] += W[j, c]
-        correct_twisted5(par, fac, b, ustar, u, v, a, corr)
+            sl = iwheel[IW_SLOT, j]
+            lo = supp[0, j, sl]
+            hi = supp[1, j, sl]
+            w0 = W[j, 0]
+            w1 = W[j, 1]
+            w2 = W[j, 2]
+            w3 = W[j, 3]
+            c0 = cols[j, 4 * sl, lo:hi]  # views: a loop from 0 vectorises
+            c1 = cols[j, 4 * sl + 1, lo:hi]
+            c2 = cols[j, 4 * sl + 2, lo:hi]
+            c3 = cols[j, 4 * sl + 3, lo:hi]
+            cs = corr[lo:hi]
+            for i in range(hi - lo):
+                cs[i] += (w0 * c0[i] + w1 * c1[i]) + (w2 * c2[i] + w3 * c3[i])
+        for i in range(n):
+            unew = ustar[i] - corr[i]
+            anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
+            v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
+            a[i] = anew
+            u[i] = unew
     elif par[P_CORRECTOR] != 0.0 and fac.shape[1] == 11:  # discrete track: solve and update
         j0 = n  # fused (banded.correct_solve5), the forward sweep from the first loaded row
         for j in range(nw):
@@ -530,6 +547,9 @@ def advance(
     for j in range(nw):
         fprev[j] = wheel[W_FORCE, j]
     pguess = np.zeros(points.shape[1], dtype=np.int64)
+    supp = np.zeros((2, nw, cols.shape[1] // 4), dtype=np.int64)  # trains: column supports
+    stag = np.full((nw, cols.shape[1] // 4), -2, dtype=np.int64)
+    supported = par[P_CORRECTOR] != 0.0 and fac.shape[1] == 12
     Q = np.empty((nw, nw, 16))  # trains: the column entries of each wheel pair
     qzero = np.zeros((nw, nw), dtype=np.int64)
     qkey = np.full((2, nw), -1, dtype=np.int64)  # gathered anew in every call
@@ -564,6 +584,8 @@ def advance(
             shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel)
         if not locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
             return OUT_OF_MESH
+        if supported:
+            column_supports(iwheel, cols, supp, stag)
         predict(
             par,
             Md,
@@ -639,6 +661,7 @@ def advance(
             fac,
             dofs,
             bload,
+            supp,
         )
         if not wheels_finite(f, iwheel, q, nq):
             note_failure(par, ictl, t, res, xc, it)
