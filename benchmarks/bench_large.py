@@ -229,10 +229,14 @@ def kernel_side_by_side(base_cache: str, steps: int, rounds: int) -> None:
         step += steps
     tb, tt = np.array(times["base"]), np.array(times["this"])
     same = all(np.array_equal(getattr(packs["base"], f), getattr(packs["this"], f)) for f in fields)
+    P0 = model.vehicle.static_wheel_load
+    k = int(packs["this"].ictl[abi.I_OUT_N])
+    dforce = np.max(np.abs(packs["base"].out[abi.O_FORCE, :k] - packs["this"].out[abi.O_FORCE, :k]))
     print(
         f"kernel alone (discrete ICE3, {rounds} x {steps} steps from step 3000): base "
         f"{np.median(tb):.1f} us/step, this {np.median(tt):.1f} us/step (CPU): "
-        f"{np.median(tt / tb):.3f}x (median of the per-round ratios); bitwise equal: {same}"
+        f"{np.median(tt / tb):.3f}x (median of the per-round ratios); bitwise equal: {same}; "
+        f"largest contact-force difference {dforce / P0:.2e} P0"
     )
 
 

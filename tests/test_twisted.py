@@ -17,6 +17,7 @@ from scipy.linalg import solveh_banded
 
 import hsrdyna
 from hsrdyna.kernels import abi
+from hsrdyna.kernels import contact as kc
 from hsrdyna.kernels import twisted as kt
 from hsrdyna.kernels.banded import band_solve
 from hsrdyna.model.build import build_model
@@ -91,26 +92,6 @@ def test_twisted_factor_refuses_other_bandwidths():
         twisted_factor(_random_spd(12, 0))
 
 
-def test_fused_twisted_correction_is_solve_then_update_bitwise():
-    model = _train()
-    pk = pack_case(model, rest_state(model, static_equilibrium(model)))
-    fac, par = pk.fac, pk.par
-    n = pk.rail.shape[1]
-    rng = np.random.default_rng(2)
-    b = np.zeros(n)
-    b[rng.integers(0, n, 40)] = rng.standard_normal(40)
-    ustar, u, v, a = (rng.standard_normal(n) * s for s in (1e-3, 1e-3, 1e-2, 1.0))
-    x = np.empty(n)
-    kt.twisted_solve5(fac, b, x)
-    dt, gamma, a0, a2, a3 = par[abi.P_DT], par[abi.P_GAMMA], *par[[abi.P_A0, 4, 5]]
-    unew = ustar - x
-    anew = a0 * (unew - u) - a2 * v - a3 * a
-    vnew = v + dt * ((1.0 - gamma) * a + gamma * anew)
-    u2, v2, a2_ = u.copy(), v.copy(), a.copy()
-    kt.correct_twisted5(par, fac, b, ustar, u2, v2, a2_, np.empty(n))
-    assert np.array_equal(u2, unew) and np.array_equal(v2, vnew) and np.array_equal(a2_, anew)
-
-
 def test_run_differs_from_the_one_sided_solve_by_round_off():
     """A three-car train over 40 m on discrete track, integrated with the twisted factor and
     with the one-sided one: contact forces within 1e-9 P0 (issue 24's bound), the rail within
@@ -122,3 +103,93 @@ def test_run_differs_from_the_one_sided_solve_by_round_off():
     ra, rb = a.rail_displacement_at_wheel, b.rail_displacement_at_wheel
     assert np.max(np.abs(ra - rb)) < 1e-9 * np.max(np.abs(rb))
     assert not np.array_equal(a.contact_force, b.contact_force)  # the two solves did differ
+
+
+@pytest.fixture(scope="module")
+def running_train():
+    """A two-car train on discrete track after 600 kernel steps: its column store filled."""
+    from hsrdyna.kernels import loader
+    from hsrdyna.solver.chunks import irregularity_chunk
+
+    model = _train()
+    pk = pack_case(model, rest_state(model, static_equilibrium(model)))
+    pk.ictl[abi.I_N_STEPS] = 600
+    pk.ictl[abi.I_STEP0] = 0
+    eta = irregularity_chunk(model, 0, 600, pk.x0)
+    status = loader.load_kernels().advance(
+        *(pk.ictl, pk.par, pk.offsets, pk.rail_dof, pk.carry, pk.bands, pk.fac, pk.vmat),
+        *(pk.vload, eta, pk.rail, pk.veh, pk.wheel, pk.iwheel, pk.cols, pk.out, pk.points),
+        pk.obs,
+    )
+    assert status == abi.OK
+    return model, pk
+
+
+def test_column_supports_hold_every_entry_above_the_threshold(running_train):
+    """Outside its support every entry of a cached column is at most COLUMN_SUPPORT of its
+    peak, and the supports are short (the inverse decays): the correction summed over them
+    equals the full sum to 1e-18 of its largest value."""
+    _, pk = running_train
+    nw, ncol, n = pk.cols.shape
+    supp = np.zeros((2, nw, ncol // 4), dtype=np.int64)
+    stag = np.full((nw, ncol // 4), -2, dtype=np.int64)
+    kc.column_supports(pk.iwheel, pk.cols, supp, stag)
+    rng = np.random.default_rng(5)
+    full = np.zeros(n)
+    cut = np.zeros(n)
+    for j in range(nw):
+        s = pk.iwheel[abi.IW_SLOT, j]
+        lo, hi = supp[:, j, s]
+        assert 0 < hi - lo < n // 4  # about 12 m of a 60 m window
+        for c in range(4):
+            col = pk.cols[j, 4 * s + c]
+            outside = np.r_[col[:lo], col[hi:]]
+            assert np.all(np.abs(outside) <= kc.COLUMN_SUPPORT * np.max(np.abs(col)))
+            w = rng.standard_normal() * 1e5
+            full += w * col
+            cut[lo:hi] += w * col[lo:hi]
+    assert np.max(np.abs(cut - full)) <= 1e-18 * np.max(np.abs(full))
+
+
+def test_far_pairs_drop_only_negligible_coupling(running_train):
+    """The train's flexibility with far pairs dropped (kernels.contact.flexibility) against the
+    full sum over every pair (numpy): what is dropped is below 1e-25 of the largest entry,
+    some pairs (the other car's far bogie) were dropped, and the rest agrees to round-off."""
+    _, pk = running_train
+    nw = pk.cols.shape[0]
+    N = np.empty((nw, 4))
+    dofs = np.empty((nw, 4), dtype=np.int64)
+    ok = kc.locate_contacts(
+        pk.par,
+        pk.par[abi.P_SPEED] * 600 * pk.par[abi.P_DT],
+        0.0,
+        pk.par[abi.P_ORIGIN] + pk.offsets,
+        pk.rail_dof,
+        pk.fac,
+        pk.wheel,
+        pk.iwheel,
+        N,
+        dofs,
+        pk.cols,
+    )
+    assert ok
+    G = np.empty((nw, nw))
+    kc.flexibility(N, dofs, pk.cols, pk.vmat, pk.iwheel, G)
+    full = np.empty((nw, nw))
+    far = 0
+    for i in range(nw):
+        for j in range(nw):
+            sj = 4 * pk.iwheel[abi.IW_SLOT, j]
+            cols_j = pk.cols[j, sj : sj + 4][:, dofs[i]]  # (cc, c)
+            full[i, j] = N[i] @ cols_j.T @ N[j]
+            if pk.iwheel[abi.IW_CAR, i] == pk.iwheel[abi.IW_CAR, j]:
+                full[i, j] += pk.vmat[
+                    2, pk.iwheel[abi.IW_CAR, i], pk.iwheel[abi.IW_DOF, i], pk.iwheel[abi.IW_DOF, j]
+                ]
+            far += i < j and G[i, j] == 0.0 and full[i, j] != 0.0
+    assert far > 0
+    full = 0.5 * (full + full.T)
+    big = np.max(np.abs(full))
+    dropped = (G == 0.0) & (full != 0.0)
+    assert np.max(np.abs(full[dropped])) <= 1e-25 * big  # what the far pairs leave out
+    assert np.max(np.abs(G - full)) <= 1e-14 * big  # the rest: round-off of the sum order

@@ -343,7 +343,7 @@ def advance_cases(
     bload = np.empty(n)
     flat = rail.reshape((rail.shape[0] * B, n))  # the window shift: every field of every case
     work = np.empty((rail.shape[0] * B, n))
-    rv = np.empty(nv)
+    rv = np.empty(nv + 2 * vmat.shape[2])
     qstar = np.empty((B, nv))
     N = np.empty((nw, 4))
     dofs = np.empty((nw, 4), dtype=np.int64)

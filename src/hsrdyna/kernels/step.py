@@ -267,7 +267,7 @@ def predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs):
 @njit(cache=True, _nrt=False)
 def vehicle_predictor(par, vmat, vload, q, qd, qdd, rv, qstar):
     """Phase 3c (:func:`predict`): the vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by
-    car."""
+    car (``rv``: nv + 2 nq entries, the last 2 nq scratch for a car's p and c)."""
     a0 = par[P_A0]
     a1 = par[P_A0 + 1]
     a2 = par[P_A0 + 2]
@@ -275,17 +275,17 @@ def vehicle_predictor(par, vmat, vload, q, qd, qdd, rv, qstar):
     a4 = par[P_A0 + 4]
     a5 = par[P_A0 + 5]
     nq = vmat.shape[2]
+    nv = q.shape[0]
     for car in range(vmat.shape[1]):
         o = car * nq
+        for jj in range(nq):  # the predictors p, c of the car's DOFs, once (rv[nv:]: scratch)
+            rv[nv + jj] = a0 * q[o + jj] + a2 * qd[o + jj] + a3 * qdd[o + jj]
+            rv[nv + nq + jj] = a1 * q[o + jj] + a4 * qd[o + jj] + a5 * qdd[o + jj]
         for i in range(nq):
             s_ = vload[o + i]
             for jj in range(nq):
-                s_ += vmat[V_MASS, car, i, jj] * (
-                    a0 * q[o + jj] + a2 * qd[o + jj] + a3 * qdd[o + jj]
-                )
-                s_ += vmat[V_DAMPING, car, i, jj] * (
-                    a1 * q[o + jj] + a4 * qd[o + jj] + a5 * qdd[o + jj]
-                )
+                s_ += vmat[V_MASS, car, i, jj] * rv[nv + jj]
+                s_ += vmat[V_DAMPING, car, i, jj] * rv[nv + nq + jj]
             rv[o + i] = s_
         for i in range(nq):
             s_ = 0.0
@@ -531,7 +531,7 @@ def advance(
     ustar = np.empty(n)
     corr = np.empty(n)
     work = np.empty((rail.shape[0], n))
-    rv = np.empty(nv)
+    rv = np.empty(nv + 2 * nq)
     qstar = np.empty(nv)
     N = np.empty((nw, 4))
     dofs = np.empty((nw, 4), dtype=np.int64)

@@ -15,9 +15,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from hsrdyna.kernels.abi import P_A0, P_DT, P_GAMMA
-
-__all__ = ["correct_twisted5", "twisted_solve5"]
+__all__ = ["twisted_solve5"]
 
 
 @njit(cache=True, _nrt=False, inline="always")
@@ -131,80 +129,6 @@ def twisted_solve5(fac, b, x):
         xk -= fac[k, 7] * w2
         xk -= fac[k, 6] * w1
         x[k] = xk
-        w5 = w4
-        w4 = w3
-        w3 = w2
-        w2 = w1
-        w1 = xk
-
-
-@njit(cache=True, _nrt=False, inline="always")
-def _update(i, xi, ustar, u, v, a, a0, a2, a3, dt, gamma):
-    """Row i of the rail's Newmark update with the contact correction ``xi``."""
-    unew = ustar[i] - xi
-    anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
-    v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
-    a[i] = anew
-    u[i] = unew
-
-
-@njit(cache=True, _nrt=False)
-def correct_twisted5(par, fac, b, ustar, u, v, a, x):
-    """The rail's Newmark correction of the discrete track with the twisted factor: ``x =
-    A⁻¹ b`` (``b``: the assembled contact load) by :func:`twisted_solve5`, with the update
-    ``u = u* - x``, ``a = a0 (u - u_old) - a2 v - a3 a``, ``v = v + dt ((1 - γ) a_old + γ a)``
-    of each row done inside the backward sweeps (``par``: the kernel's parameters)."""
-    n = b.shape[0]
-    dt = par[P_DT]
-    gamma = par[P_GAMMA]
-    a0 = par[P_A0]
-    a2 = par[P_A0 + 2]
-    a3 = par[P_A0 + 3]
-    p = int(fac[n + 15, 0])
-    _forward(fac, b, x, n, p)
-    _middle(fac, b, x, n, p)
-    for c in range(5):
-        _update(p + c, x[p + c], ustar, u, v, a, a0, a2, a3, dt, gamma)
-    x1 = x[p]
-    x2 = x[p + 1]
-    x3 = x[p + 2]
-    x4 = x[p + 3]
-    x5 = x[p + 4]
-    w1 = x[p + 4]
-    w2 = x[p + 3]
-    w3 = x[p + 2]
-    w4 = x[p + 1]
-    w5 = x[p]
-    k = p + 5
-    for i in range(p - 1, -1, -1):
-        xi = x[i] * fac[i, 0] - fac[i, 10] * x5 - fac[i, 9] * x4 - fac[i, 8] * x3
-        xk = x[k] * fac[k, 0] - fac[k, 10] * w5 - fac[k, 9] * w4 - fac[k, 8] * w3
-        xi -= fac[i, 7] * x2
-        xk -= fac[k, 7] * w2
-        xi -= fac[i, 6] * x1
-        xk -= fac[k, 6] * w1
-        x[i] = xi
-        x[k] = xk
-        _update(i, xi, ustar, u, v, a, a0, a2, a3, dt, gamma)
-        _update(k, xk, ustar, u, v, a, a0, a2, a3, dt, gamma)
-        x5 = x4
-        x4 = x3
-        x3 = x2
-        x2 = x1
-        x1 = xi
-        w5 = w4
-        w4 = w3
-        w3 = w2
-        w2 = w1
-        w1 = xk
-        k += 1
-    for kk in range(2 * p + 5, n):
-        k = kk
-        xk = x[k] * fac[k, 0] - fac[k, 10] * w5 - fac[k, 9] * w4 - fac[k, 8] * w3
-        xk -= fac[k, 7] * w2
-        xk -= fac[k, 6] * w1
-        x[k] = xk
-        _update(k, xk, ustar, u, v, a, a0, a2, a3, dt, gamma)
         w5 = w4
         w4 = w3
         w3 = w2

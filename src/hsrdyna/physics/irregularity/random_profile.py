@@ -131,6 +131,9 @@ def _check_seed(seed: object) -> int:
     return int(seed)
 
 
+#: points per block of :meth:`RandomProfile.__call__` (16 k points: 128 kB an array)
+EVAL_BLOCK = 16384
+
 @dataclass(frozen=True)
 class RandomProfile:
     """A random rail profile ``eta(x)`` [m] by the contract's generator (see the module).
@@ -289,9 +292,20 @@ class RandomProfile:
         return np.where(inside, p, 0.0)
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
-        """eta(x) [m] at track positions x [m] (any shape); zero outside the zone."""
+        """eta(x) [m] at track positions x [m] (any shape); zero outside the zone.
+
+        Evaluated in blocks of :data:`EVAL_BLOCK` points, so that the temporaries of the
+        element-wise formula stay in the core's cache (the same operations on each point:
+        the same values, about twice as fast on a long run's chunk)."""
         x = np.asarray(x, dtype=float)
-        return self.untapered(x) * self.taper_weight(x - float(self.start))
+        flat = x.ravel()
+        if flat.size <= EVAL_BLOCK:
+            return self.untapered(x) * self.taper_weight(x - float(self.start))
+        out = np.empty(flat.size)
+        for i in range(0, flat.size, EVAL_BLOCK):
+            xb = flat[i : i + EVAL_BLOCK]
+            out[i : i + EVAL_BLOCK] = self.untapered(xb) * self.taper_weight(xb - float(self.start))
+        return out.reshape(x.shape)
 
     def exact(self, x: np.ndarray, taper: bool = True) -> np.ndarray:
         """eta(x) [m] by the direct sum over the harmonics (chunked: bounded memory; slow)."""
