@@ -185,6 +185,7 @@ def test_corrector_for_more_wheels_keeps_the_four_wheel_result(extra):
             np.zeros((n, 7)),
             np.zeros((nw, 4), dtype=np.int64),
             np.empty(n),
+            np.zeros((2, nw, 1), dtype=np.int64),  # column supports (trains on discrete track)
         )
         results.append((rail, veh))
     assert np.array_equal(results[0][0], results[1][0])

@@ -17,6 +17,7 @@ from scipy.linalg import solveh_banded
 
 import hsrdyna
 from hsrdyna.kernels import abi
+from hsrdyna.kernels import columns as kcol
 from hsrdyna.kernels import contact as kc
 from hsrdyna.kernels import twisted as kt
 from hsrdyna.kernels.banded import band_solve
@@ -133,7 +134,7 @@ def test_column_supports_hold_every_entry_above_the_threshold(running_train):
     nw, ncol, n = pk.cols.shape
     supp = np.zeros((2, nw, ncol // 4), dtype=np.int64)
     stag = np.full((nw, ncol // 4), -2, dtype=np.int64)
-    kc.column_supports(pk.iwheel, pk.cols, supp, stag)
+    kcol.column_supports(pk.iwheel, pk.cols, supp, stag)
     rng = np.random.default_rng(5)
     full = np.zeros(n)
     cut = np.zeros(n)
@@ -144,7 +145,7 @@ def test_column_supports_hold_every_entry_above_the_threshold(running_train):
         for c in range(4):
             col = pk.cols[j, 4 * s + c]
             outside = np.r_[col[:lo], col[hi:]]
-            assert np.all(np.abs(outside) <= kc.COLUMN_SUPPORT * np.max(np.abs(col)))
+            assert np.all(np.abs(outside) <= kcol.COLUMN_SUPPORT * np.max(np.abs(col)))
             w = rng.standard_normal() * 1e5
             full += w * col
             cut[lo:hi] += w * col[lo:hi]

@@ -75,9 +75,9 @@ from hsrdyna.kernels.abi import (
     W_FPREV,
 )
 from hsrdyna.kernels.banded import band_solve, nonzero_diagonals
+from hsrdyna.kernels.columns import column_supports
 from hsrdyna.kernels.contact import (
     add_in_element_compliance,
-    column_supports,
     flexibility,
     locate_contacts,
     solve_contact,

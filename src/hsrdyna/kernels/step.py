@@ -101,9 +101,9 @@ from hsrdyna.kernels.banded import (
     is_band5_pad_mask,
     nonzero_diagonals,
 )
+from hsrdyna.kernels.columns import column_supports
 from hsrdyna.kernels.contact import (
     add_in_element_compliance,
-    column_supports,
     contact_flexibility,
     element_dofs,
     flexibility_cached,

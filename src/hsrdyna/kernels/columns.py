@@ -1,0 +1,56 @@
+"""The supports of a train's cached inverse columns (numba): where each column of the
+column store (:func:`hsrdyna.kernels.contact.locate_contacts`) is not negligible.
+
+The inverse of the effective track matrix ``K + a0 M + a1 C`` decays exponentially away from
+its diagonal (the mass term ``a0 M`` dominates at the time steps a contact model needs), so a
+column ``A⁻¹ e_k`` is negligible a few metres from row k. The rail correction of a train on
+discrete track (:func:`hsrdyna.kernels.step.correct`) sums the columns over these supports
+only.
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+from hsrdyna.kernels.abi import IW_SLOT, N_WHEEL_I
+
+__all__ = ["COLUMN_SUPPORT", "column_supports"]
+
+#: a cached inverse column's support: the rows where it exceeds this fraction of its
+#: largest entry (the inverse decays exponentially along the rail; about 6 m each side on the
+#: default discrete track at dt = 5e-5 s). Outside it the column is treated as zero.
+COLUMN_SUPPORT = 1e-20
+
+
+@njit(cache=True, _nrt=False)
+def column_supports(iwheel, cols, supp, stag):
+    """The support ``supp[0, j, s] .. supp[1, j, s]`` (rows lo .. hi-1) of the four cached
+    columns of set s of wheel j: the rows where one of them exceeds :data:`COLUMN_SUPPORT`
+    times its largest entry; computed for the set each wheel now uses when it is new to this
+    kernel call (``stag[j, s]``: the element tag it was computed for; the caller starts it at
+    -2)."""
+    n = cols.shape[2]
+    for j in range(iwheel.shape[1]):
+        s = iwheel[IW_SLOT, j]
+        tag = iwheel[N_WHEEL_I + s, j]
+        if stag[j, s] == tag:
+            continue
+        stag[j, s] = tag
+        lo_s = n
+        hi_s = 0
+        for c in range(4):
+            col = cols[j, 4 * s + c]
+            big = 0.0
+            for i in range(n):
+                big = max(big, abs(col[i]))
+            small = COLUMN_SUPPORT * big
+            lo = 0
+            while lo < n and abs(col[lo]) <= small:
+                lo += 1
+            hi = n
+            while hi > lo and abs(col[hi - 1]) <= small:
+                hi -= 1
+            lo_s = min(lo_s, lo)
+            hi_s = max(hi_s, hi)
+        supp[0, j, s] = lo_s
+        supp[1, j, s] = max(hi_s, lo_s)
