@@ -12,7 +12,10 @@ from hsrdyna.kernels import batch as kernels_batch
 from hsrdyna.kernels import loader as backend
 from hsrdyna.model.build import build_model
 from hsrdyna.solver.batch import batch_groups, integrate_batch, integrate_many
+from hsrdyna.solver.equilibrium import static_equilibrium
 from hsrdyna.solver.newmark import integrate
+from hsrdyna.solver.packing import pack_case
+from hsrdyna.solver.state import rest_state
 
 FIELDS = (
     "contact_force",
@@ -150,3 +153,26 @@ def test_batch_across_track_sections_equals_one_at_a_time_bitwise(cfg):
     batch = integrate_batch(models)
     for b, m in zip(batch, models, strict=True):
         assert_bitwise(b, integrate(m))
+
+
+def test_batch_of_a_train_on_discrete_track_equals_one_at_a_time_bitwise(cfg):
+    # the train's two-chain solve and column-support correction (docs/kernel.md) in both
+    # kernels, across a track section whose matrices the driver swaps
+    sections = [{"start": 40.0, "end": 200.0, "sleepers": {"pad_stiffness": 2.6e8}}]
+    c = short(
+        cfg,
+        **{
+            "train.cars": 2,
+            "track.support": "discrete",
+            "track.mesh.fine_element_size": 0.3,
+            "solver.reinjection_interval": 1.2,
+            "track.sections": sections,
+            "irregularity.rough_start": 45.0,
+        },
+    )
+    models = [build_model(c, 300, wl, 1.0) for wl in (0.9, 1.8)]
+    pk = pack_case(models[0], rest_state(models[0], static_equilibrium(models[0])))
+    assert pk.fac.shape[1] == 12 and pk.repack  # the twisted factor, a section swap
+    batch = integrate_batch(models, chunk_steps=2500)
+    for b, m in zip(batch, models, strict=True):
+        assert_bitwise(b, integrate(m, chunk_steps=2500))
