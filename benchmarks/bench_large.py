@@ -189,7 +189,7 @@ def kernel_side_by_side(base_cache: str, steps: int, rounds: int) -> None:
     from hsrdyna.model.build import build_model
     from hsrdyna.solver.chunks import irregularity_chunk
     from hsrdyna.solver.equilibrium import static_equilibrium
-    from hsrdyna.solver.packing import pack_case
+    from hsrdyna.solver.packing import pack_case, pack_track
     from hsrdyna.solver.state import rest_state
 
     (path,) = glob.glob(f"{base_cache}/_hsrdyna_kernels-*.so")
@@ -203,6 +203,8 @@ def kernel_side_by_side(base_cache: str, steps: int, rounds: int) -> None:
     model = build_model(hsrdyna.load_config(ICE3, overrides=over), 300.0)
     static = static_equilibrium(model)
     packs = {k: pack_case(model, rest_state(model, static)) for k in kernels}
+    # the base packs the one-sided factor (it has no two-chain solve): the same matrix
+    packs["base"].fac = pack_track(model.track, packs["base"].a, twisted=False)[1]
     fields = ("rail", "veh", "wheel", "iwheel", "out", "obs", "par", "ictl")
 
     def call(who: str, step: int, m: int, eta: np.ndarray) -> float:
@@ -227,10 +229,14 @@ def kernel_side_by_side(base_cache: str, steps: int, rounds: int) -> None:
         step += steps
     tb, tt = np.array(times["base"]), np.array(times["this"])
     same = all(np.array_equal(getattr(packs["base"], f), getattr(packs["this"], f)) for f in fields)
+    P0 = model.vehicle.static_wheel_load
+    k = int(packs["this"].ictl[abi.I_OUT_N])
+    dforce = np.max(np.abs(packs["base"].out[abi.O_FORCE, :k] - packs["this"].out[abi.O_FORCE, :k]))
     print(
         f"kernel alone (discrete ICE3, {rounds} x {steps} steps from step 3000): base "
         f"{np.median(tb):.1f} us/step, this {np.median(tt):.1f} us/step (CPU): "
-        f"{np.median(tt / tb):.3f}x (median of the per-round ratios); bitwise equal: {same}"
+        f"{np.median(tt / tb):.3f}x (median of the per-round ratios); bitwise equal: {same}; "
+        f"largest contact-force difference {dforce / P0:.2e} P0"
     )
 
 

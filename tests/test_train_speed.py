@@ -24,7 +24,7 @@ from hsrdyna.model.build import build_model
 from hsrdyna.model.limits import UnresolvedInputWarning
 from hsrdyna.solver.equilibrium import static_equilibrium
 from hsrdyna.solver.newmark import integrate
-from hsrdyna.solver.packing import pack_case
+from hsrdyna.solver.packing import pack_case, pack_track
 from hsrdyna.solver.state import rest_state
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -65,13 +65,17 @@ def test_one_pass_predictor_is_the_masked_one_bitwise(packed):
     kb.band_predictor_masked(Md, Cd, cmask, p_pad, c_pad, old)
     kb.band_predictor11(Md, Cd, p_pad, c_pad, new)
     assert np.array_equal(old, new)
+    sym = np.empty(n)
+    kb.band_predictor11_sym(Md, Cd, p_pad, c_pad, sym)  # the upper diagonals only
+    assert np.array_equal(old, sym)
     cmask[0] = 1  # another pattern: not this path
     assert not kb.is_band5_pad_mask(Md, cmask)
 
 
 def test_fused_correction_is_solve_then_update_bitwise(packed):
-    _, pk = packed
-    fac, par = pk.fac, pk.par
+    model, pk = packed
+    par = pk.par
+    fac = pack_track(model.track, pk.a)[1]  # the one-sided factor (a single car's solve)
     n = fac.shape[0]
     rng = np.random.default_rng(2)
     b = np.zeros(n)

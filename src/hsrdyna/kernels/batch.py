@@ -59,6 +59,7 @@ from hsrdyna.kernels.abi import (
     O_RAIL,
     OK,
     OUT_OF_MESH,
+    P_CORRECTOR,
     P_DT,
     P_EI,
     P_HERTZ,
@@ -74,6 +75,7 @@ from hsrdyna.kernels.abi import (
     W_FPREV,
 )
 from hsrdyna.kernels.banded import band_solve, nonzero_diagonals
+from hsrdyna.kernels.columns import column_supports
 from hsrdyna.kernels.contact import (
     add_in_element_compliance,
     flexibility,
@@ -341,7 +343,7 @@ def advance_cases(
     bload = np.empty(n)
     flat = rail.reshape((rail.shape[0] * B, n))  # the window shift: every field of every case
     work = np.empty((rail.shape[0] * B, n))
-    rv = np.empty(nv)
+    rv = np.empty(nv + 2 * vmat.shape[2])
     qstar = np.empty((B, nv))
     N = np.empty((nw, 4))
     dofs = np.empty((nw, 4), dtype=np.int64)
@@ -352,6 +354,9 @@ def advance_cases(
     nwork = np.empty((6, nw))
     nJ = np.empty((nw, nw))
     nA = np.empty((nw, nw))
+    supp = np.zeros((2, nw, cols.shape[1] // 4), dtype=np.int64)  # trains: column supports
+    stag = np.full((nw, cols.shape[1] // 4), -2, dtype=np.int64)
+    supported = par[P_CORRECTOR] != 0.0 and fac.shape[1] == 12
     npt = points.shape[1]
     pguess = np.zeros((B, npt), dtype=np.int64)
     N1 = np.empty((1, 4))
@@ -399,6 +404,8 @@ def advance_cases(
             ictl[I_REINJECTIONS] += 1
         if not locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel0, iwheel, N, dofs, cols):
             return OUT_OF_MESH
+        if supported:
+            column_supports(iwheel, cols, supp, stag)
         predict_all(
             par,
             Md,
@@ -480,6 +487,7 @@ def advance_cases(
                 fac,
                 dofs,
                 bload,
+                supp,
             )
             if not wheels_finite(fb, iwheel, qb, nq):
                 note_failure(par, ictl, t, res, xc, it)

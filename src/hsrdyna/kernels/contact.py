@@ -548,6 +548,29 @@ def locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, co
     return True
 
 
+#: a train's wheel pair whose track coupling is below this fraction of a wheel's own
+#: flexibility counts as uncoupled through the track (about 9 m apart on the default discrete
+#: track at dt = 5e-5 s; the coupling through the car's suspension stays)
+FAR_PAIR = 1e-30
+
+
+@njit(cache=True, _nrt=False)
+def _far_pair(dofs, cols, o4, i, j, ratio=FAR_PAIR):
+    """True if the sixteen track entries of wheel pair (i, j) (wheel j's columns, set
+    ``o4 // 4``, at wheel i's element DOFs) are all at most ``ratio`` (:data:`FAR_PAIR`) times
+    the largest of wheel j's own four: the pair's track coupling is then dropped, a change far
+    below round-off (the inverse decays exponentially along the rail)."""
+    scale = 0.0
+    for cc in range(4):
+        scale = max(scale, abs(cols[j, o4 + cc, dofs[j, cc]]))
+    small = ratio * scale
+    for c in range(4):
+        for cc in range(4):
+            if abs(cols[j, o4 + cc, dofs[i, c]]) > small:
+                return False
+    return True
+
+
 @njit(cache=True, _nrt=False)
 def flexibility(N, dofs, cols, vmat, iwheel, G):
     """Phase 4a (:func:`contact_flexibility`; shared by the cases of a batch): the
@@ -561,9 +584,10 @@ def flexibility(N, dofs, cols, vmat, iwheel, G):
             for j in range(i, nw):
                 o4 = 4 * iwheel[IW_SLOT, j]
                 g_ = 0.0
-                for c in range(4):
-                    for cc in range(4):
-                        g_ += N[i, c] * cols[j, o4 + cc, dofs[i, c]] * N[j, cc]
+                if not _far_pair(dofs, cols, o4, i, j):
+                    for c in range(4):
+                        for cc in range(4):
+                            g_ += N[i, c] * cols[j, o4 + cc, dofs[i, c]] * N[j, cc]
                 if iwheel[IW_CAR, j] == ci:
                     g_ += vmat[V_INVERSE, ci, li, iwheel[IW_DOF, j]]
                 G[i, j] = g_
@@ -587,16 +611,16 @@ def flexibility(N, dofs, cols, vmat, iwheel, G):
 def _flexibility_block(dofs, cols, iwheel, i, j, Q, qzero):
     """Fill ``Q[i, j, 4 c + cc] = cols[j, 4 s_j + cc, dofs[i, c]]`` (the track's inverse at
     wheel i's element DOFs for wheel j's unit loads) and ``qzero[i, j]`` (1: all sixteen are
-    zero: wheels far apart, the columns underflowed)."""
+    below :data:`FAR_PAIR` times the largest of wheel j's own entries: wheels far apart,
+    where the inverse has decayed by 30 orders of magnitude; their track coupling is dropped,
+    a change far below round-off)."""
     o4 = 4 * iwheel[IW_SLOT, j]
-    z = 1
     for c in range(4):
         for cc in range(4):
-            x = cols[j, o4 + cc, dofs[i, c]]
-            Q[i, j, 4 * c + cc] = x
-            if x != 0.0:
-                z = 0
-    qzero[i, j] = z
+            Q[i, j, 4 * c + cc] = cols[j, o4 + cc, dofs[i, c]]
+    qzero[i, j] = 1 if _far_pair(dofs, cols, o4, i, j) else 0
+    if qzero[i, j] == 1 and _far_pair(dofs, cols, o4, i, j, FAR_PAIR * FAR_PAIR):
+        qzero[i, j] = 2  # so far apart that one element more cannot bring it near
 
 
 @njit(cache=True, _nrt=False)
@@ -610,16 +634,19 @@ def flexibility_cached(N, dofs, cols, vmat, iwheel, Q, qzero, qkey, G):
     (nw + 1) / 2 scattered reads of a 30 MB store), the others are read contiguously. A pair
     whose sixteen entries are all zero (wheels of cars far apart, the columns underflowed)
     gets ``G = 0`` at once: the sum of its zero products is +0.0. The caller starts ``qkey``
-    at -1 whenever ``cols`` may have changed otherwise (a new kernel call)."""
+    at -1 and ``qzero`` at 0 whenever ``cols`` may have changed otherwise (a new kernel
+    call)."""
     nw = iwheel.shape[1]
     for w in range(nw):
         if qkey[0, w] != iwheel[IW_COLS, w] or qkey[1, w] != iwheel[IW_SLOT, w]:
             qkey[0, w] = iwheel[IW_COLS, w]
             qkey[1, w] = iwheel[IW_SLOT, w]
-            for j in range(w, nw):
-                _flexibility_block(dofs, cols, iwheel, w, j, Q, qzero)
+            for j in range(w, nw):  # pairs 1e-60 apart (qzero 2) stay apart: the wheels
+                if qzero[w, j] != 2:  # keep their distances
+                    _flexibility_block(dofs, cols, iwheel, w, j, Q, qzero)
             for i in range(w):
-                _flexibility_block(dofs, cols, iwheel, i, w, Q, qzero)
+                if qzero[i, w] != 2:
+                    _flexibility_block(dofs, cols, iwheel, i, w, Q, qzero)
     for i in range(nw):
         ci = iwheel[IW_CAR, i]
         li = iwheel[IW_DOF, i]

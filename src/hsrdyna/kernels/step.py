@@ -92,7 +92,7 @@ from hsrdyna.kernels.abi import (
 from hsrdyna.kernels.banded import (
     band_predictor,
     band_predictor7_sym,
-    band_predictor11,
+    band_predictor11_sym,
     band_predictor_masked,
     band_product,
     band_product7,
@@ -101,6 +101,7 @@ from hsrdyna.kernels.banded import (
     is_band5_pad_mask,
     nonzero_diagonals,
 )
+from hsrdyna.kernels.columns import column_supports
 from hsrdyna.kernels.contact import (
     add_in_element_compliance,
     contact_flexibility,
@@ -257,8 +258,8 @@ def predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs):
             band_predictor7_sym(Md, Cd, p_pad, c_pad, rhs)
         elif bw == 3:
             band_predictor(Md, Cd, p_pad, c_pad, rhs)
-        elif is_band5_pad_mask(Md, cmask):  # discrete track: one pass, the same sums
-            band_predictor11(Md, Cd, p_pad, c_pad, rhs)
+        elif is_band5_pad_mask(Md, cmask):  # discrete track: one pass, upper diagonals
+            band_predictor11_sym(Md, Cd, p_pad, c_pad, rhs)
         else:
             band_predictor_masked(Md, Cd, cmask, p_pad, c_pad, rhs)
 
@@ -266,7 +267,7 @@ def predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs):
 @njit(cache=True, _nrt=False)
 def vehicle_predictor(par, vmat, vload, q, qd, qdd, rv, qstar):
     """Phase 3c (:func:`predict`): the vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by
-    car."""
+    car (``rv``: nv + 2 nq entries, the last 2 nq scratch for a car's p and c)."""
     a0 = par[P_A0]
     a1 = par[P_A0 + 1]
     a2 = par[P_A0 + 2]
@@ -274,17 +275,17 @@ def vehicle_predictor(par, vmat, vload, q, qd, qdd, rv, qstar):
     a4 = par[P_A0 + 4]
     a5 = par[P_A0 + 5]
     nq = vmat.shape[2]
+    nv = q.shape[0]
     for car in range(vmat.shape[1]):
         o = car * nq
+        for jj in range(nq):  # the predictors p, c of the car's DOFs, once (rv[nv:]: scratch)
+            rv[nv + jj] = a0 * q[o + jj] + a2 * qd[o + jj] + a3 * qdd[o + jj]
+            rv[nv + nq + jj] = a1 * q[o + jj] + a4 * qd[o + jj] + a5 * qdd[o + jj]
         for i in range(nq):
             s_ = vload[o + i]
             for jj in range(nq):
-                s_ += vmat[V_MASS, car, i, jj] * (
-                    a0 * q[o + jj] + a2 * qd[o + jj] + a3 * qdd[o + jj]
-                )
-                s_ += vmat[V_DAMPING, car, i, jj] * (
-                    a1 * q[o + jj] + a4 * qd[o + jj] + a5 * qdd[o + jj]
-                )
+                s_ += vmat[V_MASS, car, i, jj] * rv[nv + jj]
+                s_ += vmat[V_DAMPING, car, i, jj] * rv[nv + nq + jj]
             rv[o + i] = s_
         for i in range(nq):
             s_ = 0.0
@@ -324,7 +325,7 @@ def predict(
 
 @njit(cache=True, _nrt=False)
 def correct(
-    par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr, fac, dofs, b
+    par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr, fac, dofs, b, supp
 ):
     """Phase 5: the states at t + dt with the contact forces ``f``, then the Newmark
     velocities and accelerations.
@@ -344,7 +345,31 @@ def correct(
     for j in range(nw):
         for c in range(4):
             W[j, c] = f[j] * N[j, c]
-    if par[P_CORRECTOR] != 0.0 and fac.shape[1] == 11:  # discrete track: solve and update
+    if par[P_CORRECTOR] != 0.0 and fac.shape[1] == 12:  # a train on discrete track:
+        for i in range(n):  # the cached columns over their support (supp), wheel by wheel
+            corr[i] = 0.0
+        for j in range(nw):
+            sl = iwheel[IW_SLOT, j]
+            lo = supp[0, j, sl]
+            hi = supp[1, j, sl]
+            w0 = W[j, 0]
+            w1 = W[j, 1]
+            w2 = W[j, 2]
+            w3 = W[j, 3]
+            c0 = cols[j, 4 * sl, lo:hi]  # views: a loop from 0 vectorises
+            c1 = cols[j, 4 * sl + 1, lo:hi]
+            c2 = cols[j, 4 * sl + 2, lo:hi]
+            c3 = cols[j, 4 * sl + 3, lo:hi]
+            cs = corr[lo:hi]
+            for i in range(hi - lo):
+                cs[i] += (w0 * c0[i] + w1 * c1[i]) + (w2 * c2[i] + w3 * c3[i])
+        for i in range(n):
+            unew = ustar[i] - corr[i]
+            anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
+            v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
+            a[i] = anew
+            u[i] = unew
+    elif par[P_CORRECTOR] != 0.0 and fac.shape[1] == 11:  # discrete track: solve and update
         j0 = n  # fused (banded.correct_solve5), the forward sweep from the first loaded row
         for j in range(nw):
             for c in range(4):
@@ -506,7 +531,7 @@ def advance(
     ustar = np.empty(n)
     corr = np.empty(n)
     work = np.empty((rail.shape[0], n))
-    rv = np.empty(nv)
+    rv = np.empty(nv + 2 * nq)
     qstar = np.empty(nv)
     N = np.empty((nw, 4))
     dofs = np.empty((nw, 4), dtype=np.int64)
@@ -522,8 +547,11 @@ def advance(
     for j in range(nw):
         fprev[j] = wheel[W_FORCE, j]
     pguess = np.zeros(points.shape[1], dtype=np.int64)
+    supp = np.zeros((2, nw, cols.shape[1] // 4), dtype=np.int64)  # trains: column supports
+    stag = np.full((nw, cols.shape[1] // 4), -2, dtype=np.int64)
+    supported = par[P_CORRECTOR] != 0.0 and fac.shape[1] == 12
     Q = np.empty((nw, nw, 16))  # trains: the column entries of each wheel pair
-    qzero = np.empty((nw, nw), dtype=np.int64)
+    qzero = np.zeros((nw, nw), dtype=np.int64)
     qkey = np.full((2, nw), -1, dtype=np.int64)  # gathered anew in every call
     N1 = np.empty((1, 4))
     ncar = vmat.shape[1]
@@ -556,6 +584,8 @@ def advance(
             shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel)
         if not locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
             return OUT_OF_MESH
+        if supported:
+            column_supports(iwheel, cols, supp, stag)
         predict(
             par,
             Md,
@@ -631,6 +661,7 @@ def advance(
             fac,
             dofs,
             bload,
+            supp,
         )
         if not wheels_finite(f, iwheel, q, nq):
             note_failure(par, ictl, t, res, xc, it)

@@ -35,6 +35,7 @@ from hsrdyna.physics.track import (
 )
 from hsrdyna.physics.vehicle import WHEEL_DOFS
 from hsrdyna.solver.state import NewmarkConstants, State
+from hsrdyna.solver.twisted import TWIST_BW, twisted_factor
 
 __all__ = [
     "PackedCase",
@@ -203,14 +204,19 @@ class PackedCase:
 
 
 def pack_case(
-    model: Model, initial: State, corrector: str = "auto", out_rows: int | None = None
+    model: Model,
+    initial: State,
+    corrector: str = "auto",
+    out_rows: int | None = None,
+    twisted: bool | None = None,
 ) -> PackedCase:
     """Pack a case and its initial state into the kernel's arrays (docs/kernel.md).
 
     ``out_rows``: rows of the output blocks ``out`` and ``obs`` (the recorded samples), all
     ``n_out`` of the run when None; fewer for a driver that hands them on call by call
     (:func:`hsrdyna.solver.newmark.integrate` with a ``sink``). Row 0 holds the initial
-    state either way."""
+    state either way. ``twisted``: the track factor's form (:func:`pack_track`; None: the
+    two-chain one with the corrector ``"solve"``, i.e. a train, on discrete track)."""
     train = model.train
     cfg = model.config
     sv = cfg.solver
@@ -258,7 +264,8 @@ def pack_case(
     offsets = model.mesh.offsets
     rail_dof = layout.rail_dof
     carry = carry_map(layout, offsets, sv.reinjection_interval)
-    bands, fac = pack_track(tr, a)
+    # a train on discrete track: the two-chain solve (the window is long, the solve its cost)
+    bands, fac = pack_track(tr, a, twisted=use_solve if twisted is None else twisted)
     repack = track_segments(model, initial.origin) if model.layout is not None else {}
     vmat = np.ascontiguousarray(
         np.stack(
@@ -346,10 +353,17 @@ def pack_case(
     )
 
 
-def pack_track(tr: TrackMatrices, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The kernel's ``bands`` (M, C by diagonals) and ``fac`` of one set of track matrices."""
+def pack_track(
+    tr: TrackMatrices, a: np.ndarray, twisted: bool = False
+) -> tuple[np.ndarray, np.ndarray]:
+    """The kernel's ``bands`` (M, C by diagonals) and ``fac`` of one set of track matrices;
+    ``twisted``: the two-chain factor (:func:`hsrdyna.solver.twisted.twisted_factor`) where
+    the matrix has half-bandwidth 5 (discrete track), else the one-sided Cholesky factor."""
     bands = np.stack([band_diagonals(tr.M), band_diagonals(tr.C)])
-    return bands, _factor(tr.K + a[0] * tr.M + a[1] * tr.C)
+    ab = tr.K + a[0] * tr.M + a[1] * tr.C
+    if twisted and ab.shape[0] - 1 == TWIST_BW:
+        return bands, twisted_factor(ab)
+    return bands, _factor(ab)
 
 
 def track_segments(model: Model, origin: float) -> dict[int, float]:
