@@ -17,6 +17,7 @@ from pathlib import Path
 
 __all__ = [
     "atomic_write",
+    "cache_root",
     "check_output_path",
     "check_not_an_input",
     "OutputWriteError",
@@ -156,6 +157,18 @@ def check_not_an_input(
 class OutputWriteError(OSError):
     """Writing a result file failed (a full disk, a vanished folder); nothing was left at the
     destination. The message names the file and the reason in one line."""
+
+
+def cache_root() -> Path:
+    """hsrdyna's cache folder: ``HSRDYNA_CACHE_DIR`` if set, else the user's cache folder
+    (``platformdirs.user_cache_dir("hsrdyna")``), as for the kernels' builds
+    (:func:`hsrdyna.kernels.loader.cache_dir`)."""
+    env = os.environ.get("HSRDYNA_CACHE_DIR")
+    if env:
+        return Path(env)
+    import platformdirs
+
+    return Path(platformdirs.user_cache_dir("hsrdyna", appauthor=False))
 
 
 def atomic_write(path: str | os.PathLike, write: Callable[[Path], object]) -> Path:

@@ -50,7 +50,7 @@ from hsrdyna.config.params import (
     VehicleParams,
     WheelFlatParams,
 )
-from hsrdyna.config.yamlio import _plain, dump_yaml, read_yaml
+from hsrdyna.config.yamlio import _plain, dump_yaml, read_yaml, read_yaml_file_cached
 from hsrdyna.errors import ConfigError, ConfigTypeError
 
 __all__ = [
@@ -202,8 +202,9 @@ _LIST_ITEM_TYPES: dict[str, Any] = {
 # --------------------------------------------------------------------------------------------
 @cache
 def schema() -> dict[str, Any]:
-    """The configuration JSON schema (parsed ``schema.yaml``)."""
-    return read_yaml(SCHEMA_PATH)
+    """The configuration JSON schema (parsed ``schema.yaml``; the parse is kept on disk
+    between processes, :func:`hsrdyna.config.yamlio.read_yaml_file_cached`)."""
+    return read_yaml_file_cached(SCHEMA_PATH)
 
 
 def _defaults(node: Mapping[str, Any]) -> Any:

@@ -18,7 +18,7 @@ from ruamel.yaml.error import YAMLError
 
 from hsrdyna.errors import ConfigError, ConfigTypeError
 
-__all__ = ["read_yaml", "dump_yaml"]
+__all__ = ["read_yaml", "read_yaml_file_cached", "dump_yaml"]
 
 
 # --------------------------------------------------------------------------------------------
@@ -138,6 +138,50 @@ def read_yaml(source: str | bytes | os.PathLike[str], *, name: str | None = None
 @lru_cache(maxsize=64)
 def _parse_yaml12(text: str) -> Any:
     return _yaml12().load(text)
+
+
+def read_yaml_file_cached(path: str | os.PathLike[str]) -> Any:
+    """:func:`read_yaml` of a file that rarely changes (the package's config schema), the
+    parse kept on disk between processes.
+
+    The pure-Python YAML 1.2 parser takes about 0.3 s for the schema, and every process that
+    loads a config needs it: the Snakemake start and each job of a study. The parsed data are
+    kept as a pickle in the user's cache folder (:func:`hsrdyna.fileio.cache_root`, folder
+    ``yaml``), named by the SHA-256 of the file's bytes, the ruamel.yaml version and the
+    Python version: a changed file, parser or Python is parsed again. A cache that cannot be
+    read or written is ignored (the file is parsed as by :func:`read_yaml`, with its errors).
+
+    Returns
+    -------
+    Any
+        A fresh copy of the file's data (the caller may change it).
+    """
+    import hashlib
+    import pickle
+    import sys
+
+    import ruamel.yaml
+
+    from hsrdyna.fileio import atomic_write, cache_root
+
+    path = Path(path)
+    try:
+        raw = path.read_bytes()
+    except OSError:
+        return read_yaml(path)  # its error names the file
+    h = hashlib.sha256(raw)
+    h.update(f"|ruamel.yaml {ruamel.yaml.__version__}|{sys.version}".encode())
+    cached = cache_root() / "yaml" / f"{path.stem}-{h.hexdigest()[:32]}.pickle"
+    try:
+        return pickle.loads(cached.read_bytes())
+    except Exception:  # noqa: BLE001 - no cache yet, or a damaged one: parse the file
+        pass
+    data = read_yaml(path)
+    try:
+        atomic_write(cached, lambda tmp: tmp.write_bytes(pickle.dumps(data, protocol=4)))
+    except Exception:  # noqa: BLE001 - a read-only cache costs time, not correctness
+        pass
+    return data
 
 
 def dump_yaml(data: Any) -> str:
