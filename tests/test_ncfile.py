@@ -145,3 +145,132 @@ def test_study_path_other_irregularity_kinds_and_fallback(tmp_path):
     assert contents_reason(contents) is None
     contents.attrs["flag"] = True
     assert "global attribute" in contents_reason(contents)
+
+
+def _both_paths(monkeypatch, write, tmp_path: Path) -> tuple[Path, Path]:
+    """The file ``write(path)`` writes through netCDF-C's calls directly (hsrdyna.outputs.
+    nclib) and through netCDF4-python."""
+    from hsrdyna.outputs import nclib
+
+    assert nclib.library() is not None  # the direct calls are what the study uses here
+    direct = write(tmp_path / "direct.nc")
+    monkeypatch.setattr(nclib, "library", lambda: None)
+    via_python = write(tmp_path / "netcdf4.nc")
+    monkeypatch.undo()
+    return direct, via_python
+
+
+def test_direct_calls_write_netcdf4_pythons_file_byte_for_byte(monkeypatch, tmp_path):
+    """The same netCDF-C calls in the same order: the same bytes, for a study case."""
+    from hsrdyna.model.build import build_model
+    from hsrdyna.outputs.dataset import write_case
+    from hsrdyna.solver.batch import integrate_batch
+
+    model = build_model(
+        hsrdyna.load_config(TINY), speed_kmh=300.0, wavelength_m=0.5, amplitude_mm=1
+    )
+    (run,) = integrate_batch([model])
+    direct, via_python = _both_paths(
+        monkeypatch, lambda p: (write_case(model, run, p), p)[1], tmp_path
+    )
+    assert direct.read_bytes() == via_python.read_bytes()
+    assert _describe(direct) == _describe(via_python)
+
+
+def test_direct_calls_attribute_types(monkeypatch, tmp_path):
+    """Attributes of every kind netCDF4-python writes its own way: ASCII text (NC_CHAR), other
+    text (NC_STRING), an empty text (one NUL), Python and numpy numbers, 1-D arrays; integer
+    and float32 variables; the same file both ways, and what xarray writes."""
+    from hsrdyna.outputs.ncfile import NcContents, NcVar, contents_reason, write_contents
+
+    attrs = {
+        "ascii": "plain text",
+        "unicode": "λ = 1 m, 300 km/h → ok",
+        "empty": "",
+        "int": 7,
+        "float": 0.25,
+        "i4": np.int32(-3),
+        "f4": np.float32(1.5),
+        "u1_array": np.array([0, 1], dtype=np.uint8),
+        "f8_array": np.array([1.0, 2.5]),
+    }
+    contents = NcContents(
+        data_vars={
+            "a": NcVar(("t", "k"), np.arange(6.0).reshape(3, 2), dict(attrs)),
+            "b": NcVar(("k",), np.array([1, 2], dtype=np.int16), {"units": "1"}),
+            "c": NcVar(("t",), np.linspace(0, 1, 3, dtype=np.float32), {}),
+        },
+        coords={
+            "t": NcVar(("t",), np.arange(3.0), {"units": "s"}),
+            "k_label": NcVar(("k",), np.array([10, 20]), {"long_name": "k"}),
+        },
+        attrs=dict(attrs),
+    )
+    assert contents_reason(contents) is None
+    direct, via_python = _both_paths(
+        monkeypatch, lambda p: (write_contents(contents, p), p)[1], tmp_path
+    )
+    assert direct.read_bytes() == via_python.read_bytes()
+    described = _describe(direct)
+    assert described == _describe(via_python)
+    assert described == _describe(_xarray_file(contents.to_dataset(), tmp_path / "xr.nc"))
+    with netCDF4.Dataset(direct) as nc:
+        assert nc.getncattr("unicode") == attrs["unicode"]
+        assert nc["a"].getncattr("coordinates") == "k_label"
+        assert nc["c"].dtype == np.float32 and np.isnan(nc["c"].getncattr("_FillValue"))
+
+
+def test_direct_calls_leave_to_netcdf4_python_what_they_do_not_encode(monkeypatch, tmp_path):
+    """A 0-d or empty variable, or text with a NUL: written by netCDF4-python (the direct
+    calls are not made), the file as before."""
+    from hsrdyna.outputs import nclib
+    from hsrdyna.outputs.ncfile import NcContents, NcVar, write_contents
+
+    def no_direct(*args):
+        raise AssertionError("the direct calls were used")
+
+    monkeypatch.setattr(nclib, "write_file", no_direct)
+    for k, (var, attrs) in enumerate(
+        [
+            (NcVar((), np.array(1.0), {}), {}),
+            (NcVar(("e",), np.zeros(0), {}), {}),
+            (NcVar(("x",), np.ones(2), {"note": "a\x00b"}), {}),
+        ]
+    ):
+        path = tmp_path / f"f{k}.nc"
+        write_contents(NcContents({"v": var}, {}, attrs), path)
+        with netCDF4.Dataset(path) as nc:
+            assert nc["v"].shape == var.data.shape
+    # a type netCDF4-python refuses is refused as before
+    with pytest.raises(TypeError, match="illegal data type for attribute"):
+        write_contents(
+            NcContents({"v": NcVar(("x",), np.ones(2), {})}, {}, {"f": np.float16(1)}),
+            tmp_path / "f16.nc",
+        )
+
+
+def test_direct_calls_fail_cleanly(monkeypatch, tmp_path):
+    """A failed netCDF-C call names itself and the variable; the atomic write leaves no file."""
+    from hsrdyna.model.build import build_model
+    from hsrdyna.outputs import nclib
+    from hsrdyna.outputs.dataset import write_case
+    from hsrdyna.solver.batch import integrate_batch
+
+    lib = nclib.library()
+
+    class Failing:
+        def __getattr__(self, name):
+            return getattr(lib, name)
+
+        @staticmethod
+        def nc_put_vara(ncid, varid, start, count, data):
+            return -33  # NC_EBADID
+
+    monkeypatch.setattr(nclib, "library", lambda: Failing())
+    model = build_model(
+        hsrdyna.load_config(TINY), speed_kmh=300.0, wavelength_m=0.5, amplitude_mm=1
+    )
+    (run,) = integrate_batch([model])
+    with pytest.raises(nclib.NcLibError, match=r"nc_put_vara\(contact_force\) failed .*error -33"):
+        write_case(model, run, tmp_path / "case.nc")
+    assert list(tmp_path.iterdir()) == []

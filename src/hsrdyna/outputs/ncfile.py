@@ -102,11 +102,15 @@ class NcContents:
 
 #: dtypes the direct writer handles (numbers only; xarray encodes the others)
 _KINDS = frozenset("fiu")
+#: attribute types written as they are (exactly these types, not subclasses such as bool)
+_PLAIN = frozenset({str, int, float, np.float64, np.int64})
 #: encoding keys the direct writer honours (``_FillValue`` only; anything else: xarray)
 _ENCODING_KEYS = frozenset({"_FillValue"})
 
 
 def _attr_ok(value) -> bool:
+    if type(value) in _PLAIN:  # the common case, first (a bool is not an int here)
+        return True
     if isinstance(value, str | int | float | np.integer | np.floating):
         return not isinstance(value, bool)
     if isinstance(value, np.ndarray):
@@ -239,14 +243,70 @@ def write_contents(contents: NcContents, path: str | Path) -> None:
 
 def _write(variables: list[tuple[str, NcVar]], coords: set, attrs: dict, path) -> None:
     """The writer: dimensions (in their order of first use), every variable and attribute,
-    then the values."""
-    import netCDF4
-
+    then the values; through netCDF-C's calls directly (:mod:`hsrdyna.outputs.nclib`) when
+    it can, else through netCDF4-python (the same calls, the same file)."""
     sizes: dict[str, int] = {}
     for _, var in variables:
         for dim, n in zip(var.dims, var.data.shape, strict=True):
             sizes.setdefault(dim, n)
     coordinates = _coordinates({name: var.dims for name, var in variables}, coords)
+    from hsrdyna.outputs import nclib
+
+    lib = nclib.library()
+    plan = _plan(variables, coordinates, attrs, sizes) if lib is not None else None
+    if plan is not None:
+        nclib.write_file(lib, path, *plan)
+        return
+    _write_netcdf4(variables, coordinates, attrs, sizes, path)
+
+
+def _plan(
+    variables: list[tuple[str, NcVar]], coordinates: dict[str, str], attrs: dict, sizes: dict
+) -> tuple | None:
+    """The dimensions, variables and global attributes of :func:`_write` encoded for
+    :func:`hsrdyna.outputs.nclib.write_file` (None: something only netCDF4-python writes,
+    e.g. a 0-d or empty variable, which it writes with ``__setitem__``)."""
+    from hsrdyna.outputs.nclib import NcDefinition, encode_attribute, nc_type
+
+    index = {dim: k for k, dim in enumerate(sizes)}
+    definitions = []
+    for name, var in variables:
+        data = var.data
+        xtype = nc_type(data.dtype)
+        if xtype is None or data.ndim == 0 or data.size == 0:
+            return None
+        fill = None
+        if data.dtype.kind == "f" and not var.no_fill:
+            fill = np.full(1, np.nan, dtype=data.dtype)  # xarray's default for a float variable
+        var_attrs = var.attrs
+        if name in coordinates:
+            var_attrs = {**var_attrs, "coordinates": coordinates[name]}
+        encoded = [encode_attribute(k, v) for k, v in var_attrs.items()]
+        if None in encoded:
+            return None
+        definitions.append(
+            NcDefinition(
+                name.encode("utf-8"),
+                xtype,
+                tuple(index[d] for d in var.dims),
+                fill,
+                encoded,
+                np.ascontiguousarray(data),
+            )
+        )
+    global_attrs = [encode_attribute(k, v) for k, v in attrs.items()]
+    if None in global_attrs:
+        return None
+    dims = [(dim.encode("utf-8"), size) for dim, size in sizes.items()]
+    return dims, definitions, global_attrs
+
+
+def _write_netcdf4(
+    variables: list[tuple[str, NcVar]], coordinates: dict[str, str], attrs: dict, sizes: dict, path
+) -> None:
+    """:func:`_write` through netCDF4-python."""
+    import netCDF4
+
     nc = netCDF4.Dataset(str(path), "w", format="NETCDF4")
     try:
         nc.set_fill_off()  # every value is written below
