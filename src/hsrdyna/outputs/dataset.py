@@ -137,10 +137,16 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
     return select_variables(ds, cfg.output.variables)
 
 
-def write_case(model: Model, run: RunResult, path: str | Path) -> np.ndarray:
+def write_case(
+    model: Model, run: RunResult, path: str | Path, records: list | None = None
+) -> np.ndarray:
     """``write_netcdf(to_dataset(model, run), path)``, the same file, and the case's DAF per
     wheel [1]; without receivers without building the Dataset (:func:`case_contents`,
     :func:`hsrdyna.outputs.ncfile.write_contents`: no xarray import in a study's solver job).
+
+    With ``records``, the file's record for the study table is appended to it right after the
+    file is written (:func:`hsrdyna.study.rows.record`: the table's values of the file, which
+    :func:`hsrdyna.study.rows.write_rows` keeps beside the case files).
     """
     contents = None
     if not model.source_x:
@@ -148,9 +154,36 @@ def write_case(model: Model, run: RunResult, path: str | Path) -> np.ndarray:
     if contents is None or contents_reason(contents) is not None:
         ds = to_dataset(model, run)  # receivers, or what only xarray writes
         write_netcdf(ds, path)
+        if records is not None:
+            values = {name: ds[name].values for name in _TABLE_VARIABLES if name in ds.variables}
+            _append_record(records, path, values, ds.attrs)
         return np.asarray(ds["daf"].values)
     atomic_write(path, lambda tmp: write_contents(contents, tmp))
+    if records is not None:
+        every = {**contents.data_vars, **contents.coords}
+        values = {name: every[name].data for name in _TABLE_VARIABLES if name in every}
+        _append_record(records, path, values, contents.attrs)
     return contents.data_vars["daf"].data
+
+
+#: the variables of a case file the study table reads (hsrdyna.study.rows.TABLE_VARIABLES)
+_TABLE_VARIABLES = (
+    "daf",
+    "max_contact_force",
+    "min_contact_force",
+    "static_wheel_load",
+    "contact_loss",
+    "wheel",
+)
+
+
+def _append_record(records: list, path, values: dict, attrs: dict) -> None:
+    from hsrdyna.study.rows import record
+
+    if len(values) == len(_TABLE_VARIABLES) and isinstance(attrs.get("config"), str):
+        rec = record(path, values, attrs, attrs["config"])
+        if rec is not None:
+            records.append(rec)
 
 
 def case_contents(model: Model, run: RunResult) -> NcContents:

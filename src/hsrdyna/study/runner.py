@@ -76,8 +76,6 @@ def run_cases(
         overwritten by a different one), before anything runs.
     """
     from hsrdyna.model.build import build_model
-    from hsrdyna.outputs.dataset import write_case
-    from hsrdyna.solver.batch import batch_groups, integrate_batch
 
     cases = list(cases)
     out_paths = [Path(p) for p in paths] if paths is not None else [c.path(results) for c in cases]
@@ -114,24 +112,14 @@ def run_cases(
     todo = [item for item in todo if item[2] not in done]
     # every case is checked by the model before anything is solved (ConfigError)
     models = [build_model(case.config(cfg), **case.kwargs) for _, case, _ in todo]
-    for group in batch_groups(models, max_size=_max_batch(models)):
-        start = time.perf_counter()
-        runs = integrate_batch([models[k] for k in group], chunk_steps=CHUNK_STEPS)
-        share = (time.perf_counter() - start) / len(group)
-        for k, run in zip(group, runs, strict=True):
-            i, case, path = todo[k]
-            if isinstance(run, SolverError):
-                if not keep_going:
-                    raise run
-                log.error("[%d/%d] %s: FAILED: %s", i, len(cases), case.label(), run)
-                failures.append(run)
-                continue
-            # write_netcdf(to_dataset(...)), without building the Dataset (no xarray import)
-            daf = ", ".join(f"{float(x):.4f}" for x in write_case(models[k], run, path))
-            log.info(
-                "[%d/%d] %s: DAF %s, %.2f s -> %s", i, len(cases), case.label(), daf, share, path
-            )
-            written.append(path)
+    # the study table's values of each file written (hsrdyna.study.rows), kept beside them
+    records: list = []
+    try:
+        _solve(models, todo, len(cases), keep_going, written, failures, records)
+    finally:
+        from hsrdyna.study.rows import write_rows
+
+        write_rows(records)
     if failures:
         log.error(
             "%d of %d cases failed; the %d others are written",
@@ -141,6 +129,31 @@ def run_cases(
         )
         raise failures[0]
     return written
+
+
+def _solve(models, todo, n_cases: int, keep_going: bool, written, failures, records) -> None:
+    """The batched solves of :func:`run_cases` and their files (``written``, ``failures``
+    and ``records`` filled in)."""
+    from hsrdyna.outputs.dataset import write_case
+    from hsrdyna.solver.batch import batch_groups, integrate_batch
+
+    for group in batch_groups(models, max_size=_max_batch(models)):
+        start = time.perf_counter()
+        runs = integrate_batch([models[k] for k in group], chunk_steps=CHUNK_STEPS)
+        share = (time.perf_counter() - start) / len(group)
+        for k, run in zip(group, runs, strict=True):
+            i, case, path = todo[k]
+            if isinstance(run, SolverError):
+                if not keep_going:
+                    raise run
+                log.error("[%d/%d] %s: FAILED: %s", i, n_cases, case.label(), run)
+                failures.append(run)
+                continue
+            # write_netcdf(to_dataset(...)), without building the Dataset (no xarray import)
+            daf = write_case(models[k], run, path, records)
+            daf = ", ".join(f"{float(x):.4f}" for x in daf)
+            log.info("[%d/%d] %s: DAF %s, %.2f s -> %s", i, n_cases, case.label(), daf, share, path)
+            written.append(path)
 
 
 #: memory for the arrays of one batched kernel call that grow with its cases: the recorded

@@ -12,6 +12,9 @@ table traces back to its study.
 Before reading, the table step checks that every case file belongs to the study
 (:func:`hsrdyna.study.membership.check_case_file`): a file computed with other physics, or a
 damaged one, is refused by name and nothing is written, so the old table stays.
+
+The values of a case file come from the record its solver job kept of it
+(:mod:`hsrdyna.study.rows`) while the file is still the one written then, else from the file.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ import numpy as np
 from hsrdyna.fileio import atomic_write, remove_stale_temporaries
 from hsrdyna.study.cases import AXES, Case, parse_case_path
 from hsrdyna.study.membership import CaseFileError, check_case_file, expected_config_text
+from hsrdyna.study.rows import read_rows
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -229,7 +233,9 @@ def daf_table(paths: Iterable[str | Path]) -> pd.DataFrame:
     """
     import pandas as pd
 
-    return _table(pd, [(path, _read_case(path)) for path in paths])
+    paths = list(paths)
+    kept = read_rows(paths)
+    return _table(pd, [(path, kept.get(str(path)) or _read_case(path)) for path in paths])
 
 
 #: the per-wheel variables of the table
@@ -448,9 +454,12 @@ def make_table(
 
     read = []
     expected: dict[tuple, str] = {}
+    # the values the solver jobs kept of the files they wrote, for each file still as written
+    # (hsrdyna.study.rows); the others are opened, once for the check and the table (2 ms)
+    kept = read_rows(case_paths)
     for path in case_paths:
-        # one open of each file for the check and the table (about 2 ms)
-        values, attrs, text = _read_case(path, config=cfg is not None)
+        got = kept.get(str(path))
+        values, attrs, text = got or _read_case(path, config=cfg is not None)
         if cfg is not None:
             case = parse_case_path(path)
             want = expected.get(case.settings)
