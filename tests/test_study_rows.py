@@ -95,7 +95,7 @@ def test_a_file_rewritten_since_is_read_from_the_file(solved, tmp_path, monkeypa
     data = target.read_bytes()
     target.unlink()
     target.write_bytes(data)  # the same bytes, another file: no longer the record's
-    os.utime(paths[2], ns=(1, 1))  # a touched file neither
+    os.utime(paths[2])  # a file modified since its rows were kept neither
     calls = []
     real = table_module._read_case
     monkeypatch.setattr(
@@ -141,6 +141,27 @@ def test_no_rows_for_a_moved_or_deleted_file(solved, tmp_path):
     assert str(paths[0]) not in rows.read_rows(paths)
     assert rows.read_rows([moved]) == {}  # another folder: no rows there
     os.replace(moved, paths[0])
-    # renamed back: the change time moved on, the file is read (a record is conservative)
+    assert str(paths[0]) in rows.read_rows(paths)  # renamed back: the same file again
+    other = tmp_path / "other.nc"
+    other.write_bytes(paths[1].read_bytes())
+    os.replace(other, paths[0])  # another case's file moved in: another inode
     assert str(paths[0]) not in rows.read_rows(paths)
-    assert len(rows.read_rows(paths)) == len(paths) - 1
+
+
+def test_the_workflows_touch_keeps_the_rows(solved):
+    """Snakemake touches every output of a finished job, in order: the case files, then the
+    rows file (the last output). A case file touched after its rows file is read again."""
+    _, paths = solved
+    (rows_path,) = {rows.rows_file(paths[:2])}
+    assert rows_path.exists()
+    for p in paths[:2]:
+        os.utime(p)
+    assert sorted(rows.read_rows(paths)) == sorted(str(p) for p in paths[2:])
+    os.utime(rows_path)
+    assert sorted(rows.read_rows(paths)) == sorted(str(p) for p in paths)
+
+
+def test_a_declared_rows_file_is_written_even_empty(tmp_path):
+    path = tmp_path / "cases" / rows.ROWS_FOLDER / "job.npz"
+    assert rows.write_rows([], path) == path
+    assert rows.read_rows([tmp_path / "cases" / "x.nc"]) == {}

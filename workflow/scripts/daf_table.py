@@ -1,8 +1,10 @@
 """Collect the per-wheel DAF of every case into results/daf.parquet and results/daf.csv."""
 
+import logging
 import sys
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821, SIM115
+logging.basicConfig(stream=sys.stderr, level=logging.INFO, format="%(asctime)s %(message)s")
 
 from hsrdyna import study  # noqa: E402
 

@@ -1,4 +1,5 @@
-"""Solve one batch of study cases; one NetCDF file per named output (case_00, case_01, ...)."""
+"""Solve one batch of study cases: one NetCDF file per named output (case_00, case_01, ...),
+and the study table's values of those files (output rows, hsrdyna.study.rows)."""
 
 import logging
 import sys
@@ -10,4 +11,9 @@ from hsrdyna import study  # noqa: E402
 
 outputs = snakemake.output  # noqa: F821
 cfg = study.config_from_physics(snakemake.params["physics"])  # noqa: F821
-study.solve_case_files(cfg, [outputs[name] for name in outputs.keys()], keep_going=True)
+study.solve_case_files(
+    cfg,
+    [outputs[name] for name in outputs.keys() if name != "rows"],
+    keep_going=True,
+    rows=outputs["rows"],
+)

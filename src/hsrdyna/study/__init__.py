@@ -10,6 +10,8 @@ One module per job:
 - :mod:`~hsrdyna.study.configfiles`: the workflow's config files read as the CLI reads them;
 - :mod:`~hsrdyna.study.runner`: solving cases into case files (:func:`run_cases`);
 - :mod:`~hsrdyna.study.table`: the DAF table, Parquet and CSV (:func:`make_table`);
+- :mod:`~hsrdyna.study.rows`: the table's values of the files a solver job wrote, kept by it
+  (:func:`rows_file`);
 - :mod:`~hsrdyna.study.analysis`: resonant speeds, wheel-on-track frequency, base case;
 - :mod:`~hsrdyna.study.summary`: the Markdown summary (:func:`write_summary`);
 - :mod:`~hsrdyna.study.axis_summary`: the summary of any other study, over other axes
@@ -102,6 +104,7 @@ _EXPORTS: dict[str, tuple[str, ...]] = {
         "run_cases",
         "solve_case_files",
     ),
+    "hsrdyna.study.rows": ("rows_file",),
     "hsrdyna.study.seeds": (
         "axis_figure_keys",
         "eisenmann_quality",
@@ -193,6 +196,7 @@ __all__ = [
     "repro_solve",
     "resonant_speeds",
     "rough_zone_step_mm",
+    "rows_file",
     "run_cases",
     "solve_case_files",
     "study_axes",
@@ -273,6 +277,7 @@ if TYPE_CHECKING:  # the names for static tools; at run time: __getattr__
         repro_solve,
         write_repro_report,
     )  # noqa: F401
+    from hsrdyna.study.rows import rows_file  # noqa: F401
     from hsrdyna.study.runner import run_cases, solve_case_files  # noqa: F401
     from hsrdyna.study.seeds import (
         axis_figure_keys,

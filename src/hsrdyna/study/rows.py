@@ -5,15 +5,17 @@ extreme contact forces, static loads, contact loss and wheels, its case attribut
 ``config`` text (the membership check). Opening 496 files for that takes most of the step
 (about 2 ms a file). The solver job has all of it in memory when it writes each file, so it
 also writes those values, for all the files it wrote, into one small file of its own
-(:func:`write_rows`): ``.table_rows/<name>.npz`` in the study's ``cases`` folder, atomically.
+(:func:`write_rows`), after the last case file: ``.table_rows/<name>.npz`` in the study's
+``cases`` folder (:func:`rows_file`), atomically. In the workflow it is the solver job's last
+declared output, so that Snakemake, which touches every output of a finished job in their
+order, leaves it newer than the job's case files.
 
-A record stands for a case file only while that file is the one it was written with: it
-carries the file's device, inode, size, modification and change times (nanoseconds) as the
-job saw them right after the file's atomic rename. :func:`read_rows` returns the records whose
-file still has all five; a rewritten, replaced, touched or deleted file no longer matches and
-is read from the file itself, as before. Records are only a shortcut: the values are those
-the file holds (the writer stores them unchanged), and a missing or damaged rows file costs
-time, not correctness.
+A record stands for a case file only while that file is the one it was written with: the
+same device, inode and size as right after the file's atomic rename, and not modified since
+the rows file was written (the case file's modification time not after the rows file's).
+A rewritten, replaced, touched or copied file fails that and is read from the file itself, as
+before. Records are only a shortcut: the values are those the file holds (the writer stores
+them unchanged), and a missing or damaged rows file costs time, not correctness.
 """
 
 from __future__ import annotations
@@ -27,7 +29,15 @@ import numpy as np
 
 from hsrdyna.fileio import atomic_write
 
-__all__ = ["ROWS_FOLDER", "TABLE_VARIABLES", "file_key", "read_rows", "record", "write_rows"]
+__all__ = [
+    "ROWS_FOLDER",
+    "TABLE_VARIABLES",
+    "file_key",
+    "read_rows",
+    "record",
+    "rows_file",
+    "write_rows",
+]
 
 #: folder of the rows files, in the study's ``cases`` folder
 ROWS_FOLDER = ".table_rows"
@@ -50,13 +60,19 @@ Record = tuple[Path, tuple[int, ...], dict[str, np.ndarray], dict[str, float], s
 
 
 def file_key(path: str | Path) -> tuple[int, ...] | None:
-    """What identifies a file's present content: device, inode, size, modification and
-    change time [ns] (None: no such file)."""
+    """Which file a path names: device, inode and size (None: no such file)."""
     try:
         st = os.stat(path)
     except OSError:
         return None
-    return (st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
+    return (st.st_dev, st.st_ino, st.st_size)
+
+
+def rows_file(paths: Sequence[str | Path]) -> Path:
+    """The rows file of a job that writes the case files ``paths``: in the ``cases`` folder
+    of the first, named by all of them (a rerun of the same job replaces it)."""
+    name = hashlib.sha256("\n".join(os.path.abspath(p) for p in paths).encode()).hexdigest()
+    return cases_folder(Path(paths[0])) / ROWS_FOLDER / f"{name[:20]}.npz"
 
 
 def cases_folder(path: Path) -> Path:
@@ -83,27 +99,16 @@ def record(
     )
 
 
-def write_rows(records: Sequence[Record]) -> list[Path]:
-    """Write the records of the case files a job wrote, one rows file per ``cases`` folder,
-    named by the files' paths (a rerun of the same job replaces it). Returns the rows files
-    written; a folder that cannot be written is skipped (the table then reads those case
-    files)."""
-    groups: dict[Path, list[Record]] = {}
-    for rec in records:
-        groups.setdefault(cases_folder(rec[0]), []).append(rec)
-    written = []
-    for folder, items in groups.items():
-        name = hashlib.sha256("\n".join(os.path.abspath(r[0]) for r in items).encode()).hexdigest()[
-            :20
-        ]
-        path = folder / ROWS_FOLDER / f"{name}.npz"
-        arrays = _pack(items)
-        try:
-            atomic_write(path, lambda tmp, arrays=arrays: _save(tmp, arrays))
-        except OSError:
-            continue
-        written.append(path)
-    return written
+def write_rows(records: Sequence[Record], path: str | Path) -> Path | None:
+    """Write the records of the case files a job wrote to the rows file ``path``
+    (:func:`rows_file`), atomically, after the last case file; no records: an empty rows
+    file. Returns the file, or None when it cannot be written (the table then reads those
+    case files)."""
+    arrays = _pack(list(records))
+    try:
+        return atomic_write(path, lambda tmp: _save(tmp, arrays))
+    except OSError:
+        return None
 
 
 def _save(tmp: Path, arrays: dict[str, np.ndarray]) -> None:
@@ -116,10 +121,11 @@ def _pack(items: list[Record]) -> dict[str, np.ndarray]:
     sizes = [r[2]["wheel"].size for r in items]
     return {
         "format": np.array(_FORMAT),
-        "key": np.array([r[1] for r in items], dtype=np.int64),
+        "path": np.array([os.path.abspath(r[0]) for r in items], dtype=str),
+        "key": np.array([r[1] for r in items], dtype=np.int64).reshape(-1, 3),
         "offsets": np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64),
         **{
-            name: np.concatenate([r[2][name].reshape(-1) for r in items])
+            name: np.concatenate([r[2][name].reshape(-1) for r in items]) if items else np.zeros(0)
             for name in TABLE_VARIABLES
         },
         "axes": np.array([[r[3].get(a, np.nan) for a in _AXES] for r in items], dtype=np.float64),
@@ -131,40 +137,50 @@ def _pack(items: list[Record]) -> dict[str, np.ndarray]:
 def read_rows(paths: Iterable[str | Path]) -> dict[str, tuple[dict, dict, str]]:
     """The records of those case files whose record still stands for them: path (as given)
     -> (values of :data:`TABLE_VARIABLES`, case attributes, config text), the tuple
-    :func:`hsrdyna.study.table._read_variables` returns. A file with no matching record is
-    left out (read it)."""
-    paths = [str(p) for p in paths]
-    keys = {p: file_key(p) for p in paths}
-    folders = {cases_folder(Path(p)) for p in paths}
-    found: dict[tuple[int, ...], tuple[dict, dict, str]] = {}
-    wanted = {k for k in keys.values() if k is not None}
-    for folder in folders:
-        for rows_file in sorted((folder / ROWS_FOLDER).glob("*.npz")):
+    :func:`hsrdyna.study.table._read_variables` returns. A file with no such record is left
+    out (read it). Of two records that stand for a file, the newer rows file's."""
+    files: dict[str, tuple[str, tuple[int, ...], int]] = {}  # absolute path -> given, key, mtime
+    for p in paths:
+        try:
+            st = os.stat(p)
+        except OSError:
+            continue
+        files[os.path.abspath(p)] = (str(p), (st.st_dev, st.st_ino, st.st_size), st.st_mtime_ns)
+    found: dict[str, tuple[int, tuple]] = {}
+    for folder in {cases_folder(Path(p)) for p, _, _ in files.values()}:
+        for rows in (folder / ROWS_FOLDER).glob("*.npz"):
             try:
-                found.update(_unpack(rows_file, wanted))
+                written = os.stat(rows).st_mtime_ns
+                for path, value in _unpack(rows, files, written).items():
+                    if path not in found or found[path][0] < written:
+                        found[path] = (written, value)
             except Exception:  # noqa: BLE001 - a damaged rows file: read the case files
                 continue
-    return {p: found[k] for p, k in keys.items() if k is not None and k in found}
+    return {files[path][0]: value for path, (_, value) in found.items()}
 
 
-def _unpack(path: Path, wanted: set) -> dict[tuple[int, ...], tuple[dict, dict, str]]:
+def _unpack(rows: Path, files: dict, written: int) -> dict[str, tuple[dict, dict, str]]:
+    """The records of one rows file that stand for their file (``files``: absolute path ->
+    (path as given, key, modification time [ns]); ``written``: the rows file's)."""
     out = {}
-    with np.load(path, allow_pickle=False) as npz:
+    with np.load(rows, allow_pickle=False) as npz:
         if int(npz["format"]) != _FORMAT:
             return out
-        keys = [tuple(int(v) for v in row) for row in npz["key"]]
-        if not wanted.intersection(keys):
+        stand = []
+        for i, (path, key) in enumerate(zip(npz["path"], npz["key"], strict=True)):
+            now = files.get(str(path))
+            if now is not None and now[1] == tuple(int(v) for v in key) and now[2] <= written:
+                stand.append((i, str(path)))
+        if not stand:
             return out
         offsets = npz["offsets"]
         columns = {name: npz[name] for name in TABLE_VARIABLES}
         axes = npz["axes"]
         texts = [str(t) for t in npz["texts"]]
         text_index = npz["text_index"]
-        for i, key in enumerate(keys):
-            if key not in wanted:
-                continue
+        for i, path in stand:
             lo, hi = int(offsets[i]), int(offsets[i + 1])
             values = {name: col[lo:hi].copy() for name, col in columns.items()}
             attrs = {a: axes[i, j] for j, a in enumerate(_AXES) if not np.isnan(axes[i, j])}
-            out[key] = (values, attrs, texts[int(text_index[i])])
+            out[path] = (values, attrs, texts[int(text_index[i])])
     return out

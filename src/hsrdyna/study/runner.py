@@ -25,6 +25,7 @@ def run_cases(
     results: str | Path = "results",
     skip_existing: bool = False,
     keep_going: bool = False,
+    rows: str | Path | None = None,
 ) -> list[Path]:
     """Solve cases and write one NetCDF file per case.
 
@@ -58,6 +59,11 @@ def run_cases(
     keep_going : bool
         After a case fails, solve the others of the batch before raising the first error
         (the workflow's batches: one bad case costs no neighbour).
+    rows : path, optional
+        Where to keep the study table's values of the files written, after the last one
+        (:func:`hsrdyna.study.rows.write_rows`; the workflow's solver jobs name it as their
+        last output, written even when empty); default :func:`hsrdyna.study.rows.rows_file`
+        of the files written, when any.
 
     Returns
     -------
@@ -117,9 +123,12 @@ def run_cases(
     try:
         _solve(models, todo, len(cases), keep_going, written, failures, records)
     finally:
-        from hsrdyna.study.rows import write_rows
+        from hsrdyna.study.rows import rows_file, write_rows
 
-        write_rows(records)
+        if rows is not None:  # a declared output (the workflow): written, if empty
+            write_rows(records, rows)
+        elif records:  # named by the files written (an earlier job's rows stay)
+            write_rows(records, rows_file([rec[0] for rec in records]))
     if failures:
         log.error(
             "%d of %d cases failed; the %d others are written",
@@ -195,7 +204,10 @@ def _remove_stale_temporaries_of(path: Path) -> None:
 
 
 def solve_case_files(
-    cfg: Config, paths: Sequence[str | Path], keep_going: bool = False
+    cfg: Config,
+    paths: Sequence[str | Path],
+    keep_going: bool = False,
+    rows: str | Path | None = None,
 ) -> list[Path]:
     """The "solve a batch" step: solve the cases named by their file paths, in this order.
 
@@ -207,6 +219,8 @@ def solve_case_files(
         Case files to write (:meth:`Case.path`); the case is read from each path.
     keep_going : bool
         Solve every case of the batch even after one failed (see :func:`run_cases`).
+    rows : path, optional
+        The rows file to write (see :func:`run_cases`).
     """
     cases = [parse_case_path(p) for p in paths]
-    return run_cases(cfg, cases, paths, keep_going=keep_going)
+    return run_cases(cfg, cases, paths, keep_going=keep_going, rows=rows)

@@ -20,6 +20,7 @@ The values of a case file come from the record its solver job kept of it
 from __future__ import annotations
 
 import json
+import logging
 import re
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
@@ -49,6 +50,8 @@ __all__ = [
     "read_table_metadata",
     "make_table",
 ]
+
+log = logging.getLogger(__name__)
 
 #: Columns of a sinusoidal study only (a study of another irregularity kind has neither).
 SINUSOID_COLUMNS: tuple[str, str] = ("wavelength_m", "amplitude_mm")
@@ -467,6 +470,12 @@ def make_table(
                 want = expected[case.settings] = expected_config_text(cfg, case)
             check_case_file(path, cfg, case, want, text=text)
         read.append((path, (values, attrs, text)))
+    log.info(
+        "%d of %d case files read from the records of their solver jobs, %d opened",
+        len(kept),
+        len(read),
+        len(read) - len(kept),
+    )
     if cfg is not None:
         for folder in {_cases_folder(Path(p)) for p in case_paths}:
             remove_stale_temporaries(folder)
