@@ -131,3 +131,59 @@ def _typed(value):
     if isinstance(value, list):
         return [_typed(v) for v in value]
     return (type(value).__name__, value)
+
+
+def test_values_at_is_sel():
+    """hsrdyna.study.analysis.values_at selects what xarray's .sel selects, exact and nearest
+    (ties and labels outside the coordinate included), on any axis."""
+    import numpy as np
+    import xarray as xr
+
+    from hsrdyna.study.analysis import values_at
+
+    rng = np.random.default_rng(1)
+    da = xr.DataArray(
+        rng.normal(size=(5, 4)),
+        dims=("t", "wheel"),
+        coords={"t": [0.0, 0.1, 0.2, 0.3, 0.4], "wheel": [1, 2, 3, 4]},
+    )
+    for wheel in (1, 3, 4):
+        assert np.array_equal(values_at(da, "wheel", wheel), da.sel(wheel=wheel).values)
+    for t in (-1.0, 0.0, 0.05, 0.149, 0.15, 0.25, 0.31, 9.0):
+        assert np.array_equal(
+            values_at(da, "t", t, nearest=True), da.sel(t=t, method="nearest").values
+        ), t
+    assert np.array_equal(values_at(da.T, "t", 0.2), da.T.sel(t=0.2).values)
+    with pytest.raises(KeyError):
+        values_at(da, "wheel", 5)
+
+
+def test_figure_and_summary_jobs_do_not_import_dask_array(tmp_path):
+    """Figures 3 and 4 and the summary read the base case without xarray's indexing (whose
+    first result imports dask.array when dask is installed: 0.4 s a job)."""
+    pytest.importorskip("dask")
+    import hsrdyna
+    from hsrdyna.model.build import build_model
+    from hsrdyna.outputs.dataset import write_case
+    from hsrdyna.solver.batch import integrate_batch
+
+    cfg = hsrdyna.load_config(Path(__file__).parent / "data" / "tiny.yaml")
+    model = build_model(cfg, speed_kmh=300.0, wavelength_m=1.0, amplitude_mm=0.5)
+    (run,) = integrate_batch([model])
+    case = tmp_path / "case.nc"
+    write_case(model, run, case)
+    code = (
+        "import sys\n"
+        "from hsrdyna.plot.paper import contact_force_figure, rail_displacement_figure\n"
+        "from hsrdyna.study.analysis import wheel_track_frequency\n"
+        "from hsrdyna.study.cases import open_case\n"
+        f"ds = open_case({str(case)!r})\n"
+        "rail_displacement_figure(ds); contact_force_figure(ds, 0.2); wheel_track_frequency(ds)\n"
+        "print('dask.array' in sys.modules)\n"
+    )
+    env = {"PATH": "/usr/bin:/bin", "MPLBACKEND": "Agg", "HSRDYNA_CACHE_DIR": str(tmp_path)}
+    env["PYTHONPATH"] = str(Path(__file__).resolve().parents[1] / "src")
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env
+    )
+    assert out.stdout.strip() == "False"

@@ -17,18 +17,16 @@ dimension ``time`` and asks for that standard name anyway (docs/model.md §6).
 
 from __future__ import annotations
 
-from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hsrdyna._version import __version__
-from hsrdyna.config.loader import physics_dict
 from hsrdyna.config.params import TrackParams
-from hsrdyna.config.yamlio import dump_yaml
 from hsrdyna.fileio import atomic_write
 from hsrdyna.model.build import Model
+from hsrdyna.outputs.caseconfig import case_config_yaml
 from hsrdyna.outputs.ncfile import NcContents, NcVar, contents_reason, write_contents
 from hsrdyna.outputs.observation import GROUND_BAY, ground_bay, split_observation
 from hsrdyna.physics.irregularity import profile_attributes
@@ -52,23 +50,6 @@ __all__ = [
 #: netCDF4 (the Unidata C library) writes a case about 5x faster than h5netcdf (25 ms vs
 #: 120 ms here), which matters for a 500-case study; the files are NetCDF-4/HDF5 either way.
 NETCDF_ENGINE = "netcdf4"
-
-
-def case_config_yaml(cfg) -> str:
-    """The resolved configuration of one case as YAML: what it depends on,
-    :func:`~hsrdyna.config.loader.physics_dict` (every section but ``study``; the soil and
-    ground only with receivers). Remembered per configuration (a frozen, hashable
-    :class:`~hsrdyna.config.loader.Config`): the cases of a study batch share it, and the
-    YAML dump is most of the cost of a case's contents (about 5 ms)."""
-    try:
-        return _case_config_yaml(cfg)
-    except TypeError:  # not hashable
-        return dump_yaml(physics_dict(cfg.to_dict()))
-
-
-@lru_cache(maxsize=256)
-def _case_config_yaml(cfg) -> str:
-    return dump_yaml(physics_dict(cfg.to_dict()))
 
 
 #: CF flag variable ``contact_loss`` (int8): its values and their meanings.

@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from hsrdyna.plot.save import save_figure
-from hsrdyna.study.analysis import nearest
+from hsrdyna.study.analysis import nearest, values_at
 from hsrdyna.study.cases import open_case
 from hsrdyna.study.layout import FIGURE_FORMATS, FIGURE_NAMES
 from hsrdyna.study.table import read_daf_table
@@ -116,7 +116,7 @@ def rail_displacement_figure(ds: xr.Dataset, max_frequency_hz: float | None = No
         (at least 200 Hz).
     """
     t = np.asarray(ds["time"].values, dtype=float)
-    r = np.asarray(ds["rail_displacement_at_wheel"].sel(wheel=1).values, dtype=float)
+    r = np.asarray(values_at(ds["rail_displacement_at_wheel"], "wheel", 1), dtype=float)
     freq, amp = amplitude_spectrum(t, r)
     f_exc = kmh_to_m_per_s(float(ds.attrs["speed_kmh"])) / float(ds.attrs["wavelength_m"])
     fmax = max_frequency_hz or max(200.0, 4.0 * f_exc)
@@ -160,8 +160,8 @@ def contact_force_figure(ds: xr.Dataset, snapshot_time: float = 0.55) -> Figure:
         stated in the panel title.
     """
     t = np.asarray(ds["time"].values, dtype=float)
-    f1 = np.asarray(ds["contact_force"].sel(wheel=1).values, dtype=float)
-    p0 = float(ds["static_wheel_load"].sel(wheel=1))
+    f1 = np.asarray(values_at(ds["contact_force"], "wheel", 1), dtype=float)
+    p0 = float(values_at(ds["static_wheel_load"], "wheel", 1))
 
     fig = _figure(figsize=(7.0, 6.0), layout="constrained")
     ax1, ax2 = fig.subplots(2, 1)
@@ -174,9 +174,13 @@ def contact_force_figure(ds: xr.Dataset, snapshot_time: float = 0.55) -> Figure:
     ax1.legend(loc="upper right")
     ax1.grid(alpha=0.3)
 
-    snap = ds["rail_deflection_snapshot"].sel(snapshot_time=snapshot_time, method="nearest")
-    ts = float(snap["snapshot_time"])
-    x, w = _window_part(snap["snapshot_x"].values, snap.values)
+    # ds["rail_deflection_snapshot"].sel(snapshot_time=..., method="nearest"), in numpy
+    ts, x, w = (
+        values_at(ds[name], "snapshot_time", snapshot_time, nearest=True)
+        for name in ("snapshot_time", "snapshot_x", "rail_deflection_snapshot")
+    )
+    ts = float(ts)
+    x, w = _window_part(x, w)
     ax2.plot(x, w * 1e3, lw=1.0, color="C0", label="rail deflection")
     ax2.set_xlim(x[0], x[-1])
     offsets = np.asarray(ds["wheel_offset"].values, dtype=float)

@@ -24,6 +24,7 @@ if TYPE_CHECKING:
 __all__ = [
     "BASE_CASE",
     "nearest",
+    "values_at",
     "base_case",
     "wheel_track_frequency",
     "resonant_speeds",
@@ -58,6 +59,29 @@ def base_case(study: StudyParams, target: Case = BASE_CASE) -> Case:
         nearest(study.wavelengths_m, target.wavelength_m),
         nearest(study.amplitudes_mm, target.amplitude_mm),
     )
+
+
+def values_at(da: xr.DataArray, dim: str, label, nearest: bool = False) -> np.ndarray:
+    """``da.sel({dim: label}).values`` (``method="nearest"`` with ``nearest``), selected with
+    numpy on the coordinate's pandas index, as xarray does (``get_loc``, ``get_indexer``):
+    the same values, without the Variables xarray builds for the result (whose first build
+    imports ``dask.array`` when dask is installed, about 0.4 s of a figure or summary job).
+
+    Raises
+    ------
+    KeyError
+        When ``label`` is not on ``dim`` (without ``nearest``).
+    """
+    import pandas as pd
+
+    index = pd.Index(np.asarray(da[dim].values))
+    if nearest:
+        k = int(index.get_indexer([label], method="nearest")[0])
+    else:
+        k = index.get_loc(label)
+        if not isinstance(k, int | np.integer):
+            raise KeyError(f"{dim} = {label!r} is not one value of the coordinate")
+    return np.take(np.asarray(da.values), int(k), axis=da.get_axis_num(dim))
 
 
 def wheel_track_frequency(
@@ -101,7 +125,7 @@ def wheel_track_frequency(
     sel = t >= t_free
     if sel.sum() < 32:
         return None
-    f = np.asarray(ds["contact_force"].sel(wheel=wheel).values, dtype=float)[sel]
+    f = np.asarray(values_at(ds["contact_force"], "wheel", wheel), dtype=float)[sel]
     dt = float(np.median(np.diff(t[sel])))
     f = f - f.mean()
     n = int(2 ** math.ceil(math.log2(16 * f.size)))

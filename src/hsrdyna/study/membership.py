@@ -88,7 +88,7 @@ def _config_attribute(path: str | Path) -> Any:
 
 def expected_config_text(cfg: Config, case: Case) -> str:
     """The ``config`` attribute a case file of ``case`` computed with ``cfg`` carries."""
-    from hsrdyna.outputs.dataset import case_config_yaml
+    from hsrdyna.outputs.caseconfig import case_config_yaml
 
     return case_config_yaml(case.config(cfg))
 

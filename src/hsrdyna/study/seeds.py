@@ -168,7 +168,7 @@ def seed_statistics(table: pd.DataFrame) -> pd.DataFrame:
 
 def _metadata(stats: pd.DataFrame, cfg: Config | None) -> dict[bytes, bytes]:
     import hsrdyna
-    from hsrdyna.outputs.dataset import case_config_yaml
+    from hsrdyna.outputs.caseconfig import case_config_yaml
 
     meta = {
         b"hsrdyna": b"DAF statistics over random tracks (seeds), one row per combination "

@@ -330,7 +330,7 @@ def _table(pd, read: list[tuple[str | Path, tuple[dict, dict, str | None]]]) -> 
 def _provenance(df: pd.DataFrame, cfg: Config | None) -> dict[bytes, bytes]:
     """File metadata of the Parquet table: version, physics config and grid of the study."""
     import hsrdyna
-    from hsrdyna.outputs.dataset import case_config_yaml
+    from hsrdyna.outputs.caseconfig import case_config_yaml
 
     meta = {
         b"hsrdyna": b"study table, one row per case and wheel",
