@@ -16,11 +16,12 @@ timed, interleaved round by round (base, new, base, new ...):
 
 Each run's case files are compared bitwise with the baseline's (``scripts/compare_results.py``).
 
-Write (one process, interleaved, medians): the per-case NetCDF write of the baseline
-(``xarray.Dataset.to_netcdf``, f42ba21's ``write_netcdf``) against this code's
-``write_netcdf`` on the same Dataset, and the study's per-case step (Dataset and file:
-f42ba21's ``to_dataset`` + ``write_netcdf`` against ``write_case``), on the case V = 300 km/h,
-λ = 1 m, a = 0.5 mm of the default grid.
+Write (one process, interleaved, medians of wall and CPU time): the study's per-case write
+(the bar of issue 24: f42ba21's ``to_dataset`` + ``write_netcdf`` against this code's
+``write_case``, which builds the contents and writes the file atomically, as a solver job
+does), and the write of a given Dataset (``xarray.Dataset.to_netcdf``, f42ba21's
+``write_netcdf``, against this code's ``write_netcdf``), on the case V = 300 km/h, λ = 1 m,
+a = 0.5 mm of the default grid.
 
 Others (this code only, issue 24): the receivers' superposition
 (``benchmarks/bench_receivers.py``) and the soil table and critical speed
@@ -222,8 +223,9 @@ def _xarray_write(ds, path) -> None:
     atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding))
 
 
-def write(rounds: int) -> None:
-    """The per-case write, baseline against this code, one process, interleaved."""
+def write(rounds: int, block: int = 5) -> None:
+    """The per-case write, baseline against this code, one process, interleaved: ``rounds``
+    rounds of ``block`` consecutive writes of each step."""
     from hsrdyna.config.loader import load_config
     from hsrdyna.model.build import build_model
     from hsrdyna.outputs.dataset import to_dataset, write_case, write_netcdf
@@ -240,28 +242,44 @@ def write(rounds: int) -> None:
         "new_write_case": lambda p: write_case(model, run, p),
     }
     times: dict[str, list[float]] = {k: [] for k in steps}
+    cpu: dict[str, list[float]] = {k: [] for k in steps}
     with tempfile.TemporaryDirectory() as tmp:
         for k, step in steps.items():  # warm: imports, first file
             step(Path(tmp) / f"warm_{k}.nc")
         for r in range(rounds):
             for k, step in steps.items():
-                path = Path(tmp) / f"{k}_{r}.nc"
-                t = time.perf_counter()
-                step(path)
-                times[k].append(time.perf_counter() - t)
-                path.unlink()
+                # a block of writes of one step, then the next step's: interleaved against
+                # the load's drift, without each write paying for the caches the previous
+                # step's (xarray's) evicted
+                paths = [Path(tmp) / f"{k}_{r}_{b}.nc" for b in range(block)]
+                for path in paths:
+                    t, c = time.perf_counter(), time.process_time()
+                    step(path)
+                    cpu[k].append(time.process_time() - c)
+                    times[k].append(time.perf_counter() - t)
+                for path in paths:
+                    path.unlink()
     med = {k: 1e3 * statistics.median(v) for k, v in times.items()}
+    med_cpu = {k: 1e3 * statistics.median(v) for k, v in cpu.items()}
     print(
-        f"per-case write, {rounds} interleaved rounds, medians [ms] ({_load()}): "
-        + ", ".join(f"{k} {v:.2f}" for k, v in med.items())
+        f"per-case write, {rounds} interleaved rounds of {block} writes each, medians [ms] "
+        f"({_load()}): " + ", ".join(f"{k} {v:.2f}" for k, v in med.items())
+    )
+    print("  the same, CPU time [ms]: " + ", ".join(f"{k} {v:.2f}" for k, v in med_cpu.items()))
+    study_path = med["new_write_case"]
+    print(
+        f"the study's per-case write (write_case: contents, file, atomic rename): "
+        f"{study_path:.2f} ms wall, {med_cpu['new_write_case']:.2f} ms CPU; bar <= 5 ms: "
+        + ("met" if study_path <= 5.0 else "NOT met")
+        + f"; f42ba21's (to_dataset + xarray's write) {med['base_dataset_and_write']:.2f} ms"
     )
     print(
-        f"ratio write (new write_netcdf / xarray's): {med['new_write'] / med['base_write']:.3f}"
-        f" (bar: 5 ms of 30 ms = 0.167)"
+        "ratio of the study's write (new write_case / f42ba21's to_dataset + xarray's write): "
+        f"{study_path / med['base_dataset_and_write']:.3f} (the bar, 5 ms of 30 ms: 0.167)"
     )
     print(
-        "ratio Dataset + write (new write_case / to_dataset + xarray's write): "
-        f"{med['new_write_case'] / med['base_dataset_and_write']:.3f}"
+        f"ratio of the Dataset's write (new write_netcdf / xarray's): "
+        f"{med['new_write'] / med['base_write']:.3f}"
     )
 
 
@@ -287,6 +305,9 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--new", default="HEAD", help="revision of the new code (default: HEAD)")
     p.add_argument("--rounds", type=int, default=1, help="study rounds (default 1)")
     p.add_argument("--write-rounds", type=int, default=40)
+    p.add_argument(
+        "--write-block", type=int, default=5, help="consecutive writes of a step per round"
+    )
     p.add_argument("--skip-study", action="store_true")
     p.add_argument(
         "--built-only", action="store_true", help="the study's built runs only, with CPU times"
@@ -302,7 +323,7 @@ def main(argv: list[str] | None = None) -> None:
         flush=True,
     )
     if not a.skip_write:
-        write(a.write_rounds)
+        write(a.write_rounds, a.write_block)
     if a.built_only:
         built_only(a.base, a.new, a.rounds, a.keep, a.cache)
     elif not a.skip_study:

@@ -22,6 +22,7 @@ from __future__ import annotations
 import ctypes
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -137,6 +138,24 @@ def encode_attribute(key: str, value) -> tuple | None:
     NC_STRING) or ``"values"`` (a number or a 1-D numeric array, its own type); None for
     anything else (the caller then writes the file with netCDF4-python).
     """
+    if type(value) in _PLAIN:  # most attributes repeat from case to case: encoded once
+        return _encode_plain(key, value, type(value))
+    return _encode(key, value)
+
+
+#: attribute types whose encoding is remembered (exactly these: not bool, not subclasses)
+_PLAIN = frozenset({str, int, float})
+
+
+@lru_cache(maxsize=4096)
+def _encode_plain(key: str, value, kind: type) -> tuple | None:
+    out = _encode(key, value)
+    if out is not None and isinstance(out[3], np.ndarray):
+        out[3].setflags(write=False)  # shared by every file that has this attribute
+    return out
+
+
+def _encode(key: str, value) -> tuple | None:
     name = key.encode("utf-8")
     if isinstance(value, str):
         if "\x00" in value:  # numpy (netCDF4-python's path) would strip trailing NULs
