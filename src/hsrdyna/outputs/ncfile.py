@@ -18,6 +18,11 @@ case_contents`), :meth:`NcContents.to_dataset` makes the Dataset of them, and
 :func:`write_contents` writes the same file from them directly, so that a solver job imports
 neither xarray nor pandas nor dask (about 1 s a job).
 
+The calls into netCDF-C are made directly through ctypes (:mod:`hsrdyna.outputs.nclib`: the
+calls netCDF4-python makes, in the same order, so the same file byte for byte, without its
+Python around each call); netCDF4-python writes what that module does not encode, and
+everything where its library cannot be reached.
+
 A Dataset this writer does not cover (an encoding other than ``_FillValue``, compression,
 strings, dates, booleans, a coordinate no variable names) is written by xarray, as before:
 :func:`fast_path_reason` says why.
