@@ -17,18 +17,16 @@ dimension ``time`` and asks for that standard name anyway (docs/model.md §6).
 
 from __future__ import annotations
 
-from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hsrdyna._version import __version__
-from hsrdyna.config.loader import physics_dict
 from hsrdyna.config.params import TrackParams
-from hsrdyna.config.yamlio import dump_yaml
 from hsrdyna.fileio import atomic_write
 from hsrdyna.model.build import Model
+from hsrdyna.outputs.caseconfig import case_config_yaml
 from hsrdyna.outputs.ncfile import NcContents, NcVar, contents_reason, write_contents
 from hsrdyna.outputs.observation import GROUND_BAY, ground_bay, split_observation
 from hsrdyna.physics.irregularity import profile_attributes
@@ -52,23 +50,6 @@ __all__ = [
 #: netCDF4 (the Unidata C library) writes a case about 5x faster than h5netcdf (25 ms vs
 #: 120 ms here), which matters for a 500-case study; the files are NetCDF-4/HDF5 either way.
 NETCDF_ENGINE = "netcdf4"
-
-
-def case_config_yaml(cfg) -> str:
-    """The resolved configuration of one case as YAML: what it depends on,
-    :func:`~hsrdyna.config.loader.physics_dict` (every section but ``study``; the soil and
-    ground only with receivers). Remembered per configuration (a frozen, hashable
-    :class:`~hsrdyna.config.loader.Config`): the cases of a study batch share it, and the
-    YAML dump is most of the cost of a case's contents (about 5 ms)."""
-    try:
-        return _case_config_yaml(cfg)
-    except TypeError:  # not hashable
-        return dump_yaml(physics_dict(cfg.to_dict()))
-
-
-@lru_cache(maxsize=256)
-def _case_config_yaml(cfg) -> str:
-    return dump_yaml(physics_dict(cfg.to_dict()))
 
 
 #: CF flag variable ``contact_loss`` (int8): its values and their meanings.
@@ -137,10 +118,16 @@ def to_dataset(model: Model, run: RunResult) -> xr.Dataset:
     return select_variables(ds, cfg.output.variables)
 
 
-def write_case(model: Model, run: RunResult, path: str | Path) -> np.ndarray:
+def write_case(
+    model: Model, run: RunResult, path: str | Path, records: list | None = None
+) -> np.ndarray:
     """``write_netcdf(to_dataset(model, run), path)``, the same file, and the case's DAF per
     wheel [1]; without receivers without building the Dataset (:func:`case_contents`,
     :func:`hsrdyna.outputs.ncfile.write_contents`: no xarray import in a study's solver job).
+
+    With ``records``, the file's record for the study table is appended to it right after the
+    file is written (:func:`hsrdyna.study.rows.record`: the table's values of the file, which
+    :func:`hsrdyna.study.rows.write_rows` keeps beside the case files).
     """
     contents = None
     if not model.source_x:
@@ -148,9 +135,36 @@ def write_case(model: Model, run: RunResult, path: str | Path) -> np.ndarray:
     if contents is None or contents_reason(contents) is not None:
         ds = to_dataset(model, run)  # receivers, or what only xarray writes
         write_netcdf(ds, path)
+        if records is not None:
+            values = {name: ds[name].values for name in _TABLE_VARIABLES if name in ds.variables}
+            _append_record(records, path, values, ds.attrs)
         return np.asarray(ds["daf"].values)
     atomic_write(path, lambda tmp: write_contents(contents, tmp))
+    if records is not None:
+        every = {**contents.data_vars, **contents.coords}
+        values = {name: every[name].data for name in _TABLE_VARIABLES if name in every}
+        _append_record(records, path, values, contents.attrs)
     return contents.data_vars["daf"].data
+
+
+#: the variables of a case file the study table reads (hsrdyna.study.rows.TABLE_VARIABLES)
+_TABLE_VARIABLES = (
+    "daf",
+    "max_contact_force",
+    "min_contact_force",
+    "static_wheel_load",
+    "contact_loss",
+    "wheel",
+)
+
+
+def _append_record(records: list, path, values: dict, attrs: dict) -> None:
+    from hsrdyna.study.rows import record
+
+    if len(values) == len(_TABLE_VARIABLES) and isinstance(attrs.get("config"), str):
+        rec = record(path, values, attrs, attrs["config"])
+        if rec is not None:
+            records.append(rec)
 
 
 def case_contents(model: Model, run: RunResult) -> NcContents:
