@@ -12,8 +12,10 @@ import xarray as xr
 
 from hsrdyna.config.loader import Config, config_from_dict, load_config
 from hsrdyna.errors import ConfigTypeError, ImplausibleResultWarning
+from hsrdyna.fileio import check_output_path
 from hsrdyna.model.build import build_model
 from hsrdyna.outputs.dataset import to_dataset
+from hsrdyna.outputs.streamed import open_case_lazily, run_to_file
 from hsrdyna.solver.newmark import integrate
 from hsrdyna.solver.progress import ProgressBar
 
@@ -27,6 +29,7 @@ def simulate(
     wavelength_m: float | None = None,
     amplitude_mm: float | None = None,
     progress: bool = True,
+    output: str | os.PathLike | None = None,
 ) -> xr.Dataset:
     """Simulate one case: static equilibrium, then the run over the rail profile.
 
@@ -46,12 +49,20 @@ def simulate(
         Irregularity amplitude [mm], >= 0: as ``wavelength_m``.
     progress : bool
         Draw a progress bar on stderr for long runs (only when stderr is a terminal).
+    output : str or PathLike, optional
+        Write the case file (NetCDF) there, and stream the time histories into it while the
+        run goes (:mod:`hsrdyna.outputs.streamed`): the process's memory then does not grow
+        with the run's length. The file is the one ``write_netcdf(simulate(...), output)``
+        writes, bit for bit, written atomically (an error or an interrupt leaves no file
+        there, or the old one). The path is checked before the run.
 
     Returns
     -------
     xarray.Dataset
         Time histories, DAF per wheel and rail snapshots, with units and full metadata
-        (see :func:`hsrdyna.outputs.dataset.to_dataset`).
+        (see :func:`hsrdyna.outputs.dataset.to_dataset`). With ``output``: the same
+        Dataset, opened lazily from the file (values read when used; close it, or use it
+        in a ``with`` block).
 
     Raises
     ------
@@ -63,6 +74,8 @@ def simulate(
         (a ConfigError and a TypeError) An argument of the wrong type.
     hsrdyna.errors.ConvergenceError
         A Newton-Raphson step did not converge.
+    hsrdyna.fileio.OutputWriteError
+        (an OSError) ``output`` could not be written; no file was left there.
     """
     if isinstance(config, Config):
         cfg = config
@@ -75,10 +88,15 @@ def simulate(
             "simulate(config): expected a hsrdyna.Config, a mapping (partial config), a YAML "
             f"file path or None, got {type(config).__name__}"
         )
+    path = None if output is None else check_output_path(output, "output")
     model = build_model(cfg, speed_kmh, wavelength_m, amplitude_mm)
     bar = ProgressBar(model.time_step, model.speed) if progress else None
-    run = integrate(model, progress=bar, chunk_steps=2000 if bar and bar.enabled else 20000)
-    ds = to_dataset(model, run)
+    chunk_steps = 2000 if bar and bar.enabled else 20000
+    if path is None:
+        ds = to_dataset(model, integrate(model, progress=bar, chunk_steps=chunk_steps))
+    else:
+        run_to_file(model, path, progress=bar, chunk_steps=chunk_steps)
+        ds = open_case_lazily(path)
     for text in plausibility_warnings(ds):
         warnings.warn(text, ImplausibleResultWarning, stacklevel=2)
     return ds

@@ -98,12 +98,21 @@ def format_table(ds: xr.Dataset) -> str:
         f"{'wheel':>5} {'P0 [kN]':>9} {'max f [kN]':>11} {'min f [kN]':>11} {'DAF':>7} "
         f"{'loss [%]':>9}",
     ]
+    # each variable read once (a Dataset opened from a file reads it at every .values)
+    p0, f_max, f_min, daf, loss = (
+        ds[name].values
+        for name in (
+            "static_wheel_load",
+            "max_contact_force",
+            "min_contact_force",
+            "daf",
+            "contact_loss_fraction",
+        )
+    )
     for i, w in enumerate(ds.wheel.values):
         lines.append(
-            f"{w:>5d} {ds.static_wheel_load.values[i] / 1e3:9.2f} "
-            f"{ds.max_contact_force.values[i] / 1e3:11.2f} "
-            f"{ds.min_contact_force.values[i] / 1e3:11.2f} {ds.daf.values[i]:7.3f} "
-            f"{100 * ds.contact_loss_fraction.values[i]:9.2f}"
+            f"{w:>5d} {p0[i] / 1e3:9.2f} {f_max[i] / 1e3:11.2f} {f_min[i] / 1e3:11.2f} "
+            f"{daf[i]:7.3f} {100 * loss[i]:9.2f}"
         )
     lines += case_extras(ds)
     if "receiver_vdb" in ds:
@@ -131,12 +140,29 @@ def case_extras(ds: xr.Dataset) -> list[str]:
     if "point" in ds.coords and "ground_force" in ds:
         lines.append(f"{'x [m]':>9} {'peak ground force [kN]':>23} {'peak rail acc [m/s^2]':>22}")
         for j, x in enumerate(ds.point.values):
-            force = ds["ground_force"].values[:, j]
-            acc = ds["rail_acceleration_at_point"].values[:, j]
-            peak_f = np.nanmax(np.abs(force)) / 1e3 if np.isfinite(force).any() else np.nan
-            peak_a = np.nanmax(np.abs(acc)) if np.isfinite(acc).any() else np.nan
+            peak_f = _peak_abs(ds["ground_force"], j) / 1e3
+            peak_a = _peak_abs(ds["rail_acceleration_at_point"], j)
             lines.append(f"{x:9.2f} {peak_f:23.2f} {peak_a:22.3f}")
     return lines
+
+
+#: Samples of one column read at a time by :func:`_peak_abs`
+PEAK_BLOCK = 1 << 16
+
+
+def _peak_abs(var: xr.DataArray, column: int) -> float:
+    """``nanmax(|var[:, column]|)``, NaN when no value is finite; read block by block along
+    time, so that a Dataset opened lazily from a long run's file is not loaded whole (the
+    maximum of the blocks' maxima is the same number)."""
+    import numpy as np
+
+    peak, finite = -np.inf, False
+    for a in range(0, var.shape[0], PEAK_BLOCK):
+        block = np.asarray(var[a : a + PEAK_BLOCK, column].values)
+        finite = finite or bool(np.isfinite(block).any())
+        if not np.isnan(block).all():
+            peak = max(peak, float(np.nanmax(np.abs(block))))
+    return peak if finite else np.nan
 
 
 def _receiver_lines(ds: xr.Dataset) -> list[str]:
@@ -193,17 +219,16 @@ def case_summary(ds: xr.Dataset) -> dict[str, Any]:
     (:func:`receiver_summary`).
     """
     wheels = []
+    keys = {
+        "static_wheel_load_N": "static_wheel_load",
+        "max_contact_force_N": "max_contact_force",
+        "min_contact_force_N": "min_contact_force",
+        "daf": "daf",
+        "contact_loss_fraction": "contact_loss_fraction",
+    }
+    values = {key: ds[name].values for key, name in keys.items()}  # each read once
     for i, w in enumerate(ds.wheel.values):
-        wheels.append(
-            {
-                "wheel": int(w),
-                "static_wheel_load_N": float(ds.static_wheel_load.values[i]),
-                "max_contact_force_N": float(ds.max_contact_force.values[i]),
-                "min_contact_force_N": float(ds.min_contact_force.values[i]),
-                "daf": float(ds.daf.values[i]),
-                "contact_loss_fraction": float(ds.contact_loss_fraction.values[i]),
-            }
-        )
+        wheels.append({"wheel": int(w), **{key: float(v[i]) for key, v in values.items()}})
     out = {
         "case": {axis: float(ds.attrs[axis]) if axis in ds.attrs else None for axis in UNITS},
         "irregularity_kind": str(ds.attrs.get("irregularity_kind", "sinusoidal")),
@@ -223,23 +248,24 @@ def _run(args: argparse.Namespace) -> int:
     cfg = config_from_args(args)
     check_outputs_not_inputs(cfg, args, output=out)
     check_sinusoid_arguments(cfg, args)
+    # with --output the histories stream into the file while the run goes, and the table is
+    # made from the file (opened lazily): the memory does not grow with the run's length
     ds = simulate(
         cfg,
         speed_kmh=args.speed_kmh,
         wavelength_m=args.wavelength_m,
         amplitude_mm=args.amplitude_mm,
+        output=out,
     )
-    if out is not None:
-        from hsrdyna.outputs.dataset import write_netcdf
-
-        write_netcdf(ds, out)
-        status(f"wrote {out}")
-    if args.json:
-        data = case_summary(ds)
-        data["output"] = None if out is None else str(out)
-        print(dumps_json(data))
-    else:
-        print(format_table(ds))
+    with ds:
+        if out is not None:
+            status(f"wrote {out}")
+        if args.json:
+            data = case_summary(ds)
+            data["output"] = None if out is None else str(out)
+            print(dumps_json(data))
+        else:
+            print(format_table(ds))
     return 0
 
 
