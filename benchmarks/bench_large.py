@@ -17,6 +17,18 @@ file (``integrate(sink=...)``, :class:`hsrdyna.outputs.stream.HistoryFile`).
 ``--kernel-rounds`` times the kernel alone against the base's build, in one process, and
 checks that both give bitwise the same state (:func:`kernel_side_by_side`).
 
+``--cli-lengths`` (with or without ``--base``) measures what a user runs, ``hsrdyna run`` in a
+fresh process per run, over those track lengths [m] (:func:`cli_memory`): this checkout with
+``--output`` (the histories streamed into the file: ``simulate(..., output=path)``) and without
+(held, no file), and the base with ``--output`` (held, then written); the peak resident memory
+of each process (``os.wait4``'s ``ru_maxrss``), its wall and CPU time, and whether this
+checkout's file is the base's bit for bit. ``--single-rounds`` times the default single car
+(V = 200 km/h, lambda = 1 m, a = 0.5 mm) with a file, held against streamed, in one process
+and in fresh ``hsrdyna run --output`` processes (:func:`single_car`)::
+
+    OPENBLAS_NUM_THREADS=1 taskset -c 1 python benchmarks/bench_large.py --base /tmp/base/src \
+        --base-cache /tmp/cache-base --rounds 0 --cli-lengths 300,600,1200 --single-rounds 10
+
 Each run is a fresh subprocess (its peak resident memory is its own); the integration alone is
 timed after a short warm-up run. The floating-point operations and the bytes moved per step are
 counted from the kernel's loops (this machine has no hardware performance counters: it is a
@@ -34,6 +46,7 @@ import json
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 from _common import ROOT, machine
@@ -171,6 +184,180 @@ def _run(kind: str, src: str | None, cache: str | None, length: float, stream: b
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
+def _child(cmd: list[str], env: dict) -> dict:
+    """Run ``cmd`` in a fresh process; its own peak resident memory [MB] (``os.wait4``: the
+    child's rusage, not the maximum over every child so far), wall and CPU time [s]."""
+    import os
+    import tempfile
+
+    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(cmd, env=env, stdout=out, stderr=err)
+        _, status, usage = os.wait4(proc.pid, 0)  # reaps it: Popen.wait would lose the rusage
+        wall = time.perf_counter() - t0
+        proc.returncode = os.waitstatus_to_exitcode(status)
+        out.seek(0)
+        err.seek(0)
+        stdout, stderr = out.read().decode(), err.read().decode()
+    if proc.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed: {stderr[-2000:]}")
+    return {
+        "peak_mb": usage.ru_maxrss / 1024,
+        "seconds": wall,
+        "cpu_seconds": usage.ru_utime + usage.ru_stime,
+        "stdout": stdout,
+    }
+
+
+def _env(src: str | None, cache: str | None) -> dict:
+    import os
+
+    env = dict(os.environ)
+    env["PYTHONPATH"] = src if src is not None else str(ROOT / "src")
+    if cache is not None:
+        env["HSRDYNA_CACHE_DIR"] = cache
+    return env
+
+
+def describe_file(path) -> dict:
+    """Everything of a NetCDF case file but its byte offsets: dimensions, global attributes
+    (in order, with their on-disk types) and per variable its dimensions, dtype, storage,
+    filters, attributes and the bytes of its values."""
+    import netCDF4
+
+    def attrs(obj) -> list:
+        return [
+            (k, type(v).__name__, np.asarray(v).dtype.str, np.asarray(v).tobytes())
+            for k, v in ((k, obj.getncattr(k)) for k in obj.ncattrs())
+        ]
+
+    with netCDF4.Dataset(path) as nc:
+        nc.set_auto_maskandscale(False)
+        return {
+            "dims": [(d, len(v), v.isunlimited()) for d, v in nc.dimensions.items()],
+            "global": attrs(nc),
+            "variables": [
+                (n, v.dimensions, v.dtype.str, v.chunking(), v.filters(), attrs(v))
+                + (np.asarray(v[...]).tobytes(),)
+                for n, v in nc.variables.items()
+            ],
+        }
+
+
+def _ice3_args(length: float) -> list[str]:
+    """``hsrdyna run`` of the discrete ICE3 case of :func:`one` over ``length`` m."""
+    return [
+        "run",
+        "--config",
+        str(ICE3),
+        "--set",
+        f"irregularity.random.length={length:g}",
+        "--set",
+        f"output.observation_points=[{length / 2:g}]",
+        "--speed-kmh",
+        "300",
+    ]
+
+
+def cli_memory(lengths: list[float], base: str | None, base_cache: str | None) -> None:
+    """``hsrdyna run`` of the discrete ICE3 over each track length, each run a fresh process:
+    this checkout with ``--output`` (streamed) and without (held, no file), the base (if
+    given) with ``--output`` (held); the printed tables must agree, and the files too."""
+    import tempfile
+
+    hs = [sys.executable, "-m", "hsrdyna.cli"]
+    print("hsrdyna run, discrete ICE3 at 300 km/h, by track length (fresh process each):")
+    rows = []
+    with tempfile.TemporaryDirectory(dir=ROOT) as tmp:
+        for length in lengths:
+            args = _ice3_args(length)
+            f_this, f_base = f"{tmp}/this.nc", f"{tmp}/base.nc"
+            row = {"length": length}
+            row["streamed"] = _child([*hs, *args, "--output", f_this], _env(None, None))
+            row["held"] = _child([*hs, *args], _env(None, None))
+            if base:
+                row["base"] = _child([*hs, *args, "--output", f_base], _env(base, base_cache))
+            tables = {k: row[k].pop("stdout") for k in ("streamed", "held", "base") if k in row}
+            row["same_table"] = len(set(tables.values())) == 1
+            if base:
+                row["same_file"] = describe_file(f_this) == describe_file(f_base)
+            row["file_mb"] = (Path(f_this).stat().st_size) / 2**20
+            rows.append(row)
+            text = f"{length:6.0f} m: --output (streamed) {row['streamed']['peak_mb']:.1f} MB "
+            text += f"({row['streamed']['seconds']:.1f} s, {row['streamed']['cpu_seconds']:.1f}"
+            text += f" s CPU); no file (held) {row['held']['peak_mb']:.1f} MB "
+            text += f"({row['held']['seconds']:.1f} s)"
+            if base:
+                text += f"; base --output (held) {row['base']['peak_mb']:.1f} MB "
+                text += f"({row['base']['seconds']:.1f} s); file bitwise the base's: "
+                text += str(row["same_file"])
+            text += f"; tables equal: {row['same_table']}; file {row['file_mb']:.1f} MB"
+            print(text, flush=True)
+    print(json.dumps({"cli_memory": rows}))
+
+
+def single_car(rounds: int, base: str | None, base_cache: str | None) -> None:
+    """The default single car with a file, held against streamed: in this process
+    (``simulate`` + ``write_netcdf`` + the table, against ``simulate(output=...)`` + the
+    table), and in fresh ``hsrdyna run --output`` processes (this checkout against the base,
+    when given), interleaved, medians."""
+    import tempfile
+
+    import hsrdyna
+    from hsrdyna.cli.run import format_table
+    from hsrdyna.outputs.dataset import write_netcdf
+
+    cfg = hsrdyna.load_config()
+    case = {"speed_kmh": 200.0, "wavelength_m": 1.0, "amplitude_mm": 0.5, "progress": False}
+
+    def held(path: str) -> str:
+        ds = hsrdyna.simulate(cfg, **case)
+        write_netcdf(ds, path)
+        return format_table(ds)
+
+    def streamed(path: str) -> str:
+        with hsrdyna.simulate(cfg, **case, output=path) as ds:
+            return format_table(ds)
+
+    with tempfile.TemporaryDirectory(dir=ROOT) as tmp:
+        runs = {"held": held, "streamed": streamed}
+        assert held(f"{tmp}/a.nc") == streamed(f"{tmp}/b.nc")  # warm, and the same table
+        assert describe_file(f"{tmp}/a.nc") == describe_file(f"{tmp}/b.nc")
+        times: dict[str, list[float]] = {k: [] for k in runs}
+        for r in range(rounds):
+            for k in runs if r % 2 == 0 else list(runs)[::-1]:
+                t0 = time.perf_counter()
+                runs[k](f"{tmp}/{k}.nc")
+                times[k].append(time.perf_counter() - t0)
+        th, ts = np.array(times["held"]), np.array(times["streamed"])
+        print(
+            f"single car, in one process ({rounds} interleaved rounds): held + write "
+            f"{np.median(th) * 1e3:.1f} ms, streamed {np.median(ts) * 1e3:.1f} ms: "
+            f"{np.median(ts / th):.3f}x (median of the per-round ratios)"
+        )
+        if base is None:
+            return
+        argv = [sys.executable, "-m", "hsrdyna.cli", "run", "--speed-kmh", "200"]
+        argv += ["--wavelength-m", "1", "--amplitude-mm", "0.5", "--output"]
+        who = {"base": _env(base, base_cache), "this": _env(None, None)}
+        procs: dict[str, list[dict]] = {k: [] for k in who}
+        for r in range(rounds):
+            for k in who if r % 2 == 0 else list(who)[::-1]:
+                procs[k].append(_child([*argv, f"{tmp}/{k}.nc"], who[k]))
+        same = describe_file(f"{tmp}/base.nc") == describe_file(f"{tmp}/this.nc")
+        w = {k: np.array([x["seconds"] for x in v]) for k, v in procs.items()}
+        c = {k: np.array([x["cpu_seconds"] for x in v]) for k, v in procs.items()}
+        m = {k: max(x["peak_mb"] for x in v) for k, v in procs.items()}
+        print(
+            f"single car, hsrdyna run --output, fresh processes ({rounds} interleaved rounds):"
+            f" base {np.median(w['base']):.3f} s ({np.median(c['base']):.3f} s CPU, "
+            f"{m['base']:.0f} MB), this {np.median(w['this']):.3f} s "
+            f"({np.median(c['this']):.3f} s CPU, {m['this']:.0f} MB): wall "
+            f"{np.median(w['this'] / w['base']):.3f}x, CPU {np.median(c['this'] / c['base']):.3f}x"
+            f" (medians of the per-round ratios); files bitwise equal: {same}"
+        )
+
+
 def kernel_side_by_side(base_cache: str, steps: int, rounds: int) -> None:
     """The one-at-a-time kernel alone, this checkout's against the base's ahead-of-time build
     (the ``_hsrdyna_kernels-*.so`` in ``base_cache``), in this process on the same packed
@@ -288,8 +475,20 @@ def main() -> None:
         "--kernel-rounds", type=int, default=0, help="rounds of the kernel-alone comparison"
     )
     ap.add_argument("--lengths", default="", help="track lengths [m] for the memory check")
+    ap.add_argument("--cli-lengths", default="", help="track lengths [m] for hsrdyna run's memory")
+    ap.add_argument(
+        "--single-rounds", type=int, default=0, help="rounds of the single car, held/streamed"
+    )
     args = ap.parse_args()
     print(machine())
+    if args.single_rounds:
+        single_car(args.single_rounds, args.base, args.base_cache)
+    if args.cli_lengths:
+        cli_memory([float(x) for x in args.cli_lengths.split(",")], args.base, args.base_cache)
+    if args.single_rounds or args.cli_lengths:
+        if args.base and (args.rounds or args.lengths or args.kernel_rounds):
+            side_by_side(args)
+        return
     if args.base:
         side_by_side(args)
         return
