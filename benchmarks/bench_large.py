@@ -27,7 +27,8 @@ checkout's file is the base's bit for bit. ``--single-rounds`` times the default
 and in fresh ``hsrdyna run --output`` processes (:func:`single_car`)::
 
     OPENBLAS_NUM_THREADS=1 taskset -c 1 python benchmarks/bench_large.py --base /tmp/base/src \
-        --base-cache /tmp/cache-base --rounds 0 --cli-lengths 300,600,1200 --single-rounds 10
+        --base-cache /tmp/cache-base --rounds 0 --cli-lengths 300,600,1200 --cli-rounds 3 \
+        --single-rounds 10
 
 Each run is a fresh subprocess (its peak resident memory is its own); the integration alone is
 timed after a short warm-up run. The floating-point operations and the bytes moved per step are
@@ -259,38 +260,56 @@ def _ice3_args(length: float) -> list[str]:
     ]
 
 
-def cli_memory(lengths: list[float], base: str | None, base_cache: str | None) -> None:
+def cli_memory(
+    lengths: list[float], base: str | None, base_cache: str | None, rounds: int = 1
+) -> None:
     """``hsrdyna run`` of the discrete ICE3 over each track length, each run a fresh process:
     this checkout with ``--output`` (streamed) and without (held, no file), the base (if
-    given) with ``--output`` (held); the printed tables must agree, and the files too."""
+    given) with ``--output`` (held), ``rounds`` times each, the order of the three alternating
+    round by round; the printed tables must agree, and the files too. Prints per length and
+    kind the median peak (min-max over the rounds) and the median wall and CPU times."""
     import tempfile
 
     hs = [sys.executable, "-m", "hsrdyna.cli"]
-    print("hsrdyna run, discrete ICE3 at 300 km/h, by track length (fresh process each):")
+    print(
+        f"hsrdyna run, discrete ICE3 at 300 km/h, by track length (fresh process each, "
+        f"{rounds} round(s)): peak resident memory median (min-max), wall, CPU"
+    )
+    kinds = ("streamed", "held", "base") if base else ("streamed", "held")
     rows = []
     with tempfile.TemporaryDirectory(dir=ROOT) as tmp:
         for length in lengths:
             args = _ice3_args(length)
-            f_this, f_base = f"{tmp}/this.nc", f"{tmp}/base.nc"
-            row = {"length": length}
-            row["streamed"] = _child([*hs, *args, "--output", f_this], _env(None, None))
-            row["held"] = _child([*hs, *args], _env(None, None))
+            cmds = {
+                "streamed": ([*hs, *args, "--output", f"{tmp}/this.nc"], _env(None, None)),
+                "held": ([*hs, *args], _env(None, None)),
+                "base": ([*hs, *args, "--output", f"{tmp}/base.nc"], _env(base, base_cache)),
+            }
+            got: dict[str, list[dict]] = {k: [] for k in kinds}
+            tables = set()
+            for r in range(rounds):
+                for k in kinds if r % 2 == 0 else kinds[::-1]:
+                    got[k].append(_child(*cmds[k]))
+                    tables.add(got[k][-1].pop("stdout"))
+            row = {"length": length, "runs": got, "same_table": len(tables) == 1}
             if base:
-                row["base"] = _child([*hs, *args, "--output", f_base], _env(base, base_cache))
-            tables = {k: row[k].pop("stdout") for k in ("streamed", "held", "base") if k in row}
-            row["same_table"] = len(set(tables.values())) == 1
-            if base:
-                row["same_file"] = describe_file(f_this) == describe_file(f_base)
-            row["file_mb"] = (Path(f_this).stat().st_size) / 2**20
+                row["same_file"] = describe_file(f"{tmp}/this.nc") == describe_file(
+                    f"{tmp}/base.nc"
+                )
+            row["file_mb"] = Path(f"{tmp}/this.nc").stat().st_size / 2**20
             rows.append(row)
-            text = f"{length:6.0f} m: --output (streamed) {row['streamed']['peak_mb']:.1f} MB "
-            text += f"({row['streamed']['seconds']:.1f} s, {row['streamed']['cpu_seconds']:.1f}"
-            text += f" s CPU); no file (held) {row['held']['peak_mb']:.1f} MB "
-            text += f"({row['held']['seconds']:.1f} s)"
+            parts = []
+            for k in kinds:
+                peak = [x["peak_mb"] for x in got[k]]
+                wall = np.median([x["seconds"] for x in got[k]])
+                cpu = np.median([x["cpu_seconds"] for x in got[k]])
+                parts.append(
+                    f"{k} {np.median(peak):.1f} MB ({min(peak):.1f}-{max(peak):.1f}), "
+                    f"{wall:.1f} s, {cpu:.1f} s CPU"
+                )
+            text = f"{length:6.0f} m: " + "; ".join(parts)
             if base:
-                text += f"; base --output (held) {row['base']['peak_mb']:.1f} MB "
-                text += f"({row['base']['seconds']:.1f} s); file bitwise the base's: "
-                text += str(row["same_file"])
+                text += f"; file bitwise the base's: {row['same_file']}"
             text += f"; tables equal: {row['same_table']}; file {row['file_mb']:.1f} MB"
             print(text, flush=True)
     print(json.dumps({"cli_memory": rows}))
@@ -476,6 +495,7 @@ def main() -> None:
     )
     ap.add_argument("--lengths", default="", help="track lengths [m] for the memory check")
     ap.add_argument("--cli-lengths", default="", help="track lengths [m] for hsrdyna run's memory")
+    ap.add_argument("--cli-rounds", type=int, default=1, help="rounds of --cli-lengths")
     ap.add_argument(
         "--single-rounds", type=int, default=0, help="rounds of the single car, held/streamed"
     )
@@ -484,7 +504,8 @@ def main() -> None:
     if args.single_rounds:
         single_car(args.single_rounds, args.base, args.base_cache)
     if args.cli_lengths:
-        cli_memory([float(x) for x in args.cli_lengths.split(",")], args.base, args.base_cache)
+        lengths = [float(x) for x in args.cli_lengths.split(",")]
+        cli_memory(lengths, args.base, args.base_cache, args.cli_rounds)
     if args.single_rounds or args.cli_lengths:
         if args.base and (args.rounds or args.lengths or args.kernel_rounds):
             side_by_side(args)
