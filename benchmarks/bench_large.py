@@ -22,9 +22,14 @@ fresh process per run, over those track lengths [m] (:func:`cli_memory`): this c
 ``--output`` (the histories streamed into the file: ``simulate(..., output=path)``) and without
 (held, no file), and the base with ``--output`` (held, then written); the peak resident memory
 of each process (``os.wait4``'s ``ru_maxrss``), its wall and CPU time, and whether this
-checkout's file is the base's bit for bit. ``--single-rounds`` times the default single car
-(V = 200 km/h, lambda = 1 m, a = 0.5 mm) with a file, held against streamed, in one process
-and in fresh ``hsrdyna run --output`` processes (:func:`single_car`)::
+checkout's file is the base's bit for bit. numpy asks the kernel for transparent huge pages for
+its large arrays (``madvise``), and the kernel's ``khugepaged`` collapses such regions into
+2 MB pages in the background, the more the longer a process runs: the peak of the same run
+then varies by tens of MB with the machine's load; ``--no-hugepages`` sets
+``NUMPY_MADVISE_HUGEPAGE=0`` in those processes, for a steady figure. ``--single-rounds``
+times the default single car (V = 200 km/h, lambda = 1 m, a = 0.5 mm) with a file, held
+against streamed, in one process and in fresh ``hsrdyna run --output`` processes
+(:func:`single_car`)::
 
     OPENBLAS_NUM_THREADS=1 taskset -c 1 python benchmarks/bench_large.py --base /tmp/base/src \
         --base-cache /tmp/cache-base --rounds 0 --cli-lengths 300,600,1200 --cli-rounds 3 \
@@ -210,10 +215,14 @@ def _child(cmd: list[str], env: dict) -> dict:
     }
 
 
+#: ``--no-hugepages``: the children's numpy does not ask for transparent huge pages
+NO_HUGEPAGES: dict[str, str] = {}
+
+
 def _env(src: str | None, cache: str | None) -> dict:
     import os
 
-    env = dict(os.environ)
+    env = dict(os.environ) | NO_HUGEPAGES
     env["PYTHONPATH"] = src if src is not None else str(ROOT / "src")
     if cache is not None:
         env["HSRDYNA_CACHE_DIR"] = cache
@@ -497,10 +506,17 @@ def main() -> None:
     ap.add_argument("--cli-lengths", default="", help="track lengths [m] for hsrdyna run's memory")
     ap.add_argument("--cli-rounds", type=int, default=1, help="rounds of --cli-lengths")
     ap.add_argument(
+        "--no-hugepages",
+        action="store_true",
+        help="NUMPY_MADVISE_HUGEPAGE=0 in the hsrdyna run processes (a steadier peak)",
+    )
+    ap.add_argument(
         "--single-rounds", type=int, default=0, help="rounds of the single car, held/streamed"
     )
     args = ap.parse_args()
     print(machine())
+    if args.no_hugepages:
+        NO_HUGEPAGES["NUMPY_MADVISE_HUGEPAGE"] = "0"
     if args.single_rounds:
         single_car(args.single_rounds, args.base, args.base_cache)
     if args.cli_lengths:
