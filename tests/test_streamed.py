@@ -245,3 +245,14 @@ def test_memory_does_not_grow_with_the_track(tmp_path, monkeypatch):
     # the held histories: 4 x 8 wheels, 3 + 6 observation columns, time
     assert peaks[("held", 60.0)] - peaks[("held", 20.0)] > samples * 8 * 40, peaks
     assert peaks[("stream", 60.0)] - peaks[("stream", 20.0)] < 4096, peaks
+
+
+def test_output_that_is_an_input_is_refused_before_the_run(tmp_path):
+    from hsrdyna.errors import ConfigError
+
+    cfg_file = tmp_path / "case.yaml"
+    cfg_file.write_text("irregularity: {rough_length: 2.0}\n")
+    with pytest.raises(ConfigError, match="is the input file"):
+        hsrdyna.simulate(cfg_file, **SINGLE, progress=False, output=cfg_file)
+    assert cfg_file.read_text() == "irregularity: {rough_length: 2.0}\n"
+    assert list(tmp_path.iterdir()) == [cfg_file]

@@ -12,7 +12,7 @@ import xarray as xr
 
 from hsrdyna.config.loader import Config, config_from_dict, load_config
 from hsrdyna.errors import ConfigTypeError, ImplausibleResultWarning
-from hsrdyna.fileio import check_output_path
+from hsrdyna.fileio import check_not_an_input, check_output_path
 from hsrdyna.model.build import build_model
 from hsrdyna.outputs.dataset import to_dataset
 from hsrdyna.outputs.streamed import open_case_lazily, run_to_file
@@ -54,7 +54,8 @@ def simulate(
         run goes (:mod:`hsrdyna.outputs.streamed`): the process's memory then does not grow
         with the run's length. The file is the one ``write_netcdf(simulate(...), output)``
         writes, bit for bit, written atomically (an error or an interrupt leaves no file
-        there, or the old one). The path is checked before the run.
+        there, or the old one). The path is checked before the run (a folder, an
+        unwritable place, the config file or the measured profile file are refused).
 
     Returns
     -------
@@ -89,6 +90,9 @@ def simulate(
             f"file path or None, got {type(config).__name__}"
         )
     path = None if output is None else check_output_path(output, "output")
+    if path is not None:  # the result must not destroy an input
+        files = [config] if isinstance(config, str | os.PathLike) else []
+        check_not_an_input(path, [*files, cfg.irregularity.profile.file], "output")
     model = build_model(cfg, speed_kmh, wavelength_m, amplitude_mm)
     bar = ProgressBar(model.time_step, model.speed) if progress else None
     chunk_steps = 2000 if bar and bar.enabled else 20000

@@ -1,7 +1,10 @@
 """``hsrdyna run``: simulate one case, print the wheel table (or JSON), optionally write NetCDF.
 
-No file is written unless ``--output FILE`` is given; the path is checked before the run. The
-results go to stdout (the table, or one JSON object with ``--json``), status lines to stderr.
+No file is written unless ``--output FILE`` is given; the path is checked before the run. With
+it the time histories stream into the file while the run goes (``simulate(..., output=FILE)``,
+:mod:`hsrdyna.outputs.streamed`: the same file as the held path's, bit for bit, written
+atomically), and the table is made from the file. The results go to stdout (the table, or one
+JSON object with ``--json``), status lines to stderr.
 """
 
 from __future__ import annotations
@@ -293,7 +296,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--output",
         "-o",
         metavar="FILE",
-        help="NetCDF file to write (default: none); checked before the run",
+        help="NetCDF file to write (default: none); checked before the run; the time "
+        "histories stream into it while the run goes (memory flat in the run's length)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     p.set_defaults(func=_run)
