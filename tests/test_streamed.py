@@ -256,3 +256,24 @@ def test_output_that_is_an_input_is_refused_before_the_run(tmp_path):
         hsrdyna.simulate(cfg_file, **SINGLE, progress=False, output=cfg_file)
     assert cfg_file.read_text() == "irregularity: {rough_length: 2.0}\n"
     assert list(tmp_path.iterdir()) == [cfg_file]
+
+
+def test_a_case_with_receivers_writes_the_held_file(tmp_path):
+    """Receivers need every source's whole force history: that case keeps the held path, and
+    ``output=`` still writes the same file and returns the same Dataset."""
+    from hsrdyna.config.loader import config_from_dict
+
+    cfg = config_from_dict(
+        {
+            "irregularity": {"rough_length": 100.0},
+            "output": {"sample_interval": 1e-3, "observation_points": [34.5]},
+            "ground": {"receivers": [{"x": 68.0, "y": 8.0}, {"x": 68.0, "y": 16.0}]},
+        }
+    )
+    case = {"speed_kmh": 200.0, "wavelength_m": 2.0, "amplitude_mm": 0.5, "progress": False}
+    held = hsrdyna.simulate(cfg, **case)
+    write_netcdf(held, tmp_path / "held.nc")
+    with hsrdyna.simulate(cfg, **case, output=tmp_path / "new.nc") as ds:
+        assert "receiver_vdb" in ds and ds.sizes["receiver"] == 2
+        xr.testing.assert_identical(ds.load(), held)
+    assert_same_file(tmp_path / "held.nc", tmp_path / "new.nc")
