@@ -199,7 +199,7 @@ class _Placeholders:
         """(source, columns) of a placeholder (None: real data)."""
         if data.size == 0 or not np.may_share_memory(data, self.base):
             return None
-        if data.strides[0] != 0:
+        if data.strides[0] != 0 or data.shape[0] != self.n:
             raise ValueError("a streamed history was sliced along time")
         first = data[0].reshape(-1) if data.ndim > 1 else data[:1]
         source = np.floor(first / _TAG_SOURCE).astype(int)
