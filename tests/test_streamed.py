@@ -277,3 +277,19 @@ def test_a_case_with_receivers_writes_the_held_file(tmp_path):
         assert "receiver_vdb" in ds and ds.sizes["receiver"] == 2
         xr.testing.assert_identical(ds.load(), held)
     assert_same_file(tmp_path / "held.nc", tmp_path / "new.nc")
+
+
+def test_a_full_disk_during_the_run_says_so_in_one_line(tmp_path, monkeypatch, capsys):
+    import errno
+
+    def full(self, offset, block):
+        if self.n > 0:  # the first call's samples went out: the disk fills up mid-run
+            raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(streamed.ScratchHistories, "_write", full)
+    argv = ["run", "--config", str(ICE3), *TRAIN_SET, "--speed-kmh", "300"]
+    assert main([*argv, "-o", str(tmp_path / "c.nc")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.splitlines()[-1].startswith(f"hsrdyna: error: could not write {tmp_path}")
+    assert "No space left on device" in err and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []

@@ -447,8 +447,12 @@ def test_a_failed_write_after_the_run_says_so_in_one_line(tmp_path, monkeypatch,
     def full_direct(variables, coords, attrs, path):  # hsrdyna.outputs.ncfile's writer
         full(None, path)
 
+    def full_streamed(contents, placeholders, scratch, time, path):  # hsrdyna run --output's
+        full(None, path)
+
     monkeypatch.setattr(xr.Dataset, "to_netcdf", full)
     monkeypatch.setattr("hsrdyna.outputs.ncfile._write", full_direct)
+    monkeypatch.setattr("hsrdyna.outputs.streamed.write_streamed", full_streamed)
     code = main(["run", *CASE, "--output", str(tmp_path / "case.nc")])
     err = capsys.readouterr().err.strip()
     assert code == 2

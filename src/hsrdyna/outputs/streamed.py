@@ -48,7 +48,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hsrdyna.fileio import atomic_write
+from hsrdyna.fileio import OutputWriteError, atomic_write
 from hsrdyna.kernels import abi
 from hsrdyna.model.build import Model
 from hsrdyna.outputs.ncfile import NcContents, NcVar, contents_reason
@@ -87,6 +87,9 @@ class ScratchHistories:
         space for the file is needed there anyway).
     n_samples : int
         Samples of the run (``n_steps // stride + 1``).
+    destination : str or Path, optional
+        The case file the samples are for, named when the temporary file cannot be made or
+        written (a full disk): :class:`hsrdyna.fileio.OutputWriteError`.
 
     The file holds one region per source, each ``n_samples`` rows of the source's columns
     (float64, C order): the four wheel histories (``abi.O_FORCE`` .. ``abi.O_ETA``), then the
@@ -94,13 +97,26 @@ class ScratchHistories:
     (no memory map: mapped pages would count in the process's resident memory).
     """
 
-    def __init__(self, folder: str | Path, n_samples: int) -> None:
+    def __init__(
+        self, folder: str | Path, n_samples: int, destination: str | Path | None = None
+    ) -> None:
         self.n_samples = int(n_samples)
         self.n = 0
+        self.destination = Path(folder if destination is None else destination)
         self._cols: list[int] = []
         self._offsets: list[int] = []
-        self._file = tempfile.TemporaryFile(dir=folder, prefix=".hsrdyna-histories.")
+        try:
+            self._file = tempfile.TemporaryFile(dir=folder, prefix=".hsrdyna-histories.")
+        except OSError as exc:
+            raise self._error(exc) from exc
         self._fd = self._file.fileno()
+
+    def _error(self, exc: OSError) -> OutputWriteError:
+        reason = exc.strerror or str(exc) or type(exc).__name__
+        return OutputWriteError(
+            f"could not write {self.destination}: {reason} (writing the time histories during "
+            "the run); no file was left there"
+        )
 
     def _layout(self, n_wheels: int, n_obs: int) -> None:
         self._cols = [n_wheels] * len(_OUT_ROWS) + [n_obs]
@@ -118,8 +134,11 @@ class ScratchHistories:
                 f"{self.n_samples}, expected samples from {self.n}"
             )
         blocks = [out[row, :k] for row in _OUT_ROWS] + [obs[:k]]
-        for src, block in enumerate(blocks):
-            self._write(self._offsets[src] + 8 * first * self._cols[src], block)
+        try:
+            for src, block in enumerate(blocks):
+                self._write(self._offsets[src] + 8 * first * self._cols[src], block)
+        except OSError as exc:  # a full disk: the run stops, naming the case file
+            raise self._error(exc) from exc
         self.n += k
 
     def _write(self, offset: int, block: np.ndarray) -> None:
@@ -313,8 +332,13 @@ def run_to_file(
     stride = sample_stride(model)
     n_samples = model.n_steps // stride + 1
     folder = path.parent if str(path.parent) else Path(".")
-    folder.mkdir(parents=True, exist_ok=True)
-    with ScratchHistories(folder, n_samples) as scratch:
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputWriteError(
+            f"could not write {path}: {exc.strerror or exc}; no file was left there"
+        ) from exc
+    with ScratchHistories(folder, n_samples, path) as scratch:
         run = integrate(model, progress=progress, chunk_steps=chunk_steps, sink=scratch)
         if scratch.n != n_samples:
             raise RuntimeError(f"the run handed on {scratch.n} samples of {n_samples}")
