@@ -134,6 +134,7 @@ def _check_seed(seed: object) -> int:
 #: points per block of :meth:`RandomProfile.__call__` (16 k points: 128 kB an array)
 EVAL_BLOCK = 16384
 
+
 @dataclass(frozen=True)
 class RandomProfile:
     """A random rail profile ``eta(x)`` [m] by the contract's generator (see the module).
