@@ -31,8 +31,10 @@ if PAPER_STUDY:
                 pdf=str(LAYOUT.figure(_n)[1]),
             log:
                 f"{LOGS}/figure_{_n}/figure_{_n}.log",
-            # the base-case figures as soon as their case exists: not in the serial tail
-            priority: 1000 if FIGURE_SOURCES[_n] == "case" else 0
+            # after the solves (priority 0): with the study table built from the solver jobs'
+            # records, the figures fill the core the table leaves idle, and the solves end
+            # about 1.3 s sooner (docs/performance.md)
+            priority: 0
             localrule: True
             resources:
                 mem_mb=1000,
