@@ -63,11 +63,8 @@ def test_one_pass_predictor_is_the_masked_one_bitwise(packed):
     old = np.empty(n)
     new = np.empty(n)
     kb.band_predictor_masked(Md, Cd, cmask, p_pad, c_pad, old)
-    kb.band_predictor11(Md, Cd, p_pad, c_pad, new)
+    kb.band_predictor11_sym(Md, Cd, p_pad, c_pad, new)  # one pass, the upper diagonals only
     assert np.array_equal(old, new)
-    sym = np.empty(n)
-    kb.band_predictor11_sym(Md, Cd, p_pad, c_pad, sym)  # the upper diagonals only
-    assert np.array_equal(old, sym)
     cmask[0] = 1  # another pattern: not this path
     assert not kb.is_band5_pad_mask(Md, cmask)
 

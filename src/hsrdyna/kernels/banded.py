@@ -25,7 +25,6 @@ __all__ = [
     "nonzero_diagonals",
     "band_predictor7_sym",
     "is_band5_pad_mask",
-    "band_predictor11",
     "band_predictor11_sym",
     "correct_solve5",
 ]
@@ -264,51 +263,16 @@ def is_band5_pad_mask(Md, cmask):
 
 
 @njit(cache=True, _nrt=False)
-def band_predictor11(Md, Cd, p_pad, c_pad, y):
-    """:func:`band_predictor_masked` for bandwidth 5 with C on its five central diagonals
-    (:func:`is_band5_pad_mask`: the discrete track) in one pass: each ``y[i]`` summed from 0.0
-    over the diagonals in ascending order, the same sums as there; one load and store of
-    ``y`` instead of eleven, and a loop that vectorises (about four times faster)."""
-    m0 = Md[0]
-    m1 = Md[1]
-    m2 = Md[2]
-    m3 = Md[3]
-    m4 = Md[4]
-    m5 = Md[5]
-    m6 = Md[6]
-    m7 = Md[7]
-    m8 = Md[8]
-    m9 = Md[9]
-    m10 = Md[10]
-    c3 = Cd[3]
-    c4 = Cd[4]
-    c5 = Cd[5]
-    c6 = Cd[6]
-    c7 = Cd[7]
-    for i in range(y.shape[0]):
-        r = 0.0
-        r += m0[i] * p_pad[i]
-        r += m1[i] * p_pad[i + 1]
-        r += m2[i] * p_pad[i + 2]
-        r += m3[i] * p_pad[i + 3] + c3[i] * c_pad[i + 3]
-        r += m4[i] * p_pad[i + 4] + c4[i] * c_pad[i + 4]
-        r += m5[i] * p_pad[i + 5] + c5[i] * c_pad[i + 5]
-        r += m6[i] * p_pad[i + 6] + c6[i] * c_pad[i + 6]
-        r += m7[i] * p_pad[i + 7] + c7[i] * c_pad[i + 7]
-        r += m8[i] * p_pad[i + 8]
-        r += m9[i] * p_pad[i + 9]
-        r += m10[i] * p_pad[i + 10]
-        y[i] = r
-
-
-@njit(cache=True, _nrt=False)
 def band_predictor11_sym(Md, Cd, p_pad, c_pad, y):
-    """:func:`band_predictor11` reading only the upper diagonals of M and C (``Md[5 + d]``,
-    ``d = 0..5``; C on ``Cd[5..7]``): a lower diagonal of a symmetric matrix is its upper one
-    shifted, ``Md[5 - d][i] = Md[5 + d][i - d]`` (:func:`hsrdyna.solver.packing.band_diagonals`
-    stores exactly that), so the same values enter in the same order (the same result,
-    bitwise) from 9 streams of the matrices instead of 16. The first five rows, where
-    ``i - d < 0``, keep the plain form."""
+    """:func:`band_predictor_masked` for bandwidth 5 with C on its five central diagonals
+    (:func:`is_band5_pad_mask`: the discrete track) in one pass, each ``y[i]`` summed from 0.0
+    over the diagonals in ascending order (the same sums), reading only the upper diagonals
+    of M and C (``Md[5 + d]``, ``d = 0..5``; C on ``Cd[5..7]``): a lower diagonal of a
+    symmetric matrix is its upper one shifted, ``Md[5 - d][i] = Md[5 + d][i - d]``
+    (:func:`hsrdyna.solver.packing.band_diagonals` stores exactly that), so the same values
+    enter in the same order (the same result, bitwise) from 9 streams of the matrices
+    instead of 16, and one load and store of ``y`` instead of eleven. The first five rows,
+    where ``i - d < 0``, keep the plain form."""
     n = y.shape[0]
     m5 = Md[5]
     m6 = Md[6]
