@@ -106,6 +106,24 @@ def test_run_differs_from_the_one_sided_solve_by_round_off():
     assert not np.array_equal(a.contact_force, b.contact_force)  # the two solves did differ
 
 
+def test_fixed_mesh_train_differs_from_the_one_sided_solve_by_round_off():
+    """A train on a long fixed mesh (solver.mode fixed: no column store, the columns solved
+    anew at every element change) takes the same paths: the column supports follow the
+    element (a stale support once gave forces 5 P0 off)."""
+    over = {
+        "train.cars": 2,
+        "irregularity.random.length": 10.0,
+        "output.observation_points": [25.0],
+        "solver.mode": "fixed",
+    }
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UnresolvedInputWarning)
+        model = build_model(hsrdyna.load_config(ICE3, overrides=over), 300.0)
+    a, b = (integrate(model, twisted=twisted) for twisted in (True, False))
+    P0 = model.vehicle.static_wheel_load
+    assert np.max(np.abs(a.contact_force - b.contact_force)) < 1e-9 * P0
+
+
 @pytest.fixture(scope="module")
 def running_train():
     """A two-car train on discrete track after 600 kernel steps: its column store filled."""

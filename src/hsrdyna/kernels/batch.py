@@ -401,6 +401,7 @@ def advance_cases(
             if iwheel.shape[0] == N_WHEEL_I + 1:  # no column store: drop the cache
                 for j in range(nw):
                     iwheel[IW_COLS, j] = -1
+                stag[:] = -2  # (and the columns' supports)
             ictl[I_REINJECTIONS] += 1
         if not locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel0, iwheel, N, dofs, cols):
             return OUT_OF_MESH

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from hsrdyna.kernels.abi import IW_SLOT, N_WHEEL_I
+from hsrdyna.kernels.abi import IW_COLS, IW_SLOT
 
 __all__ = ["COLUMN_SUPPORT", "column_supports"]
 
@@ -26,13 +26,14 @@ COLUMN_SUPPORT = 1e-20
 def column_supports(iwheel, cols, supp, stag):
     """The support ``supp[0, j, s] .. supp[1, j, s]`` (rows lo .. hi-1) of the four cached
     columns of set s of wheel j: the rows where one of them exceeds :data:`COLUMN_SUPPORT`
-    times its largest entry; computed for the set each wheel now uses when it is new to this
-    kernel call (``stag[j, s]``: the element tag it was computed for; the caller starts it at
-    -2)."""
+    times its largest entry; computed for the set each wheel now uses (``IW_SLOT``) whenever
+    it holds another element's columns than when last computed (``stag[j, s]``: that element,
+    ``IW_COLS``; the caller starts it at -2, and again whenever the columns are solved anew
+    for the same element: a window shift without a column store)."""
     n = cols.shape[2]
     for j in range(iwheel.shape[1]):
         s = iwheel[IW_SLOT, j]
-        tag = iwheel[N_WHEEL_I + s, j]
+        tag = iwheel[IW_COLS, j]
         if stag[j, s] == tag:
             continue
         stag[j, s] = tag

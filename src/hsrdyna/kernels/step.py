@@ -582,6 +582,8 @@ def advance(
         ictl[I_STEP] = k
         if window and xc > par[P_ORIGIN] + shift + 1e-12:
             shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel)
+            if iwheel.shape[0] == N_WHEEL_I + 1:  # no store: the columns are solved anew
+                stag[:] = -2
         if not locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
             return OUT_OF_MESH
         if supported:
