@@ -175,7 +175,7 @@ def test_corrector_for_more_wheels_keeps_the_four_wheel_result(extra):
             cols,
             f,
             ustar,
-            qstar,
+            qstar.copy(),  # (overwritten: the vehicle's new displacements)
             vmat,
             iwheel,
             *rail,
@@ -185,7 +185,9 @@ def test_corrector_for_more_wheels_keeps_the_four_wheel_result(extra):
             np.zeros((n, 7)),
             np.zeros((nw, 4), dtype=np.int64),
             np.empty(n),
-            np.zeros((2, nw, 1), dtype=np.int64),  # column supports (trains on discrete track)
+            np.full((2, n), -1, dtype=np.int64),  # column supports (trains on discrete track)
+            np.empty(0),  # no predictors written (p_pad, c_pad)
+            np.empty(0),
         )
         results.append((rail, veh))
     assert np.array_equal(results[0][0], results[1][0])

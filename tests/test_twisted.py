@@ -150,15 +150,14 @@ def test_column_supports_hold_every_entry_above_the_threshold(running_train):
     equals the full sum to 1e-18 of its largest value."""
     _, pk = running_train
     nw, ncol, n = pk.cols.shape
-    supp = np.zeros((2, nw, ncol // 4), dtype=np.int64)
-    stag = np.full((nw, ncol // 4), -2, dtype=np.int64)
-    kcol.column_supports(pk.iwheel, pk.cols, supp, stag)
+    supp = np.full((2, pk.offsets.shape[0]), -1, dtype=np.int64)  # by element
+    kcol.column_supports(pk.iwheel, pk.cols, supp)
     rng = np.random.default_rng(5)
     full = np.zeros(n)
     cut = np.zeros(n)
     for j in range(nw):
         s = pk.iwheel[abi.IW_SLOT, j]
-        lo, hi = supp[:, j, s]
+        lo, hi = supp[:, pk.iwheel[abi.IW_COLS, j]]
         assert 0 < hi - lo < n // 4  # about 12 m of a 60 m window
         for c in range(4):
             col = pk.cols[j, 4 * s + c]
@@ -168,6 +167,29 @@ def test_column_supports_hold_every_entry_above_the_threshold(running_train):
             full += w * col
             cut[lo:hi] += w * col[lo:hi]
     assert np.max(np.abs(cut - full)) <= 1e-18 * np.max(np.abs(full))
+
+
+def test_an_elements_columns_are_a_function_of_the_element_alone(running_train):
+    """The supports are kept per element (kernels.columns), whichever wheel meets it: that
+    holds because a wheel's cached columns of element e are exactly the solve of the unit
+    loads at e's DOFs, the same for any wheel (each stored set, solved anew, bitwise)."""
+    _, pk = running_train
+    nw = pk.cols.shape[0]
+    checked = 0
+    for j in range(nw):
+        for s in range(pk.iwheel.shape[0] - abi.N_WHEEL_I):
+            e = pk.iwheel[abi.N_WHEEL_I + s, j]
+            if e < 0:
+                continue
+            dofs = np.empty((1, 4), dtype=np.int64)
+            kc.element_dofs(pk.rail_dof, e, dofs, 0)
+            for c in range(4):
+                col = np.zeros(pk.cols.shape[2])
+                col[dofs[0, c]] = 1.0
+                band_solve(pk.fac, col, col)
+                assert np.array_equal(col, pk.cols[j, 4 * s + c])
+                checked += 1
+    assert checked > 8 * nw
 
 
 def test_far_pairs_drop_only_negligible_coupling(running_train):

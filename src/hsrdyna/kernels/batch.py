@@ -354,9 +354,9 @@ def advance_cases(
     nwork = np.empty((6, nw))
     nJ = np.empty((nw, nw))
     nA = np.empty((nw, nw))
-    supp = np.zeros((2, nw, cols.shape[1] // 4), dtype=np.int64)  # trains: column supports
-    stag = np.full((nw, cols.shape[1] // 4), -2, dtype=np.int64)
+    supp = np.full((2, n_nodes), -1, dtype=np.int64)  # trains: column supports, by element
     supported = par[P_CORRECTOR] != 0.0 and fac.shape[1] == 12
+    nopad = np.empty(0)  # correct() writes no predictors: p_pad is shared by the cases
     npt = points.shape[1]
     pguess = np.zeros((B, npt), dtype=np.int64)
     N1 = np.empty((1, 4))
@@ -401,12 +401,11 @@ def advance_cases(
             if iwheel.shape[0] == N_WHEEL_I + 1:  # no column store: drop the cache
                 for j in range(nw):
                     iwheel[IW_COLS, j] = -1
-                stag[:] = -2  # (and the columns' supports)
             ictl[I_REINJECTIONS] += 1
         if not locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel0, iwheel, N, dofs, cols):
             return OUT_OF_MESH
         if supported:
-            column_supports(iwheel, cols, supp, stag)
+            column_supports(iwheel, cols, supp)
         predict_all(
             par,
             Md,
@@ -489,6 +488,8 @@ def advance_cases(
                 dofs,
                 bload,
                 supp,
+                nopad,
+                nopad,
             )
             if not wheels_finite(fb, iwheel, qb, nq):
                 note_failure(par, ictl, t, res, xc, it)

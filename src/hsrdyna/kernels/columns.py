@@ -23,20 +23,22 @@ COLUMN_SUPPORT = 1e-20
 
 
 @njit(cache=True, _nrt=False)
-def column_supports(iwheel, cols, supp, stag):
-    """The support ``supp[0, j, s] .. supp[1, j, s]`` (rows lo .. hi-1) of the four cached
-    columns of set s of wheel j: the rows where one of them exceeds :data:`COLUMN_SUPPORT`
-    times its largest entry; computed for the set each wheel now uses (``IW_SLOT``) whenever
-    it holds another element's columns than when last computed (``stag[j, s]``: that element,
-    ``IW_COLS``; the caller starts it at -2, and again whenever the columns are solved anew
-    for the same element: a window shift without a column store)."""
+def column_supports(iwheel, cols, supp):
+    """The support ``supp[0, e] .. supp[1, e]`` (rows lo .. hi-1) of the four inverse columns
+    of element e: the rows where one of them exceeds :data:`COLUMN_SUPPORT` times its largest
+    entry; computed for the element each wheel's current columns belong to (``IW_COLS``), the
+    first time a wheel meets it (the caller starts ``supp`` at -1).
+
+    The columns of an element are a function of the element and of the factor alone (every
+    wheel solves them alike, bitwise, :func:`hsrdyna.kernels.contact.locate_contacts`), so the
+    support is kept per element for the whole call: solved anew for the same element (a
+    window shift without a column store) or held by another wheel, it is the same."""
     n = cols.shape[2]
     for j in range(iwheel.shape[1]):
-        s = iwheel[IW_SLOT, j]
-        tag = iwheel[IW_COLS, j]
-        if stag[j, s] == tag:
+        e = iwheel[IW_COLS, j]
+        if supp[0, e] >= 0:
             continue
-        stag[j, s] = tag
+        s = iwheel[IW_SLOT, j]
         lo_s = n
         hi_s = 0
         for c in range(4):
@@ -53,5 +55,5 @@ def column_supports(iwheel, cols, supp, stag):
                 hi -= 1
             lo_s = min(lo_s, lo)
             hi_s = max(hi_s, hi)
-        supp[0, j, s] = lo_s
-        supp[1, j, s] = max(hi_s, lo_s)
+        supp[0, e] = lo_s
+        supp[1, e] = max(hi_s, lo_s)

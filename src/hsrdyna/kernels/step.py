@@ -225,9 +225,10 @@ def shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel)
 
 
 @njit(cache=True, _nrt=False)
-def predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs):
+def predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs, fresh=False):
     """Phase 3a (:func:`predict`): the track load ``M p + C c`` of the Newmark predictors
-    into ``rhs`` (with C = (c/m) M: ``M (p + (c/m) c)``)."""
+    into ``rhs`` (with C = (c/m) M: ``M (p + (c/m) c)``); ``fresh``: p and c are already in
+    ``p_pad``, ``c_pad`` (written by :func:`correct` with the states, the same values)."""
     n = u.shape[0]
     bw = (Md.shape[0] - 1) // 2
     a0 = par[P_A0]
@@ -251,9 +252,10 @@ def predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs):
     else:
         pv = p_pad[bw : bw + n]
         cv = c_pad[bw : bw + n]
-        for i in range(n):
-            pv[i] = a0 * u[i] + a2 * v[i] + a3 * a[i]
-            cv[i] = a1 * u[i] + a4 * v[i] + a5 * a[i]
+        if not fresh:
+            for i in range(n):
+                pv[i] = a0 * u[i] + a2 * v[i] + a3 * a[i]
+                cv[i] = a1 * u[i] + a4 * v[i] + a5 * a[i]
         if bw == 3 and par[P_KGA] != 0.0:  # Timoshenko rail: one pass, upper diagonals
             band_predictor7_sym(Md, Cd, p_pad, c_pad, rhs)
         elif bw == 3:
@@ -267,7 +269,11 @@ def predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs):
 @njit(cache=True, _nrt=False)
 def vehicle_predictor(par, vmat, vload, q, qd, qdd, rv, qstar):
     """Phase 3c (:func:`predict`): the vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by
-    car (``rv``: nv + 2 nq entries, the last 2 nq scratch for a car's p and c)."""
+    car (``rv``: nv + 2 nq entries, the last 2 nq scratch for a car's p and c).
+
+    The products run column by column (row i innermost): every entry is summed in the
+    order of a row's dot product, term by term, but the rows' sums are independent chains
+    (a dot product per row waits on each addition in turn)."""
     a0 = par[P_A0]
     a1 = par[P_A0 + 1]
     a2 = par[P_A0 + 2]
@@ -281,17 +287,21 @@ def vehicle_predictor(par, vmat, vload, q, qd, qdd, rv, qstar):
         for jj in range(nq):  # the predictors p, c of the car's DOFs, once (rv[nv:]: scratch)
             rv[nv + jj] = a0 * q[o + jj] + a2 * qd[o + jj] + a3 * qdd[o + jj]
             rv[nv + nq + jj] = a1 * q[o + jj] + a4 * qd[o + jj] + a5 * qdd[o + jj]
+        r = rv[o : o + nq]
         for i in range(nq):
-            s_ = vload[o + i]
-            for jj in range(nq):
-                s_ += vmat[V_MASS, car, i, jj] * rv[nv + jj]
-                s_ += vmat[V_DAMPING, car, i, jj] * rv[nv + nq + jj]
-            rv[o + i] = s_
+            r[i] = vload[o + i]
+        for jj in range(nq):
+            pj = rv[nv + jj]
+            cj = rv[nv + nq + jj]
+            for i in range(nq):
+                r[i] = r[i] + vmat[V_MASS, car, i, jj] * pj + vmat[V_DAMPING, car, i, jj] * cj
+        qs = qstar[o : o + nq]
         for i in range(nq):
-            s_ = 0.0
-            for jj in range(nq):
-                s_ += vmat[V_INVERSE, car, i, jj] * rv[o + jj]
-            qstar[o + i] = s_
+            qs[i] = 0.0
+        for jj in range(nq):
+            rj = r[jj]
+            for i in range(nq):
+                qs[i] = qs[i] + vmat[V_INVERSE, car, i, jj] * rj
 
 
 @njit(cache=True, _nrt=False)
@@ -315,17 +325,40 @@ def predict(
     ustar,
     rv,
     qstar,
+    fresh=False,
 ):
     """Phase 3: the states at t + dt without contact, track ``u* = A⁻¹ (M p + C c)`` and
-    vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by car, with the Newmark predictors p, c."""
-    predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs)
+    vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by car, with the Newmark predictors p, c
+    (``fresh``: the track's already in ``p_pad``, ``c_pad``, :func:`predictor_load`)."""
+    predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs, fresh)
     band_solve(fac, rhs, ustar)
     vehicle_predictor(par, vmat, vload, q, qd, qdd, rv, qstar)
 
 
 @njit(cache=True, _nrt=False)
 def correct(
-    par, N, cols, f, ustar, qstar, vmat, iwheel, u, v, a, q, qd, qdd, W, corr, fac, dofs, b, supp
+    par,
+    N,
+    cols,
+    f,
+    ustar,
+    qstar,
+    vmat,
+    iwheel,
+    u,
+    v,
+    a,
+    q,
+    qd,
+    qdd,
+    W,
+    corr,
+    fac,
+    dofs,
+    b,
+    supp,
+    p_pad,
+    c_pad,
 ):
     """Phase 5: the states at t + dt with the contact forces ``f``, then the Newmark
     velocities and accelerations.
@@ -334,7 +367,13 @@ def correct(
     0: 16 n multiply-adds per wheel, the single car's order) or from one banded solve of the
     assembled contact load (``P_CORRECTOR`` 1: O(n) whatever the number of wheels, the
     train's form; the same value to round-off; on discrete track the solve and the rail's
-    update fused, :func:`hsrdyna.kernels.banded.correct_solve5`, the same result)."""
+    update fused, :func:`hsrdyna.kernels.banded.correct_solve5`, the same result).
+
+    A train on discrete track (the cached columns over their supports ``supp``) also writes
+    the next step's track predictors p, c into ``p_pad``, ``c_pad`` from the new states, as
+    :func:`predictor_load` would (the same operations), and returns True; otherwise (and
+    when ``p_pad`` is empty) it returns False. ``qstar`` is overwritten (the vehicle's new
+    displacements)."""
     n = u.shape[0]
     nw = iwheel.shape[1]
     dt = par[P_DT]
@@ -342,6 +381,7 @@ def correct(
     a0 = par[P_A0]
     a2 = par[P_A0 + 2]
     a3 = par[P_A0 + 3]
+    fused = False
     for j in range(nw):
         for c in range(4):
             W[j, c] = f[j] * N[j, c]
@@ -350,8 +390,8 @@ def correct(
             corr[i] = 0.0
         for j in range(nw):
             sl = iwheel[IW_SLOT, j]
-            lo = supp[0, j, sl]
-            hi = supp[1, j, sl]
+            lo = supp[0, iwheel[IW_COLS, j]]
+            hi = supp[1, iwheel[IW_COLS, j]]
             w0 = W[j, 0]
             w1 = W[j, 1]
             w2 = W[j, 2]
@@ -363,12 +403,30 @@ def correct(
             cs = corr[lo:hi]
             for i in range(hi - lo):
                 cs[i] += (w0 * c0[i] + w1 * c1[i]) + (w2 * c2[i] + w3 * c3[i])
-        for i in range(n):
-            unew = ustar[i] - corr[i]
-            anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
-            v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
-            a[i] = anew
-            u[i] = unew
+        bw = (p_pad.shape[0] - n) // 2
+        if p_pad.shape[0] > 0 and par[P_CM_RATIO] < 0.0 and bw >= 0:  # fused predictors
+            fused = True
+            a1 = par[P_A0 + 1]
+            a4 = par[P_A0 + 4]
+            a5 = par[P_A0 + 5]
+            pv = p_pad[bw : bw + n]
+            cv = c_pad[bw : bw + n]
+            for i in range(n):
+                unew = ustar[i] - corr[i]
+                anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
+                vnew = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
+                v[i] = vnew
+                a[i] = anew
+                u[i] = unew
+                pv[i] = a0 * unew + a2 * vnew + a3 * anew
+                cv[i] = a1 * unew + a4 * vnew + a5 * anew
+        else:
+            for i in range(n):
+                unew = ustar[i] - corr[i]
+                anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
+                v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
+                a[i] = anew
+                u[i] = unew
     elif par[P_CORRECTOR] != 0.0 and fac.shape[1] == 11:  # discrete track: solve and update
         j0 = n  # fused (banded.correct_solve5), the forward sweep from the first loaded row
         for j in range(nw):
@@ -440,17 +498,22 @@ def correct(
             a[i] = anew
             u[i] = unew
     nq = vmat.shape[2]
+    for j in range(nw):  # q* + Av⁻¹ f: each entry in the order of the wheels, into qstar
+        car = iwheel[IW_CAR, j]
+        d = iwheel[IW_DOF, j]
+        fj = f[j]
+        qs = qstar[car * nq : car * nq + nq]
+        for i in range(nq):
+            qs[i] = qs[i] + vmat[V_INVERSE, car, i, d] * fj
     for car in range(vmat.shape[1]):
         o = car * nq
         for i in range(nq):
             qnew = qstar[o + i]
-            for j in range(nw):
-                if iwheel[IW_CAR, j] == car:
-                    qnew += vmat[V_INVERSE, car, i, iwheel[IW_DOF, j]] * f[j]
             anew = a0 * (qnew - q[o + i]) - a2 * qd[o + i] - a3 * qdd[o + i]
             qd[o + i] = qd[o + i] + dt * ((1.0 - gamma) * qdd[o + i] + gamma * anew)
             qdd[o + i] = anew
             q[o + i] = qnew
+    return fused
 
 
 @njit(cache=True, _nrt=False)
@@ -547,8 +610,7 @@ def advance(
     for j in range(nw):
         fprev[j] = wheel[W_FORCE, j]
     pguess = np.zeros(points.shape[1], dtype=np.int64)
-    supp = np.zeros((2, nw, cols.shape[1] // 4), dtype=np.int64)  # trains: column supports
-    stag = np.full((nw, cols.shape[1] // 4), -2, dtype=np.int64)
+    supp = np.full((2, n_nodes), -1, dtype=np.int64)  # trains: column supports, by element
     supported = par[P_CORRECTOR] != 0.0 and fac.shape[1] == 12
     Q = np.empty((nw, nw, 16))  # trains: the column entries of each wheel pair
     qzero = np.zeros((nw, nw), dtype=np.int64)
@@ -575,6 +637,7 @@ def advance(
     ftrial = nwork[3]
     dx = nwork[4]
     bwork = nwork[5]
+    fresh = False  # p_pad, c_pad hold the track predictors of the states (correct's return)
     for s in range(n_steps):
         k = step0 + s + 1
         t = k * dt
@@ -582,12 +645,11 @@ def advance(
         ictl[I_STEP] = k
         if window and xc > par[P_ORIGIN] + shift + 1e-12:
             shift_window(ictl, par, offsets, rail_dof, carry, rail, work, nodes, iwheel)
-            if iwheel.shape[0] == N_WHEEL_I + 1:  # no store: the columns are solved anew
-                stag[:] = -2
+            fresh = False  # the states re-injected: the predictors anew
         if not locate_contacts(par, xc, t, nodes, rail_dof, fac, wheel, iwheel, N, dofs, cols):
             return OUT_OF_MESH
         if supported:
-            column_supports(iwheel, cols, supp, stag)
+            column_supports(iwheel, cols, supp)
         predict(
             par,
             Md,
@@ -608,6 +670,7 @@ def advance(
             ustar,
             rv,
             qstar,
+            fresh,
         )
         if nw > 4:  # a train: the flexibility from the cache of its column entries
             trial_penetration(eta[s], N, dofs, ustar, qstar, nq, iwheel, dstar)
@@ -643,7 +706,7 @@ def advance(
         if res != res or it > maxit:
             note_failure(par, ictl, t, res, xc, it)
             return NON_FINITE if res != res else NOT_CONVERGED
-        correct(
+        fresh = correct(
             par,
             N,
             cols,
@@ -664,6 +727,8 @@ def advance(
             dofs,
             bload,
             supp,
+            p_pad,
+            c_pad,
         )
         if not wheels_finite(f, iwheel, q, nq):
             note_failure(par, ictl, t, res, xc, it)

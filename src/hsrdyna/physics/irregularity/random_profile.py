@@ -270,7 +270,11 @@ class RandomProfile:
         if t == 0:
             return np.ones_like(s)
         d = np.minimum(s, float(self.length) - s)
-        return np.where(d < t, 0.5 * (1 - np.cos(np.pi * np.clip(d, 0, t) / t)), 1.0)
+        w = np.ones_like(d)
+        ramp = d < t  # the cosine only where it is needed (the same values)
+        if ramp.any():
+            w[ramp] = 0.5 * (1 - np.cos(np.pi * np.clip(d[ramp], 0, t) / t))
+        return w
 
     def untapered(self, x: np.ndarray) -> np.ndarray:
         """The harmonic sum at x [m] (cubic Hermite on the grid), zero outside the zone."""
