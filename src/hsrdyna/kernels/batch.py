@@ -90,6 +90,7 @@ from hsrdyna.kernels.step import (
     note_failure,
     predictor_load,
     reinject_beam,
+    transpose_vehicle,
     vehicle_predictor,
     wheels_finite,
 )
@@ -173,10 +174,11 @@ def cho_solve4(fac, b0, b1, b2, b3, x0, x1, x2, x3):
 
 @njit(cache=True, _nrt=False)
 def predict_all(
-    par, Md, Cd, cmask, fac, vmat, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar, rv, qstar
+    par, Md, Cd, cmask, fac, vt, vload, u, v, a, q, qd, qdd, p_pad, c_pad, rhs, ustar, rv, qstar
 ):
     """Phase 3 for all cases (rows b of the (B, .) arrays): the track loads, the banded
-    solves four cases at a time on bandwidth 3 (else one by one), the vehicles."""
+    solves four cases at a time on bandwidth 3 (else one by one), the vehicles (``vt``: their
+    matrices transposed, :func:`hsrdyna.kernels.step.transpose_vehicle`)."""
     B = u.shape[0]
     for b in range(B):
         predictor_load(par, Md, Cd, cmask, u[b], v[b], a[b], p_pad, c_pad, rhs[b])
@@ -199,7 +201,7 @@ def predict_all(
         band_solve(fac, rhs[b], ustar[b])
         b += 1
     for b in range(B):
-        vehicle_predictor(par, vmat, vload, q[b], qd[b], qdd[b], rv, qstar[b])
+        vehicle_predictor(par, vt, vload, q[b], qd[b], qdd[b], rv, qstar[b])
 
 
 @njit(cache=True)
@@ -361,6 +363,8 @@ def advance_cases(
     pguess = np.zeros((B, npt), dtype=np.int64)
     N1 = np.empty((1, 4))
     ncar = vmat.shape[1]
+    vt = np.empty_like(vmat)  # the vehicle matrices transposed (predictor and correction)
+    transpose_vehicle(vmat, vt)
     timoshenko = par[P_KGA] != 0.0
     cw = np.zeros(nw)  # Timoshenko rail: the in-element compliance under each wheel [m/N]
     wheel0 = np.empty((N_WHEEL_F, nw))  # the shared wheel offsets, for the element search
@@ -412,7 +416,7 @@ def advance_cases(
             Cd,
             cmask,
             fac,
-            vmat,
+            vt,
             vload,
             u,
             v,
@@ -474,7 +478,7 @@ def advance_cases(
                 fb,
                 ustar[b],
                 qstar[b],
-                vmat,
+                vt,
                 iwheel,
                 ub,
                 vb,

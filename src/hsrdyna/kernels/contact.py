@@ -410,18 +410,34 @@ def _solve_spd(kt, G, g, dx, S, r, first):
 
 
 @njit(cache=True, _nrt=False)
-def _residual(f, dstar, G, k_h, delta, g):
+def _residual(f, dstar, G, k_h, delta, g, sym=False):
     """g = f - K_H max(delta,0)^1.5 with delta = dstar - G f; returns max |g|, or NaN when
     a component of g or delta is NaN or infinite (so that no comparison can take it for
-    converged: NaN > tol is False)."""
+    converged: NaN > tol is False).
+
+    ``sym``: G is symmetric, bit for bit (:func:`flexibility_cached` builds it so); then
+    ``G f`` runs column by column (row j of G is its column j), every ``delta[i]`` still
+    subtracted in the order of j, but the rows' sums independent and vectorised instead of
+    one chain of nw subtractions per row."""
     n = f.shape[0]
     res = 0.0
     finite = True
-    for i in range(n):
-        s = dstar[i]
+    if sym:
+        for i in range(n):
+            delta[i] = dstar[i]
         for j in range(n):
-            s -= G[i, j] * f[j]
-        delta[i] = s
+            fj = f[j]
+            gj = G[j]
+            for i in range(n):
+                delta[i] = delta[i] - gj[i] * fj
+    else:
+        for i in range(n):
+            s = dstar[i]
+            for j in range(n):
+                s -= G[i, j] * f[j]
+            delta[i] = s
+    for i in range(n):
+        s = delta[i]
         if not math.isfinite(s):  # a NaN penetration would otherwise read as no contact
             finite = False
         h = k_h * s * math.sqrt(s) if s > 0.0 else 0.0
@@ -436,7 +452,7 @@ def _residual(f, dstar, G, k_h, delta, g):
 
 
 @njit(cache=True, _nrt=False)
-def solve_contact(f, dstar, G, k_h, tol, maxit, delta, g, gt, dt_, ft, dx, bw, J, A):
+def solve_contact(f, dstar, G, k_h, tol, maxit, delta, g, gt, dt_, ft, dx, bw, J, A, sym=False):
     """Newton-Raphson (with backtracking) for the nw contact forces of one step.
 
     Solves ``f_i = K_H max(delta_i, 0)^1.5`` with ``delta = dstar - G f``, where ``G`` is the
@@ -444,10 +460,11 @@ def solve_contact(f, dstar, G, k_h, tol, maxit, delta, g, gt, dt_, ft, dx, bw, J
     starting guess and receives the solution. ``g, gt, dt_, ft, dx, bw`` (nw,), ``J`` and
     ``A`` (nw, nw) are scratch arrays (no allocation per step). Returns (iterations, final
     residual); the iteration count exceeds ``maxit`` if it did not converge, and the
-    residual is NaN if it became non-finite (the iteration stops there).
+    residual is NaN if it became non-finite (the iteration stops there). ``sym``: G is
+    symmetric bit for bit (the residual's product by columns, :func:`_residual`).
     """
     n = f.shape[0]
-    res = _residual(f, dstar, G, k_h, delta, g)
+    res = _residual(f, dstar, G, k_h, delta, g, sym)
     it = 0
     if res != res:
         return it, res
@@ -475,7 +492,7 @@ def solve_contact(f, dstar, G, k_h, tol, maxit, delta, g, gt, dt_, ft, dx, bw, J
         while True:
             for i in range(n):
                 ft[i] = f[i] + lam * dx[i]
-            rt = _residual(ft, dstar, G, k_h, dt_, gt)
+            rt = _residual(ft, dstar, G, k_h, dt_, gt, sym)
             if rt < res or lam < 1e-6:
                 break
             lam *= 0.5

@@ -267,41 +267,134 @@ def predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs, fresh=False):
 
 
 @njit(cache=True, _nrt=False)
-def vehicle_predictor(par, vmat, vload, q, qd, qdd, rv, qstar):
+def transpose_vehicle(vmat, vt):
+    """``vt[k, car] = vmat[k, car]ᵀ``: the vehicle matrices with a column contiguous (the
+    column-by-column products of :func:`vehicle_predictor` and :func:`correct`)."""
+    for k in range(vmat.shape[0]):
+        for car in range(vmat.shape[1]):
+            for i in range(vmat.shape[2]):
+                for jj in range(vmat.shape[3]):
+                    vt[k, car, jj, i] = vmat[k, car, i, jj]
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def _vehicle_predictor10(vt, vload, rv, qstar, car, nv):
+    """:func:`vehicle_predictor` of car ``car`` with 10 DOFs (the predictors p, c in
+    ``rv[nv:]``): the same sums, each in a register."""
+    o = car * 10
+    r0 = vload[o]
+    r1 = vload[o + 1]
+    r2 = vload[o + 2]
+    r3 = vload[o + 3]
+    r4 = vload[o + 4]
+    r5 = vload[o + 5]
+    r6 = vload[o + 6]
+    r7 = vload[o + 7]
+    r8 = vload[o + 8]
+    r9 = vload[o + 9]
+    for jj in range(10):
+        pj = rv[nv + jj]
+        cj = rv[nv + 10 + jj]
+        m = vt[V_MASS, car, jj]
+        d = vt[V_DAMPING, car, jj]
+        r0 = r0 + m[0] * pj + d[0] * cj
+        r1 = r1 + m[1] * pj + d[1] * cj
+        r2 = r2 + m[2] * pj + d[2] * cj
+        r3 = r3 + m[3] * pj + d[3] * cj
+        r4 = r4 + m[4] * pj + d[4] * cj
+        r5 = r5 + m[5] * pj + d[5] * cj
+        r6 = r6 + m[6] * pj + d[6] * cj
+        r7 = r7 + m[7] * pj + d[7] * cj
+        r8 = r8 + m[8] * pj + d[8] * cj
+        r9 = r9 + m[9] * pj + d[9] * cj
+    rv[o] = r0
+    rv[o + 1] = r1
+    rv[o + 2] = r2
+    rv[o + 3] = r3
+    rv[o + 4] = r4
+    rv[o + 5] = r5
+    rv[o + 6] = r6
+    rv[o + 7] = r7
+    rv[o + 8] = r8
+    rv[o + 9] = r9
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    s3 = 0.0
+    s4 = 0.0
+    s5 = 0.0
+    s6 = 0.0
+    s7 = 0.0
+    s8 = 0.0
+    s9 = 0.0
+    for jj in range(10):
+        rj = rv[o + jj]
+        w = vt[V_INVERSE, car, jj]
+        s0 = s0 + w[0] * rj
+        s1 = s1 + w[1] * rj
+        s2 = s2 + w[2] * rj
+        s3 = s3 + w[3] * rj
+        s4 = s4 + w[4] * rj
+        s5 = s5 + w[5] * rj
+        s6 = s6 + w[6] * rj
+        s7 = s7 + w[7] * rj
+        s8 = s8 + w[8] * rj
+        s9 = s9 + w[9] * rj
+    qstar[o] = s0
+    qstar[o + 1] = s1
+    qstar[o + 2] = s2
+    qstar[o + 3] = s3
+    qstar[o + 4] = s4
+    qstar[o + 5] = s5
+    qstar[o + 6] = s6
+    qstar[o + 7] = s7
+    qstar[o + 8] = s8
+    qstar[o + 9] = s9
+
+
+@njit(cache=True, _nrt=False)
+def vehicle_predictor(par, vt, vload, q, qd, qdd, rv, qstar):
     """Phase 3c (:func:`predict`): the vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by
     car (``rv``: nv + 2 nq entries, the last 2 nq scratch for a car's p and c).
 
-    The products run column by column (row i innermost): every entry is summed in the
-    order of a row's dot product, term by term, but the rows' sums are independent chains
-    (a dot product per row waits on each addition in turn)."""
+    ``vt``: the vehicle matrices transposed (:func:`transpose_vehicle`), so that the
+    products run column by column, row i innermost and contiguous: every entry is summed in
+    the order of a row's dot product, term by term, but the rows' sums are independent
+    chains (a dot product per row waits on each addition in turn) and vectorise."""
     a0 = par[P_A0]
     a1 = par[P_A0 + 1]
     a2 = par[P_A0 + 2]
     a3 = par[P_A0 + 3]
     a4 = par[P_A0 + 4]
     a5 = par[P_A0 + 5]
-    nq = vmat.shape[2]
+    nq = vt.shape[2]
     nv = q.shape[0]
-    for car in range(vmat.shape[1]):
+    for car in range(vt.shape[1]):
         o = car * nq
         for jj in range(nq):  # the predictors p, c of the car's DOFs, once (rv[nv:]: scratch)
             rv[nv + jj] = a0 * q[o + jj] + a2 * qd[o + jj] + a3 * qdd[o + jj]
             rv[nv + nq + jj] = a1 * q[o + jj] + a4 * qd[o + jj] + a5 * qdd[o + jj]
+        if nq == 10:  # the 10-DOF car: the sums in registers
+            _vehicle_predictor10(vt, vload, rv, qstar, car, nv)
+            continue
         r = rv[o : o + nq]
         for i in range(nq):
             r[i] = vload[o + i]
         for jj in range(nq):
             pj = rv[nv + jj]
             cj = rv[nv + nq + jj]
+            mj = vt[V_MASS, car, jj]
+            dj = vt[V_DAMPING, car, jj]
             for i in range(nq):
-                r[i] = r[i] + vmat[V_MASS, car, i, jj] * pj + vmat[V_DAMPING, car, i, jj] * cj
+                r[i] = r[i] + mj[i] * pj + dj[i] * cj
         qs = qstar[o : o + nq]
         for i in range(nq):
             qs[i] = 0.0
         for jj in range(nq):
             rj = r[jj]
+            ij = vt[V_INVERSE, car, jj]
             for i in range(nq):
-                qs[i] = qs[i] + vmat[V_INVERSE, car, i, jj] * rj
+                qs[i] = qs[i] + ij[i] * rj
 
 
 @njit(cache=True, _nrt=False)
@@ -311,7 +404,7 @@ def predict(
     Cd,
     cmask,
     fac,
-    vmat,
+    vt,
     vload,
     u,
     v,
@@ -328,11 +421,12 @@ def predict(
     fresh=False,
 ):
     """Phase 3: the states at t + dt without contact, track ``u* = A⁻¹ (M p + C c)`` and
-    vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by car, with the Newmark predictors p, c
+    vehicle ``q* = Av⁻¹ (Fg + Mv p + Cv c)`` car by car (``vt``: the vehicle matrices
+    transposed, :func:`transpose_vehicle`), with the Newmark predictors p, c
     (``fresh``: the track's already in ``p_pad``, ``c_pad``, :func:`predictor_load`)."""
     predictor_load(par, Md, Cd, cmask, u, v, a, p_pad, c_pad, rhs, fresh)
     band_solve(fac, rhs, ustar)
-    vehicle_predictor(par, vmat, vload, q, qd, qdd, rv, qstar)
+    vehicle_predictor(par, vt, vload, q, qd, qdd, rv, qstar)
 
 
 @njit(cache=True, _nrt=False)
@@ -343,7 +437,7 @@ def correct(
     f,
     ustar,
     qstar,
-    vmat,
+    vt,
     iwheel,
     u,
     v,
@@ -373,7 +467,7 @@ def correct(
     the next step's track predictors p, c into ``p_pad``, ``c_pad`` from the new states, as
     :func:`predictor_load` would (the same operations), and returns True; otherwise (and
     when ``p_pad`` is empty) it returns False. ``qstar`` is overwritten (the vehicle's new
-    displacements)."""
+    displacements). ``vt``: the vehicle matrices transposed (:func:`transpose_vehicle`)."""
     n = u.shape[0]
     nw = iwheel.shape[1]
     dt = par[P_DT]
@@ -497,15 +591,16 @@ def correct(
             v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
             a[i] = anew
             u[i] = unew
-    nq = vmat.shape[2]
+    nq = vt.shape[2]
     for j in range(nw):  # q* + Av⁻¹ f: each entry in the order of the wheels, into qstar
         car = iwheel[IW_CAR, j]
         d = iwheel[IW_DOF, j]
         fj = f[j]
         qs = qstar[car * nq : car * nq + nq]
+        col = vt[V_INVERSE, car, d]  # column d of Av⁻¹ (vt: transposed)
         for i in range(nq):
-            qs[i] = qs[i] + vmat[V_INVERSE, car, i, d] * fj
-    for car in range(vmat.shape[1]):
+            qs[i] = qs[i] + col[i] * fj
+    for car in range(vt.shape[1]):
         o = car * nq
         for i in range(nq):
             qnew = qstar[o + i]
@@ -617,6 +712,8 @@ def advance(
     qkey = np.full((2, nw), -1, dtype=np.int64)  # gathered anew in every call
     N1 = np.empty((1, 4))
     ncar = vmat.shape[1]
+    vt = np.empty_like(vmat)  # the vehicle matrices transposed (predictor and correction)
+    transpose_vehicle(vmat, vt)
     timoshenko = par[P_KGA] != 0.0
     cw = np.zeros(nw)  # Timoshenko rail: the in-element compliance under each wheel [m/N]
     # row views made once per call (a view made inside the step loop costs reference counting)
@@ -656,7 +753,7 @@ def advance(
             Cd,
             cmask,
             fac,
-            vmat,
+            vt,
             vload,
             u,
             v,
@@ -701,6 +798,7 @@ def advance(
             bwork,
             nJ,
             nA,
+            nw > 4,  # a train: G from flexibility_cached, symmetric bit for bit
         )
         ictl[I_NEWTON] += it
         if res != res or it > maxit:
@@ -713,7 +811,7 @@ def advance(
             f,
             ustar,
             qstar,
-            vmat,
+            vt,
             iwheel,
             u,
             v,
