@@ -43,7 +43,17 @@ FAILURE_PREFIX = "hsrdyna-build-failure: "  # the same as backend.BUILD_FAILURE_
 
 
 #: the kernel sources (modules of this package), each after the ones it imports
-SOURCES = ("twisted", "banded", "columns", "contact", "record", "step", "lanes", "batch")
+SOURCES = (
+    "twisted",
+    "banded",
+    "columns",
+    "contact",
+    "record",
+    "predictor",
+    "step",
+    "lanes",
+    "batch",
+)
 
 
 def _private_copy(name: str) -> types.ModuleType:
