@@ -47,6 +47,7 @@ SOURCES = (
     "twisted",
     "banded",
     "columns",
+    "newton",
     "contact",
     "record",
     "predictor",
