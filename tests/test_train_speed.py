@@ -234,3 +234,42 @@ def test_profile_cholesky_is_row_by_row_bitwise(m):
     J = np.empty((m, m))
     kc._solve_dense(np.eye(m) + kt[:, None] * G, g, dx1, J, np.empty(m))
     np.testing.assert_allclose(dx0, dx1, rtol=1e-12, atol=1e-14)
+
+
+def _backward_reference(L, y, m):
+    """The full backward substitution ``Lᵀ x = y``, every term, in order (pure Python)."""
+    x = list(y)
+    for i in range(m - 1, -1, -1):
+        v = x[i]
+        for k in range(i + 1, m):
+            v -= L[k][i] * x[k]
+        x[i] = v / L[i][i]
+    return x
+
+
+@pytest.mark.parametrize("m", [9, 32])
+def test_profile_backward_substitution_is_the_full_loop_bitwise(m):
+    """The backward substitution over the profile (kernels.newton._backward_rows) leaves out
+    the zeros below each column's last non-zero, with the full loop's bits, also where a sum
+    is exactly zero (-0.0 minus the zero products of negative unknowns is +0.0)."""
+    rng = np.random.default_rng(20 + m)
+    x = np.cumsum(rng.uniform(0.5, 3.0, m))
+    S = np.exp(-np.abs(x[:, None] - x[None, :])) * (np.abs(x[:, None] - x[None, :]) < 6.0)
+    S += np.eye(m)
+    S[np.triu_indices(m, 1)] = 0.0
+    first = np.array([np.flatnonzero(S[i])[0] for i in range(m)], dtype=float)
+    assert kc._cholesky_rows(S, m, first)
+    y = rng.standard_normal(m)
+    got = y.copy()
+    kc._backward_rows(S, got, m, first)
+    assert np.array_equal(got, np.array(_backward_reference(S.tolist(), y.tolist(), m)))
+    # a zero sum: row 0 couples to nobody below it, its y is -0.0, the unknowns below negative
+    L = np.eye(m)
+    L[2:, 1] = 0.5
+    first = np.array([0.0, 1.0] + [1.0] * (m - 2))
+    y = np.array([-0.0, 1.0] + [-1.0] * (m - 2))
+    got = y.copy()
+    kc._backward_rows(L, got, m, first)
+    ref = np.array(_backward_reference(L.tolist(), y.tolist(), m))
+    assert np.array_equal(got, ref) and np.signbit(got).tolist() == np.signbit(ref).tolist()
+    assert not np.signbit(ref[0])  # the case is there: -0.0 - (+0.0 * -1.0) is +0.0

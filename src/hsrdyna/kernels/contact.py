@@ -24,6 +24,7 @@ from hsrdyna.kernels.abi import (
 )
 from hsrdyna.kernels.banded import band_solve
 from hsrdyna.kernels.newton import (  # the Newton iteration's own module; its names here too
+    _backward_rows,  # noqa: F401
     _cholesky_element,  # noqa: F401
     _cholesky_rows,  # noqa: F401
     _forward_rows,  # noqa: F401

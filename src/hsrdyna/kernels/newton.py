@@ -211,6 +211,33 @@ def _forward_rows(S, r, m):
 
 
 @njit(cache=True, _nrt=False)
+def _backward_rows(S, r, m, first):
+    """Backward substitution ``Lᵀ x = y`` in place (L: the lower triangle of S, with the
+    profile ``first`` of :func:`_cholesky_rows`), row i as ``(y[i] - L[i+1, i] x[i+1] - ...
+    - L[m-1, i] x[m-1]) / L[i, i]`` subtracted in that order: bitwise that loop.
+
+    Below row ``kmax`` (the last row whose profile reaches column i) every ``L[k, i]`` is
+    zero, and subtracting a zero product changes no bit of a sum that is not zero: those
+    products come last, and are left out unless the sum is zero (then they are subtracted,
+    as the full loop does)."""
+    for i in range(m - 1, -1, -1):
+        kmax = i
+        for k in range(m - 1, i, -1):
+            if first[k] <= i:
+                kmax = k
+                break
+        v = r[i]
+        col = S[i + 1 : kmax + 1, i]  # views: indices from 0
+        rr = r[i + 1 : kmax + 1]
+        for k in range(kmax - i):
+            v -= col[k] * rr[k]
+        if v == 0.0:  # a zero sum: the left-out terms, as the full loop has them
+            for k in range(kmax + 1, m):
+                v -= S[k, i] * r[k]
+        r[i] = v / S[i, i]
+
+
+@njit(cache=True, _nrt=False)
 def _solve_spd(kt, G, g, dx, S, r, first):
     """dx = -J⁻¹ g for J = I + diag(kt) G with G symmetric positive definite (the trains'
     Newton step): wheels out of contact (kt = 0) take dx = -g; the others solve the SPD
@@ -259,11 +286,7 @@ def _solve_spd(kt, G, g, dx, S, r, first):
     if not _cholesky_rows(S, m, first):  # S = L Lᵀ
         return False
     _forward_rows(S, r, m)  # L y = r
-    for i in range(m - 1, -1, -1):  # backward: Lᵀ x = y
-        v = r[i]
-        for k in range(i + 1, m):
-            v -= S[k, i] * r[k]
-        r[i] = v / S[i, i]
+    _backward_rows(S, r, m, first)  # Lᵀ x = y
     ia = 0
     for i in range(n):
         if kt[i] > 0.0:
