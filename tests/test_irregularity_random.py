@@ -235,3 +235,33 @@ def test_estimate_psd_is_welch_converted_to_rad_per_m():
     np.testing.assert_allclose(g, s_f / (2 * np.pi), rtol=1e-15)
     # Parseval: the estimate integrates (d Omega) to the sample variance (Hann, density)
     assert np.sum(g) * (omega[1] - omega[0]) == pytest.approx(np.var(eta), rel=0.05)
+
+
+@pytest.mark.parametrize("taper", [5.0, 0.0])
+def test_compiled_evaluation_is_the_numpy_one_bitwise(taper):
+    """The time stepping's compiled loop (kernels.profile.hermite_profile, used once this
+    process has loaded the kernels) gives numpy's element-wise formula bit for bit: inside,
+    on the tapers, at the zone's ends and grid points, and outside on both sides."""
+    from hsrdyna.kernels import loader
+
+    p = RandomProfile(GERMAN_HIGH, seed=7, start=20.0, length=400.0, taper=taper)
+    rng = np.random.default_rng(11)
+    x = np.concatenate(
+        [
+            rng.uniform(-30.0, 450.0, 40000),
+            np.linspace(19.0, 27.0, 8001),  # the first taper and the start
+            np.linspace(413.0, 421.0, 8001),  # the last taper and the end
+            20.0 + p.spacing * np.arange(0, 3000, 7),  # grid points
+            [20.0, 420.0, np.nextafter(20.0, 0.0), np.nextafter(420.0, 1e3), -1e9, 1e9],
+        ]
+    )
+    by_numpy = p.untapered(x) * p.taper_weight(x - 20.0)
+    values, slopes = p.grid
+    out = np.full(x.size, np.nan)
+    k = loader.load_kernels()
+    k.hermite_profile(values, slopes, p.spacing, 20.0, 400.0, taper, x, out)
+    assert out.tobytes() == by_numpy.tobytes()
+    assert p(x).tobytes() == by_numpy.tobytes()  # __call__, the kernels now loaded
+    nan = np.array([np.nan])
+    k.hermite_profile(values, slopes, p.spacing, 20.0, 400.0, taper, nan, out[:1])
+    assert np.isnan(out[0])  # not a number in, not a number out (the caller refuses it)

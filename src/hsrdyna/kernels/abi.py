@@ -26,6 +26,8 @@ __all__ = [
     "ADVANCE_BATCH_PARAMS",
     "REINJECT_PARAMS",
     "REINJECT_RETURN",
+    "PROFILE_PARAMS",
+    "PROFILE_RETURN",
     "signature",
 ]
 
@@ -201,6 +203,18 @@ REINJECT_PARAMS: tuple[tuple[str, str, str], ...] = (
     ("work", _F2, "(k, n) scratch"),
 )
 REINJECT_RETURN = "void"
+
+PROFILE_PARAMS: tuple[tuple[str, str, str], ...] = (
+    ("values", _F1, "(count,) the harmonic sum on the grid s_j = j h [m]"),
+    ("slopes", _F1, "(count,) its slope there [m/m]"),
+    ("spacing", _F8, "h, the grid spacing [m]"),
+    ("start", _F8, "the zone's start on the track [m]"),
+    ("length", _F8, "the zone's length [m]"),
+    ("taper", _F8, "T, the raised-cosine taper at both ends [m] (0: none)"),
+    ("x", _F1, "(m,) track positions [m]"),
+    ("out", _F1, "(m,) the profile at x [m], written"),
+)
+PROFILE_RETURN = "void"
 
 
 def signature(params: tuple[tuple[str, str, str], ...], returns: str) -> str:

@@ -31,6 +31,8 @@ from hsrdyna.kernels.abi import (
     ADVANCE_BATCH_PARAMS,
     ADVANCE_PARAMS,
     ADVANCE_RETURN,
+    PROFILE_PARAMS,
+    PROFILE_RETURN,
     REINJECT_PARAMS,
     REINJECT_RETURN,
     signature,
@@ -38,12 +40,14 @@ from hsrdyna.kernels.abi import (
 
 ADVANCE = signature(ADVANCE_PARAMS, ADVANCE_RETURN)
 REINJECT = signature(REINJECT_PARAMS, REINJECT_RETURN)
+PROFILE = signature(PROFILE_PARAMS, PROFILE_RETURN)
 ADVANCE_BATCH = signature(ADVANCE_BATCH_PARAMS, ADVANCE_RETURN)
 FAILURE_PREFIX = "hsrdyna-build-failure: "  # the same as backend.BUILD_FAILURE_PREFIX
 
 
 #: the kernel sources (modules of this package), each after the ones it imports
 SOURCES = (
+    "profile",
     "twisted",
     "banded",
     "columns",
@@ -103,6 +107,7 @@ def build(output: Path, kind: str) -> None:
         if kind == "single":
             cc.export("advance", ADVANCE)(copies["step"].advance.py_func)
             cc.export("reinject", REINJECT)(copies["step"].reinject.py_func)
+            cc.export("hermite_profile", PROFILE)(copies["profile"].hermite_profile.py_func)
         else:
             cc.export("advance_batch", ADVANCE_BATCH)(copies["batch"].advance_batch.py_func)
         cc.compile()

@@ -68,6 +68,8 @@ class Kernels:
     advance: object
     reinject: object
     kind: str
+    #: the random profile's evaluation (:mod:`hsrdyna.kernels.profile`)
+    hermite_profile: object = None
 
 
 @dataclass(frozen=True)
@@ -241,14 +243,22 @@ def load_kernels() -> Kernels:
             if not path.is_file():
                 build_aot(path)
             module = _load_aot(path)
-            return Kernels(module.advance, module.reinject, "aot")
+            return Kernels(module.advance, module.reinject, "aot", module.hermite_profile)
         except Exception as exc:
             if mode == "aot":
                 raise
             print(_fallback_message(exc), file=sys.stderr)
+    from hsrdyna.kernels import profile
     from hsrdyna.kernels import step as kernels
 
-    return Kernels(kernels.advance, kernels.reinject, "jit")
+    return Kernels(kernels.advance, kernels.reinject, "jit", profile.hermite_profile)
+
+
+def loaded_kernels() -> Kernels | None:
+    """The kernels if this process has loaded them (:func:`load_kernels`), else None: for
+    code that may use them but must not build or load them on its own (a profile's
+    evaluation in a plotting script)."""
+    return load_kernels() if load_kernels.cache_info().currsize else None
 
 
 @cache
