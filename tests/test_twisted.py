@@ -234,3 +234,26 @@ def test_far_pairs_drop_only_negligible_coupling(running_train):
     dropped = (G == 0.0) & (full != 0.0)
     assert np.max(np.abs(full[dropped])) <= 1e-25 * big  # what the far pairs leave out
     assert np.max(np.abs(G - full)) <= 1e-14 * big  # the rest: round-off of the sum order
+
+
+@pytest.mark.slow
+def test_a_train_on_discrete_random_track_is_the_same_with_the_jit_kernel(monkeypatch):
+    """The ahead-of-time kernel and numba's JIT of the same sources give a train on discrete
+    random track bit for bit: the two-chain solve, the column supports, the far pairs, the
+    trains' Newton and the compiled random profile (kernels.loader: the fallback's result)."""
+    from hsrdyna.kernels import loader
+    from hsrdyna.kernels import profile as kprofile
+    from hsrdyna.kernels import step as kstep
+
+    if loader.load_kernels().kind != "aot":
+        pytest.skip("the ahead-of-time build is not available on this machine")
+    model = _train(cars=2, length=40.0)
+    aot = integrate(model)
+    jit = loader.Kernels(kstep.advance, kstep.reinject, "jit", kprofile.hermite_profile)
+    monkeypatch.setattr(loader, "load_kernels", lambda: jit)
+    monkeypatch.setattr(loader, "loaded_kernels", lambda: jit)
+    ref = integrate(_train(cars=2, length=40.0))
+    assert aot.n_steps > 5000 and aot.reinjections > 10
+    for name in ("contact_force", "wheel_displacement", "rail_displacement_at_wheel"):
+        assert np.array_equal(getattr(aot, name), getattr(ref, name)), name
+    assert np.array_equal(aot.final.u, ref.final.u)
