@@ -55,5 +55,5 @@ study:
                260, 270, 280, 290, 300, 310, 320, 330, 340, 350, 360, 370, 380, 390, 400]
   wavelengths_m: [0.5, 1.0, 1.5, 2.0]
   amplitudes_mm: [0.25, 0.5, 0.75, 1.0]
-  batch_size: 64                  # cases per solver job: 4 speeds of 16 cases
+  batch_size: 128                 # cases per solver job: 8 speeds of 16 cases (4 jobs)
   repro_sample: 4

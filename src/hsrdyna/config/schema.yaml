@@ -942,7 +942,7 @@ properties:
           speed), which run together in the batched kernel.
         type: integer
         minimum: 1
-        default: 64
+        default: 128
       repro_sample:
         description: Number of cases the reproducibility check recomputes and compares bitwise.
         type: integer
