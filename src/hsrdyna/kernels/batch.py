@@ -341,7 +341,7 @@ def advance_cases(
     c_pad = np.zeros(n + 2 * bw)
     rhs = np.empty((B, n))
     ustar = np.empty((B, n))
-    corr = np.empty(n)
+    corr = np.zeros(n)  # (a train on discrete track: zeros at every step's correction)
     bload = np.empty(n)
     flat = rail.reshape((rail.shape[0] * B, n))  # the window shift: every field of every case
     work = np.empty((rail.shape[0] * B, n))

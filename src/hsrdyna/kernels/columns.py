@@ -43,9 +43,19 @@ def column_supports(iwheel, cols, supp):
         hi_s = 0
         for c in range(4):
             col = cols[j, 4 * s + c]
-            big = 0.0
-            for i in range(n):
-                big = max(big, abs(col[i]))
+            b0 = 0.0  # the largest |entry|, four running maxima (the same maximum)
+            b1 = 0.0
+            b2 = 0.0
+            b3 = 0.0
+            n4 = n - n % 4
+            for i in range(0, n4, 4):
+                b0 = max(b0, abs(col[i]))
+                b1 = max(b1, abs(col[i + 1]))
+                b2 = max(b2, abs(col[i + 2]))
+                b3 = max(b3, abs(col[i + 3]))
+            for i in range(n4, n):
+                b0 = max(b0, abs(col[i]))
+            big = max(max(b0, b1), max(b2, b3))
             small = COLUMN_SUPPORT * big
             lo = 0
             while lo < n and abs(col[lo]) <= small:

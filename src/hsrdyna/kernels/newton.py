@@ -220,12 +220,10 @@ def _backward_rows(S, r, m, first):
     zero, and subtracting a zero product changes no bit of a sum that is not zero: those
     products come last, and are left out unless the sum is zero (then they are subtracted,
     as the full loop does)."""
+    kmax = m - 1  # the last row k with first[k] <= i: it only moves up as i does
     for i in range(m - 1, -1, -1):
-        kmax = i
-        for k in range(m - 1, i, -1):
-            if first[k] <= i:
-                kmax = k
-                break
+        while kmax > i and first[kmax] > i:
+            kmax -= 1
         v = r[i]
         col = S[i + 1 : kmax + 1, i]  # views: indices from 0
         rr = r[i + 1 : kmax + 1]

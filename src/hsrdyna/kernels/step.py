@@ -261,7 +261,8 @@ def correct(
     A train on discrete track (the cached columns over their supports ``supp``) also writes
     the next step's track predictors p, c into ``p_pad``, ``c_pad`` from the new states, as
     :func:`predictor_load` would (the same operations), and returns True; otherwise (and
-    when ``p_pad`` is empty) it returns False. ``qstar`` is overwritten (the vehicle's new
+    when ``p_pad`` is empty) it returns False. On that path ``corr`` must be all zeros on entry
+    (the caller allocates it so) and is left so. ``qstar`` is overwritten (the vehicle's new
     displacements). ``vt``: the vehicle matrices transposed (:func:`transpose_vehicle`)."""
     n = u.shape[0]
     nw = iwheel.shape[1]
@@ -274,10 +275,9 @@ def correct(
     for j in range(nw):
         for c in range(4):
             W[j, c] = f[j] * N[j, c]
-    if par[P_CORRECTOR] != 0.0 and fac.shape[1] == 12:  # a train on discrete track:
-        for i in range(n):  # the cached columns over their support (supp), wheel by wheel
-            corr[i] = 0.0
-        for j in range(nw):
+    if par[P_CORRECTOR] != 0.0 and fac.shape[1] == 12:  # a train on discrete track: the
+        for j in range(nw):  # cached columns over their support (supp), wheel by wheel, into
+            # corr, all zeros here (the caller starts it so; the update below zeroes it again)
             sl = iwheel[IW_SLOT, j]
             lo = supp[0, iwheel[IW_COLS, j]]
             hi = supp[1, iwheel[IW_COLS, j]]
@@ -302,6 +302,7 @@ def correct(
             cv = c_pad[bw : bw + n]
             for i in range(n):
                 unew = ustar[i] - corr[i]
+                corr[i] = 0.0
                 anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
                 vnew = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
                 v[i] = vnew
@@ -312,6 +313,7 @@ def correct(
         else:
             for i in range(n):
                 unew = ustar[i] - corr[i]
+                corr[i] = 0.0
                 anew = a0 * (unew - u[i]) - a2 * v[i] - a3 * a[i]
                 v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * anew)
                 a[i] = anew
@@ -482,7 +484,7 @@ def advance(
     c_pad = np.zeros(n + 2 * bw)
     rhs = np.empty(n)
     ustar = np.empty(n)
-    corr = np.empty(n)
+    corr = np.zeros(n)  # (a train on discrete track: zeros at every step's correction)
     work = np.empty((rail.shape[0], n))
     rv = np.empty(nv + 2 * nq)
     qstar = np.empty(nv)
