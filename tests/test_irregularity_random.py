@@ -239,8 +239,8 @@ def test_estimate_psd_is_welch_converted_to_rad_per_m():
 
 @pytest.mark.parametrize("taper", [5.0, 0.0])
 def test_compiled_evaluation_is_the_numpy_one_bitwise(taper):
-    """The time stepping's compiled loop (kernels.profile.hermite_profile, used once this
-    process has loaded the kernels) gives numpy's element-wise formula bit for bit: inside,
+    """The time stepping's compiled loop (kernels.profile.hermite_profile, through
+    solver.chunks.irregularity_chunk) gives numpy's element-wise formula bit for bit: inside,
     on the tapers, at the zone's ends and grid points, and outside on both sides."""
     from hsrdyna.kernels import loader
 
@@ -259,9 +259,9 @@ def test_compiled_evaluation_is_the_numpy_one_bitwise(taper):
     values, slopes = p.grid
     out = np.full(x.size, np.nan)
     k = loader.load_kernels()
-    k.hermite_profile(values, slopes, p.spacing, 20.0, 400.0, taper, x, out)
+    k.hermite_profile(*p.hermite_arguments(), x, out)
     assert out.tobytes() == by_numpy.tobytes()
-    assert p(x).tobytes() == by_numpy.tobytes()  # __call__, the kernels now loaded
+    assert p(x).tobytes() == by_numpy.tobytes()  # __call__ (in blocks)
     nan = np.array([np.nan])
     k.hermite_profile(values, slopes, p.spacing, 20.0, 400.0, taper, nan, out[:1])
     assert np.isnan(out[0])  # not a number in, not a number out (the caller refuses it)

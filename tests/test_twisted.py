@@ -244,6 +244,7 @@ def test_a_train_on_discrete_random_track_is_the_same_with_the_jit_kernel(monkey
     from hsrdyna.kernels import loader
     from hsrdyna.kernels import profile as kprofile
     from hsrdyna.kernels import step as kstep
+    from hsrdyna.solver import chunks
 
     if loader.load_kernels().kind != "aot":
         pytest.skip("the ahead-of-time build is not available on this machine")
@@ -251,7 +252,7 @@ def test_a_train_on_discrete_random_track_is_the_same_with_the_jit_kernel(monkey
     aot = integrate(model)
     jit = loader.Kernels(kstep.advance, kstep.reinject, "jit", kprofile.hermite_profile)
     monkeypatch.setattr(loader, "load_kernels", lambda: jit)
-    monkeypatch.setattr(loader, "loaded_kernels", lambda: jit)
+    monkeypatch.setattr(chunks, "load_kernels", lambda: jit)
     ref = integrate(_train(cars=2, length=40.0))
     assert aot.n_steps > 5000 and aot.reinjections > 10
     for name in ("contact_force", "wheel_displacement", "rail_displacement_at_wheel"):

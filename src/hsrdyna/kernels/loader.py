@@ -254,13 +254,6 @@ def load_kernels() -> Kernels:
     return Kernels(kernels.advance, kernels.reinject, "jit", profile.hermite_profile)
 
 
-def loaded_kernels() -> Kernels | None:
-    """The kernels if this process has loaded them (:func:`load_kernels`), else None: for
-    code that may use them but must not build or load them on its own (a profile's
-    evaluation in a plotting script)."""
-    return load_kernels() if load_kernels.cache_info().currsize else None
-
-
 @cache
 def load_batch_kernels() -> BatchKernels:
     """The batched kernel this process runs (:func:`load_kernels`'s choice and fallback)."""

@@ -5,9 +5,10 @@ numpy, operation for operation (the same value at every point, bitwise: numpy's 
 arithmetic is the scalar IEEE arithmetic, and both call the C library's cosine).
 
 One of the kernel sources, exported by the ahead-of-time module beside ``advance``
-(:mod:`hsrdyna.kernels.loader`): a long run evaluates the irregularity under every wheel at
+(:mod:`hsrdyna.kernels.loader`), called by :func:`hsrdyna.solver.chunks.irregularity_chunk`
+for a random profile's chunks: a long run evaluates the irregularity under every wheel at
 every step, 9 million points for the ICE3 over 1 km, and numpy's twenty-odd passes over
-each block of points cost about 3 % of such a run, this loop a fraction of that.
+each block of points cost about 3 % of such a run, this loop a third of that.
 """
 
 from __future__ import annotations

@@ -19,7 +19,9 @@ import numpy as np
 
 from hsrdyna.errors import NonFiniteError
 from hsrdyna.kernels import abi
+from hsrdyna.kernels.loader import load_kernels
 from hsrdyna.model.build import Model
+from hsrdyna.physics.irregularity.random_profile import EVAL_BLOCK, RandomProfile
 from hsrdyna.physics.supports import assemble_track
 from hsrdyna.physics.track import Mesh
 from hsrdyna.solver.packing import pack_track, snapshot_steps
@@ -65,7 +67,16 @@ def irregularity_chunk(model: Model, step: int, m: int, x0: np.ndarray) -> np.nd
     """The irregularity [m] under the wheels (offsets ``x0`` [m] from the car centre) at steps
     ``step + 1 .. step + m``, shape (m, wheels), checked to be finite."""
     t_new = (step + 1 + np.arange(m)) * model.time_step
-    eta = model.irregularity(model.speed * t_new[:, None] + x0)
+    x = model.speed * t_new[:, None] + x0
+    if isinstance(model.irregularity, RandomProfile) and x.size > EVAL_BLOCK:
+        # the random profile by the kernel module's compiled loop: numpy's operations one
+        # for one (hsrdyna.kernels.profile), a few times faster on a long run's chunk
+        eta = np.empty(x.shape)
+        load_kernels().hermite_profile(
+            *model.irregularity.hermite_arguments(), x.reshape(-1), eta.reshape(-1)
+        )
+    else:
+        eta = model.irregularity(x)
     check_irregularity(eta, model, t_new)
     return eta
 

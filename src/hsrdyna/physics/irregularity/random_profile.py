@@ -301,31 +301,12 @@ class RandomProfile:
 
         Evaluated in blocks of :data:`EVAL_BLOCK` points, so that the temporaries of the
         element-wise formula stay in the core's cache (the same operations on each point:
-        the same values, about twice as fast on a long run's chunk). More points than a block
-        go through the compiled loop of :mod:`hsrdyna.kernels.profile` when this process has
-        loaded the kernels (a time integration): the same operations, the same values, a
-        few times faster again."""
+        the same values, about twice as fast on a long run's chunk). The time integration
+        evaluates its chunks with the compiled loop of :mod:`hsrdyna.kernels.profile` instead
+        (:func:`hsrdyna.solver.chunks.irregularity_chunk`, from :meth:`hermite_arguments`):
+        the same operations, the same values."""
         x = np.asarray(x, dtype=float)
         flat = x.ravel()
-        kernels = None
-        if flat.size > EVAL_BLOCK:
-            from hsrdyna.kernels.loader import loaded_kernels  # (not at import: its cost)
-
-            kernels = loaded_kernels()
-        if kernels is not None:  # the time stepping's compiled loop: the same values
-            values, slopes = self.grid
-            out = np.empty(flat.size)
-            kernels.hermite_profile(
-                values,
-                slopes,
-                float(self.spacing),
-                float(self.start),
-                float(self.length),
-                float(self.taper),
-                np.ascontiguousarray(flat),
-                out,
-            )
-            return out.reshape(x.shape)
         if flat.size <= EVAL_BLOCK:
             return self.untapered(x) * self.taper_weight(x - float(self.start))
         out = np.empty(flat.size)
@@ -333,6 +314,19 @@ class RandomProfile:
             xb = flat[i : i + EVAL_BLOCK]
             out[i : i + EVAL_BLOCK] = self.untapered(xb) * self.taper_weight(xb - float(self.start))
         return out.reshape(x.shape)
+
+    def hermite_arguments(self) -> tuple[np.ndarray, np.ndarray, float, float, float, float]:
+        """What a compiled evaluation of :meth:`__call__` needs: the grid's values [m] and
+        slopes [m/m], its spacing, the zone's start and length and the taper [m]."""
+        values, slopes = self.grid
+        return (
+            values,
+            slopes,
+            float(self.spacing),
+            float(self.start),
+            float(self.length),
+            float(self.taper),
+        )
 
     def exact(self, x: np.ndarray, taper: bool = True) -> np.ndarray:
         """eta(x) [m] by the direct sum over the harmonics (chunked: bounded memory; slow)."""
