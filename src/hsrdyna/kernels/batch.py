@@ -84,16 +84,9 @@ from hsrdyna.kernels.contact import (
     trial_penetration,
 )
 from hsrdyna.kernels.lanes import advance_lanes, lanes_apply
+from hsrdyna.kernels.predictor import predictor_load, transpose_vehicle, vehicle_predictor
 from hsrdyna.kernels.record import observe, record_case
-from hsrdyna.kernels.step import (
-    correct,
-    note_failure,
-    predictor_load,
-    reinject_beam,
-    transpose_vehicle,
-    vehicle_predictor,
-    wheels_finite,
-)
+from hsrdyna.kernels.step import correct, note_failure, reinject_beam, wheels_finite
 
 __all__ = ["advance_batch"]
 

@@ -106,18 +106,10 @@ from hsrdyna.kernels.contact import (
     solve_contact,
     trial_penetration,
 )
-from hsrdyna.kernels.predictor import predict, predictor_load, transpose_vehicle, vehicle_predictor
+from hsrdyna.kernels.predictor import predict, transpose_vehicle
 from hsrdyna.kernels.record import observe, record
 
-__all__ = [
-    "advance",
-    "predict",
-    "predictor_load",
-    "reinject",
-    "reinject_beam",
-    "transpose_vehicle",
-    "vehicle_predictor",
-]
+__all__ = ["advance", "reinject", "reinject_beam"]
 
 
 @njit(cache=True)
