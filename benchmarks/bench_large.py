@@ -418,8 +418,8 @@ def kernel_side_by_side(base_cache: str, steps: int, rounds: int) -> None:
     model = build_model(hsrdyna.load_config(ICE3, overrides=over), 300.0)
     static = static_equilibrium(model)
     packs = {k: pack_case(model, rest_state(model, static)) for k in kernels}
-    # the base packs the one-sided factor (it has no two-chain solve): the same matrix
-    packs["base"].fac = pack_track(model.track, packs["base"].a, twisted=False)[1]
+    # the base packs the one-sided factor (it has no four-chain solve): the same matrix
+    packs["base"].fac = pack_track(model.track, packs["base"].a, chains=False)[1]
     fields = ("rail", "veh", "wheel", "iwheel", "out", "obs", "par", "ictl")
 
     def call(who: str, step: int, m: int, eta: np.ndarray) -> float:

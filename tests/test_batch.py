@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from hsrdyna.errors import NonFiniteError
+from hsrdyna.kernels import abi
 from hsrdyna.kernels import batch as kernels_batch
 from hsrdyna.kernels import loader as backend
 from hsrdyna.model.build import build_model
@@ -156,7 +157,7 @@ def test_batch_across_track_sections_equals_one_at_a_time_bitwise(cfg):
 
 
 def test_batch_of_a_train_on_discrete_track_equals_one_at_a_time_bitwise(cfg):
-    # the train's two-chain solve and column-support correction (docs/kernel.md) in both
+    # the train's four-chain solve and column-support correction (docs/kernel.md) in both
     # kernels, across a track section whose matrices the driver swaps
     sections = [{"start": 40.0, "end": 200.0, "sleepers": {"pad_stiffness": 2.6e8}}]
     c = short(
@@ -172,7 +173,7 @@ def test_batch_of_a_train_on_discrete_track_equals_one_at_a_time_bitwise(cfg):
     )
     models = [build_model(c, 300, wl, 1.0) for wl in (0.9, 1.8)]
     pk = pack_case(models[0], rest_state(models[0], static_equilibrium(models[0])))
-    assert pk.fac.shape[1] == 12 and pk.repack  # the twisted factor, a section swap
+    assert pk.fac.shape[1] == abi.CHAIN_COLS and pk.repack  # the chain factor, a section swap
     batch = integrate_batch(models, chunk_steps=2500)
     for b, m in zip(batch, models, strict=True):
         assert_bitwise(b, integrate(m, chunk_steps=2500))

@@ -32,6 +32,9 @@ __all__ = [
 ]
 
 # --- status codes returned by advance()
+#: the four-chain track factor's width (hsrdyna.solver.chains): the kernels tell the form by it
+CHAIN_COLS = 4
+
 OK = 0  #: all steps done
 NOT_CONVERGED = 1  #: the contact Newton iteration of a step did not converge
 OUT_OF_MESH = 2  #: a wheel left the rail mesh

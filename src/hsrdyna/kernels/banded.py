@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from numba import njit
 
-from hsrdyna.kernels.abi import P_A0, P_DT, P_GAMMA
-from hsrdyna.kernels.twisted import twisted_solve5
+from hsrdyna.kernels.abi import CHAIN_COLS, P_A0, P_DT, P_GAMMA
+from hsrdyna.kernels.chains import chain_solve
 
 __all__ = [
     "cho_solve",
@@ -124,10 +124,10 @@ def cho_solve_band(fac, b, x):
 @njit(cache=True, _nrt=False)
 def band_solve(fac, b, x):
     """``x = A⁻¹ b``: the specialised bandwidth-3 solve for the rail, bandwidth 5 for the
-    rail on discrete supports (one-sided, or the two-chain twisted factor of 12 columns:
-    :mod:`hsrdyna.kernels.twisted`), else the general one."""
-    if fac.shape[1] == 12:
-        twisted_solve5(fac, b, x)
+    rail on discrete supports (one-sided, or the four-chain factor of ``CHAIN_COLS`` columns:
+    :mod:`hsrdyna.kernels.chains`), else the general one."""
+    if fac.shape[1] == CHAIN_COLS:
+        chain_solve(fac, b, x)
     elif fac.shape[1] == 7:
         cho_solve(fac, b, x)
     elif fac.shape[1] == 11:

@@ -41,6 +41,7 @@ import numpy as np
 from numba import njit
 
 from hsrdyna.kernels.abi import (
+    CHAIN_COLS,
     I_FAIL_CASE,
     I_MAXIT,
     I_N_STEPS,
@@ -350,7 +351,7 @@ def advance_cases(
     nJ = np.empty((nw, nw))
     nA = np.empty((nw, nw))
     supp = np.full((2, n_nodes), -1, dtype=np.int64)  # trains: column supports, by element
-    supported = par[P_CORRECTOR] != 0.0 and fac.shape[1] == 12
+    supported = par[P_CORRECTOR] != 0.0 and fac.shape[1] == CHAIN_COLS
     nopad = np.empty(0)  # correct() writes no predictors: p_pad is shared by the cases
     npt = points.shape[1]
     pguess = np.zeros((B, npt), dtype=np.int64)

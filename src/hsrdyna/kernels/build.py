@@ -48,7 +48,7 @@ FAILURE_PREFIX = "hsrdyna-build-failure: "  # the same as backend.BUILD_FAILURE_
 #: the kernel sources (modules of this package), each after the ones it imports
 SOURCES = (
     "profile",
-    "twisted",
+    "chains",
     "banded",
     "columns",
     "newton",

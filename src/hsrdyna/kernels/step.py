@@ -46,6 +46,7 @@ from numba import njit
 
 from hsrdyna.kernels.abi import (
     CARRY_RAIL,
+    CHAIN_COLS,
     I_FAIL_ITER,
     I_MAXIT,
     I_N_STEPS,
@@ -267,7 +268,7 @@ def correct(
     for j in range(nw):
         for c in range(4):
             W[j, c] = f[j] * N[j, c]
-    if par[P_CORRECTOR] != 0.0 and fac.shape[1] == 12:  # a train on discrete track: the
+    if par[P_CORRECTOR] != 0.0 and fac.shape[1] == CHAIN_COLS:  # a train on discrete track: the
         for j in range(nw):  # cached columns over their support (supp), wheel by wheel, into
             # corr, all zeros here (the caller starts it so; the update below zeroes it again)
             sl = iwheel[IW_SLOT, j]
@@ -495,7 +496,7 @@ def advance(
         fprev[j] = wheel[W_FORCE, j]
     pguess = np.zeros(points.shape[1], dtype=np.int64)
     supp = np.full((2, n_nodes), -1, dtype=np.int64)  # trains: column supports, by element
-    supported = par[P_CORRECTOR] != 0.0 and fac.shape[1] == 12
+    supported = par[P_CORRECTOR] != 0.0 and fac.shape[1] == CHAIN_COLS
     Q = np.empty((nw, nw, 16))  # trains: the column entries of each wheel pair
     qzero = np.zeros((nw, nw), dtype=np.int64)
     qkey = np.full((2, nw), -1, dtype=np.int64)  # gathered anew in every call

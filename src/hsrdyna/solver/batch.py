@@ -302,7 +302,8 @@ def _run_batch(
                 disp = rail[abi.S_DISP, lane]
                 snapshots[c].append(snapshot(model0, step, origin, ref.offsets, disp, ref.ridx))
         if step in ref.repack:  # the window's track changes at the next step's shift
-            bands, fac = swap_track(model0, ref.repack[step], ref.a, iwheel, fac.shape[1] == 12)
+            chains = fac.shape[1] == abi.CHAIN_COLS
+            bands, fac = swap_track(model0, ref.repack[step], ref.a, iwheel, chains)
         done = [lane for lane, c in enumerate(active) if ends[c] == step]
         if done:
             for lane in done:

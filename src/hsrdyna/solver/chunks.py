@@ -87,14 +87,14 @@ def snapshot(model: Model, step: int, origin: float, offsets, rail_disp, ridx) -
 
 
 def swap_track(
-    model: Model, origin: float, a: np.ndarray, iwheel: np.ndarray, twisted: bool = False
+    model: Model, origin: float, a: np.ndarray, iwheel: np.ndarray, chains: bool = False
 ) -> tuple[np.ndarray, np.ndarray]:
     """The kernel's ``bands`` and ``fac`` of the window's track at mesh origin ``origin`` [m]
-    (``twisted``: the factor's form, that of the one it replaces,
+    (``chains``: the factor's form, that of the one it replaces,
     :func:`hsrdyna.solver.packing.pack_track`), and the cached inverse columns in ``iwheel``
     (and a train's column store) dropped: they belong to the old matrix."""
     mesh = Mesh(model.mesh.offsets, origin)
-    bands, fac = pack_track(assemble_track(mesh, model.config.track)[0], a, twisted)
+    bands, fac = pack_track(assemble_track(mesh, model.config.track)[0], a, chains)
     iwheel[abi.IW_COLS] = -1
     iwheel[abi.N_WHEEL_I :] = -1
     return bands, fac

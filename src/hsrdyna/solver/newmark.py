@@ -46,7 +46,7 @@ def integrate(
     initial: State | None = None,
     corrector: str = "auto",
     sink: Callable[[int, np.ndarray, np.ndarray], None] | None = None,
-    twisted: bool | None = None,
+    chains: bool | None = None,
 ) -> RunResult:
     """Run the case with the fast split Newton solver (mode window or fixed).
 
@@ -67,10 +67,10 @@ def integrate(
         cached inverse columns (16 n multiply-adds per wheel: the single car's bitwise
         reference), ``"solve"`` with one banded solve of the assembled contact load (O(n)
         whatever the number of wheels), ``"auto"``: columns for up to 4 wheels, else solve.
-    twisted : bool, optional
-        The track solve's factor: two-sided (two chains side by side,
-        :mod:`hsrdyna.solver.twisted`) or one-sided; None: two-sided for a train on discrete
-        track (the corrector ``"solve"``), else one-sided. Both give the same solution to
+    chains : bool, optional
+        The track solve's factor: four chains side by side (:mod:`hsrdyna.solver.chains`)
+        or one-sided; None: four chains for a train on discrete track (the corrector
+        ``"solve"``), else one-sided. Both give the same solution to
         round-off; the choice is there for the tests that check it.
     sink : callable(first, out, obs), optional
         Hand the recorded samples on call by call instead of holding them (the process's
@@ -108,7 +108,7 @@ def integrate(
         initial = rest_state(model, static)
     stride = sample_stride(model)
     rows = None if sink is None else chunk_steps // stride + 2  # a call's samples (+ row 0)
-    pk = pack_case(model, initial, corrector, out_rows=rows, twisted=twisted)
+    pk = pack_case(model, initial, corrector, out_rows=rows, chains=chains)
     first = 0  # with a sink: the run's index of the buffer's row 0
     kern = backend.load_kernels()
     ictl, par, offsets, rail_dof, carry = pk.ictl, pk.par, pk.offsets, pk.rail_dof, pk.carry
@@ -140,7 +140,7 @@ def integrate(
         if step in snaps:
             snapshots.append(snapshot(model, step, par[abi.P_ORIGIN], offsets, rail[0], ridx))
         if step in repack:  # the window's track changes at the next step's shift
-            bands, fac = swap_track(model, repack[step], a, iwheel, fac.shape[1] == 12)
+            bands, fac = swap_track(model, repack[step], a, iwheel, fac.shape[1] == abi.CHAIN_COLS)
     k_out = int(ictl[abi.I_OUT_N]) + first
     assert k_out == n_out, (k_out, n_out)
     if sink is not None:  # the histories went to the sink

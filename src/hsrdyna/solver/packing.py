@@ -34,8 +34,8 @@ from hsrdyna.physics.track import (
     timoshenko_rail,
 )
 from hsrdyna.physics.vehicle import WHEEL_DOFS
+from hsrdyna.solver.chains import CHAIN_BW, CHAIN_MIN_ROWS, chain_factor
 from hsrdyna.solver.state import NewmarkConstants, State
-from hsrdyna.solver.twisted import TWIST_BW, twisted_factor
 
 __all__ = [
     "PackedCase",
@@ -208,15 +208,15 @@ def pack_case(
     initial: State,
     corrector: str = "auto",
     out_rows: int | None = None,
-    twisted: bool | None = None,
+    chains: bool | None = None,
 ) -> PackedCase:
     """Pack a case and its initial state into the kernel's arrays (docs/kernel.md).
 
     ``out_rows``: rows of the output blocks ``out`` and ``obs`` (the recorded samples), all
     ``n_out`` of the run when None; fewer for a driver that hands them on call by call
     (:func:`hsrdyna.solver.newmark.integrate` with a ``sink``). Row 0 holds the initial
-    state either way. ``twisted``: the track factor's form (:func:`pack_track`; None: the
-    two-chain one with the corrector ``"solve"``, i.e. a train, on discrete track)."""
+    state either way. ``chains``: the track factor's form (:func:`pack_track`; None: the
+    four-chain one with the corrector ``"solve"``, i.e. a train, on discrete track)."""
     train = model.train
     cfg = model.config
     sv = cfg.solver
@@ -264,8 +264,8 @@ def pack_case(
     offsets = model.mesh.offsets
     rail_dof = layout.rail_dof
     carry = carry_map(layout, offsets, sv.reinjection_interval)
-    # a train on discrete track: the two-chain solve (the window is long, the solve its cost)
-    bands, fac = pack_track(tr, a, twisted=use_solve if twisted is None else twisted)
+    # a train on discrete track: the four-chain solve (the window is long, the solve its cost)
+    bands, fac = pack_track(tr, a, chains=use_solve if chains is None else chains)
     repack = track_segments(model, initial.origin) if model.layout is not None else {}
     vmat = np.ascontiguousarray(
         np.stack(
@@ -354,15 +354,15 @@ def pack_case(
 
 
 def pack_track(
-    tr: TrackMatrices, a: np.ndarray, twisted: bool = False
+    tr: TrackMatrices, a: np.ndarray, chains: bool = False
 ) -> tuple[np.ndarray, np.ndarray]:
     """The kernel's ``bands`` (M, C by diagonals) and ``fac`` of one set of track matrices;
-    ``twisted``: the two-chain factor (:func:`hsrdyna.solver.twisted.twisted_factor`) where
+    ``chains``: the four-chain factor (:func:`hsrdyna.solver.chains.chain_factor`) where
     the matrix has half-bandwidth 5 (discrete track), else the one-sided Cholesky factor."""
     bands = np.stack([band_diagonals(tr.M), band_diagonals(tr.C)])
     ab = tr.K + a[0] * tr.M + a[1] * tr.C
-    if twisted and ab.shape[0] - 1 == TWIST_BW:
-        return bands, twisted_factor(ab)
+    if chains and ab.shape[0] - 1 == CHAIN_BW and ab.shape[1] >= CHAIN_MIN_ROWS:
+        return bands, chain_factor(ab)
     return bands, _factor(ab)
 
 

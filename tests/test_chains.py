@@ -1,6 +1,7 @@
-"""The two-chain (twisted) banded solve of a train on discrete track (hsrdyna.solver.twisted,
-hsrdyna.kernels.twisted): the same solution as a one-sided Cholesky solve to round-off, and a
-whole run that differs from the one-sided factor's by round-off only.
+"""The four-chain banded solve of a train on discrete track (hsrdyna.solver.chains,
+hsrdyna.kernels.chains): the same solution as a one-sided Cholesky solve to round-off, the
+four-lane kernel the same as the numpy form row by row, and a whole run that differs from the
+one-sided factor's by round-off only.
 
 Independent references: scipy's ``solveh_banded`` (LAPACK) for the solve; for a run, the same
 kernel with the one-sided factor (the form every case had before), on the same packed case.
@@ -17,17 +18,24 @@ from scipy.linalg import solveh_banded
 
 import hsrdyna
 from hsrdyna.kernels import abi
+from hsrdyna.kernels import chains as kch
 from hsrdyna.kernels import columns as kcol
 from hsrdyna.kernels import contact as kc
-from hsrdyna.kernels import twisted as kt
 from hsrdyna.kernels.banded import band_solve
 from hsrdyna.model.build import build_model
 from hsrdyna.model.limits import UnresolvedInputWarning
+from hsrdyna.solver.chains import (
+    CHAIN_COLS,
+    CHAIN_MIN_ROWS,
+    SPIKE_TOL,
+    chain_factor,
+    chain_rows,
+    chain_solve,
+)
 from hsrdyna.solver.equilibrium import static_equilibrium
 from hsrdyna.solver.newmark import integrate
 from hsrdyna.solver.packing import pack_case
 from hsrdyna.solver.state import rest_state
-from hsrdyna.solver.twisted import TWIST_EXTRA, twisted_factor, twisted_solve
 
 ROOT = Path(__file__).resolve().parents[1]
 ICE3 = ROOT / "config" / "examples" / "ice3_pass.yaml"
@@ -53,52 +61,99 @@ def _train(cars: int = 2, length: float = 10.0):
         return build_model(hsrdyna.load_config(ICE3, overrides=over), 300.0)
 
 
-@pytest.mark.parametrize("n", [20, 21, 22, 57, 400])
-def test_twisted_solve_matches_lapack(n):
+@pytest.mark.parametrize("n", [55, 56, 57, 58, 121, 400, 3077])
+def test_chain_solve_matches_lapack(n):
+    """Every remainder of the block split (n - 15 mod 4: the middle separator's extra rows),
+    blocks shorter than the spike and longer: the kernel and the numpy form against LAPACK."""
     ab = _random_spd(n, n)
     b = np.random.default_rng(7).standard_normal(n)
     ref = solveh_banded(ab, b)
-    tw = twisted_factor(ab)
-    assert tw.shape == (n + TWIST_EXTRA, 12)
+    fac = chain_factor(ab)
+    assert fac.shape[1] == CHAIN_COLS
     x = np.empty(n)
-    kt.twisted_solve5(tw, b, x)
+    kch.chain_solve(fac, b, x)
     scale = np.max(np.abs(ref))
     assert np.max(np.abs(x - ref)) < 1e-14 * scale
-    assert np.max(np.abs(twisted_solve(tw, b) - ref)) < 1e-14 * scale  # the numpy form
+    assert np.max(np.abs(chain_solve(fac, b) - ref)) < 1e-14 * scale  # the numpy form
     y = b.copy()
-    band_solve(tw, y, y)  # the dispatch, in place
+    band_solve(fac, y, y)  # the dispatch, in place
     assert np.array_equal(y, x)
 
 
-def test_twisted_solve_of_the_track_matrix():
+def test_the_lanes_cover_every_row_once():
+    """The four blocks and three separators partition the rows, the blocks equally long."""
+    for n in range(CHAIN_MIN_ROWS, CHAIN_MIN_ROWS + 8):
+        g = chain_rows(n)
+        L, r = g["L"], g["r"]
+        rows = np.concatenate(
+            [
+                np.arange(L),  # B0, downwards
+                g["s1"] + np.arange(5),
+                g["b1"] + np.arange(L),  # B1, downwards
+                g["s2"] + np.arange(5 + r),
+                g["b2"] - np.arange(L),  # B2, upwards
+                g["s3"] + np.arange(5),
+                n - 1 - np.arange(L),  # B3, upwards
+            ]
+        )
+        assert np.array_equal(np.sort(rows), np.arange(n)) and 0 <= r < 4
+
+
+def test_chain_solve_of_the_track_matrix():
     """The packed train's own matrix (rail, pads, sleepers, ballast: entries over 12 orders of
-    magnitude), against LAPACK."""
+    magnitude), against LAPACK; its spike is cut to a few dozen steps of the block."""
     model = _train()
     pk = pack_case(model, rest_state(model, static_equilibrium(model)))
-    assert pk.fac.shape[1] == 12  # a train on discrete track gets the twisted factor
+    assert pk.fac.shape[1] == CHAIN_COLS  # a train on discrete track gets the chain factor
     tr = model.track
     ab = tr.K + pk.a[0] * tr.M + pk.a[1] * tr.C
     n = ab.shape[1]
+    L, Lw = int(pk.fac[0, 0]), int(pk.fac[0, 1])
+    assert 5 < Lw < L
     b = np.random.default_rng(3).standard_normal(n) * 1e5
     ref = solveh_banded(ab, b)
     x = np.empty(n)
-    kt.twisted_solve5(pk.fac, b, x)
+    kch.chain_solve(pk.fac, b, x)
     assert np.max(np.abs(x - ref)) < 1e-13 * np.max(np.abs(ref))
 
 
-def test_twisted_factor_refuses_other_bandwidths():
+def test_the_spike_is_cut_only_below_its_tolerance():
+    """The factor built with the spike's tail (SPIKE_TOL 0: all of it) solves the same system
+    to round-off: the tail left out is negligible."""
+    model = _train()
+    pk = pack_case(model, rest_state(model, static_equilibrium(model)))
+    tr = model.track
+    ab = tr.K + pk.a[0] * tr.M + pk.a[1] * tr.C
+    import hsrdyna.solver.chains as ch
+
+    old = ch.SPIKE_TOL
+    try:
+        ch.SPIKE_TOL = 0.0
+        whole = ch.chain_factor(ab)
+    finally:
+        ch.SPIKE_TOL = old
+    assert int(whole[0, 1]) == int(whole[0, 0]) > int(pk.fac[0, 1])  # the whole block
+    b = np.random.default_rng(4).standard_normal(ab.shape[1]) * 1e5
+    x, y = np.empty_like(b), np.empty_like(b)
+    kch.chain_solve(pk.fac, b, x)
+    kch.chain_solve(whole, b, y)
+    assert np.max(np.abs(x - y)) < 1e-15 * np.max(np.abs(y))
+    assert SPIKE_TOL < 1e-29
+
+
+def test_chain_factor_refuses_other_bandwidths():
     with pytest.raises(ValueError, match="half-bandwidth 3"):
-        twisted_factor(np.ones((4, 50)))
-    with pytest.raises(ValueError, match="12 rows"):
-        twisted_factor(_random_spd(12, 0))
+        chain_factor(np.ones((4, 80)))
+    with pytest.raises(ValueError, match="54 rows"):
+        chain_factor(_random_spd(54, 0))
 
 
 def test_run_differs_from_the_one_sided_solve_by_round_off():
-    """A three-car train over 40 m on discrete track, integrated with the twisted factor and
+    """A three-car train over 40 m on discrete track, integrated with the four-chain factor and
     with the one-sided one: contact forces within 1e-9 P0 (issue 24's bound), the rail within
     1e-9 of its largest displacement."""
     model = _train(cars=3, length=40.0)
-    a, b = (integrate(model, twisted=twisted) for twisted in (True, False))
+    a, b = (integrate(model, chains=chains) for chains in (True, False))
     P0 = model.vehicle.static_wheel_load
     assert np.max(np.abs(a.contact_force - b.contact_force)) < 1e-9 * P0
     ra, rb = a.rail_displacement_at_wheel, b.rail_displacement_at_wheel
@@ -119,7 +174,7 @@ def test_fixed_mesh_train_differs_from_the_one_sided_solve_by_round_off():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UnresolvedInputWarning)
         model = build_model(hsrdyna.load_config(ICE3, overrides=over), 300.0)
-    a, b = (integrate(model, twisted=twisted) for twisted in (True, False))
+    a, b = (integrate(model, chains=chains) for chains in (True, False))
     P0 = model.vehicle.static_wheel_load
     assert np.max(np.abs(a.contact_force - b.contact_force)) < 1e-9 * P0
 
@@ -239,8 +294,9 @@ def test_far_pairs_drop_only_negligible_coupling(running_train):
 @pytest.mark.slow
 def test_a_train_on_discrete_random_track_is_the_same_with_the_jit_kernel(monkeypatch):
     """The ahead-of-time kernel and numba's JIT of the same sources give a train on discrete
-    random track bit for bit: the two-chain solve, the column supports, the far pairs, the
-    trains' Newton and the compiled random profile (kernels.loader: the fallback's result)."""
+    random track bit for bit: the four-lane chain solve (LLVM vector instructions), the column
+    supports, the far pairs, the trains' Newton and the compiled random profile
+    (kernels.loader: the fallback's result)."""
     from hsrdyna.kernels import loader
     from hsrdyna.kernels import profile as kprofile
     from hsrdyna.kernels import step as kstep
