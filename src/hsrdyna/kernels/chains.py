@@ -216,40 +216,45 @@ def chain_solve(fac, b, x):
     o_e = int(fac[2, 0])
     o_i = int(fac[2, 1])
     o_s = int(fac[2, 2])
-    work = _stack_rows(20)
-    st = work[0:5]
-    acc = work[5:10]
-    u = work[10:15]
-    g = work[15:20]  # the separators' right-hand side, entry j at [j // 4, j % 4]
-    for k in range(20):
+    work = _stack_rows(30)
+    st = work[0:5]  # the chains' last five values (row k: k + 1 steps back)
+    acc = work[5:10]  # the spikes' sums, by start-separator row
+    u = work[10:15]  # the start separators' values
+    z = work[15:20]  # the lanes' end couplings Eᵀ y, by end-separator row
+    g = work[20:25]  # the separators' right-hand side, entry j at [j >> 2, j & 3] ...
+    xs = work[25:30]  # ... and their values
+    for k in range(30):
         for lane in range(4):
             work[k, lane] = 0.0
     _forward_spike(fac, b, x, st, acc, 0, Lw, b1, b2, n - 1, o_w)
     _forward(fac, b, x, st, acc, Lw, L, b1, b2, n - 1, o_w)
+    for c in range(5):  # z = Eᵀ y over the last five steps, the four lanes at once
+        for lane in range(4):
+            z[c, lane] = fac[o_e + c, lane] * st[4, lane]
+        for t in range(1, 5):
+            for lane in range(4):
+                z[c, lane] += fac[o_e + 5 * t + c, lane] * st[4 - t, lane]
     for j in range(ns):  # the separators: g = b_S - Σ Zᵀ y
-        g[j // 4, j % 4] = b[int(fac[o_i + 10 + j // 4, j % 4])]
+        g[j >> 2, j & 3] = b[int(fac[o_i + 10 + (j >> 2), j & 3])]
     for lane in range(4):
-        for t in range(5):
-            yt = st[4 - t, lane]  # step L - 5 + t
-            for c in range(5):
-                jj = int(fac[o_i + c, lane])
-                g[jj // 4, jj % 4] -= fac[o_e + 5 * t + c, lane] * yt
+        for c in range(5):
+            jj = int(fac[o_i + c, lane])
+            g[jj >> 2, jj & 3] -= z[c, lane]
         if fac[o_i + 5, lane] >= 0.0:
             for c in range(5):
                 jj = int(fac[o_i + 5 + c, lane])
-                g[jj // 4, jj % 4] -= acc[c, lane]
-    for j in range(ns):  # x_S = S⁻¹ g
-        sj = 0.0
-        for k in range(ns):
-            sj += fac[o_s + 5 * j + k // 4, k % 4] * g[k // 4, k % 4]
-        x[int(fac[o_i + 10 + j // 4, j % 4])] = sj
+                g[jj >> 2, jj & 3] -= acc[c, lane]
+    for k in range(ns):  # x_S = S⁻¹ g, column by column of S⁻¹ (each sum in the order of k)
+        gk = g[k >> 2, k & 3]
+        for jb in range(5):
+            for lane in range(4):
+                xs[jb, lane] += fac[o_s + 5 * k + jb, lane] * gk
+    for j in range(ns):
+        x[int(fac[o_i + 10 + (j >> 2), j & 3])] = xs[j >> 2, j & 3]
     for lane in range(4):  # the chains start from their separators' values
         for k in range(5):
-            jj = int(fac[o_i + k, lane])
-            st[k, lane] = x[int(fac[o_i + 10 + jj // 4, jj % 4])]
-            u[k, lane] = 0.0
-            if fac[o_i + 5 + k, lane] >= 0.0:
-                jj = int(fac[o_i + 5 + k, lane])
-                u[k, lane] = x[int(fac[o_i + 10 + jj // 4, jj % 4])]
+            st[k, lane] = x[int(fac[o_i + 15 + k, lane])]
+            if fac[o_i + 20 + k, lane] >= 0.0:
+                u[k, lane] = x[int(fac[o_i + 20 + k, lane])]
     _backward(fac, x, st, u, Lw, L, b1, b2, n - 1, o_b, o_w)
     _backward_spike(fac, x, st, u, 0, Lw, b1, b2, n - 1, o_b, o_w)

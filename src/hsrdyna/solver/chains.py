@@ -40,8 +40,11 @@ Packed layout: an array of ``CHAIN_COLS = 4`` columns, one per lane, whose rows 
   separator's rows in the chain's order (c);
 * the indices, rows ``index + c``: the Schur index of the end separator's row c, rows
   ``index + 5 + c``: that of the start separator's row c (-1 without), rows
-  ``index + 10 + j // 4`` column ``j % 4``: the matrix row of Schur index j;
-* ``Sinv``, rows ``Sinv + 5 j + k // 4`` column ``k % 4``: ``S⁻¹[j, k]``.
+  ``index + 10 + j // 4`` column ``j % 4``: the matrix row of Schur index j, rows
+  ``index + 15 + c`` and ``index + 20 + c``: the matrix rows of the end and the start
+  separator's row c (-1 without);
+* ``Sinv``, rows ``Sinv + 5 k + j // 4`` column ``j % 4``: ``S⁻¹[j, k]`` (column k of S⁻¹
+  in five rows).
 
 Lane l's step s is matrix row ``s``, ``B1 + s``, ``B2 - s`` or ``n - 1 - s``.
 """
@@ -135,6 +138,8 @@ def chain_factor(ab: np.ndarray) -> np.ndarray:
     E = np.zeros((5, 5, 4))
     end_idx = np.zeros((5, 4), dtype=np.int64)
     start_idx = np.full((5, 4), -1, dtype=np.int64)
+    end_rows = np.zeros((5, 4), dtype=np.int64)
+    start_rows = np.full((5, 4), -1, dtype=np.int64)
     k = np.arange(1, 6)
     for lane in range(4):
         rows = _lane_rows(n, lane, L + 5)  # the block, then its end separator's rows
@@ -156,6 +161,7 @@ def chain_factor(ab: np.ndarray) -> np.ndarray:
             E[:, c, lane] = np.where(dd <= bw, cb[bw - np.minimum(dd, bw), L + c], 0.0)
             z[L - 5 :, -5 + c] = E[:, c, lane]
         end_idx[:, lane] = [schur_of[int(x)] for x in rows[L:]]
+        end_rows[:, lane] = rows[L:]
         cols = list(end_idx[:, lane])
         if lane in (1, 2):  # the spike of the start separator S1 (B1) or S3 (B2)
             s0 = g["s1"] + np.arange(5) if lane == 1 else g["s3"] + np.arange(5)
@@ -167,6 +173,7 @@ def chain_factor(ab: np.ndarray) -> np.ndarray:
             spike[:, :, lane] = w
             z[:, :5] = w
             start_idx[:, lane] = [schur_of[int(x)] for x in s0]
+            start_rows[:, lane] = s0
             cols = list(start_idx[:, lane]) + cols
         S[np.ix_(cols, cols)] -= z.T @ z
     peak = np.max(np.abs(spike), axis=(1, 2))
@@ -176,7 +183,7 @@ def chain_factor(ab: np.ndarray) -> np.ndarray:
     o_ws = o_qb + 6 * L
     o_e = o_ws + 5 * Lw
     o_i = o_e + 25
-    o_s = o_i + 15
+    o_s = o_i + 25
     out = np.zeros((o_s + 5 * ns, 4))
     out[0] = [L, Lw, ns, r]
     out[1] = [g["b1"], g["b2"], o_qb, o_ws]
@@ -188,8 +195,10 @@ def chain_factor(ab: np.ndarray) -> np.ndarray:
     out[o_i : o_i + 5] = end_idx
     out[o_i + 5 : o_i + 10] = start_idx
     out[o_i + 10 : o_i + 15].flat[:ns] = sep
-    sinv = np.zeros((ns, 20))
-    sinv[:, :ns] = np.linalg.inv(S)
+    out[o_i + 15 : o_i + 20] = end_rows
+    out[o_i + 20 : o_i + 25] = start_rows
+    sinv = np.zeros((ns, 20))  # row k: column k of S⁻¹
+    sinv[:, :ns] = np.linalg.inv(S).T
     out[o_s:] = sinv.reshape(5 * ns, 4)
     return out
 
@@ -210,7 +219,7 @@ def chain_solve(fac: np.ndarray, b: np.ndarray) -> np.ndarray:
     end_idx = fac[o_i : o_i + 5].astype(np.int64)
     start_idx = fac[o_i + 5 : o_i + 10].astype(np.int64)
     sep = fac[o_i + 10 : o_i + 15].ravel()[:ns].astype(np.int64)
-    sinv = fac[o_s:].reshape(ns, 20)[:, :ns]
+    sinv = fac[o_s:].reshape(ns, 20)[:, :ns].T
     x = np.zeros(n)
     y = np.zeros((L, 4))
     gs = b[sep].astype(float)
