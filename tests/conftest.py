@@ -14,6 +14,11 @@ import os
 import pytest
 
 import hsrdyna
+from hsrdyna.kernels import loader
+
+# the tests compile kernel sources with numba's JIT: its on-disk cache in a folder per build
+# tag, so that an edited kernel file never meets a stale entry of a function that calls it
+loader.use_keyed_jit_cache()
 
 #: tests marked ``slow`` from here (node ids; a name that no longer exists is ignored), each
 #: with why it is long. Every capability keeps a quicker test in the default run (named here).

@@ -252,6 +252,25 @@ def test_cache_folder_is_the_user_cache_unless_overridden(monkeypatch, tmp_path)
     assert backend.aot_path().parent == tmp_path
 
 
+def test_jit_cache_is_keyed_by_the_build_tag(monkeypatch, tmp_path):
+    """numba's JIT cache goes to a folder of the cache folder named for the build tag (a
+    changed kernel file gets a fresh one: numba itself checks a cached function against its
+    own file only), unless NUMBA_CACHE_DIR says otherwise."""
+    monkeypatch.setenv("HSRDYNA_CACHE_DIR", str(tmp_path))
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    tag = backend.aot_path().name.split("-")[1].split(".")[0]
+    assert backend.jit_cache_dir() == tmp_path / f"jit-{tag}"
+    import numba.core.config
+
+    monkeypatch.setattr(numba.core.config, "CACHE_DIR", numba.core.config.CACHE_DIR)
+    backend.use_keyed_jit_cache()
+    assert os.environ["NUMBA_CACHE_DIR"] == str(tmp_path / f"jit-{tag}")
+    assert numba.core.config.CACHE_DIR == str(tmp_path / f"jit-{tag}")  # numba is imported
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "mine"))
+    backend.use_keyed_jit_cache()
+    assert os.environ["NUMBA_CACHE_DIR"] == str(tmp_path / "mine")
+
+
 def test_failed_build_says_why_in_one_line(monkeypatch, tmp_path):
     # the build subprocess fails (a kind of kernel that does not exist) and says why
     with pytest.raises(backend.KernelBuildError) as err:

@@ -10,7 +10,8 @@ defined in :mod:`hsrdyna.kernels.abi`. They run
   subprocesses; docs/kernel.md); a changed kernel source or interface, numba, Python or CPU
   gets a build of its own. This
   keeps numba's compiler and JIT (≈ 115 MB) out of every process that only runs cases;
-* **just in time** (fallback, or ``HSRDYNA_KERNEL=jit``): numba's JIT with its on-disk cache,
+* **just in time** (fallback, or ``HSRDYNA_KERNEL=jit``): numba's JIT with its on-disk cache
+  (in a folder of the cache folder named for the same build tag, :func:`use_keyed_jit_cache`),
   used when the ahead-of-time build is not possible (no C compiler, no setuptools, a
   read-only cache folder); one line on stderr says why.
 
@@ -50,6 +51,8 @@ __all__ = [
     "cache_dir",
     "build_aot",
     "KernelBuildError",
+    "jit_cache_dir",
+    "use_keyed_jit_cache",
 ]
 
 #: every file the compiled modules depend on: all the modules of this package (the kernel
@@ -120,6 +123,33 @@ def aot_path(kind: str = "single") -> Path:
     kernel, ``"batch"``: the batched one) for this source, numba, Python and CPU lives."""
     suffix = sysconfig.get_config_var("EXT_SUFFIX") or ".so"
     return cache_dir() / f"{AOT_MODULES[kind]}-{_build_tag()}{suffix}"
+
+
+def jit_cache_dir() -> Path:
+    """Where numba's JIT keeps its on-disk cache of the kernels: a folder of the cache folder
+    named for the same build tag as the ahead-of-time modules (every file of this package,
+    numba, Python and the CPU)."""
+    return cache_dir() / f"jit-{_build_tag()}"
+
+
+def use_keyed_jit_cache() -> None:
+    """Point numba's on-disk JIT cache at :func:`jit_cache_dir` (unless ``NUMBA_CACHE_DIR``
+    is set), before the kernel sources are compiled.
+
+    numba checks a cached function against its own source file only, not against the files
+    of the functions it calls: after a change of ``chains.py`` alone, the cached
+    ``banded.band_solve`` would still hold the old solve. A folder per build tag cannot hold
+    such a stale entry. Call it before the first import of a kernel source (numba reads
+    ``NUMBA_CACHE_DIR`` when it is imported; if it already is, its configuration is set,
+    which holds for the functions decorated after it)."""
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return
+    folder = str(jit_cache_dir())
+    os.environ["NUMBA_CACHE_DIR"] = folder
+    if "numba" in sys.modules:
+        from numba.core import config
+
+        config.CACHE_DIR = folder
 
 
 class KernelBuildError(RuntimeError):
@@ -248,6 +278,7 @@ def load_kernels() -> Kernels:
             if mode == "aot":
                 raise
             print(_fallback_message(exc), file=sys.stderr)
+    use_keyed_jit_cache()
     from hsrdyna.kernels import profile
     from hsrdyna.kernels import step as kernels
 
@@ -271,6 +302,7 @@ def load_batch_kernels() -> BatchKernels:
             if mode == "aot":
                 raise
             print(_fallback_message(exc), file=sys.stderr)
+    use_keyed_jit_cache()
     from hsrdyna.kernels import batch as kernels_batch
 
     # without LLVM's SLP vectoriser (numba's default) the lane loops run scalar and slower
