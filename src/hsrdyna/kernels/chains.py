@@ -62,6 +62,40 @@ def _scatter(builder, v, data, rows):
         builder.store(builder.extract_element(v, _c(lane)), builder.gep(data, [i]))
 
 
+def _data(context, builder, signature, args, k):
+    """The data pointers of the intrinsic's first k (array) arguments."""
+    return [
+        context.make_array(t)(context, builder, v).data
+        for t, v in zip(signature.args[:k], args[:k], strict=True)
+    ]
+
+
+def _record(builder, q, first, s, rows):
+    """Pointer to row ``first + rows * s`` of the factor (four doubles a row)."""
+    return builder.gep(q, [builder.mul(builder.add(first, builder.mul(s, _c(rows))), _c(4))])
+
+
+def _carried(builder, st):
+    """The chain's last five values, from ``st`` (5, 4) into registers (allocas that LLVM
+    promotes)."""
+    prev = [cgutils.alloca_once(builder, _V4) for _ in range(5)]
+    for k in range(5):
+        builder.store(_vload(builder, st, k), prev[k])
+    return prev
+
+
+def _advance(builder, prev, p, value):
+    """Shift the carried values by one step: ``value`` is the newest."""
+    for k in range(4, 0, -1):
+        builder.store(p[k - 1], prev[k])
+    builder.store(value, prev[0])
+
+
+def _save(builder, prev, st):
+    for k in range(5):
+        _vstore(builder, builder.load(prev[k]), st, k)
+
+
 def _make_forward(spike: bool):
     """The forward sweep over steps ``s0 .. s1-1``: ``y = b ⊙ q0 - q5 ⊙ y₋₅ - … - q1 ⊙ y₋₁``
     for four rows at a time, y written to x's rows; the chain's last five values in ``st``
@@ -73,21 +107,15 @@ def _make_forward(spike: bool):
         sig = types.void(fac, b, x, st, acc, s0, s1, b1, b2, n1, o_w)
 
         def codegen(context, builder, signature, args):
-            arrays = [
-                context.make_array(t)(context, builder, v)
-                for t, v in zip(signature.args[:5], args[:5], strict=True)
-            ]
-            q, bb, xx, sa, ac = (a.data for a in arrays)
+            q, bb, xx, sa, ac = _data(context, builder, signature, args, 5)
             s0_, s1_, b1_, b2_, n1_, ow_ = args[5:]
-            prev = [cgutils.alloca_once(builder, _V4) for _ in range(5)]
-            for k in range(5):
-                builder.store(_vload(builder, sa, k), prev[k])
+            prev = _carried(builder, sa)
             sums = [cgutils.alloca_once(builder, _V4) for _ in range(5)]
             if spike:
                 for c in range(5):
                     builder.store(_vload(builder, ac, c), sums[c])
             with cgutils.for_range_slice(builder, s0_, s1_, _c(1)) as (s, _):
-                rec = builder.gep(q, [builder.add(builder.mul(s, _c(24)), _c(4 * _HEAD))])
+                rec = _record(builder, q, _c(_HEAD), s, 6)
                 rows = _lane_rows(builder, s, b1_, b2_, n1_)
                 p = [builder.load(v) for v in prev]
                 y = builder.fmul(_gather(builder, bb, rows), _vload(builder, rec, 0))
@@ -95,19 +123,14 @@ def _make_forward(spike: bool):
                     y = builder.fsub(y, builder.fmul(_vload(builder, rec, k), p[k - 1]))
                 _scatter(builder, y, xx, rows)
                 if spike:
-                    wrec = builder.gep(
-                        q, [builder.mul(builder.add(ow_, builder.mul(s, _c(5))), _c(4))]
-                    )
+                    wrec = _record(builder, q, ow_, s, 5)
                     for c in range(5):
                         acc_c = builder.fadd(
                             builder.load(sums[c]), builder.fmul(_vload(builder, wrec, c), y)
                         )
                         builder.store(acc_c, sums[c])
-                for k in range(4, 0, -1):
-                    builder.store(p[k - 1], prev[k])
-                builder.store(y, prev[0])
-            for k in range(5):
-                _vstore(builder, builder.load(prev[k]), sa, k)
+                _advance(builder, prev, p, y)
+            _save(builder, prev, sa)
             if spike:
                 for c in range(5):
                     _vstore(builder, builder.load(sums[c]), ac, c)
@@ -129,37 +152,26 @@ def _make_backward(spike: bool):
         sig = types.void(fac, x, st, u, s0, s1, b1, b2, n1, o_b, o_w)
 
         def codegen(context, builder, signature, args):
-            arrays = [
-                context.make_array(t)(context, builder, v)
-                for t, v in zip(signature.args[:4], args[:4], strict=True)
-            ]
-            q, xx, sa, ua = (a.data for a in arrays)
+            q, xx, sa, ua = _data(context, builder, signature, args, 4)
             s0_, s1_, b1_, b2_, n1_, ob_, ow_ = args[4:]
-            prev = [cgutils.alloca_once(builder, _V4) for _ in range(5)]
-            for k in range(5):
-                builder.store(_vload(builder, sa, k), prev[k])
+            prev = _carried(builder, sa)
             uv = [_vload(builder, ua, c) for c in range(5)] if spike else []
             with cgutils.for_range_slice(builder, s0_, s1_, _c(1)) as (j, _):
                 s = builder.sub(builder.add(s0_, builder.sub(s1_, j)), _c(1))
-                rec = builder.gep(q, [builder.mul(builder.add(ob_, builder.mul(s, _c(6))), _c(4))])
+                rec = _record(builder, q, ob_, s, 6)
                 rows = _lane_rows(builder, s, b1_, b2_, n1_)
                 p = [builder.load(v) for v in prev]
                 v = _gather(builder, xx, rows)
                 if spike:
-                    wrec = builder.gep(
-                        q, [builder.mul(builder.add(ow_, builder.mul(s, _c(5))), _c(4))]
-                    )
+                    wrec = _record(builder, q, ow_, s, 5)
                     for c in range(5):
                         v = builder.fsub(v, builder.fmul(_vload(builder, wrec, c), uv[c]))
                 v = builder.fmul(v, _vload(builder, rec, 0))
                 for k in range(5, 0, -1):
                     v = builder.fsub(v, builder.fmul(_vload(builder, rec, k), p[k - 1]))
                 _scatter(builder, v, xx, rows)
-                for k in range(4, 0, -1):
-                    builder.store(p[k - 1], prev[k])
-                builder.store(v, prev[0])
-            for k in range(5):
-                _vstore(builder, builder.load(prev[k]), sa, k)
+                _advance(builder, prev, p, v)
+            _save(builder, prev, sa)
             return context.get_dummy_value()
 
         return sig, codegen
