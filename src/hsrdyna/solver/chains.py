@@ -28,8 +28,9 @@ vector register: one vector multiply-subtract a row for all four.
 
 Packed layout: an array of ``CHAIN_COLS = 4`` columns, one per lane, whose rows hold:
 
-* rows 0-3, the header: ``[L, Lw, ns, r]``, ``[B1's first row, B2's first row, Qb, Ws]``,
-  ``[E, index, Sinv, n]``, zeros (the row offsets of the parts below, as floats);
+* rows 0-3, the header: ``[L, Lw, ns, r]``, ``[b1, b2, Qb, Ws]``, ``[E, index, Sinv, n]``,
+  zeros (b1: B1's first row, b2: B2's last, where its upward chain starts; the others the row
+  offsets of the parts below; all as floats);
 * ``Qf``, rows ``4 + 6 s + k``: for step s of each lane, ``1/U_ss`` (k = 0) and the forward
   coefficients to the rows 1-5 steps before (k = 1-5, scaled by ``1/U_ss``);
 * ``Qb``, rows ``Qb + 6 s + k``: ``1/U_ss`` and the backward coefficients to the rows 1-5
