@@ -9,10 +9,10 @@ does not vectorise such a loop by itself (its SLP vectoriser pairs two lanes at 
 two sweeps are written as numba intrinsics that emit LLVM's vector instructions directly
 (:func:`_make_forward`, :func:`_make_backward`); the rest is plain numba.
 
-The operations are those of :func:`hsrdyna.solver.chains.chain_solve`, in a fixed order and
-without fast-math flags (no reassociation, no fused multiply-adds): the result is bitwise
-reproducible, and the same in the ahead-of-time and in the JIT build, which compile the same
-instructions.
+The algebra is that of :func:`hsrdyna.solver.chains.chain_solve` (which agrees with it to
+round-off); the operations run in a fixed order, without fast-math flags (no reassociation,
+no fused multiply-adds): the result is bitwise reproducible, and the same in the ahead-of-time
+and in the JIT build, which compile the same instructions.
 """
 
 from __future__ import annotations
