@@ -136,9 +136,20 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     for item in items:
         if item.nodeid in SLOW:
             item.add_marker(pytest.mark.slow)
-        group = _module_fixture_group(item)
+        group = _module_fixture_group(item) or _JIT_GROUPS.get(item.path.name)
         if group:
             item.add_marker(pytest.mark.xdist_group(group))
+
+
+#: test files that compile the same numba functions (on a cold cache: a fresh clone, or after
+#: an edit of a kernel file): each group runs on one worker, so that each function is compiled
+#: once, not by both workers side by side (about 20 s of compilation saved on a cold cache)
+_JIT_GROUPS = {
+    "test_soil_dispersion.py": "jit:soil",
+    "test_soil_green.py": "jit:soil",
+    "test_train_speed.py": "jit:train",
+    "test_kernels.py": "jit:train",
+}
 
 
 def _module_fixture_group(item: pytest.Item) -> str | None:
